@@ -1,0 +1,173 @@
+//! Geometry from edge lengths alone: angles, areas, cotan weights, curvature, edge angles.
+//!
+//! Every function here takes the connectivity and one length per edge, so it serves the input
+//! embedding and any intrinsic metric (a conformal deformation, a flat cone metric) alike.
+
+use crate::halfedge::HalfedgeMesh;
+use crate::ids::{EdgeData, FaceData, FaceId, HalfedgeData, VertexData};
+use std::f64::consts::{PI, TAU};
+
+/// A face whose edge lengths violate the triangle inequality (or are not positive and finite).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{face} violates the triangle inequality: edge lengths {}, {}, {}", .lengths[0], .lengths[1], .lengths[2])]
+pub struct TriangleInequalityError {
+    /// The face.
+    pub face: FaceId,
+    /// The lengths of its edges, in the order of its halfedges.
+    pub lengths: [f64; 3],
+}
+
+/// Lengths do not fit the mesh.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GeometryError {
+    /// A triangle is invalid.
+    #[error(transparent)]
+    Triangle(#[from] TriangleInequalityError),
+    /// The number of lengths does not match the number of edges.
+    #[error("{got} edge lengths given for a mesh with {expected} edges")]
+    LengthCount {
+        /// Lengths given.
+        got: usize,
+        /// Edges of the mesh.
+        expected: usize,
+    },
+}
+
+/// Interior angles of a triangle with side lengths `a`, `b`, `c`, opposite each side, by the
+/// half-angle formula (accurate for needles and caps); `None` unless it is a valid triangle
+/// (strict triangle inequality, finite positive lengths).
+#[inline]
+pub fn triangle_angles(a: f64, b: f64, c: f64) -> Option<[f64; 3]> {
+    let s = [a + b - c, b + c - a, c + a - b];
+    if !(s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0) || !(a + b + c).is_finite() {
+        return None;
+    }
+    let p = a + b + c;
+    let half = |opp_plus: f64, x: f64, y: f64| 2.0 * (x * y).sqrt().atan2((p * opp_plus).sqrt());
+    // Angle opposite a: tan(α/2) = sqrt((p−2b)(p−2c) / (p (p−2a))).
+    Some([half(s[1], s[2], s[0]), half(s[2], s[0], s[1]), half(s[0], s[1], s[2])])
+}
+
+/// Area of a triangle with side lengths `a`, `b`, `c` by Kahan's stable Heron formula;
+/// `None` unless it is a valid triangle.
+#[inline]
+pub fn triangle_area(a: f64, b: f64, c: f64) -> Option<f64> {
+    let mut s = [a, b, c];
+    s.sort_unstable_by(|x, y| y.total_cmp(x));
+    let [a, b, c] = s;
+    let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+    (q > 0.0 && q.is_finite() && c > 0.0).then(|| 0.25 * q.sqrt())
+}
+
+fn check_len(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<(), GeometryError> {
+    if lengths.len() != mesh.num_edges() {
+        return Err(GeometryError::LengthCount { got: lengths.len(), expected: mesh.num_edges() });
+    }
+    Ok(())
+}
+
+/// The lengths of the three edges of `f`, in the order of its halfedges.
+#[inline]
+pub fn face_lengths(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, f: FaceId) -> [f64; 3] {
+    mesh.face_edges(f).map(|e| lengths[e])
+}
+
+/// The first face whose lengths violate the triangle inequality, if any.
+pub fn check_triangles(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<(), GeometryError> {
+    check_len(mesh, lengths)?;
+    for f in mesh.faces() {
+        let l = face_lengths(mesh, lengths, f);
+        if triangle_angles(l[0], l[1], l[2]).is_none() {
+            return Err(TriangleInequalityError { face: f, lengths: l }.into());
+        }
+    }
+    Ok(())
+}
+
+/// Corner angles: `angles[h]` is the interior angle of `face(h)` at `tail(h)`; so the angle
+/// opposite face halfedge `h` is `angles[prev(h)]`. Boundary halfedges get 0.
+pub fn corner_angles(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<HalfedgeData<f64>, GeometryError> {
+    check_len(mesh, lengths)?;
+    let mut out = mesh.halfedge_data(0.0);
+    for f in mesh.faces() {
+        let l = face_lengths(mesh, lengths, f);
+        // Halfedge i runs from corner i to i+1; the angle at corner i is opposite halfedge i+1.
+        let a = triangle_angles(l[0], l[1], l[2]).ok_or(TriangleInequalityError { face: f, lengths: l })?;
+        let [h0, h1, h2] = mesh.face_halfedges(f);
+        out[h0] = a[1];
+        out[h1] = a[2];
+        out[h2] = a[0];
+    }
+    Ok(out)
+}
+
+/// Face areas.
+pub fn face_areas(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<FaceData<f64>, GeometryError> {
+    check_len(mesh, lengths)?;
+    mesh.faces()
+        .map(|f| {
+            let l = face_lengths(mesh, lengths, f);
+            triangle_area(l[0], l[1], l[2]).ok_or_else(|| TriangleInequalityError { face: f, lengths: l }.into())
+        })
+        .collect::<Result<Vec<_>, GeometryError>>()
+        .map(FaceData::from_vec)
+}
+
+/// Sum of corner angles at every vertex (0 at unreferenced vertices).
+pub fn angle_sums(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> VertexData<f64> {
+    let mut sums = mesh.vertex_data(0.0);
+    for f in mesh.faces() {
+        for h in mesh.face_halfedges(f) {
+            sums[mesh.tail(h)] += angles[h];
+        }
+    }
+    sums
+}
+
+/// Discrete curvature per vertex: the angle defect `K(v) = 2π − Σθ` at interior vertices and the
+/// geodesic curvature `k(v) = π − Σθ` at boundary vertices (0 at unreferenced vertices).
+pub fn curvatures(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> VertexData<f64> {
+    let mut k = angle_sums(mesh, angles);
+    for v in mesh.vertices() {
+        k[v] = if !mesh.is_referenced(v) {
+            0.0
+        } else if mesh.is_boundary_vertex(v) {
+            PI - k[v]
+        } else {
+            TAU - k[v]
+        };
+    }
+    k
+}
+
+/// `Σ K + Σ k − 2πχ`: zero up to rounding for every valid metric (discrete Gauss–Bonnet).
+pub fn gauss_bonnet_defect(mesh: &HalfedgeMesh, curvature: &VertexData<f64>) -> f64 {
+    curvature.as_slice().iter().sum::<f64>() - TAU * mesh.euler_characteristic() as f64
+}
+
+/// Cotangent weight per edge: `½ (cot α + cot β)` with α, β the angles opposite the edge
+/// (one term on the boundary). May be negative for non-Delaunay edges.
+pub fn cotan_weights(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> EdgeData<f64> {
+    let mut w = mesh.edge_data(0.0);
+    for h in 0..3 * mesh.num_faces() {
+        let h = crate::HalfedgeId::new(h);
+        w[mesh.edge(h)] += 0.5 / angles[mesh.prev(h)].tan();
+    }
+    w
+}
+
+/// Edge angles `φ_f(h)`: the direction of face halfedge `h` (tail → head) in the frame of
+/// `face(h)`, whose origin is the face's first halfedge, laid out by the lengths. In `(−π, π]`;
+/// boundary halfedges get 0.
+pub fn edge_angles(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> HalfedgeData<f64> {
+    let mut phi = mesh.halfedge_data(0.0);
+    for f in mesh.faces() {
+        let [h0, h1, h2] = mesh.face_halfedges(f);
+        // Walking counter-clockwise, each halfedge turns by the exterior angle at its tail.
+        phi[h0] = 0.0;
+        phi[h1] = PI - angles[h1];
+        phi[h2] = angles[h0] - PI;
+    }
+    phi
+}

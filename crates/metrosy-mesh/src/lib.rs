@@ -1,0 +1,39 @@
+//! Halfedge triangle meshes for metrosy: typed element handles, validation that names every
+//! problem, mesh IO, and geometry computed from edge lengths alone.
+//!
+//! ```
+//! use metrosy_mesh::{intrinsic, shapes};
+//!
+//! let torus = shapes::torus(3.0, 1.0, 24, 12);
+//! assert_eq!(torus.genus(), 1);
+//! let angles = intrinsic::corner_angles(&torus, &torus.edge_lengths()).unwrap();
+//! let k = intrinsic::curvatures(&torus, &angles);
+//! assert!(intrinsic::gauss_bonnet_defect(&torus, &k).abs() < 1e-9);
+//! ```
+//!
+//! Conventions (DESIGN §2): faces are counter-clockwise seen from outside; face `f` owns
+//! halfedges `3f..3f+3`, the first of which is the origin of its angle frame; numbering of
+//! vertices and faces is that of the input.
+
+mod build;
+mod embedding;
+mod halfedge;
+mod ids;
+pub mod intrinsic;
+mod laplacian;
+mod mesh;
+mod problem;
+pub mod shapes;
+
+pub use build::validate;
+pub use embedding::FaceFrame;
+pub use halfedge::{HalfedgeMesh, Outgoing};
+pub use ids::{
+    EdgeData, EdgeId, ElementId, FaceData, FaceId, HalfedgeData, HalfedgeId, MeshData, VertexData, VertexId,
+};
+pub use intrinsic::{GeometryError, TriangleInequalityError};
+pub use laplacian::{cotan_laplacian, lumped_mass, mass_matrix};
+pub use mesh::{BoundaryLoop, Component, Components, SurfaceMesh};
+pub use problem::{MeshError, Problem, ValidationReport};
+
+pub use nalgebra;

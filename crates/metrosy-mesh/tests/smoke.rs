@@ -1,0 +1,19 @@
+use metrosy_mesh::{intrinsic, shapes};
+
+#[test]
+fn builtin_topology() {
+    let s = shapes::icosphere(2);
+    assert_eq!((s.num_faces(), s.euler_characteristic(), s.genus()), (320, 2, 0));
+    let t = shapes::torus(3.0, 1.0, 20, 10);
+    assert_eq!((t.euler_characteristic(), t.genus(), t.num_boundary_loops()), (0, 1, 0));
+    for g in 1..=5 {
+        let m = shapes::genus_surface(g, 2);
+        assert_eq!(m.genus(), g as i64, "genus {g}");
+        assert!(m.warnings().is_empty());
+        let k = intrinsic::curvatures(&m, &intrinsic::corner_angles(&m, &m.edge_lengths()).unwrap());
+        assert!(intrinsic::gauss_bonnet_defect(&m, &k).abs() < 1e-9);
+        println!("genus {g}: {} faces", m.num_faces());
+    }
+    let sub = shapes::subdivide(&t);
+    assert_eq!((sub.num_faces(), sub.genus()), (4 * t.num_faces(), 1));
+}
