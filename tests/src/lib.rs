@@ -1,1 +1,27 @@
-//! Shared helpers of the integration tests.
+//! Shared helpers of the integration tests: where the shared meshes are, and loading them.
+
+use std::path::PathBuf;
+
+/// The folder of the shared meshes: `METROSY_MESHES`, or `../shared/meshes` beside the
+/// workspace. `None` (with a note on stderr) when it is absent; under `CI=true` its absence
+/// is a failure, so that CI never passes by skipping.
+pub fn meshes_dir() -> Option<PathBuf> {
+    let dir = match std::env::var_os("METROSY_MESHES") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes"),
+    };
+    if dir.join("INDEX.md").is_file() {
+        return Some(dir);
+    }
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("shared meshes not found at {} (set METROSY_MESHES); required under CI=true", dir.display());
+    }
+    eprintln!("skipping: shared meshes not found at {} (set METROSY_MESHES)", dir.display());
+    None
+}
+
+/// A file of the shared folder beside the meshes (`reference/…`, `specs/…`), if present.
+pub fn shared_file(relative: &str) -> Option<PathBuf> {
+    let p = meshes_dir()?.join("..").join(relative);
+    p.exists().then_some(p)
+}

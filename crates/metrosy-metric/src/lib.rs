@@ -1,0 +1,1 @@
+//! metrosy-metric (work in progress).

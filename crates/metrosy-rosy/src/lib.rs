@@ -1,0 +1,1 @@
+//! metrosy-rosy (work in progress).
