@@ -20,9 +20,11 @@ mod embedding;
 mod halfedge;
 mod ids;
 pub mod intrinsic;
+pub mod io;
 mod laplacian;
 mod mesh;
 mod problem;
+pub mod repair;
 pub mod shapes;
 
 pub use build::validate;
