@@ -1,5 +1,9 @@
 //! Shared helpers of the integration tests: where the shared meshes are, and loading them.
 
+mod index;
+
+pub use index::{IndexRow, first_number, number_before, read_index};
+
 use std::path::PathBuf;
 
 /// The folder of the shared meshes: `METROSY_MESHES`, or `../shared/meshes` beside the
