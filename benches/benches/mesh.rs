@@ -1,1 +1,45 @@
-fn main() {}
+//! Loading meshes: our OBJ reader plus validation and halfedge construction, next to tobj's
+//! parse alone of the same file.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use metrosy_mesh::{io, shapes};
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+
+fn meshes_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os("METROSY_MESHES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes"));
+    dir.join("INDEX.md").is_file().then_some(dir)
+}
+
+fn tobj_parse(path: &Path) -> usize {
+    let opts = tobj::LoadOptions { single_index: false, triangulate: true, ..Default::default() };
+    let (models, _) = tobj::load_obj(path, &opts).expect("tobj parses the file");
+    models.iter().map(|m| m.mesh.indices.len()).sum()
+}
+
+fn bench_file(c: &mut Criterion, name: &str, path: &Path) {
+    let mut g = c.benchmark_group(name);
+    g.sample_size(10);
+    g.bench_function("tobj parse", |b| b.iter(|| black_box(tobj_parse(path))));
+    g.bench_function("read_source", |b| b.iter(|| black_box(io::read_source(path).unwrap().triangles.len())));
+    g.bench_function("load (read + validate + build)", |b| b.iter(|| black_box(io::load(path).unwrap().num_edges())));
+    g.finish();
+}
+
+fn loading(c: &mut Criterion) {
+    match meshes_dir() {
+        Some(dir) => bench_file(c, "venus_100k", &dir.join("venus_100k.obj")),
+        None => eprintln!("skipping venus_100k: shared meshes not found (set METROSY_MESHES)"),
+    }
+    // 2 · 250 · 500 quads' triangles, subdivided once: 1M faces.
+    let big = shapes::subdivide(&shapes::torus(3.0, 1.0, 250, 500));
+    let path = std::env::temp_dir().join(format!("metrosy-bench-{}-1m.obj", std::process::id()));
+    io::save(&path, big.positions().as_slice(), &big.triangles()).expect("temp file is writable");
+    bench_file(c, &format!("subdivided_{}k", big.num_faces() / 1000), &path);
+    let _ = std::fs::remove_file(&path);
+}
+
+criterion_group!(benches, loading);
+criterion_main!(benches);

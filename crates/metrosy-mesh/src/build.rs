@@ -126,8 +126,7 @@ pub(crate) fn propagate_orientation(tris: &[[u32; 3]], groups: &EdgeGroups) -> O
         members.clear();
         while let Some(f) = stack.pop() {
             members.push(f);
-            for h in 3 * f..3 * f + 3 {
-                let p = partner[h];
+            for (h, &p) in (3 * f..).zip(&partner[3 * f..3 * f + 3]) {
                 if p == INVALID {
                     continue;
                 }
@@ -157,7 +156,8 @@ pub(crate) fn embedded_area(p: [&Point3<f64>; 3]) -> (f64, bool) {
     let (u, v) = (p[1] - p[0], p[2] - p[0]);
     let area = 0.5 * u.cross(&v).norm();
     let scale = u.norm_squared().max(v.norm_squared()).max((p[2] - p[1]).norm_squared());
-    (area, !(area > 4.0 * f64::EPSILON * scale))
+    // NaN counts as zero.
+    (area, area.is_nan() || area <= 4.0 * f64::EPSILON * scale)
 }
 
 /// Checks a triangle soup; collects every problem, each naming the element.
@@ -363,11 +363,11 @@ fn connect(nv: usize, tris: &[[u32; 3]], groups: &EdgeGroups) -> HalfedgeMesh {
     // A boundary halfedge's next starts where it ends: at a manifold vertex that is unique.
     let mut boundary_next = vec![INVALID; nb];
     let mut boundary_prev = vec![INVALID; nb];
-    for k in 0..nb {
+    for (k, next) in boundary_next.iter_mut().enumerate() {
         let b = 3 * nf + k;
         let head = tail[twin[b] as usize];
         let n = vertex_halfedge[head as usize];
-        boundary_next[k] = n;
+        *next = n;
         boundary_prev[n as usize - 3 * nf] = b as u32;
     }
     let mut edge = vec![INVALID; tail.len()];

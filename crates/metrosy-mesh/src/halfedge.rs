@@ -83,7 +83,7 @@ impl HalfedgeMesh {
     /// The face on the left of `h`, `None` on the boundary.
     #[inline]
     pub fn face(&self, h: HalfedgeId) -> Option<FaceId> {
-        (h.index() < 3 * self.n_faces).then(|| FaceId(h.0 / 3))
+        (h.index() < 3 * self.n_faces).then_some(FaceId(h.0 / 3))
     }
     /// The next halfedge counter-clockwise in `face(h)` (or along the boundary loop).
     #[inline]

@@ -40,7 +40,7 @@ pub enum GeometryError {
 #[inline]
 pub fn triangle_angles(a: f64, b: f64, c: f64) -> Option<[f64; 3]> {
     let s = [a + b - c, b + c - a, c + a - b];
-    if !(s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0) || !(a + b + c).is_finite() {
+    if !(s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0 && (a + b + c).is_finite()) {
         return None;
     }
     let p = a + b + c;

@@ -174,13 +174,13 @@ impl HalfedgeMesh {
         let mut label = vec![u32::MAX; self.num_faces()];
         let mut roots = vec![u32::MAX; self.num_faces()];
         let mut n = 0u32;
-        for f in 0..self.num_faces() {
+        for (f, l) in label.iter_mut().enumerate() {
             let r = uf.find(f as u32) as usize;
             if roots[r] == u32::MAX {
                 roots[r] = n;
                 n += 1;
             }
-            label[f] = roots[r];
+            *l = roots[r];
         }
         (label, n as usize)
     }

@@ -1,3 +1,5 @@
+//! Smoke test of the built-in shapes' topology and Gauss–Bonnet.
+
 use metrosy_mesh::{intrinsic, shapes};
 
 #[test]
