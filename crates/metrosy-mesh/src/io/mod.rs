@@ -153,4 +153,48 @@ mod tests {
         assert!(matches!(read_source(temp("x.stl")), Err(IoError::UnknownFormat { .. })));
         assert!(matches!(read_source(temp("missing.obj")), Err(IoError::Io { .. })));
     }
+
+    fn samples() -> Vec<(Format, Vec<u8>)> {
+        let mesh = shapes::icosphere(0);
+        let (p, t) = (mesh.positions().as_slice(), mesh.triangles());
+        let mut out = Vec::new();
+        let mut b = Vec::new();
+        write_obj(&mut b, p, &t).unwrap();
+        out.push((Format::Obj, b));
+        let mut b = Vec::new();
+        write_off(&mut b, p, &t).unwrap();
+        out.push((Format::Off, b));
+        for enc in [PlyEncoding::Ascii, PlyEncoding::BinaryLittleEndian, PlyEncoding::BinaryBigEndian] {
+            let mut b = Vec::new();
+            write_ply(&mut b, p, &t, enc).unwrap();
+            out.push((Format::PlyAscii, b));
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// Readers never panic, and what they accept only refers to vertices that exist.
+        #[test]
+        fn readers_never_panic(
+            which in 0usize..5,
+            cut in proptest::prelude::any::<proptest::sample::Index>(),
+            edits in proptest::collection::vec((proptest::prelude::any::<proptest::sample::Index>(), proptest::prelude::any::<u8>()), 0..6),
+            noise in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..200),
+        ) {
+            let (format, mut bytes) = samples().swap_remove(which);
+            for (at, byte) in edits {
+                let i = at.index(bytes.len());
+                bytes[i] = byte;
+            }
+            bytes.truncate(cut.index(bytes.len() + 1));
+            for data in [&bytes[..], &noise[..]] {
+                if let Ok(source) = parse(data, format) {
+                    let n = source.positions.len();
+                    proptest::prop_assert!(source.triangles.iter().flatten().all(|&i| (i as usize) < n));
+                }
+            }
+        }
+    }
 }
