@@ -71,6 +71,14 @@ fn teapot_repairs_report_their_changes() {
     for (old, new) in weld.map.iter().enumerate() {
         assert_eq!(soup.positions[old], welded.positions[new.index()]);
     }
+    let pinched = |s: &Soup| {
+        metrosy_mesh::validate(&s.positions, &s.triangles)
+            .problems
+            .iter()
+            .filter(|p| p.kind() == "non_manifold_vertex")
+            .count()
+    };
+    assert!(pinched(&welded) < pinched(&soup), "welding closes most pinches where boundary loops touched");
     let (_, again) = repair::weld(&welded, 0.0);
     assert_eq!(again.merged, 0, "no duplicated position is left");
 
