@@ -68,14 +68,18 @@ pub struct WeldReport {
 }
 
 /// Merges every vertex into the first earlier vertex within `tolerance` (Euclidean; 0 merges
-/// exactly equal positions). Vertices keep their relative order; faces are renumbered, and may
+/// exactly equal positions, as does a tolerance below 10⁻¹⁵ of the largest coordinate).
+/// Vertices keep their relative order; faces are renumbered, and may
 /// become degenerate (see [`drop_degenerate_faces`]). Non-finite positions are never merged.
 /// Expected O(V) with a hash grid of cell size `tolerance`.
 pub fn weld(soup: &Soup, tolerance: f64) -> (Soup, WeldReport) {
-    let tol = if tolerance.is_finite() { tolerance.max(0.0) } else { 0.0 };
+    let finite = |p: &Point3<f64>| p.x.is_finite() && p.y.is_finite() && p.z.is_finite();
+    let extent = soup.positions.iter().filter(|p| finite(p)).map(|p| p.coords.amax()).fold(0.0, f64::max);
+    // A tolerance below the coordinates' resolution would overflow the grid cells: weld exact
+    // duplicates only.
+    let tol = if tolerance.is_finite() && tolerance > extent * 1e-15 { tolerance } else { 0.0 };
     let mut map = Vec::with_capacity(soup.positions.len());
     let mut positions: Vec<Point3<f64>> = Vec::new();
-    let finite = |p: &Point3<f64>| p.x.is_finite() && p.y.is_finite() && p.z.is_finite();
     if tol == 0.0 {
         // -0.0 and 0.0 are the same point.
         let key = |p: &Point3<f64>| [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits());

@@ -2,6 +2,7 @@
 //! validation of crafted soups (one per kind of problem).
 
 use metrosy_mesh::nalgebra::{Point3, Vector3};
+use metrosy_mesh::repair::{self, Soup};
 use metrosy_mesh::{EdgeData, HalfedgeId, Problem, SurfaceMesh, cotan_laplacian, intrinsic, shapes, validate};
 use proptest::prelude::*;
 use std::collections::HashMap;
@@ -198,6 +199,54 @@ proptest! {
         for (i, s) in row_sum.iter().enumerate() {
             prop_assert!(s.abs() <= 1e-10 * scale, "row {i} of L·1 is {s:e}");
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Flipping random faces of a connected mesh and orienting again gives back the mesh or
+    /// its reverse, with the smaller set of faces flipped.
+    #[test]
+    fn orienting_undoes_random_flips(shape in shape(), seed in any::<u64>()) {
+        let (_, m) = random_mesh(&shape, seed, false);
+        let mut rng = Rng(seed ^ 0xf1_1b);
+        let mut soup = Soup::from(&m);
+        let flipped: Vec<bool> = (0..soup.triangles.len()).map(|_| rng.below(4) == 0).collect();
+        for (t, &f) in soup.triangles.iter_mut().zip(&flipped) {
+            if f {
+                t.swap(1, 2);
+            }
+        }
+        let (fixed, report) = repair::orient_consistently(&soup).unwrap();
+        let n = flipped.iter().filter(|&&f| f).count();
+        prop_assert_eq!(report.flipped.len(), n.min(flipped.len() - n));
+        let same = fixed.triangles == m.triangles();
+        let reversed = fixed.triangles.iter().zip(m.triangles()).all(|(a, b)| *a == [b[0], b[2], b[1]] || *a == b);
+        prop_assert!(same || reversed);
+        let built = fixed.build().unwrap();
+        prop_assert_eq!(built.genus(), m.genus());
+    }
+
+    /// A soup in which every face has its own three vertices welds back to the mesh.
+    #[test]
+    fn welding_an_exploded_mesh_restores_it(shape in shape(), seed in any::<u64>(), hole in any::<bool>()) {
+        let (_, m) = random_mesh(&shape, seed, hole);
+        let mut soup = Soup::default();
+        for f in m.faces() {
+            let base = soup.positions.len() as u32;
+            soup.positions.extend(m.face_vertices(f).map(|v| *m.position(v)));
+            soup.triangles.push([base, base + 1, base + 2]);
+        }
+        let exploded = soup.clone().build().unwrap();
+        prop_assert_eq!(exploded.components().components.len(), m.num_faces());
+        let (welded, report) = repair::weld(&soup, 0.0);
+        prop_assert_eq!(report.merged, 3 * m.num_faces() - m.num_vertices());
+        let w = welded.build().unwrap();
+        prop_assert_eq!((w.num_vertices(), w.num_edges()), (m.num_vertices(), m.num_edges()));
+        prop_assert_eq!((w.euler_characteristic(), w.genus()), (m.euler_characteristic(), m.genus()));
+        let (_, tolerant) = repair::weld(&soup, 1e-9);
+        prop_assert_eq!(tolerant.merged, report.merged);
     }
 }
 
