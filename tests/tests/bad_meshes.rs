@@ -41,6 +41,8 @@ fn broken_and_crank_have_non_manifold_edges() {
         let edges = first_number(&r.edge_manifold).expect("the index counts the non-manifold edges");
         assert_eq!(count(&e, "non_manifold_edge"), edges, "{name}");
         assert_eq!(count(&e, "duplicate_face"), r.duplicate_faces, "{name}");
+        let vertices = first_number(&r.vertex_manifold).expect("the index counts the non-manifold vertices");
+        assert_eq!(count(&e, "non_manifold_vertex"), vertices, "{name}");
     }
 }
 

@@ -254,14 +254,15 @@ pub(crate) fn analyse(
             conflicts += 1;
             first_conflict.get_or_insert([VertexId(a.min(b)), VertexId(a.max(b))]);
         }
-        // Corners at each end point of this edge belong to the same fan.
+        // Across a manifold edge, the corners at each end point belong to the same fan. Fans do
+        // not continue across non-manifold edges, so that their end points are reported too.
         let corner_at = |h: u32, v: u32| {
             let base = h - h % 3;
             (base..base + 3).find(|&c| tris[(c / 3) as usize][(c % 3) as usize] == v).unwrap_or(h)
         };
-        for w in g.windows(2) {
-            fans.union(corner_at(w[0], a), corner_at(w[1], a));
-            fans.union(corner_at(w[0], b), corner_at(w[1], b));
+        if let [x, y] = *g {
+            fans.union(corner_at(x, a), corner_at(y, a));
+            fans.union(corner_at(x, b), corner_at(y, b));
         }
     }
     // Non-manifold vertices: corners of one vertex in more than one fan.

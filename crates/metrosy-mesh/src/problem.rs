@@ -64,7 +64,8 @@ pub enum Problem {
         /// Every face that uses it.
         faces: Vec<FaceId>,
     },
-    /// The faces around a vertex form more than one fan (a pinch point).
+    /// The faces around a vertex form more than one fan (a pinch point, or an end point of a
+    /// non-manifold edge): fans are joined across edges with exactly two faces.
     #[error("non-manifold {vertex}: its faces form {fans} separate fans")]
     NonManifoldVertex {
         /// The vertex.

@@ -281,7 +281,19 @@ fn crafted_soups_give_each_problem() {
     assert_eq!(kinds(&quad[..3], &[[0, 1, 5]]), ["index_out_of_range", "unreferenced_vertices"]);
     assert_eq!(kinds(&quad[..3], &[[0, 0, 1]]), ["repeated_vertex", "unreferenced_vertices"]);
     assert_eq!(kinds(&quad[..4], &[[0, 1, 2], [0, 2, 3], [0, 3, 2]]), ["duplicate_face"]);
-    assert_eq!(kinds(&quad, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]), ["non_manifold_edge"]);
+    // Three faces on edge 0–1: its end points are non-manifold too (three fans each).
+    let r = validate(&quad, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]);
+    assert!(
+        matches!(
+            r.problems[..],
+            [
+                Problem::NonManifoldEdge { .. },
+                Problem::NonManifoldVertex { fans: 3, .. },
+                Problem::NonManifoldVertex { fans: 3, .. }
+            ]
+        ),
+        "{r}"
+    );
     // Two fans meeting at vertex 0 only.
     let bowtie = [p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(1.0, 1.0, 0.0), p(-1.0, 0.0, 0.0), p(-1.0, -1.0, 0.0)];
     let r = validate(&bowtie, &[[0, 1, 2], [0, 3, 4]]);
