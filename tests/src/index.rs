@@ -30,6 +30,8 @@ pub struct IndexRow {
     pub components: usize,
     /// Duplicate faces.
     pub duplicate_faces: usize,
+    /// Degenerate faces: (repeated index, zero area).
+    pub degenerate: (usize, usize),
     /// Free-form notes.
     pub notes: String,
 }
@@ -98,6 +100,10 @@ pub fn read_index(dir: &Path) -> Vec<IndexRow> {
             consistently_oriented: col("consistently oriented").to_string(),
             components: integer(col("components"), "components") as usize,
             duplicate_faces: integer(col("duplicate faces"), "duplicate faces") as usize,
+            degenerate: match col("degenerate").split_once('/') {
+                Some((a, b)) => (integer(a, "degenerate") as usize, integer(b, "degenerate") as usize),
+                None => panic!("INDEX.md: degenerate {:?} is not \"a / b\"", col("degenerate")),
+            },
             notes: col("notes").to_string(),
         });
     }

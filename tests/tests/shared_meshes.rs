@@ -59,6 +59,19 @@ fn stanford_bunny_reports_holes_and_unreferenced_vertices() {
     assert_eq!((clean.euler_characteristic(), clean.genus()), (mesh.euler_characteristic(), mesh.genus()));
 }
 
+/// Every listed mesh, good or bad, has the table's duplicate and degenerate faces.
+#[test]
+fn duplicate_and_degenerate_faces_match_the_index() {
+    let Some(dir) = meshes_dir() else { return };
+    for row in read_index(&dir) {
+        let source = io::read_source(dir.join(&row.file)).unwrap();
+        let report = source.validate();
+        let count = |kind: &str| report.problems.iter().filter(|p| p.kind() == kind).count();
+        assert_eq!(count("duplicate_face"), row.duplicate_faces, "{}", row.file);
+        assert_eq!((count("repeated_vertex"), count("zero_area_face")), row.degenerate, "{}", row.file);
+    }
+}
+
 /// Our OBJ reader and tobj agree on every triangle's corner positions (tobj renumbers
 /// vertices by first use, so positions are compared, not indices).
 #[test]
