@@ -11,6 +11,10 @@
 //! assert!(intrinsic::gauss_bonnet_defect(&torus, &k).abs() < 1e-9);
 //! ```
 //!
+//! Files are read with [`io::load`] (OBJ, OFF, PLY; every error names the file and, for text,
+//! the line); a soup that does not validate can be fixed first with the explicit steps of
+//! [`repair`], each of which reports what it changed.
+//!
 //! Conventions (DESIGN §2): faces are counter-clockwise seen from outside; face `f` owns
 //! halfedges `3f..3f+3`, the first of which is the origin of its angle frame; numbering of
 //! vertices and faces is that of the input.
