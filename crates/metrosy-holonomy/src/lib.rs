@@ -1,6 +1,49 @@
 //! Holonomy for metrosy: the discrete connection of a metric, dual loops, homology generators
 //! by tree-cotree, holonomy (rotation) and general holonomy (rigid motion by development).
+//!
+//! ```
+//! use metrosy_holonomy::{BasisOptions, Connection, DualLoop, HomologyBasis, develop, holonomy, reduce_angle};
+//! use metrosy_mesh::{intrinsic, shapes};
+//!
+//! let torus = shapes::torus(3.0, 1.0, 24, 12);
+//! let lengths = torus.edge_lengths();
+//! let rho = Connection::from_lengths(&torus, &lengths).unwrap();
+//!
+//! // Around a vertex, the holonomy is the angle defect (mod 2π).
+//! let k = intrinsic::curvatures(&torus, &intrinsic::corner_angles(&torus, &lengths).unwrap());
+//! let v = metrosy_mesh::VertexId(5);
+//! let around = DualLoop::around_vertex(&torus, v).unwrap();
+//! assert!(reduce_angle(holonomy(&rho, &around).unwrap() - k[v]).abs() < 1e-10);
+//!
+//! // Tree-cotree: 2g = 2 handle generators on a torus.
+//! let basis = HomologyBasis::new(&torus, &lengths, &BasisOptions::default()).unwrap();
+//! assert_eq!(basis.components[0].genus, 1);
+//! for g in basis.handles() {
+//!     // The rotation of the general holonomy is the holonomy.
+//!     let d = develop(&torus, &lengths, &g.dual_loop).unwrap();
+//!     let hol = holonomy(&rho, &g.dual_loop).unwrap();
+//!     assert!(reduce_angle(d.holonomy.rotation - hol).abs() < 1e-9);
+//! }
+//! ```
+//!
+//! Conventions are DESIGN §2: a dual loop is the sequence of halfedges it crosses, crossing `h`
+//! leaves `face(h)`; `hol(γ) = Σ ρ(h_i)`.
 
+mod basis;
 mod connection;
+mod develop;
+mod dual_loop;
+mod holonomy;
+mod motion;
+mod primal_tree;
+mod tessellation;
 
+pub use basis::{BasisError, BasisOptions, ComponentTopology, Generator, GeneratorKind, HomologyBasis};
 pub use connection::Connection;
+pub use develop::{
+    CutGraph, DevelopError, Development, DiskLayout, FaceLayout, canonical_layout, develop, develop_disk, unfold,
+};
+pub use dual_loop::{DualLoop, LoopError};
+pub use holonomy::{SizeMismatch, holonomy, holonomy_reduced, reduce_angle};
+pub use motion::RigidMotion;
+pub use tessellation::{Tessellation, TessellationCheck, TessellationError, check_tessellation};
