@@ -30,7 +30,8 @@ pub enum DevelopError {
         mesh: usize,
     },
     /// The cut leaves an interior edge through which the faces, glued back, close a loop: the
-    /// pieces would not be disks.
+    /// faces of a piece must hang on a tree of uncut edges (a piece with an interior vertex would
+    /// not close up in a curved metric).
     #[error("the cut does not open the mesh into disks: uncut edge {edge} closes a loop of faces")]
     NotADiskCut {
         /// An uncut interior edge that closes a cycle of faces.
@@ -184,8 +185,8 @@ impl DiskLayout {
 
 /// Lays out every face of the mesh cut open along `cut`: each piece (a set of faces connected
 /// through uncut interior edges) starts from its lowest face in canonical position and grows
-/// by unfolding across uncut edges. The uncut edges must not close a loop of faces (each piece
-/// must be a disk), as with the tree-cotree cut of [`crate::HomologyBasis::cut_graph`].
+/// by unfolding across uncut edges. The uncut edges must not close a loop of faces (the faces of
+/// each piece hang on a tree, so each piece is a disk without interior vertices), as with the tree-cotree cut of [`crate::HomologyBasis::cut_graph`].
 pub fn develop_disk(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, cut: &CutGraph) -> Result<DiskLayout, DevelopError> {
     check_sizes(mesh, lengths)?;
     if cut.cut.len() != mesh.num_edges() {

@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use metrosy_holonomy::DualLoop;
+use metrosy_mesh::nalgebra::{self, Point3, Vector2};
 use metrosy_mesh::{EdgeData, EdgeId, FaceId, HalfedgeMesh, SurfaceMesh, VertexData, VertexId, shapes};
-use nalgebra::{Point3, Vector2};
 use std::collections::VecDeque;
 
 /// SplitMix64: a tiny deterministic generator driven by a proptest seed.

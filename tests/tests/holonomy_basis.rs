@@ -1,0 +1,100 @@
+//! Tree-cotree on the shared real meshes: 2g + b (+ cones) loops, of which 2g + max(b − 1, 0)
+//! are independent in homology over Z/2 (checked against relative cycles found independently of
+//! the library), and the counts of `INDEX.md`.
+
+// The rank check is shared with the holonomy crate's property tests.
+#[path = "../../crates/metrosy-holonomy/tests/common/mod.rs"]
+mod common;
+
+use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, develop, develop_disk, holonomy, reduce_angle};
+use metrosy_mesh::nalgebra::Point3;
+use metrosy_mesh::{SurfaceMesh, VertexId};
+use std::path::Path;
+
+// TODO: replace by metrosy_mesh::io once merged.
+fn read_obj(path: &Path) -> SurfaceMesh {
+    let text = std::fs::read_to_string(path).unwrap();
+    let (mut p, mut t) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let mut w = line.split_whitespace();
+        match w.next() {
+            Some("v") => {
+                let c: Vec<f64> = w.take(3).map(|x| x.parse().unwrap()).collect();
+                p.push(Point3::new(c[0], c[1], c[2]));
+            }
+            Some("f") => {
+                let n = p.len() as i64;
+                let ids: Vec<u32> = w
+                    .map(|x| {
+                        let i: i64 = x.split('/').next().unwrap().parse().unwrap();
+                        (if i < 0 { n + i } else { i - 1 }) as u32
+                    })
+                    .collect();
+                for k in 1..ids.len() - 1 {
+                    t.push([ids[0], ids[k], ids[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    SurfaceMesh::new(p, t).unwrap()
+}
+
+/// `(file, boundary loops, genus)` of every good mesh in `INDEX.md`.
+fn index(dir: &Path) -> Vec<(String, usize, i64)> {
+    let text = std::fs::read_to_string(dir.join("INDEX.md")).unwrap();
+    text.lines()
+        .filter_map(|l| {
+            let cols: Vec<&str> = l.split('|').map(str::trim).collect();
+            let file = cols.get(1)?;
+            if !file.ends_with(".obj") || file.starts_with("bad/") {
+                return None;
+            }
+            Some((file.to_string(), cols[6].parse().ok()?, cols[8].parse().ok()?))
+        })
+        .collect()
+}
+
+#[test]
+fn basis_of_every_shared_mesh() {
+    let Some(dir) = metrosy_tests::meshes_dir() else { return };
+    let meshes = index(&dir);
+    assert!(meshes.len() >= 10, "INDEX.md lists {} good meshes", meshes.len());
+    for (file, b, genus) in meshes {
+        let mesh = read_obj(&dir.join(&file));
+        let lengths = mesh.edge_lengths();
+        // A few cones: interior vertices spread over the mesh.
+        let cones: Vec<VertexId> =
+            mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).step_by(mesh.num_vertices() / 3 + 1).collect();
+        let basis = HomologyBasis::new(&mesh, &lengths, &BasisOptions::default().with_cones(cones.clone())).unwrap();
+        assert_eq!(basis.components.len(), 1, "{file}");
+        let t = basis.components[0];
+        assert_eq!((t.genus as i64, t.boundary_loops), (genus, b), "{file}");
+        assert_eq!(2 * t.genus as i64, 2 - t.euler_characteristic - b as i64, "{file}");
+        let g = t.genus;
+        assert_eq!(basis.handles().count(), 2 * g, "{file}");
+        assert_eq!(basis.boundaries().count(), b, "{file}");
+        assert_eq!(basis.cones().count(), cones.len(), "{file}");
+        assert_eq!(basis.generators.len(), 2 * g + b + cones.len(), "{file}");
+        let independent = 2 * g + b.saturating_sub(1);
+        let ind: Vec<_> = basis.independent().map(|x| &x.dual_loop).collect();
+        assert_eq!(ind.len(), independent, "{file}");
+        assert_eq!(common::z2_rank(&mesh, &ind), independent, "{file}: independent loops");
+        let all: Vec<_> = basis.handles().chain(basis.boundaries()).map(|x| &x.dual_loop).collect();
+        assert_eq!(common::z2_rank(&mesh, &all), independent, "{file}: all loops");
+
+        // Development and holonomy agree; the cut opens the mesh into one disk.
+        let rho = Connection::from_lengths(&mesh, &lengths).unwrap();
+        for x in &basis.generators {
+            let d = develop(&mesh, &lengths, &x.dual_loop).unwrap();
+            let hol = holonomy(&rho, &x.dual_loop).unwrap();
+            assert!(reduce_angle(d.holonomy.rotation - hol).abs() < 1e-8, "{file}: {:?}", x.kind);
+        }
+        let disk = develop_disk(&mesh, &lengths, basis.cut_graph()).unwrap();
+        assert_eq!(disk.roots.len(), 1, "{file}");
+        eprintln!(
+            "{file}: g = {g}, b = {b}, handle lengths {:?}",
+            basis.handles().map(|x| (x.length * 1e3).round() / 1e3).collect::<Vec<_>>()
+        );
+    }
+}
