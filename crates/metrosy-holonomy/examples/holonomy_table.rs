@@ -29,9 +29,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let basis = HomologyBasis::new(&mesh, &lengths, &BasisOptions::default())?;
     println!("{name}: {} vertices, {} faces", mesh.num_vertices(), mesh.num_faces());
     for (i, c) in basis.components.iter().enumerate() {
-        println!("component {i}: genus {}, {} boundary loops, χ = {}", c.genus, c.boundary_loops, c.euler_characteristic);
+        println!(
+            "component {i}: genus {}, {} boundary loops, χ = {}",
+            c.genus, c.boundary_loops, c.euler_characteristic
+        );
     }
-    println!("{:>4} {:<18} {:>7} {:>10} {:>12} {:>9} {:>11}", "#", "loop", "faces", "length", "holonomy", "/ (π/2)", "|transl.|");
+    println!(
+        "{:>4} {:<18} {:>7} {:>10} {:>12} {:>9} {:>11}",
+        "#", "loop", "faces", "length", "holonomy", "/ (π/2)", "|transl.|"
+    );
     for (i, g) in basis.generators.iter().enumerate() {
         let kind = match g.kind {
             GeneratorKind::Handle { .. } => "handle".to_string(),

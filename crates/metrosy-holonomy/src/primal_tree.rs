@@ -82,8 +82,7 @@ pub(crate) fn shortest_path_tree(
                     }
                 }
             }
-            for i in 0..newly.len() {
-                let u = newly[i];
+            for &u in &newly {
                 for h in mesh.outgoing(u) {
                     let w = mesh.head(h);
                     let nd = d + lengths[mesh.edge(h)];
