@@ -21,6 +21,12 @@ pub enum DevelopError {
     /// The lengths do not fit the mesh or a face is not a triangle.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
+    /// An unfolding across a halfedge without a face on both sides.
+    #[error("cannot unfold across {halfedge}: it is not an interior halfedge of this mesh")]
+    NotInterior {
+        /// The halfedge.
+        halfedge: HalfedgeId,
+    },
     /// The loop was built on a mesh with another number of halfedges.
     #[error("the loop was built on a mesh with {dual_loop} halfedges, this one has {mesh}")]
     LoopOfOtherMesh {
@@ -86,9 +92,13 @@ pub fn unfold(
     lengths: &EdgeData<f64>,
     h: HalfedgeId,
     layout: &FaceLayout,
-) -> Result<FaceLayout, GeometryError> {
+) -> Result<FaceLayout, DevelopError> {
+    check_sizes(mesh, lengths)?;
+    if h.index() >= mesh.num_halfedges() || mesh.is_boundary_halfedge(h) {
+        return Err(DevelopError::NotInterior { halfedge: h });
+    }
     let t = mesh.twin(h);
-    let g = mesh.face(t).expect("unfold across interior edges only");
+    let g = mesh.face(t).ok_or(DevelopError::NotInterior { halfedge: h })?;
     let l = valid_face_lengths(mesh, lengths, g)?;
     let corner = |x: HalfedgeId| x.index() % 3;
     // twin(h) runs from head(h) to tail(h), with g on its left.
@@ -116,7 +126,7 @@ pub fn develop(
         });
     }
     let hs = dual_loop.halfedges();
-    let first = mesh.face(hs[0]).expect("dual loops cross interior edges only");
+    let first = mesh.face(hs[0]).ok_or(DevelopError::NotInterior { halfedge: hs[0] })?;
     let mut layouts = Vec::with_capacity(hs.len() + 1);
     layouts.push(canonical_layout(mesh, lengths, first)?);
     for &h in hs {

@@ -102,6 +102,14 @@ pub enum LoopError {
         /// The vertex.
         vertex: VertexId,
     },
+    /// The loop was built on a mesh with another number of halfedges.
+    #[error("the loop was built on a mesh with {dual_loop} halfedges, this one has {mesh}")]
+    OtherMesh {
+        /// Halfedges of the loop's mesh.
+        dual_loop: usize,
+        /// Halfedges of the mesh given.
+        mesh: usize,
+    },
     /// Per-edge data of the wrong size.
     #[error("{got} edge values given for a mesh with {expected} edges")]
     EdgeDataSize {
@@ -259,8 +267,13 @@ impl DualLoop {
         self.mesh_halfedges
     }
     /// The faces visited: `face(h_i)` for every crossing, in order.
-    pub fn faces<'a>(&'a self, mesh: &'a HalfedgeMesh) -> impl ExactSizeIterator<Item = FaceId> + 'a {
-        self.halfedges.iter().map(move |&h| mesh.face(h).expect("dual loops cross interior edges only"))
+    pub fn faces(&self) -> impl ExactSizeIterator<Item = FaceId> + '_ {
+        // Crossed halfedges are face halfedges, and face f owns halfedges 3f..3f+3.
+        self.halfedges.iter().map(|&h| FaceId(h.0 / 3))
+    }
+    /// The face the loop starts in, `face(h_1)`.
+    pub fn first_face(&self) -> FaceId {
+        FaceId(self.halfedges[0].0 / 3)
     }
     /// The same loop in the opposite direction.
     pub fn reversed(&self, mesh: &HalfedgeMesh) -> Self {
@@ -284,11 +297,7 @@ impl DualLoop {
             return Err(LoopError::EdgeDataSize { got: lengths.len(), expected: mesh.num_edges() });
         }
         if mesh.num_halfedges() != self.mesh_halfedges {
-            return Err(LoopError::HalfedgeOutOfRange {
-                position: 0,
-                halfedge: self.halfedges[0],
-                halfedges: mesh.num_halfedges(),
-            });
+            return Err(LoopError::OtherMesh { dual_loop: self.mesh_halfedges, mesh: mesh.num_halfedges() });
         }
         Ok(midpoint_length(mesh, lengths, &self.halfedges))
     }

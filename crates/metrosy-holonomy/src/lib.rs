@@ -27,7 +27,23 @@
 //! ```
 //!
 //! Conventions are DESIGN §2: a dual loop is the sequence of halfedges it crosses, crossing `h`
-//! leaves `face(h)`; `hol(γ) = Σ ρ(h_i)`.
+//! leaves `face(h)`; `hol(γ) = Σ ρ(h_i)`. Choices made here:
+//!
+//! - [`DualLoop::from_vertex_cycle`] pushes a primal cycle off to its **left**, so the dual loop
+//!   runs beside it in the same direction (homotopic to it).
+//! - The **general holonomy** ([`Development::holonomy`]) is the rigid motion carrying the first
+//!   face's layout after the loop back onto its starting layout (its canonical layout: first
+//!   halfedge along +x from the origin). That is how going around the loop acts on the developed
+//!   plane of the first face, so its rotation is `hol(γ)` mod 2π. Its inverse, mapping the start
+//!   layout onto the end layout (the deck transformation of the paper's Fig. 7), is
+//!   [`Development::deck`]; its rotation is `−hol(γ)`.
+//! - Handle generators close through the dual tree at the lowest common ancestor of the faces of
+//!   the leftover edge; going up to the dual root and back only adds backtracking, which changes
+//!   neither holonomy nor homotopy class (the general holonomy up to conjugation).
+//! - Boundaries: the primal tree is built with every boundary loop contracted to a point (it
+//!   contains all boundary edges but one per loop), so the 2g leftover edges are the handles of
+//!   the surface with its holes capped; each boundary gets the loop through the faces along it,
+//!   interior on its left; all but the longest of each component are independent.
 
 mod basis;
 mod connection;

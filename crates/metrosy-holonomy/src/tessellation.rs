@@ -159,7 +159,7 @@ pub fn check_tessellation(
         .iter()
         .map(|l| {
             let d = develop(mesh, lengths, l)?;
-            let first = mesh.face(l.halfedges()[0]).expect("dual loops cross interior edges only");
+            let first = l.first_face();
             Ok(tessellation.check_motion(&d.holonomy.conjugated(&chart.chart_of(first))))
         })
         .collect()

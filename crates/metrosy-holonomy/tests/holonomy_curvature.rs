@@ -40,7 +40,7 @@ fn check_vertices(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<(), Te
         let hol = holonomy(&rho, &l).unwrap();
         prop_assert!(reduce_angle(hol - k[v]).abs() < 1e-10, "{v}: hol {hol} vs K {}", k[v]);
         // The loop is the same when given by its faces.
-        let again = DualLoop::from_faces(mesh, &l.faces(mesh).collect::<Vec<_>>()).unwrap();
+        let again = DualLoop::from_faces(mesh, &l.faces().collect::<Vec<_>>()).unwrap();
         prop_assert_eq!(&again, &l);
     }
     prop_assert!(interior > 0);
@@ -110,12 +110,12 @@ fn check_disks(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, seed: u64) -> Resul
         }
         // Pushed off to the left, into the region: it encloses exactly the ball.
         let l = DualLoop::from_vertex_cycle(mesh, &boundary).unwrap();
-        prop_assert!(l.faces(mesh).all(|f| faces.contains(&f)));
+        prop_assert!(l.faces().all(|f| faces.contains(&f)));
         let enclosed: f64 = ball.iter().map(|&w| k[w]).sum();
         let hol = holonomy(&rho, &l).unwrap();
         prop_assert!(reduce_angle(hol - enclosed).abs() < 1e-9, "ball of {v}: hol {hol} vs {enclosed}");
         // From its faces, the same loop.
-        let again = DualLoop::from_faces(mesh, &l.faces(mesh).collect::<Vec<_>>()).unwrap();
+        let again = DualLoop::from_faces(mesh, &l.faces().collect::<Vec<_>>()).unwrap();
         prop_assert!(reduce_angle(holonomy(&rho, &again).unwrap() - enclosed).abs() < 1e-9);
     }
     Ok(())

@@ -49,7 +49,7 @@ fn check(mesh: &SurfaceMesh, cones: Vec<VertexId>) -> Result<(), TestCaseError> 
         let b = &mesh.boundary_loops()[boundary_loop];
         let at_boundary: std::collections::HashSet<_> =
             b.halfedges.iter().flat_map(|&h| mesh.vertex_faces(mesh.tail(h))).collect();
-        prop_assert!(g.dual_loop.faces(mesh).all(|f| at_boundary.contains(&f)));
+        prop_assert!(g.dual_loop.faces().all(|f| at_boundary.contains(&f)));
     }
     // The tree-cotree cut opens every component into one disk.
     let disk = develop_disk(mesh, &lengths, basis.cut_graph()).unwrap();
