@@ -146,8 +146,32 @@ proptest! {
         let rho = Connection::from_lengths(mesh, lengths).unwrap();
         // Every row i of the grid, walked along w, is the same class; pushed off to the left it
         // develops to the translation by the period nv·w, and to −nv·w walked backwards.
+        // The edges of a column (along u at fixed j): the row loops cross it once, mod 2.
+        let column_edges = |j: usize| -> Vec<metrosy_mesh::EdgeId> {
+            (0..t.nu)
+                .map(|i| {
+                    let (a, b) = (t.id(i, j), t.id(i + 1, j));
+                    mesh.edge(mesh.outgoing(a).find(|&h| mesh.head(h) == b).unwrap())
+                })
+                .collect()
+        };
         for i in 0..t.nu {
             let row: Vec<VertexId> = (0..t.nv).map(|j| t.id(i, j)).collect();
+            let l = DualLoop::from_vertex_cycle(mesh, &row).unwrap();
+            for j in [0, t.nv / 2] {
+                let column = column_edges(j);
+                let crossings = l.halfedges().iter().filter(|&&h| column.contains(&mesh.edge(h))).count();
+                prop_assert_eq!(crossings % 2, 1, "row {} vs column {}", i, j);
+            }
+            // Another row is parallel: an even number of crossings.
+            let other: Vec<_> = (0..t.nv)
+                .map(|j| {
+                    let (a, b) = (t.id(i + 2, j), t.id(i + 2, j + 1));
+                    mesh.edge(mesh.outgoing(a).find(|&h| mesh.head(h) == b).unwrap())
+                })
+                .collect();
+            let crossings = l.halfedges().iter().filter(|&&h| other.contains(&mesh.edge(h))).count();
+            prop_assert_eq!(crossings % 2, 0);
             for (cycle, sign) in [(row.clone(), 1.0), (row.iter().rev().copied().collect::<Vec<_>>(), -1.0)] {
                 let l = DualLoop::from_vertex_cycle(mesh, &cycle).unwrap();
                 prop_assert!(reduce_angle(holonomy(&rho, &l).unwrap()).abs() < 1e-9);

@@ -51,6 +51,17 @@ fn check(mesh: &SurfaceMesh, cones: Vec<VertexId>) -> Result<(), TestCaseError> 
             b.halfedges.iter().flat_map(|&h| mesh.vertex_faces(mesh.tail(h))).collect();
         prop_assert!(g.dual_loop.faces().all(|f| at_boundary.contains(&f)));
     }
+    // On a disk the boundary loop encloses every interior vertex: its holonomy is their total
+    // curvature (mod 2π).
+    if comps.len() == 1 && comps[0].genus == 0 && comps[0].boundary_loops == 1 {
+        let rho = metrosy_holonomy::Connection::from_lengths(mesh, &lengths).unwrap();
+        let k =
+            metrosy_mesh::intrinsic::curvatures(mesh, &metrosy_mesh::intrinsic::corner_angles(mesh, &lengths).unwrap());
+        let enclosed: f64 = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).map(|v| k[v]).sum();
+        let b = basis.boundaries().next().unwrap();
+        let hol = metrosy_holonomy::holonomy(&rho, &b.dual_loop).unwrap();
+        prop_assert!(metrosy_holonomy::reduce_angle(hol - enclosed).abs() < 1e-9, "{hol} vs {enclosed}");
+    }
     // The tree-cotree cut opens every component into one disk.
     let disk = develop_disk(mesh, &lengths, basis.cut_graph()).unwrap();
     prop_assert_eq!(disk.roots.len(), comps.len());
