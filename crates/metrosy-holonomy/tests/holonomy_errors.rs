@@ -145,3 +145,52 @@ fn tessellation_errors() {
     let c = 0.5f64;
     assert!(Tessellation::new(6, [Vector2::x(), Vector2::new(c, 3f64.sqrt() / 2.0)]).is_ok());
 }
+
+mod fuzz {
+    use super::common;
+    use metrosy_holonomy::{
+        BasisOptions, Connection, CutGraph, DualLoop, HomologyBasis, develop, develop_disk, holonomy,
+    };
+    use metrosy_mesh::{EdgeData, FaceId, HalfedgeId, VertexId};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Arbitrary sequences are accepted or rejected with an error, never a panic.
+        #[test]
+        fn arbitrary_input_never_panics(
+            which in 0usize..6,
+            ids in proptest::collection::vec(0u32..2000, 0..12),
+            lengths in proptest::collection::vec(prop_oneof![Just(f64::NAN), Just(-1.0), Just(0.0), 0.01..3.0f64], 1..4),
+            flags in any::<u64>(),
+        ) {
+            let mesh = common::shape(which);
+            let _ = DualLoop::new(&mesh, ids.iter().map(|&i| HalfedgeId(i)).collect());
+            let _ = DualLoop::from_faces(&mesh, &ids.iter().map(|&i| FaceId(i)).collect::<Vec<_>>());
+            let _ = DualLoop::from_vertex_cycle(&mesh, &ids.iter().map(|&i| VertexId(i)).collect::<Vec<_>>());
+            if let Some(&v) = ids.first() {
+                let _ = DualLoop::around_vertex(&mesh, VertexId(v));
+            }
+            // Lengths: the embedding's with a few edges replaced by arbitrary values.
+            let mut l = mesh.edge_lengths();
+            for (k, &x) in lengths.iter().enumerate() {
+                let e = (flags as usize).wrapping_mul(k + 1) % mesh.num_edges();
+                l[metrosy_mesh::EdgeId::new(e)] = x;
+            }
+            let _ = HomologyBasis::new(&mesh, &l, &BasisOptions::default().with_cones(ids.iter().map(|&i| VertexId(i))));
+            let good = HomologyBasis::new(&mesh, &mesh.edge_lengths(), &BasisOptions::default()).unwrap();
+            for g in &good.generators {
+                let _ = develop(&mesh, &l, &g.dual_loop);
+                let _ = g.dual_loop.length(&mesh, &l);
+            }
+            let _ = Connection::from_lengths(&mesh, &l).map(|rho| {
+                good.generators.iter().map(|g| holonomy(&rho, &g.dual_loop)).count()
+            });
+            let cut: EdgeData<bool> = mesh.edges().map(|e| (flags >> (e.index() % 64)) & 1 == 1).collect();
+            let _ = develop_disk(&mesh, &l, &CutGraph::from_flags(&mesh, cut).unwrap());
+            let _ = develop_disk(&mesh, &l, good.cut_graph());
+            prop_assert!(CutGraph::from_flags(&mesh, EdgeData::from_vec(vec![true])).is_err());
+        }
+    }
+}
