@@ -184,9 +184,11 @@ mod fuzz {
                 let _ = develop(&mesh, &l, &g.dual_loop);
                 let _ = g.dual_loop.length(&mesh, &l);
             }
-            let _ = Connection::from_lengths(&mesh, &l).map(|rho| {
-                good.generators.iter().map(|g| holonomy(&rho, &g.dual_loop)).count()
-            });
+            if let Ok(rho) = Connection::from_lengths(&mesh, &l) {
+                for g in &good.generators {
+                    prop_assert!(holonomy(&rho, &g.dual_loop).unwrap().is_finite());
+                }
+            }
             let cut: EdgeData<bool> = mesh.edges().map(|e| (flags >> (e.index() % 64)) & 1 == 1).collect();
             let _ = develop_disk(&mesh, &l, &CutGraph::from_flags(&mesh, cut).unwrap());
             let _ = develop_disk(&mesh, &l, good.cut_graph());
