@@ -1,1 +1,35 @@
-//! metrosy-rosy (work in progress).
+//! N-RoSy fields for metrosy (DESIGN §2, §3.3, §3.6): fields as one angle per face, principal
+//! matching, the index at every vertex and the turning number along a dual loop, parallel
+//! propagation of a (compensated) connection, and Directional's `.sings`/`.rawfield` formats.
+//!
+//! ```
+//! use metrosy_mesh::shapes;
+//! use metrosy_rosy::{MetricView, PropagationOptions, TopologyReport, parallel_field};
+//!
+//! // A parallel 4-RoSy field of the sphere's own connection: its indices sum to χ = 2.
+//! let sphere = shapes::icosphere(2);
+//! let metric = MetricView::of_embedding(&sphere).unwrap();
+//! let p = parallel_field(&sphere, metric.connection(), 4, &PropagationOptions::default()).unwrap();
+//! let report = TopologyReport::new(&sphere, &p.field, &metric).unwrap();
+//! let total: i32 = report.singularities.iter().map(|s| s.k).sum();
+//! assert_eq!(total, 4 * 2);
+//! assert!(report.poincare_hopf_holds());
+//! ```
+//!
+//! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
+//! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
+
+mod field;
+pub mod io;
+mod matching;
+mod metric_view;
+mod propagate;
+mod report;
+mod topology;
+
+pub use field::{FieldError, RosyField, VertexDirection};
+pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
+pub use metric_view::MetricView;
+pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};
+pub use report::{Comparison, ComponentBalance, IndexDifference, Singularity, TopologyReport};
+pub use topology::{TopologyError, TurningNumber, VertexIndices, index_by_defect, turning_number, vertex_indices};
