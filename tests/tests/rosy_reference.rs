@@ -1,0 +1,71 @@
+//! Index computation and Directional formats against Directional's own tutorial fields.
+
+use metrosy_holonomy::Connection;
+use metrosy_mesh::SurfaceMesh;
+use metrosy_mesh::nalgebra::Point3;
+use metrosy_rosy::io::{RawfieldOptions, format_rawfield, parse_rawfield, read_rawfield, read_sings};
+use metrosy_rosy::{MetricView, TopologyReport, jumps};
+use std::path::Path;
+
+// TODO: replace by metrosy_mesh::io once merged.
+fn read_obj(path: &Path) -> SurfaceMesh {
+    let text = std::fs::read_to_string(path).expect("readable OBJ");
+    let (mut p, mut t) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.take(3).map(|x| x.parse().expect("coordinate")).collect();
+                p.push(Point3::new(c[0], c[1], c[2]));
+            }
+            Some("f") => {
+                let c: Vec<u32> = it.map(|x| x.split('/').next().unwrap().parse::<u32>().expect("index") - 1).collect();
+                assert_eq!(c.len(), 3, "triangles only");
+                t.push([c[0], c[1], c[2]]);
+            }
+            _ => {}
+        }
+    }
+    SurfaceMesh::new(p, t).expect("valid reference mesh")
+}
+
+fn check(name: &str, expected_count: usize, expected_chi: i64) {
+    let Some(obj) = metrosy_tests::shared_file(&format!("reference/directional/{name}.obj")) else { return };
+    let dir = obj.parent().unwrap().to_path_buf();
+    let mesh = read_obj(&obj);
+    assert_eq!(mesh.euler_characteristic(), expected_chi);
+    let field = read_rawfield(&dir.join(format!("{name}.rawfield")), &mesh, &RawfieldOptions::default()).unwrap();
+    let sings = read_sings(&dir.join(format!("{name}.sings")), Some(&mesh)).unwrap();
+    assert_eq!(sings.singularities.len(), expected_count);
+    assert_eq!(sings.n, field.n());
+
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    assert_eq!(metric.connection(), &Connection::of_embedding(&mesh).unwrap());
+    let report = TopologyReport::new(&mesh, &field, &metric).unwrap();
+    let cmp = report.compare(&sings.singularities);
+    assert!(cmp.is_exact(), "{name}: {cmp:?}");
+    assert!(report.poincare_hopf_holds());
+    assert!(report.max_rounding_error < 1e-9, "{}", report.max_rounding_error);
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["singularities"].as_array().unwrap().len(), expected_count);
+
+    // Our own file, read back: the same field up to rounding, the same topology.
+    let text = format_rawfield(&field, &mesh).unwrap();
+    let back = parse_rawfield(&text, &mesh, &RawfieldOptions::default()).unwrap();
+    let again = TopologyReport::new(&mesh, &back, &metric).unwrap();
+    assert_eq!(again.singularities, report.singularities);
+    let d0 = jumps(&mesh, &field, metric.connection()).unwrap();
+    let d1 = jumps(&mesh, &back, metric.connection()).unwrap();
+    let worst = d0.as_slice().iter().zip(d1.as_slice()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-9, "{name}: round trip moved a jump by {worst}");
+}
+
+#[test]
+fn eight_has_exactly_its_24_singularities() {
+    check("eight", 24, -2);
+}
+
+#[test]
+fn bumpy_has_exactly_its_8_singularities() {
+    check("bumpy", 8, 2);
+}
