@@ -19,17 +19,24 @@
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
+mod compensation;
 mod field;
 pub mod io;
 mod matching;
 mod metric_view;
 mod propagate;
 mod report;
+mod solver;
 mod topology;
 
+pub use compensation::{
+    Compensation, CompensationError, LoopConstraint, compensation, least_turning, loop_target, vertex_targets,
+};
 pub use field::{FieldError, RosyField, VertexDirection};
 pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
 pub use metric_view::MetricView;
 pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};
 pub use report::{Comparison, ComponentBalance, IndexDifference, Singularity, TopologyReport};
-pub use topology::{TopologyError, TurningNumber, VertexIndices, index_by_defect, turning_number, vertex_indices};
+pub use topology::{
+    TopologyError, TurningNumber, VertexIndices, index_by_defect, loop_turning, turning_number, vertex_indices,
+};

@@ -170,6 +170,17 @@ pub fn turning_number(
 ) -> Result<TurningNumber, TopologyError> {
     field.check_mesh(mesh)?;
     check_connection(mesh, metric.connection())?;
+    check_loop(mesh, halfedges)?;
+    let rho = metric.connection();
+    let jumps: f64 = halfedges.iter().map(|&h| jump(mesh, field, rho, h)).sum();
+    let turning = turning_sum(mesh, metric, halfedges);
+    let radians = jumps - turning;
+    let q = radians * field.n() as f64 / TAU;
+    Ok(TurningNumber { t: q.round() as i64, radians, rounding_error: (q - q.round()).abs() })
+}
+
+/// Fails unless `halfedges` is a closed dual loop of interior halfedges without backtracking.
+pub(crate) fn check_loop(mesh: &HalfedgeMesh, halfedges: &[HalfedgeId]) -> Result<(), TopologyError> {
     let m = halfedges.len();
     if m == 0 {
         return Err(TopologyError::EmptyLoop);
@@ -188,6 +199,19 @@ pub fn turning_number(
             return Err(TopologyError::Backtrack { position: i, halfedge: h });
         }
     }
+    Ok(())
+}
+
+/// The loop's own turning relative to transport, `τ(γ) = Σ red_1(α_{i+1} − α_i − ρ(h_i))`
+/// (see [`turning_number`]); `T(γ) = Σ δ − τ(γ)`.
+pub fn loop_turning(mesh: &HalfedgeMesh, metric: &MetricView, halfedges: &[HalfedgeId]) -> Result<f64, TopologyError> {
+    check_connection(mesh, metric.connection())?;
+    check_loop(mesh, halfedges)?;
+    Ok(turning_sum(mesh, metric, halfedges))
+}
+
+fn turning_sum(mesh: &HalfedgeMesh, metric: &MetricView, halfedges: &[HalfedgeId]) -> f64 {
+    let m = halfedges.len();
     let rho = metric.connection();
     // α_i: from the midpoint of the entering edge (twin of h_{i−1}, in face(h_i)) to that of h_i.
     let alpha = |i: usize| -> f64 {
@@ -196,12 +220,9 @@ pub fn turning_number(
         let d = metric.midpoint(mesh, h).unwrap_or_default() - metric.midpoint(mesh, enter).unwrap_or_default();
         d.y.atan2(d.x)
     };
-    let (mut jumps, mut turning) = (0.0, 0.0);
+    let mut turning = 0.0;
     for (i, &h) in halfedges.iter().enumerate() {
-        jumps += jump(mesh, field, rho, h);
         turning += red_n(alpha((i + 1) % m) - alpha(i) - rho.angle(h), 1);
     }
-    let radians = jumps - turning;
-    let q = radians * field.n() as f64 / TAU;
-    Ok(TurningNumber { t: q.round() as i64, radians, rounding_error: (q - q.round()).abs() })
+    turning
 }

@@ -1,0 +1,116 @@
+//! Theorem 3.4 through rotation compensation on the 3D connection: the parallel field of
+//! `ρ₃ + ω` has exactly the prescribed singularities and turning numbers when every |ω| < π/N.
+
+mod common;
+
+use metrosy_holonomy::Connection;
+use metrosy_mesh::nalgebra::Vector3;
+use metrosy_mesh::{HalfedgeId, VertexId, shapes};
+use metrosy_rosy::{
+    CompensationError, LoopConstraint, MetricView, PropagationOptions, TopologyReport, compensation, least_turning,
+    loop_target, parallel_field, turning_number, vertex_targets,
+};
+use std::f64::consts::PI;
+
+#[test]
+fn eight_quarter_singularities_on_a_sphere() {
+    let mesh = shapes::icosphere(2);
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let n = 4;
+    // The vertices nearest the cube's corners.
+    let mut spec: Vec<(VertexId, i32)> = Vec::new();
+    for c in 0..8 {
+        let corner = Vector3::new([-1.0, 1.0][c & 1], [-1.0, 1.0][(c >> 1) & 1], [-1.0, 1.0][c >> 2]).normalize();
+        let v = mesh
+            .vertices()
+            .max_by(|&a, &b| mesh.position(a).coords.dot(&corner).total_cmp(&mesh.position(b).coords.dot(&corner)))
+            .unwrap();
+        spec.push((v, 1));
+    }
+    spec.sort();
+    spec.dedup();
+    assert_eq!(spec.len(), 8);
+    let targets = vertex_targets(&mesh, &metric, n, &spec).unwrap();
+    let comp = compensation(&mesh, &targets, &[]).unwrap();
+    assert!(comp.residual < 1e-9, "residual {}", comp.residual);
+    assert!(comp.fits(n), "max |ω| = {} on {:?} ≥ π/4: principal matching cannot read it", comp.max_abs, comp.max_edge);
+    for h in mesh.halfedges() {
+        assert_eq!(comp.omega[h], -comp.omega[mesh.twin(h)]);
+    }
+    let rho = metric.connection().compensated(&comp.omega);
+    let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
+    let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+    let cmp = report.compare(&spec);
+    assert!(cmp.is_exact(), "{cmp:?}");
+    // A spec that breaks Poincaré–Hopf is refused.
+    let bad = vertex_targets(&mesh, &metric, n, &spec[..7]).unwrap();
+    assert!(matches!(compensation(&mesh, &bad, &[]), Err(CompensationError::Unbalanced { .. })));
+}
+
+/// The two dual loops of a torus grid: around the tube (fixed i) and around the hole (fixed j).
+fn torus_loops(nu: usize, nv: usize) -> [Vec<HalfedgeId>; 2] {
+    let a = |i: usize, j: usize| 3 * 2 * ((i % nu) * nv + j % nv) as u32;
+    let b = |i: usize, j: usize| a(i, j) + 3;
+    let meridian = (0..nv).flat_map(|j| [HalfedgeId(a(0, j) + 2), HalfedgeId(b(0, j) + 1)]).collect();
+    let longitude = (0..nu).flat_map(|i| [HalfedgeId(b(i, 0)), HalfedgeId(a(i, 0) + 1)]).collect();
+    [meridian, longitude]
+}
+
+#[test]
+fn turning_numbers_on_a_torus() {
+    let (nu, nv) = (24, 12);
+    let mesh = shapes::torus(3.0, 1.2, nu, nv);
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    assert_eq!(metric.connection(), &Connection::of_embedding(&mesh).unwrap());
+    let n = 4;
+    let loops = torus_loops(nu, nv);
+    let targets = vertex_targets(&mesh, &metric, n, &[]).unwrap();
+    for shift in [0i64, 1, -1] {
+        let t: Vec<i64> = loops.iter().map(|l| least_turning(&mesh, &metric, l, n).unwrap()).collect();
+        let wanted = [t[0] + shift, t[1]];
+        let constraints: Vec<LoopConstraint<'_>> = loops
+            .iter()
+            .zip(wanted)
+            .map(|(l, t)| LoopConstraint { halfedges: l, target: loop_target(&mesh, &metric, l, n, t).unwrap() })
+            .collect();
+        let comp = compensation(&mesh, &targets, &constraints).unwrap();
+        assert!(comp.residual < 1e-9, "residual {}", comp.residual);
+        assert!(comp.fits(n), "shift {shift}: max |ω| = {} ≥ π/4", comp.max_abs);
+        let rho = metric.connection().compensated(&comp.omega);
+        let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
+        let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+        assert!(report.singularities.is_empty(), "shift {shift}: {:?}", report.singularities);
+        for (l, t) in loops.iter().zip(wanted) {
+            let got = turning_number(&mesh, &p.field, &metric, l).unwrap();
+            assert_eq!(got.t, t, "shift {shift}");
+        }
+        assert!(comp.max_abs < PI / n as f64);
+    }
+    // A loop around a constrained vertex adds nothing new: refused as dependent.
+    let v = VertexId(5);
+    let around: Vec<HalfedgeId> = mesh.incoming(v).collect();
+    let c = [LoopConstraint { halfedges: &around, target: 0.1 }];
+    assert_eq!(compensation(&mesh, &targets, &c), Err(CompensationError::DependentLoops));
+    let bad = [LoopConstraint { halfedges: &[], target: 0.0 }];
+    assert!(matches!(compensation(&mesh, &targets, &bad), Err(CompensationError::Loop { index: 0, .. })));
+}
+
+#[test]
+fn bad_specs_are_named() {
+    let mesh = shapes::icosphere(1);
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    assert_eq!(vertex_targets(&mesh, &metric, 0, &[]), Err(CompensationError::ZeroOrder));
+    assert!(matches!(
+        vertex_targets(&mesh, &metric, 4, &[(VertexId(9999), 1)]),
+        Err(CompensationError::VertexOutOfRange { vertex: 9999, .. })
+    ));
+    assert!(matches!(
+        vertex_targets(&mesh, &metric, 4, &[(VertexId(1), 1), (VertexId(1), 1)]),
+        Err(CompensationError::Duplicate { .. })
+    ));
+    let mut t = vertex_targets(&mesh, &metric, 4, &[]).unwrap();
+    t[VertexId(2)] = Some(f64::NAN);
+    assert!(matches!(compensation(&mesh, &t, &[]), Err(CompensationError::NonFinite { .. })));
+    let short = metrosy_mesh::VertexData::filled(3, None);
+    assert!(matches!(compensation(&mesh, &short, &[]), Err(CompensationError::TargetCount { .. })));
+}
