@@ -28,6 +28,7 @@ mod propagate;
 mod report;
 mod solver;
 mod topology;
+mod transfer;
 
 pub use compensation::{
     Compensation, CompensationError, LoopConstraint, compensation, least_turning, loop_target, vertex_targets,
@@ -36,7 +37,8 @@ pub use field::{FieldError, RosyField, VertexDirection};
 pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
 pub use metric_view::MetricView;
 pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};
-pub use report::{Comparison, ComponentBalance, IndexDifference, Singularity, TopologyReport};
+pub use report::{Comparison, ComponentBalance, IndexDifference, LoopTurning, Singularity, TopologyReport};
 pub use topology::{
     TopologyError, TurningNumber, VertexIndices, index_by_defect, loop_turning, turning_number, vertex_indices,
 };
+pub use transfer::source_form;

@@ -3,8 +3,8 @@
 use crate::field::RosyField;
 use crate::matching::jumps;
 use crate::metric_view::MetricView;
-use crate::topology::{TopologyError, VertexIndices, vertex_indices};
-use metrosy_mesh::{HalfedgeMesh, VertexId};
+use crate::topology::{TopologyError, VertexIndices, turning_number, vertex_indices};
+use metrosy_mesh::{HalfedgeId, HalfedgeMesh, VertexId};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -65,6 +65,17 @@ pub struct TopologyReport {
     /// Vertices whose index differs when measured in another metric (e.g. the source metric of
     /// a design vs the 3D embedding), if a comparison was asked for.
     pub differences: Option<Vec<IndexDifference>>,
+    /// Turning numbers along given dual loops, in the order given, if asked for.
+    pub turning_numbers: Option<Vec<LoopTurning>>,
+}
+
+/// The turning number of the field along one dual loop, `T = 2π t / N`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LoopTurning {
+    /// `t`.
+    pub t: i64,
+    /// `|N T / 2π − t|` before rounding.
+    pub rounding_error: f64,
 }
 
 /// The singularities of a report set against expected ones.
@@ -113,6 +124,7 @@ impl TopologyReport {
             jump_limit,
             edges_at_jump_limit,
             differences: None,
+            turning_numbers: None,
         })
     }
 
@@ -134,6 +146,24 @@ impl TopologyReport {
                 })
                 .collect();
         self.differences = Some(differences);
+        Ok(self)
+    }
+
+    /// Also measures the turning number of `field` along each of `loops` (closed dual loops).
+    pub fn with_turning_numbers(
+        mut self,
+        mesh: &HalfedgeMesh,
+        field: &RosyField,
+        metric: &MetricView,
+        loops: &[&[HalfedgeId]],
+    ) -> Result<Self, TopologyError> {
+        let t = loops
+            .iter()
+            .map(|l| {
+                turning_number(mesh, field, metric, l).map(|t| LoopTurning { t: t.t, rounding_error: t.rounding_error })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        self.turning_numbers = Some(t);
         Ok(self)
     }
 

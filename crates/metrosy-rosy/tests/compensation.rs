@@ -84,6 +84,10 @@ fn turning_numbers_on_a_torus() {
             let got = turning_number(&mesh, &p.field, &metric, l).unwrap();
             assert_eq!(got.t, t, "shift {shift}");
         }
+        let slices: Vec<&[HalfedgeId]> = loops.iter().map(|l| l.as_slice()).collect();
+        let report = report.with_turning_numbers(&mesh, &p.field, &metric, &slices).unwrap();
+        let listed: Vec<i64> = report.turning_numbers.unwrap().iter().map(|l| l.t).collect();
+        assert_eq!(listed, wanted);
         assert!(comp.max_abs < PI / n as f64);
     }
     // A loop around a constrained vertex adds nothing new: refused as dependent.
@@ -113,4 +117,39 @@ fn bad_specs_are_named() {
     assert!(matches!(compensation(&mesh, &t, &[]), Err(CompensationError::NonFinite { .. })));
     let short = metrosy_mesh::VertexData::filled(3, None);
     assert!(matches!(compensation(&mesh, &short, &[]), Err(CompensationError::TargetCount { .. })));
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(16))]
+
+    /// Random Poincaré–Hopf-valid specs on a jittered sphere: the least-norm ω meets every
+    /// vertex sum, stays under π/N (singularities kept out of each other's 1-rings on this
+    /// fine mesh), and the compensated parallel field has exactly the spec's singularities.
+    #[test]
+    fn random_specs_on_a_sphere(seed in proptest::prelude::any::<u64>(), dipoles in 0usize..3) {
+        let mut rng = common::Rng(seed);
+        let mesh = common::jitter(&shapes::icosphere(3), 0.15, &mut rng);
+        let metric = MetricView::of_embedding(&mesh).unwrap();
+        let n = 4;
+        let mut spec: Vec<(VertexId, i32)> = Vec::new();
+        let mut used = std::collections::HashSet::new();
+        // 8 + d of index +1/4 and d of index −1/4: Σ = 2 = χ.
+        while spec.len() < 8 + 2 * dipoles {
+            let v = VertexId((rng.next_u64() % mesh.num_vertices() as u64) as u32);
+            if used.contains(&v) || mesh.vertex_neighbors(v).any(|w| used.contains(&w)) {
+                continue;
+            }
+            used.insert(v);
+            spec.push((v, if spec.len() < 8 + dipoles { 1 } else { -1 }));
+        }
+        let targets = vertex_targets(&mesh, &metric, n, &spec).unwrap();
+        let comp = compensation(&mesh, &targets, &[]).unwrap();
+        proptest::prop_assert!(comp.residual < 1e-9);
+        proptest::prop_assert!(comp.fits(n), "max |ω| = {} ≥ π/N", comp.max_abs);
+        let rho = metric.connection().compensated(&comp.omega);
+        let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
+        let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+        let cmp = report.compare(&spec);
+        proptest::prop_assert!(cmp.is_exact(), "{:?}", cmp);
+    }
 }

@@ -8,7 +8,7 @@ use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceData, FaceId, SurfaceMesh, VertexId};
 use metrosy_rosy::{
     BaseDirection, FieldError, MetricView, PropagationError, PropagationOptions, RosyField, TopologyReport, jumps,
-    parallel_field, vertex_indices,
+    parallel_field, source_form, vertex_indices,
 };
 use std::f64::consts::{PI, TAU};
 
@@ -211,4 +211,49 @@ fn compare_lists_excess_missing_wrong() {
     assert_eq!(cmp.wrong, vec![(found[1].0.0, found[1].1 + 1, found[1].1)]);
     assert_eq!(cmp.missing, vec![(free.0, -1)]);
     assert_eq!(cmp.duplicates, vec![found[2].0.0]);
+}
+
+/// DESIGN §3.6: the parallel field of ρ_src, read in the 3D frames, is the parallel field of
+/// ρ₃ + red_1(ρ_src − ρ₃) along the same tree, face by face up to whole turns.
+#[test]
+fn source_form_reproduces_the_source_field() {
+    let mesh = jitter(&shape(2), 0.2, &mut Rng(21));
+    let m3 = MetricView::of_embedding(&mesh).unwrap();
+    let u = mesh.positions().map(|p| 0.4 * p.x.sin() + 0.1 * p.y);
+    let lengths = mesh
+        .edges()
+        .map(|e| {
+            let [a, b] = mesh.edge_vertices(e);
+            m3.lengths()[e] * (0.5 * (u[a] + u[b])).exp()
+        })
+        .collect();
+    let src = MetricView::from_lengths(&mesh, &lengths).unwrap();
+    let omega = source_form(&mesh, src.connection(), m3.connection()).unwrap();
+    let opts = PropagationOptions::default().with_default_angle(0.7);
+    let a = parallel_field(&mesh, src.connection(), 4, &opts).unwrap();
+    let b = parallel_field(&mesh, &m3.connection().compensated(&omega), 4, &opts).unwrap();
+    assert_eq!(a.tree, b.tree);
+    for f in mesh.faces() {
+        let d = a.field.angle(f) - b.field.angle(f);
+        assert!((d - TAU * (d / TAU).round()).abs() < 1e-9, "{f}: {d}");
+    }
+    for h in mesh.halfedges() {
+        assert!(omega[h].abs() <= PI);
+        assert_eq!(omega[h], -omega[mesh.twin(h)]);
+    }
+    // The 3D jump is red_N(δ_src + ω_src): where |δ_src| + |ω_src| < π/N on every edge around
+    // v, the index at v in 3D is the source's (Theorem 3.1 edge by edge). A smooth source field
+    // (δ_src = 0) thus keeps its topology wherever every |ω_src| < π/N.
+    let ks = vertex_indices(&mesh, &a.field, &src).unwrap();
+    let k3 = vertex_indices(&mesh, &b.field, &m3).unwrap();
+    let d_src = jumps(&mesh, &a.field, src.connection()).unwrap();
+    let mut checked = 0;
+    for v in mesh.vertices() {
+        if mesh.incoming(v).all(|h| d_src[h].abs() + omega[h].abs() < PI / 4.0 - 1e-9) {
+            assert_eq!(ks.k[v], k3.k[v], "{v}");
+            checked += 1;
+        }
+    }
+    assert!(checked * 2 > mesh.num_vertices(), "{checked}");
+    assert!(source_form(&mesh, src.connection(), MetricView::of_embedding(&shape(0)).unwrap().connection()).is_err());
 }
