@@ -21,6 +21,7 @@
 
 mod compensation;
 mod field;
+mod forced;
 pub mod io;
 mod matching;
 mod metric_view;
@@ -34,6 +35,7 @@ pub use compensation::{
     Compensation, CompensationError, LoopConstraint, compensation, least_turning, loop_target, vertex_targets,
 };
 pub use field::{FieldError, RosyField, VertexDirection};
+pub use forced::{ForcedVertex, forced_vertices};
 pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
 pub use metric_view::MetricView;
 pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};

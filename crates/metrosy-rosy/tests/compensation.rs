@@ -153,3 +153,33 @@ proptest::proptest! {
         proptest::prop_assert!(cmp.is_exact(), "{:?}", cmp);
     }
 }
+
+/// The regular tetrahedron has defect π at valence-3 vertices: a 4-RoSy face field cannot be
+/// regular there (its 3 jumps turn at most 3π/4), but index 1/2 (k = 2) fits exactly.
+#[test]
+fn forced_vertices_of_a_tetrahedron() {
+    use metrosy_mesh::nalgebra::Point3;
+    let p = vec![
+        Point3::new(1.0, 1.0, 1.0),
+        Point3::new(1.0, -1.0, -1.0),
+        Point3::new(-1.0, 1.0, -1.0),
+        Point3::new(-1.0, -1.0, 1.0),
+    ];
+    let mesh = metrosy_mesh::SurfaceMesh::new(p, vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]).unwrap();
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let none = metrosy_rosy::forced_vertices(&mesh, &metric, 4, &[]).unwrap();
+    assert_eq!(none.len(), 4);
+    for f in &none {
+        assert_eq!((f.k, f.valence), (0, 3));
+        assert!((f.demand - PI).abs() < 1e-9 && (f.capacity - 0.75 * PI).abs() < 1e-12);
+    }
+    let halves: Vec<(VertexId, i32)> = mesh.vertices().map(|v| (v, 2)).collect();
+    assert!(metrosy_rosy::forced_vertices(&mesh, &metric, 4, &halves).unwrap().is_empty());
+    // And then the compensated parallel field has exactly those indices.
+    let targets = vertex_targets(&mesh, &metric, 4, &halves).unwrap();
+    let comp = compensation(&mesh, &targets, &[]).unwrap();
+    assert!(comp.max_abs < 1e-9 && comp.fits(4));
+    let pf = parallel_field(&mesh, &metric.connection().compensated(&comp.omega), 4, &PropagationOptions::default())
+        .unwrap();
+    assert!(TopologyReport::new(&mesh, &pf.field, &metric).unwrap().compare(&halves).is_exact());
+}

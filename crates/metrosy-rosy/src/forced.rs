@@ -1,0 +1,58 @@
+//! Forced vertices (DESIGN §2 "what one vertex can carry", §3.4a): where no face field with
+//! principal matching can have the prescribed index.
+
+use crate::compensation::CompensationError;
+use crate::metric_view::MetricView;
+use metrosy_mesh::{HalfedgeMesh, VertexId};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// A vertex whose prescribed index cannot be read from its ring: `|2πk/N − K(v)| ≥ d π/N`
+/// with d its valence, since each of its d jumps is at most π/N.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ForcedVertex {
+    /// The vertex.
+    pub vertex: u32,
+    /// Its prescribed k (index k/N; 0 for a regular vertex).
+    pub k: i32,
+    /// Its angle defect K(v) in the metric.
+    pub defect: f64,
+    /// Its valence d.
+    pub valence: usize,
+    /// `|2πk/N − K(v)|`, what the ring's jumps would have to turn.
+    pub demand: f64,
+    /// `d π/N`, the most they can turn.
+    pub capacity: f64,
+}
+
+/// Every interior vertex that `metric` forces, given the singularities `(v, k)` (k = 0 elsewhere).
+pub fn forced_vertices(
+    mesh: &HalfedgeMesh,
+    metric: &MetricView,
+    n: u32,
+    singularities: &[(VertexId, i32)],
+) -> Result<Vec<ForcedVertex>, CompensationError> {
+    // Validates the spec exactly as the compensation does.
+    let targets = crate::compensation::vertex_targets(mesh, metric, n, singularities)?;
+    let mut k = mesh.vertex_data(0);
+    for &(v, kv) in singularities {
+        k[v] = kv;
+    }
+    let mut out = Vec::new();
+    for (v, t) in targets.iter() {
+        let Some(t) = *t else { continue };
+        let valence = mesh.valence(v);
+        let capacity = valence as f64 * PI / n as f64;
+        if t.abs() >= capacity {
+            out.push(ForcedVertex {
+                vertex: v.0,
+                k: k[v],
+                defect: metric.defects()[v],
+                valence,
+                demand: t.abs(),
+                capacity,
+            });
+        }
+    }
+    Ok(out)
+}

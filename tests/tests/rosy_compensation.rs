@@ -1,0 +1,128 @@
+//! Least-norm rotation compensation on the 3D connection of real meshes with the shared specs
+//! (DESIGN §3.4, §3.4a): every constraint is met; at every vertex whose edges all turn by less
+//! than π/N the compensated parallel field has exactly the prescribed index, so every excess
+//! singularity sits at an edge that breaks the π/N bound.
+
+use metrosy_mesh::nalgebra::Point3;
+use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_rosy::io::read_sings;
+use metrosy_rosy::{
+    MetricView, PropagationOptions, TopologyReport, compensation, forced_vertices, parallel_field, vertex_indices,
+    vertex_targets,
+};
+use std::f64::consts::PI;
+use std::path::Path;
+
+// TODO: replace by metrosy_mesh::io once merged.
+fn read_obj(path: &Path) -> SurfaceMesh {
+    let text = std::fs::read_to_string(path).expect("readable OBJ");
+    let (mut p, mut t) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.take(3).map(|x| x.parse().expect("coordinate")).collect();
+                p.push(Point3::new(c[0], c[1], c[2]));
+            }
+            Some("f") => {
+                let c: Vec<u32> = it.map(|x| x.split('/').next().unwrap().parse::<u32>().expect("index") - 1).collect();
+                for k in 1..c.len() - 1 {
+                    t.push([c[0], c[k], c[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    SurfaceMesh::new(p, t).expect("valid mesh")
+}
+
+/// The vertices nearest the 8 corners of the bounding box, each with index +1/4.
+fn corner_spec(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in mesh.positions().as_slice() {
+        for i in 0..3 {
+            lo[i] = lo[i].min(p[i]);
+            hi[i] = hi[i].max(p[i]);
+        }
+    }
+    let mut spec: Vec<(VertexId, i32)> = (0..8)
+        .map(|c| {
+            let q = Point3::new([lo[0], hi[0]][c & 1], [lo[1], hi[1]][(c >> 1) & 1], [lo[2], hi[2]][c >> 2]);
+            let d = |v: VertexId| (mesh.position(v) - q).norm();
+            (mesh.vertices().min_by(|&a, &b| d(a).total_cmp(&d(b))).unwrap(), 1)
+        })
+        .collect();
+    spec.sort();
+    spec.dedup();
+    spec
+}
+
+struct Outcome {
+    edges_over: usize,
+    excess: usize,
+    forced: usize,
+}
+
+fn run(name: &str) -> Option<Outcome> {
+    let dir = metrosy_tests::meshes_dir()?;
+    let mesh = read_obj(&dir.join(format!("{name}.obj")));
+    let spec = match metrosy_tests::shared_file(&format!("specs/{name}_corners.sings")) {
+        Some(p) => read_sings(&p, Some(&mesh)).unwrap().singularities,
+        None => corner_spec(&mesh),
+    };
+    assert_eq!(spec.len(), 8);
+    let n = 4;
+    let limit = PI / n as f64;
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let targets = vertex_targets(&mesh, &metric, n, &spec).unwrap();
+    let comp = compensation(&mesh, &targets, &[]).unwrap();
+    assert!(comp.residual < 1e-9, "{name}: residual {}", comp.residual);
+    let rho = metric.connection().compensated(&comp.omega);
+    let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
+    let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+    assert!(report.poincare_hopf_holds());
+    let k = vertex_indices(&mesh, &p.field, &metric).unwrap();
+    let mut want = mesh.vertex_data(0);
+    for &(v, kv) in &spec {
+        want[v] = kv;
+    }
+    for v in mesh.vertices() {
+        let bounded = mesh.incoming(v).all(|h| comp.omega[h].abs() < limit);
+        if bounded {
+            assert_eq!(k.k[v], Some(want[v]), "{name}: {v} has all |ω| < π/N but the wrong index");
+        }
+    }
+    let cmp = report.compare(&spec);
+    if comp.fits(n) {
+        assert!(cmp.is_exact(), "{name}: {cmp:?}");
+    }
+    let edges_over = mesh.edges().filter(|&e| comp.omega[mesh.edge_halfedge(e)].abs() >= limit).count();
+    let forced = forced_vertices(&mesh, &metric, n, &spec).unwrap();
+    for f in &forced {
+        // A forced vertex cannot have its index read from its ring: an edge there breaks π/N.
+        assert!(mesh.incoming(VertexId(f.vertex)).any(|h| comp.omega[h].abs() >= limit));
+    }
+    Some(Outcome { edges_over, excess: cmp.excess.len() + cmp.wrong.len(), forced: forced.len() })
+}
+
+#[test]
+fn bunny_is_exact() {
+    let Some(o) = run("bunny") else { return };
+    assert_eq!((o.edges_over, o.excess, o.forced), (0, 0, 0));
+}
+
+/// DESIGN §3.4a measured on bimba_1k: the least-norm ω turns 4 edges beyond π/4 and leaves 7
+/// excess singularities; no vertex is forced (an exact field exists).
+#[test]
+fn bimba_least_norm_breaks_the_bound_as_documented() {
+    let Some(o) = run("bimba_1k") else { return };
+    assert_eq!((o.edges_over, o.excess, o.forced), (4, 7, 0));
+}
+
+/// DESIGN §3.4a: venus_100k has three forced vertices.
+#[test]
+fn venus_has_three_forced_vertices() {
+    let Some(o) = run("venus_100k") else { return };
+    assert_eq!(o.forced, 3);
+    assert!(o.excess > 0);
+}
