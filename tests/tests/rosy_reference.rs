@@ -2,9 +2,10 @@
 
 use metrosy_holonomy::Connection;
 use metrosy_mesh::SurfaceMesh;
-use metrosy_mesh::nalgebra::Point3;
+use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_rosy::io::{RawfieldOptions, format_rawfield, parse_rawfield, read_rawfield, read_sings};
 use metrosy_rosy::{MetricView, TopologyReport, jumps};
+use std::f64::consts::TAU;
 use std::path::Path;
 
 // TODO: replace by metrosy_mesh::io once merged.
@@ -38,6 +39,25 @@ fn check(name: &str, expected_count: usize, expected_chi: i64) {
     let sings = read_sings(&dir.join(format!("{name}.sings")), Some(&mesh)).unwrap();
     assert_eq!(sings.singularities.len(), expected_count);
     assert_eq!(sings.n, field.n());
+
+    // Directional's order of a face's vectors need not be counter-clockwise; count how often it is not.
+    let raw = std::fs::read_to_string(dir.join(format!("{name}.rawfield"))).unwrap();
+    let n = field.n() as usize;
+    let mut not_ccw = 0;
+    for (f, line) in mesh.faces().zip(raw.lines().skip(1)) {
+        let x: Vec<f64> = line.split_whitespace().map(|t| t.parse().unwrap()).collect();
+        let frame = mesh.face_frame(f).unwrap();
+        let a: Vec<f64> = (0..n).map(|k| frame.angle_of(&Vector3::new(x[3 * k], x[3 * k + 1], x[3 * k + 2]))).collect();
+        let ccw = (0..n).all(|k| {
+            let step = (a[(k + 1) % n] - a[k]).rem_euclid(TAU);
+            (step - TAU / n as f64).abs() < 1e-3
+        });
+        not_ccw += usize::from(!ccw);
+    }
+    eprintln!("{name}: {not_ccw} faces with vectors not in counter-clockwise order");
+    if name == "eight" {
+        assert!(not_ccw > 0, "eight.rawfield is documented to have faces out of order");
+    }
 
     let metric = MetricView::of_embedding(&mesh).unwrap();
     assert_eq!(metric.connection(), &Connection::of_embedding(&mesh).unwrap());

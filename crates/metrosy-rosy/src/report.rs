@@ -102,10 +102,7 @@ impl TopologyReport {
     /// Measures `field` in `metric`.
     pub fn new(mesh: &HalfedgeMesh, field: &RosyField, metric: &MetricView) -> Result<Self, TopologyError> {
         let indices = vertex_indices(mesh, field, metric)?;
-        let delta = jumps(mesh, field, metric.connection()).map_err(|e| match e {
-            crate::matching::MatchingError::Field(f) => TopologyError::Field(f),
-            crate::matching::MatchingError::Connection(c) => TopologyError::Connection(c),
-        })?;
+        let delta = jumps(mesh, field, metric.connection())?;
         let jump_limit = PI / field.n() as f64;
         let (mut max_jump, mut edges_at_jump_limit) = (0.0f64, 0);
         for e in mesh.edges() {

@@ -4,7 +4,7 @@
 //! with the rounding error beside it, so that a caller can tell a clean count from a doubtful one.
 
 use crate::field::{FieldError, RosyField};
-use crate::matching::{ConnectionCountError, check_connection, jump, red_n};
+use crate::matching::{ConnectionCountError, MatchingError, check_connection, jump, red_n};
 use crate::metric_view::MetricView;
 use metrosy_mesh::{HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use std::f64::consts::TAU;
@@ -65,6 +65,15 @@ pub enum TopologyError {
         /// The halfedge.
         halfedge: HalfedgeId,
     },
+}
+
+impl From<MatchingError> for TopologyError {
+    fn from(e: MatchingError) -> Self {
+        match e {
+            MatchingError::Field(f) => Self::Field(f),
+            MatchingError::Connection(c) => Self::Connection(c),
+        }
+    }
 }
 
 /// The indices of a field at the interior vertices of a mesh.

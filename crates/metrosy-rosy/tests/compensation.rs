@@ -183,3 +183,44 @@ fn forced_vertices_of_a_tetrahedron() {
         .unwrap();
     assert!(TopologyReport::new(&mesh, &pf.field, &metric).unwrap().compare(&halves).is_exact());
 }
+
+/// With boundary, boundary vertices are unconstrained and carry no index, and no Poincaré–Hopf
+/// balance is demanded: any interior spec is met.
+#[test]
+fn a_disk_takes_any_interior_spec() {
+    let sphere = shapes::icosphere(3);
+    // Remove the southern cap: a disk whose long boundary can absorb the curvature.
+    let tris: Vec<[u32; 3]> = sphere
+        .faces()
+        .filter(|&f| sphere.face_vertices(f).iter().map(|&v| sphere.position(v).z).sum::<f64>() > -0.9)
+        .map(|f| sphere.face_vertices(f).map(|v| v.0))
+        .collect();
+    let mesh = metrosy_mesh::SurfaceMesh::new(sphere.positions().as_slice().to_vec(), tris).unwrap();
+    assert_eq!(mesh.num_boundary_loops(), 1);
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let far = mesh.vertices().max_by(|&a, &b| mesh.position(a).z.total_cmp(&mesh.position(b).z)).unwrap();
+    let near_hole = mesh
+        .vertices()
+        .filter(|&v| mesh.is_interior_vertex(v) && mesh.vertex_neighbors(v).all(|w| mesh.is_interior_vertex(w)))
+        .min_by(|&a, &b| mesh.position(a).z.total_cmp(&mesh.position(b).z))
+        .unwrap();
+    assert!(mesh.is_boundary_vertex(mesh.vertices().find(|&v| mesh.is_boundary_vertex(v)).unwrap()));
+    for spec in [vec![(far, 1)], vec![(far, -1)], vec![(far, 1), (near_hole, 1)], vec![]] {
+        let spec: Vec<(VertexId, i32)> = spec.into_iter().filter(|(v, _)| mesh.is_interior_vertex(*v)).collect();
+        let targets = vertex_targets(&mesh, &metric, 4, &spec).unwrap();
+        let comp = compensation(&mesh, &targets, &[]).unwrap();
+        assert!(comp.residual < 1e-9);
+        assert!(comp.fits(4), "{}", comp.max_abs);
+        for b in mesh.boundary_halfedges() {
+            assert_eq!(comp.omega[b], 0.0);
+        }
+        let p = parallel_field(&mesh, &metric.connection().compensated(&comp.omega), 4, &PropagationOptions::default())
+            .unwrap();
+        let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+        assert!(report.compare(&spec).is_exact(), "{spec:?}: {:?}", report.compare(&spec));
+        assert_eq!(report.components[0].poincare_hopf, None);
+        assert!(!report.components[0].closed);
+    }
+    let boundary = mesh.vertices().find(|&v| mesh.is_boundary_vertex(v)).unwrap();
+    assert!(matches!(vertex_targets(&mesh, &metric, 4, &[(boundary, 1)]), Err(CompensationError::NotInterior { .. })));
+}
