@@ -7,8 +7,8 @@ use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_rosy::io::read_sings;
 use metrosy_rosy::{
-    MetricView, PropagationOptions, TopologyReport, compensation, forced_vertices, parallel_field, vertex_indices,
-    vertex_targets,
+    BoundOptions, MetricView, PropagationOptions, TopologyReport, bounded_compensation, compensation, forced_vertices,
+    parallel_field, vertex_indices, vertex_targets,
 };
 use std::f64::consts::PI;
 use std::path::Path;
@@ -125,4 +125,94 @@ fn venus_has_three_forced_vertices() {
     let Some(o) = run("venus_100k") else { return };
     assert_eq!(o.forced, 3);
     assert!(o.excess > 0);
+}
+
+/// DESIGN §3.4a: on bimba_1k an exact field exists; reweighting pushes every |ω| under π/N
+/// with the same constraints, and then the field has exactly the 8 singularities.
+#[test]
+fn bimba_bounded_compensation_is_exact() {
+    let Some(dir) = metrosy_tests::meshes_dir() else { return };
+    let Some(spec_path) = metrosy_tests::shared_file("specs/bimba_1k_corners.sings") else { return };
+    let mesh = read_obj(&dir.join("bimba_1k.obj"));
+    let spec = read_sings(&spec_path, Some(&mesh)).unwrap().singularities;
+    let n = 4;
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let targets = vertex_targets(&mesh, &metric, n, &spec).unwrap();
+    let b = bounded_compensation(&mesh, &targets, &[], &BoundOptions::for_order(n)).unwrap();
+    assert!(b.compensation.residual < 1e-9);
+    assert!(b.within_bound, "max |ω| = {} after {} rounds", b.compensation.max_abs, b.rounds);
+    assert!(b.rounds > 0 && !b.reweighted.is_empty());
+    let rho = metric.connection().compensated(&b.compensation.omega);
+    let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
+    let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+    let cmp = report.compare(&spec);
+    assert!(cmp.is_exact(), "{cmp:?}");
+}
+
+struct Bounded {
+    mesh: SurfaceMesh,
+    spec: Vec<(VertexId, i32)>,
+    forced: Vec<u32>,
+    cmp: metrosy_rosy::Comparison,
+    fits: bool,
+}
+
+fn bounded(name: &str) -> Option<Bounded> {
+    let dir = metrosy_tests::meshes_dir()?;
+    let mesh = read_obj(&dir.join(format!("{name}.obj")));
+    let spec = match metrosy_tests::shared_file(&format!("specs/{name}_corners.sings")) {
+        Some(p) => read_sings(&p, Some(&mesh)).unwrap().singularities,
+        None => corner_spec(&mesh),
+    };
+    let n = 4;
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let targets = vertex_targets(&mesh, &metric, n, &spec).unwrap();
+    let b = bounded_compensation(&mesh, &targets, &[], &BoundOptions::for_order(n)).unwrap();
+    assert!(b.compensation.residual < 1e-9, "{name}: residual {}", b.compensation.residual);
+    let rho = metric.connection().compensated(&b.compensation.omega);
+    let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
+    let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
+    let cmp = report.compare(&spec);
+    let forced: Vec<u32> = forced_vertices(&mesh, &metric, n, &spec).unwrap().iter().map(|f| f.vertex).collect();
+    let fits = b.compensation.fits(n);
+    Some(Bounded { mesh, spec, forced, cmp, fits })
+}
+
+/// spot_low: the least-norm ω breaks π/4 and leaves excess singularities; the bounded one fits.
+#[test]
+fn spot_bounded_compensation_is_exact() {
+    let Some(Bounded { forced, cmp, fits, .. }) = bounded("spot_low") else { return };
+    assert!(forced.is_empty());
+    assert!(fits);
+    assert!(cmp.is_exact(), "{cmp:?}");
+}
+
+/// venus_100k: what its three forced vertices cannot carry stays in zero-sum clusters within
+/// two rings of them; everything else is exact (DESIGN §3.4a).
+#[test]
+fn venus_bounded_compensation_confines_forced_vertices() {
+    let Some(Bounded { mesh, spec, forced, cmp, .. }) = bounded("venus_100k") else { return };
+    assert_eq!(forced.len(), 3);
+    assert!(cmp.missing.is_empty() && cmp.duplicates.is_empty());
+    let mut near = std::collections::BTreeSet::new();
+    for &f in &forced {
+        let f = VertexId(f);
+        near.insert(f.0);
+        for w in mesh.vertex_neighbors(f) {
+            near.insert(w.0);
+            near.extend(mesh.vertex_neighbors(w).map(|x| x.0));
+        }
+    }
+    let mut change = 0i64;
+    for &(v, k) in &cmp.excess {
+        assert!(near.contains(&v), "excess singularity at vertex {v} away from every forced vertex");
+        change += k as i64;
+    }
+    for &(v, want, got) in &cmp.wrong {
+        assert!(near.contains(&v), "wrong index at vertex {v} away from every forced vertex");
+        change += (got - want) as i64;
+    }
+    assert_eq!(change, 0, "the clusters do not balance");
+    assert!(!cmp.excess.is_empty());
+    assert!(spec.iter().all(|(v, _)| !near.contains(&v.0)));
 }

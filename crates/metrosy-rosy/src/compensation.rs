@@ -10,7 +10,7 @@
 //! the same factorization) and a small dense `G μ = c − ℓ·ω₀`, `G_ij = ℓ_i · z_j`.
 
 use crate::metric_view::MetricView;
-use crate::solver::SpdSolver;
+use crate::solver::{SpdPattern, SpdSolver};
 use crate::topology::{TopologyError, check_loop, loop_turning};
 use metrosy_mesh::{EdgeId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use nalgebra::{DMatrix, DVector};
@@ -87,6 +87,12 @@ pub enum CompensationError {
     /// around a constrained vertex, or two homologous loops).
     #[error("the loop constraints are dependent")]
     DependentLoops,
+    /// The bound of a bounded compensation is not a positive number.
+    #[error("bound {bound} is not a positive number")]
+    BadBound {
+        /// The bound.
+        bound: f64,
+    },
     /// The vertex system could not be factored.
     #[error("the vertex Laplacian is not positive definite")]
     Factorization,
@@ -184,72 +190,220 @@ pub fn compensation(
     targets: &VertexData<Option<f64>>,
     loops: &[LoopConstraint<'_>],
 ) -> Result<Compensation, CompensationError> {
-    if targets.len() != mesh.num_vertices() {
-        return Err(CompensationError::TargetCount { got: targets.len(), expected: mesh.num_vertices() });
+    let problem = Problem::new(mesh, targets, loops)?;
+    let omega = problem.solve(&vec![1.0; mesh.num_edges()])?;
+    Ok(problem.finish(&omega))
+}
+
+/// How [`bounded_compensation`] pushes every `|ω_e|` under a bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundOptions {
+    /// The symmetry order N: principal matching reads ω itself only where `|ω| < π/N`.
+    pub n: u32,
+    /// The bound τ aimed at (a little under π/N, for a margin).
+    pub bound: f64,
+    /// Reweighting rounds at most.
+    pub max_rounds: usize,
+}
+
+impl BoundOptions {
+    /// τ = 0.95 π/N, 100 rounds.
+    pub fn for_order(n: u32) -> Self {
+        Self { n, bound: 0.95 * PI / n.max(1) as f64, max_rounds: 100 }
     }
+    /// Sets the bound τ.
+    pub fn with_bound(mut self, bound: f64) -> Self {
+        self.bound = bound;
+        self
+    }
+    /// Sets the most reweighting rounds.
+    pub fn with_max_rounds(mut self, rounds: usize) -> Self {
+        self.max_rounds = rounds;
+        self
+    }
+}
+
+/// The result of [`bounded_compensation`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundedCompensation {
+    /// The final ω (it meets every constraint whether or not the bound was reached).
+    pub compensation: Compensation,
+    /// Whether every `|ω_e| < τ`.
+    pub within_bound: bool,
+    /// Reweighting rounds used (0 when the least-norm ω already fits).
+    pub rounds: usize,
+    /// Edges whose weight was lowered, in edge order.
+    pub reweighted: Vec<EdgeId>,
+    /// Edges at forced vertices (target beyond valence · π/N), left at their least-norm weight:
+    /// no ω can keep them all under π/N.
+    pub forced_edges: Vec<EdgeId>,
+}
+
+/// DESIGN §3.4a: ω meeting the same constraints with every `|ω_e| < τ`, where the least-norm
+/// one breaks the bound. Iteratively reweighted least norm: minimise `Σ ω_e² / c_e`, and
+/// after every solve scale `c_e` by `(τ'/|ω_e|)²` (τ' = 0.98 τ) on the edges over τ', so that the
+/// next solve routes that rotation through their neighbours; edges at forced vertices are left
+/// alone, so that what cannot be avoided stays in their rings. Stops when every other edge is
+/// under τ, after `max_rounds`, or when five rounds remove less than 1% of the excess. One
+/// symbolic analysis serves every round (the weighted Laplacian keeps its pattern). Not
+/// guaranteed to reach the bound; [`BoundedCompensation::within_bound`] says whether it did.
+pub fn bounded_compensation(
+    mesh: &HalfedgeMesh,
+    targets: &VertexData<Option<f64>>,
+    loops: &[LoopConstraint<'_>],
+    options: &BoundOptions,
+) -> Result<BoundedCompensation, CompensationError> {
+    if options.n == 0 {
+        return Err(CompensationError::ZeroOrder);
+    }
+    if !(options.bound.is_finite() && options.bound > 0.0) {
+        return Err(CompensationError::BadBound { bound: options.bound });
+    }
+    let problem = Problem::new(mesh, targets, loops)?;
+    // A vertex whose target exceeds what its ring can turn under π/N is forced (DESIGN §3.4a):
+    // its edges cannot all stay under the limit, so they are left alone rather than pushing
+    // the excess outwards.
+    let limit = PI / options.n as f64;
+    let mut exempt = vec![false; mesh.num_edges()];
     for (v, t) in targets.iter() {
-        if let Some(t) = *t {
-            if !mesh.is_interior_vertex(v) {
-                return Err(CompensationError::NotInterior { vertex: v });
-            }
-            if !t.is_finite() {
-                return Err(CompensationError::NonFinite { vertex: v, value: t });
+        if t.is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit) {
+            for h in mesh.outgoing(v) {
+                exempt[mesh.edge(h).index()] = true;
             }
         }
     }
-    for (index, l) in loops.iter().enumerate() {
-        check_loop(mesh, l.halfedges).map_err(|source| CompensationError::Loop { index, source })?;
-        if !l.target.is_finite() {
-            return Err(CompensationError::NonFiniteLoop { index, value: l.target });
+    let excess = |omega: &[f64]| -> f64 {
+        omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
+    };
+    let mut weights = vec![1.0; mesh.num_edges()];
+    let mut touched = vec![false; mesh.num_edges()];
+    let aim = 0.98 * options.bound;
+    let mut omega = problem.solve(&weights)?;
+    let mut history = vec![excess(&omega)];
+    let mut rounds = 0;
+    while rounds < options.max_rounds && history[rounds] > 0.0 {
+        // Stop when five rounds have not removed a hundredth of the excess.
+        if rounds >= 5 && history[rounds] > 0.99 * history[rounds - 5] {
+            break;
         }
-    }
-    let system = VertexSystem::new(mesh, targets)?;
-    let b: Vec<f64> = system.unknowns.iter().map(|&v| targets[v].unwrap_or(0.0)).collect();
-    let mut omega = system.gradient(mesh, &system.solve(&b));
-    if !loops.is_empty() {
-        let ells: Vec<Vec<(usize, f64)>> = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
-        let zs: Vec<Vec<f64>> = ells.iter().map(|ell| system.project(mesh, ell)).collect();
-        let m = loops.len();
-        let g = DMatrix::from_fn(m, m, |i, j| dot(&ells[i], &zs[j]));
-        let g = 0.5 * (&g + g.transpose());
-        let c = DVector::from_fn(m, |i, _| loops[i].target - dot(&ells[i], &omega));
-        let scale = g.diagonal().amax().max(1.0);
-        let chol = nalgebra::Cholesky::new(g.clone()).ok_or(CompensationError::DependentLoops)?;
-        if chol.l().diagonal().iter().any(|d| d * d < 1e-10 * scale) {
-            return Err(CompensationError::DependentLoops);
-        }
-        let mu = chol.solve(&c);
-        for (j, z) in zs.iter().enumerate() {
-            for (o, zi) in omega.iter_mut().zip(z) {
-                *o += mu[j] * zi;
+        for (e, w) in omega.iter().enumerate() {
+            if !exempt[e] && w.abs() > aim {
+                weights[e] *= (aim / w.abs()).powi(2);
+                touched[e] = true;
             }
         }
+        omega = problem.solve(&weights)?;
+        history.push(excess(&omega));
+        rounds += 1;
     }
-    // Per halfedge, and the residuals of every constraint.
-    let mut per_halfedge = mesh.halfedge_data(0.0);
-    let (mut max_abs, mut max_edge) = (0.0f64, None);
-    for e in mesh.edges() {
-        let h = mesh.edge_halfedge(e);
-        let w = if mesh.is_boundary_edge(e) { 0.0 } else { omega[e.index()] };
-        per_halfedge[h] = w;
-        per_halfedge[mesh.twin(h)] = -w;
-        if w.abs() > max_abs || max_edge.is_none() {
-            max_abs = w.abs();
-            max_edge = Some(e);
+    let compensation = problem.finish(&omega);
+    Ok(BoundedCompensation {
+        within_bound: compensation.max_abs < options.bound,
+        compensation,
+        rounds,
+        reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),
+        forced_edges: mesh.edges().filter(|e| exempt[e.index()]).collect(),
+    })
+}
+
+/// Validated constraints and the analysed vertex system.
+struct Problem<'a> {
+    mesh: &'a HalfedgeMesh,
+    targets: &'a VertexData<Option<f64>>,
+    loops: &'a [LoopConstraint<'a>],
+    system: VertexSystem,
+    /// Sparse incidence of every loop.
+    ells: Vec<Vec<(usize, f64)>>,
+}
+
+impl<'a> Problem<'a> {
+    fn new(
+        mesh: &'a HalfedgeMesh,
+        targets: &'a VertexData<Option<f64>>,
+        loops: &'a [LoopConstraint<'a>],
+    ) -> Result<Self, CompensationError> {
+        if targets.len() != mesh.num_vertices() {
+            return Err(CompensationError::TargetCount { got: targets.len(), expected: mesh.num_vertices() });
         }
-    }
-    let mut residual = 0.0f64;
-    for (v, t) in targets.iter() {
-        if let Some(t) = t {
-            let s: f64 = mesh.incoming(v).map(|h| per_halfedge[h]).sum();
-            residual = residual.max((s - t).abs());
+        for (v, t) in targets.iter() {
+            if let Some(t) = *t {
+                if !mesh.is_interior_vertex(v) {
+                    return Err(CompensationError::NotInterior { vertex: v });
+                }
+                if !t.is_finite() {
+                    return Err(CompensationError::NonFinite { vertex: v, value: t });
+                }
+            }
         }
+        for (index, l) in loops.iter().enumerate() {
+            check_loop(mesh, l.halfedges).map_err(|source| CompensationError::Loop { index, source })?;
+            if !l.target.is_finite() {
+                return Err(CompensationError::NonFiniteLoop { index, value: l.target });
+            }
+        }
+        let system = VertexSystem::new(mesh, targets)?;
+        let ells = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
+        Ok(Self { mesh, targets, loops, system, ells })
     }
-    for l in loops {
-        let s: f64 = l.halfedges.iter().map(|&h| per_halfedge[h]).sum();
-        residual = residual.max((s - l.target).abs());
+
+    /// ω per edge minimising `Σ ω_e² / c_e` under the constraints, for weights `c`.
+    fn solve(&self, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
+        let mesh = self.mesh;
+        let solver = self.system.factor(c)?;
+        let b: Vec<f64> = self.system.unknowns.iter().map(|&v| self.targets[v].unwrap_or(0.0)).collect();
+        let mut omega = self.system.gradient(mesh, &solver.solve(&b));
+        for (o, ce) in omega.iter_mut().zip(c) {
+            *o *= ce;
+        }
+        if !self.loops.is_empty() {
+            let zs: Vec<Vec<f64>> = self.ells.iter().map(|ell| self.system.project(mesh, &solver, ell, c)).collect();
+            let m = self.loops.len();
+            let g = DMatrix::from_fn(m, m, |i, j| dot(&self.ells[i], &zs[j]));
+            let g = 0.5 * (&g + g.transpose());
+            let rhs = DVector::from_fn(m, |i, _| self.loops[i].target - dot(&self.ells[i], &omega));
+            let scale = g.diagonal().amax().max(f64::MIN_POSITIVE);
+            let chol = nalgebra::Cholesky::new(g.clone()).ok_or(CompensationError::DependentLoops)?;
+            if chol.l().diagonal().iter().any(|d| d * d < 1e-10 * scale) {
+                return Err(CompensationError::DependentLoops);
+            }
+            let mu = chol.solve(&rhs);
+            for (j, z) in zs.iter().enumerate() {
+                for (o, zi) in omega.iter_mut().zip(z) {
+                    *o += mu[j] * zi;
+                }
+            }
+        }
+        Ok(omega)
     }
-    Ok(Compensation { omega: per_halfedge, max_abs, max_edge, residual })
+
+    /// Per halfedge, with its largest value and the residuals of every constraint.
+    fn finish(&self, omega: &[f64]) -> Compensation {
+        let mesh = self.mesh;
+        let mut per_halfedge = mesh.halfedge_data(0.0);
+        let (mut max_abs, mut max_edge) = (0.0f64, None);
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let w = if mesh.is_boundary_edge(e) { 0.0 } else { omega[e.index()] };
+            per_halfedge[h] = w;
+            per_halfedge[mesh.twin(h)] = -w;
+            if w.abs() > max_abs || max_edge.is_none() {
+                max_abs = w.abs();
+                max_edge = Some(e);
+            }
+        }
+        let mut residual = 0.0f64;
+        for (v, t) in self.targets.iter() {
+            if let Some(t) = t {
+                let s: f64 = mesh.incoming(v).map(|h| per_halfedge[h]).sum();
+                residual = residual.max((s - t).abs());
+            }
+        }
+        for l in self.loops {
+            let s: f64 = l.halfedges.iter().map(|&h| per_halfedge[h]).sum();
+            residual = residual.max((s - l.target).abs());
+        }
+        Compensation { omega: per_halfedge, max_abs, max_edge, residual }
+    }
 }
 
 /// `Σ_γ ω = ℓ · ω` per edge (signed by the edge's canonical halfedge), as sparse entries.
@@ -267,15 +421,26 @@ fn dot(sparse: &[(usize, f64)], dense: &[f64]) -> f64 {
     sparse.iter().map(|&(i, s)| s * dense[i]).sum()
 }
 
-/// The graph Laplacian of the constrained vertices (minus one pin per fully constrained
-/// component), factored.
+/// The weighted graph Laplacian `d₀ᵀ C d₀` of the constrained vertices (minus one pin per fully
+/// constrained component): its pattern, analysed once.
 struct VertexSystem {
     /// Vertex of every unknown.
     unknowns: Vec<VertexId>,
     /// Unknown of every vertex.
     slot: Vec<Option<usize>>,
-    /// `None` when nothing is unknown.
-    solver: Option<SpdSolver>,
+    /// The pattern; `None` when nothing is unknown.
+    pattern: Option<SpdPattern>,
+    /// For every pattern entry, its edge (entries come 3 or 4 per edge, in edge order).
+    entry_edge: Vec<(usize, f64)>,
+}
+
+/// A factored [`VertexSystem`] (or nothing to solve).
+struct Factored(Option<SpdSolver>);
+
+impl Factored {
+    fn solve(&self, b: &[f64]) -> Vec<f64> {
+        self.0.as_ref().map_or_else(Vec::new, |s| s.solve(b))
+    }
 }
 
 impl VertexSystem {
@@ -315,31 +480,36 @@ impl VertexSystem {
                 unknowns.push(v);
             }
         }
-        let mut triplets = Vec::with_capacity(4 * mesh.num_edges());
+        let mut entries = Vec::with_capacity(4 * mesh.num_edges());
+        let mut entry_edge = Vec::with_capacity(4 * mesh.num_edges());
         for e in mesh.edges() {
             let [a, b] = mesh.edge_vertices(e).map(|v| slot[v.index()]);
             for (x, y) in [(a, b), (b, a)] {
                 if let Some(x) = x {
-                    triplets.push((x, x, 1.0));
+                    entries.push((x, x));
+                    entry_edge.push((e.index(), 1.0));
                     if let Some(y) = y {
-                        triplets.push((x, y, -1.0));
+                        entries.push((x, y));
+                        entry_edge.push((e.index(), -1.0));
                     }
                 }
             }
         }
-        let solver = if unknowns.is_empty() {
+        let pattern = if unknowns.is_empty() {
             None
         } else {
-            Some(SpdSolver::factor(unknowns.len(), &triplets).ok_or(CompensationError::Factorization)?)
+            Some(SpdPattern::new(unknowns.len(), entries).ok_or(CompensationError::Factorization)?)
         };
-        Ok(Self { unknowns, slot, solver })
+        Ok(Self { unknowns, slot, pattern, entry_edge })
     }
 
-    fn solve(&self, b: &[f64]) -> Vec<f64> {
-        self.solver.as_ref().map_or_else(Vec::new, |s| s.solve(b))
+    fn factor(&self, c: &[f64]) -> Result<Factored, CompensationError> {
+        let Some(pattern) = &self.pattern else { return Ok(Factored(None)) };
+        let values: Vec<f64> = self.entry_edge.iter().map(|&(e, s)| s * c[e]).collect();
+        pattern.factor(&values).map(|s| Factored(Some(s))).ok_or(CompensationError::Factorization)
     }
 
-    /// `ω_e = u(head) − u(tail)` on canonical halfedges, u = 0 off the unknowns.
+    /// `u(head) − u(tail)` on canonical halfedges, u = 0 off the unknowns.
     fn gradient(&self, mesh: &HalfedgeMesh, u: &[f64]) -> Vec<f64> {
         let at = |v: VertexId| self.slot[v.index()].map_or(0.0, |i| u[i]);
         mesh.edges()
@@ -350,23 +520,24 @@ impl VertexSystem {
             .collect()
     }
 
-    /// `ℓ − d₀ L⁻¹ d₀ᵀ ℓ`: the part of the loop's incidence that changes no vertex sum.
-    fn project(&self, mesh: &HalfedgeMesh, ell: &[(usize, f64)]) -> Vec<f64> {
+    /// `C ℓ − C d₀ M⁻¹ d₀ᵀ C ℓ`: the part of the loop's weighted incidence that changes no
+    /// vertex sum.
+    fn project(&self, mesh: &HalfedgeMesh, solver: &Factored, ell: &[(usize, f64)], c: &[f64]) -> Vec<f64> {
         let mut rhs = vec![0.0; self.unknowns.len()];
         for &(e, s) in ell {
             let h = mesh.edge_halfedge(EdgeId::new(e));
             // The canonical halfedge points into its head and out of its tail.
             if let Some(i) = self.slot[mesh.head(h).index()] {
-                rhs[i] += s;
+                rhs[i] += s * c[e];
             }
             if let Some(i) = self.slot[mesh.tail(h).index()] {
-                rhs[i] -= s;
+                rhs[i] -= s * c[e];
             }
         }
-        let w = self.solve(&rhs);
-        let mut z: Vec<f64> = self.gradient(mesh, &w).iter().map(|g| -g).collect();
+        let w = solver.solve(&rhs);
+        let mut z: Vec<f64> = self.gradient(mesh, &w).iter().zip(c).map(|(g, ce)| -g * ce).collect();
         for &(e, s) in ell {
-            z[e] += s;
+            z[e] += s * c[e];
         }
         z
     }

@@ -32,7 +32,8 @@ mod topology;
 mod transfer;
 
 pub use compensation::{
-    Compensation, CompensationError, LoopConstraint, compensation, least_turning, loop_target, vertex_targets,
+    BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, bounded_compensation,
+    compensation, least_turning, loop_target, vertex_targets,
 };
 pub use field::{FieldError, RosyField, VertexDirection};
 pub use forced::{ForcedVertex, forced_vertices};

@@ -224,3 +224,49 @@ fn a_disk_takes_any_interior_spec() {
     let boundary = mesh.vertices().find(|&v| mesh.is_boundary_vertex(v)).unwrap();
     assert!(matches!(vertex_targets(&mesh, &metric, 4, &[(boundary, 1)]), Err(CompensationError::NotInterior { .. })));
 }
+
+/// Bounded compensation: where the least-norm ω already fits it is returned unchanged; on a
+/// coarse sphere with crowded singularities it lowers the largest |ω| while keeping every
+/// constraint; bad options are refused.
+#[test]
+fn bounded_compensation_keeps_constraints() {
+    use metrosy_rosy::{BoundOptions, bounded_compensation};
+    let mesh = shapes::icosphere(1);
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    // Eight +1/4 on icosahedron vertices; then two neighbouring +1/2 and four +1/4, whose
+    // least-norm ω reaches 0.64.
+    let easy: Vec<(VertexId, i32)> = (0..8u32).map(|i| (VertexId(i), 1)).collect();
+    let hard: Vec<(VertexId, i32)> =
+        [(VertexId(0), 2)].into_iter().chain((1..7u32).map(|i| (VertexId(i), 1))).collect();
+    let targets = vertex_targets(&mesh, &metric, 4, &easy).unwrap();
+    let crowded = vertex_targets(&mesh, &metric, 4, &hard).unwrap();
+    for (t, spec) in [(&targets, &easy), (&crowded, &hard)] {
+        let plain = compensation(&mesh, t, &[]).unwrap();
+        // A tight bound τ = 0.6, under the least-norm maximum of the second spec.
+        let opts = BoundOptions::for_order(4).with_bound(0.6).with_max_rounds(50);
+        let b = bounded_compensation(&mesh, t, &[], &opts).unwrap();
+        assert!(b.compensation.residual < 1e-9);
+        assert!(b.compensation.max_abs <= plain.max_abs + 1e-12);
+        if plain.max_abs < opts.bound {
+            assert_eq!(b.rounds, 0);
+            assert_eq!(b.compensation, plain);
+        } else {
+            assert!(b.rounds > 0 && !b.reweighted.is_empty());
+            assert!(b.within_bound, "{} vs {}", b.compensation.max_abs, plain.max_abs);
+        }
+        assert!(b.within_bound);
+        {
+            let rho = metric.connection().compensated(&b.compensation.omega);
+            let p = parallel_field(&mesh, &rho, 4, &PropagationOptions::default()).unwrap();
+            assert!(TopologyReport::new(&mesh, &p.field, &metric).unwrap().compare(spec).is_exact());
+        }
+    }
+    assert!(matches!(
+        bounded_compensation(&mesh, &targets, &[], &BoundOptions::for_order(4).with_bound(-1.0)),
+        Err(CompensationError::BadBound { .. })
+    ));
+    assert!(matches!(
+        bounded_compensation(&mesh, &targets, &[], &BoundOptions::for_order(0)),
+        Err(CompensationError::ZeroOrder)
+    ));
+}
