@@ -8,6 +8,11 @@
 //! constrained vertices: one sparse factorization). The loop rows are then met in the
 //! complement that keeps the vertex sums: `z_j = ℓ_j − d₀ L⁻¹ d₀ᵀ ℓ_j` (one solve per loop with
 //! the same factorization) and a small dense `G μ = c − ℓ·ω₀`, `G_ij = ℓ_i · z_j`.
+//!
+//! The norm is the plain sum over edges (unit weights), the least-norm ω that DESIGN §3.4a
+//! measures (on bimba_1k it turns 4 edges beyond π/4, as documented there).
+//! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound.
+//! The lead may later move the sparse solve to the metric crate's shared solver.
 
 use crate::metric_view::MetricView;
 use crate::solver::{SpdPattern, SpdSolver};

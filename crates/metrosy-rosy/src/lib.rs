@@ -1,6 +1,7 @@
-//! N-RoSy fields for metrosy (DESIGN §2, §3.3, §3.6): fields as one angle per face, principal
-//! matching, the index at every vertex and the turning number along a dual loop, parallel
-//! propagation of a (compensated) connection, and Directional's `.sings`/`.rawfield` formats.
+//! N-RoSy fields for metrosy (DESIGN §2, §3.3, §3.4, §3.6): fields as one angle per face,
+//! principal matching, the index at every vertex and the turning number along a dual loop,
+//! parallel propagation of a (compensated) connection, rotation compensation (least-norm and
+//! bounded), forced vertices, and Directional's `.sings`/`.rawfield` formats.
 //!
 //! ```
 //! use metrosy_mesh::shapes;
@@ -14,6 +15,24 @@
 //! let total: i32 = report.singularities.iter().map(|s| s.k).sum();
 //! assert_eq!(total, 4 * 2);
 //! assert!(report.poincare_hopf_holds());
+//! ```
+//!
+//! Prescribing singularities on the 3D connection (Theorem 3.4):
+//!
+//! ```
+//! use metrosy_mesh::{VertexId, shapes};
+//! use metrosy_rosy::{MetricView, PropagationOptions, TopologyReport, compensation, parallel_field, vertex_targets};
+//!
+//! let sphere = shapes::icosphere(2);
+//! let metric = MetricView::of_embedding(&sphere).unwrap();
+//! // Two singularities of index +1 (N = 1, k = 1): a vector field with a source and a sink.
+//! let spec = [(VertexId(0), 1), (VertexId(3), 1)];
+//! let targets = vertex_targets(&sphere, &metric, 1, &spec).unwrap();
+//! let omega = compensation(&sphere, &targets, &[]).unwrap();
+//! assert!(omega.fits(1));
+//! let rho = metric.connection().compensated(&omega.omega);
+//! let field = parallel_field(&sphere, &rho, 1, &PropagationOptions::default()).unwrap().field;
+//! assert!(TopologyReport::new(&sphere, &field, &metric).unwrap().compare(&spec).is_exact());
 //! ```
 //!
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own

@@ -84,6 +84,19 @@ fn turning_numbers_on_a_torus() {
             let got = turning_number(&mesh, &p.field, &metric, l).unwrap();
             assert_eq!(got.t, t, "shift {shift}");
         }
+        // Homologous loops: every other meridian and longitude turns as the constrained ones.
+        for i in 1..nu {
+            let a = |i: usize, j: usize| 3 * 2 * ((i % nu) * nv + j % nv) as u32;
+            let meridian: Vec<HalfedgeId> =
+                (0..nv).flat_map(|j| [HalfedgeId(a(i, j) + 2), HalfedgeId(a(i, j) + 3 + 1)]).collect();
+            assert_eq!(turning_number(&mesh, &p.field, &metric, &meridian).unwrap().t, wanted[0], "meridian {i}");
+        }
+        for j in 1..nv {
+            let a = |i: usize, j: usize| 3 * 2 * ((i % nu) * nv + j % nv) as u32;
+            let longitude: Vec<HalfedgeId> =
+                (0..nu).flat_map(|i| [HalfedgeId(a(i, j) + 3), HalfedgeId(a(i, j) + 1)]).collect();
+            assert_eq!(turning_number(&mesh, &p.field, &metric, &longitude).unwrap().t, wanted[1], "longitude {j}");
+        }
         let slices: Vec<&[HalfedgeId]> = loops.iter().map(|l| l.as_slice()).collect();
         let report = report.with_turning_numbers(&mesh, &p.field, &metric, &slices).unwrap();
         let listed: Vec<i64> = report.turning_numbers.unwrap().iter().map(|l| l.t).collect();
