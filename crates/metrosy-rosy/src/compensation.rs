@@ -1,0 +1,549 @@
+//! Rotation compensation (DESIGN §3.4): the least-norm 1-form ω with prescribed sums around
+//! vertices and along dual loops, so that the parallel field of `ρ + ω` has the prescribed
+//! indices and turning numbers.
+//!
+//! ω lives on edges (antisymmetric on halfedges). Minimising `Σ_e ω_e²` subject to
+//! `A ω = b` gives `ω = Aᵀ λ`. The vertex rows of A are `d₀ᵀ` (the halfedges into v), so
+//! their part is a vertex potential u, `ω₀ = d₀ u` with `L u = b` (graph Laplacian of the
+//! constrained vertices: one sparse factorization). The loop rows are then met in the
+//! complement that keeps the vertex sums: `z_j = ℓ_j − d₀ L⁻¹ d₀ᵀ ℓ_j` (one solve per loop with
+//! the same factorization) and a small dense `G μ = c − ℓ·ω₀`, `G_ij = ℓ_i · z_j`.
+//!
+//! The norm is the plain sum over edges (unit weights), the least-norm ω that DESIGN §3.4a
+//! measures (on bimba_1k it turns 4 edges beyond π/4, as documented there).
+//! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound.
+//! The lead may later move the sparse solve to the metric crate's shared solver.
+
+use crate::metric_view::MetricView;
+use crate::solver::{SpdPattern, SpdSolver};
+use crate::topology::{TopologyError, check_loop, loop_turning};
+use metrosy_mesh::{EdgeId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::{PI, TAU};
+
+/// A compensation problem that cannot be solved as posed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CompensationError {
+    /// N = 0.
+    #[error("symmetry order N = 0")]
+    ZeroOrder,
+    /// A singular vertex is not a vertex of the mesh.
+    #[error("singularity at vertex {vertex} out of range (mesh has {vertices} vertices)")]
+    VertexOutOfRange {
+        /// The vertex.
+        vertex: u32,
+        /// Vertices of the mesh.
+        vertices: usize,
+    },
+    /// A singularity (or a vertex target) sits on the boundary or at an unreferenced vertex.
+    #[error("{vertex} is not an interior vertex; it cannot carry a singularity")]
+    NotInterior {
+        /// The vertex.
+        vertex: VertexId,
+    },
+    /// A vertex is listed twice.
+    #[error("{vertex} is listed twice")]
+    Duplicate {
+        /// The vertex.
+        vertex: VertexId,
+    },
+    /// The vertex targets do not fit the mesh.
+    #[error("{got} vertex targets for a mesh with {expected} vertices")]
+    TargetCount {
+        /// Targets given.
+        got: usize,
+        /// Vertices of the mesh.
+        expected: usize,
+    },
+    /// A target is not finite.
+    #[error("{vertex}: target {value} is not finite")]
+    NonFinite {
+        /// The vertex.
+        vertex: VertexId,
+        /// The value.
+        value: f64,
+    },
+    /// A closed component's vertex targets do not sum to 0 (the spec breaks Poincaré–Hopf).
+    #[error("component {component}: vertex targets sum to {sum}, not 0 (Poincaré–Hopf fails)")]
+    Unbalanced {
+        /// Component index.
+        component: usize,
+        /// The sum.
+        sum: f64,
+    },
+    /// A loop is not a closed dual loop, or the metric does not fit.
+    #[error("loop {index}: {source}")]
+    Loop {
+        /// Which loop.
+        index: usize,
+        /// What is wrong.
+        source: TopologyError,
+    },
+    /// A loop target is not finite.
+    #[error("loop {index}: target {value} is not finite")]
+    NonFiniteLoop {
+        /// Which loop.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// The loops are not independent of each other and of the vertex constraints (e.g. a loop
+    /// around a constrained vertex, or two homologous loops).
+    #[error("the loop constraints are dependent")]
+    DependentLoops,
+    /// The bound of a bounded compensation is not a positive number.
+    #[error("bound {bound} is not a positive number")]
+    BadBound {
+        /// The bound.
+        bound: f64,
+    },
+    /// The vertex system could not be factored.
+    #[error("the vertex Laplacian is not positive definite")]
+    Factorization,
+}
+
+/// A dual loop and the sum `Σ_γ ω` it must get.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopConstraint<'a> {
+    /// The closed dual loop.
+    pub halfedges: &'a [HalfedgeId],
+    /// The required `Σ_γ ω`.
+    pub target: f64,
+}
+
+/// The least-norm compensation 1-form and how well it meets its constraints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compensation {
+    /// ω per halfedge, antisymmetric, 0 on boundary edges.
+    pub omega: HalfedgeData<f64>,
+    /// `max_e |ω_e|`.
+    pub max_abs: f64,
+    /// The edge where it is reached (`None` without edges).
+    pub max_edge: Option<EdgeId>,
+    /// Largest violation of a vertex or loop constraint.
+    pub residual: f64,
+}
+
+impl Compensation {
+    /// Whether every `|ω_e| < π/N`, so that principal matching reads the compensated parallel
+    /// field's jumps as ω itself (DESIGN §3.4).
+    pub fn fits(&self, n: u32) -> bool {
+        self.max_abs < PI / n.max(1) as f64
+    }
+}
+
+/// Vertex targets `Σ ω = 2π k(v)/N − K(v)` at every interior vertex (k = 0 but at the listed
+/// singularities), for the defects of `metric`; `None` at boundary and unreferenced vertices.
+pub fn vertex_targets(
+    mesh: &HalfedgeMesh,
+    metric: &MetricView,
+    n: u32,
+    singularities: &[(VertexId, i32)],
+) -> Result<VertexData<Option<f64>>, CompensationError> {
+    if n == 0 {
+        return Err(CompensationError::ZeroOrder);
+    }
+    if metric.defects().len() != mesh.num_vertices() {
+        return Err(CompensationError::TargetCount { got: metric.defects().len(), expected: mesh.num_vertices() });
+    }
+    let mut k = mesh.vertex_data(None::<i32>);
+    for &(v, kv) in singularities {
+        if v.index() >= mesh.num_vertices() {
+            return Err(CompensationError::VertexOutOfRange { vertex: v.0, vertices: mesh.num_vertices() });
+        }
+        if !mesh.is_interior_vertex(v) {
+            return Err(CompensationError::NotInterior { vertex: v });
+        }
+        if k[v].replace(kv).is_some() {
+            return Err(CompensationError::Duplicate { vertex: v });
+        }
+    }
+    Ok(mesh
+        .vertices()
+        .map(|v| mesh.is_interior_vertex(v).then(|| TAU * k[v].unwrap_or(0) as f64 / n as f64 - metric.defects()[v]))
+        .collect())
+}
+
+/// The target `Σ_γ ω = T + τ(γ)` for turning number `T = 2π t/N` along `halfedges`
+/// (DESIGN §3.4), with τ the loop's own turning in `metric`.
+pub fn loop_target(
+    mesh: &HalfedgeMesh,
+    metric: &MetricView,
+    halfedges: &[HalfedgeId],
+    n: u32,
+    t: i64,
+) -> Result<f64, TopologyError> {
+    Ok(TAU * t as f64 / n.max(1) as f64 + loop_turning(mesh, metric, halfedges)?)
+}
+
+/// The turning number `t` (T = 2πt/N) along `halfedges` that needs the least `|Σ_γ ω|`.
+pub fn least_turning(
+    mesh: &HalfedgeMesh,
+    metric: &MetricView,
+    halfedges: &[HalfedgeId],
+    n: u32,
+) -> Result<i64, TopologyError> {
+    let tau = loop_turning(mesh, metric, halfedges)?;
+    Ok((-tau * n.max(1) as f64 / TAU).round() as i64)
+}
+
+/// The least-norm ω with `Σ_{h into v} ω(h) = targets[v]` at every vertex with a target and
+/// `Σ_γ ω = target` along every loop.
+pub fn compensation(
+    mesh: &HalfedgeMesh,
+    targets: &VertexData<Option<f64>>,
+    loops: &[LoopConstraint<'_>],
+) -> Result<Compensation, CompensationError> {
+    let problem = Problem::new(mesh, targets, loops)?;
+    let omega = problem.solve(&vec![1.0; mesh.num_edges()])?;
+    Ok(problem.finish(&omega))
+}
+
+/// How [`bounded_compensation`] pushes every `|ω_e|` under a bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundOptions {
+    /// The symmetry order N: principal matching reads ω itself only where `|ω| < π/N`.
+    pub n: u32,
+    /// The bound τ aimed at (a little under π/N, for a margin).
+    pub bound: f64,
+    /// Reweighting rounds at most.
+    pub max_rounds: usize,
+}
+
+impl BoundOptions {
+    /// τ = 0.95 π/N, 100 rounds.
+    pub fn for_order(n: u32) -> Self {
+        Self { n, bound: 0.95 * PI / n.max(1) as f64, max_rounds: 100 }
+    }
+    /// Sets the bound τ.
+    pub fn with_bound(mut self, bound: f64) -> Self {
+        self.bound = bound;
+        self
+    }
+    /// Sets the most reweighting rounds.
+    pub fn with_max_rounds(mut self, rounds: usize) -> Self {
+        self.max_rounds = rounds;
+        self
+    }
+}
+
+/// The result of [`bounded_compensation`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundedCompensation {
+    /// The final ω (it meets every constraint whether or not the bound was reached).
+    pub compensation: Compensation,
+    /// Whether every `|ω_e| < τ`.
+    pub within_bound: bool,
+    /// Reweighting rounds used (0 when the least-norm ω already fits).
+    pub rounds: usize,
+    /// Edges whose weight was lowered, in edge order.
+    pub reweighted: Vec<EdgeId>,
+    /// Edges at forced vertices (target beyond valence · π/N), left at their least-norm weight:
+    /// no ω can keep them all under π/N.
+    pub forced_edges: Vec<EdgeId>,
+}
+
+/// DESIGN §3.4a: ω meeting the same constraints with every `|ω_e| < τ`, where the least-norm
+/// one breaks the bound. Iteratively reweighted least norm: minimise `Σ ω_e² / c_e`, and
+/// after every solve scale `c_e` by `(τ'/|ω_e|)²` (τ' = 0.98 τ) on the edges over τ', so that the
+/// next solve routes that rotation through their neighbours; edges at forced vertices are left
+/// alone, so that what cannot be avoided stays in their rings. Stops when every other edge is
+/// under τ, after `max_rounds`, or when five rounds remove less than 1% of the excess. One
+/// symbolic analysis serves every round (the weighted Laplacian keeps its pattern). Not
+/// guaranteed to reach the bound; [`BoundedCompensation::within_bound`] says whether it did.
+pub fn bounded_compensation(
+    mesh: &HalfedgeMesh,
+    targets: &VertexData<Option<f64>>,
+    loops: &[LoopConstraint<'_>],
+    options: &BoundOptions,
+) -> Result<BoundedCompensation, CompensationError> {
+    if options.n == 0 {
+        return Err(CompensationError::ZeroOrder);
+    }
+    if !(options.bound.is_finite() && options.bound > 0.0) {
+        return Err(CompensationError::BadBound { bound: options.bound });
+    }
+    let problem = Problem::new(mesh, targets, loops)?;
+    // A vertex whose target exceeds what its ring can turn under π/N is forced (DESIGN §3.4a):
+    // its edges cannot all stay under the limit, so they are left alone rather than pushing
+    // the excess outwards.
+    let limit = PI / options.n as f64;
+    let mut exempt = vec![false; mesh.num_edges()];
+    for (v, t) in targets.iter() {
+        if t.is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit) {
+            for h in mesh.outgoing(v) {
+                exempt[mesh.edge(h).index()] = true;
+            }
+        }
+    }
+    let excess = |omega: &[f64]| -> f64 {
+        omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
+    };
+    let mut weights = vec![1.0; mesh.num_edges()];
+    let mut touched = vec![false; mesh.num_edges()];
+    let aim = 0.98 * options.bound;
+    let mut omega = problem.solve(&weights)?;
+    let mut history = vec![excess(&omega)];
+    let mut rounds = 0;
+    while rounds < options.max_rounds && history[rounds] > 0.0 {
+        // Stop when five rounds have not removed a hundredth of the excess.
+        if rounds >= 5 && history[rounds] > 0.99 * history[rounds - 5] {
+            break;
+        }
+        for (e, w) in omega.iter().enumerate() {
+            if !exempt[e] && w.abs() > aim {
+                weights[e] *= (aim / w.abs()).powi(2);
+                touched[e] = true;
+            }
+        }
+        omega = problem.solve(&weights)?;
+        history.push(excess(&omega));
+        rounds += 1;
+    }
+    let compensation = problem.finish(&omega);
+    Ok(BoundedCompensation {
+        within_bound: compensation.max_abs < options.bound,
+        compensation,
+        rounds,
+        reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),
+        forced_edges: mesh.edges().filter(|e| exempt[e.index()]).collect(),
+    })
+}
+
+/// Validated constraints and the analysed vertex system.
+struct Problem<'a> {
+    mesh: &'a HalfedgeMesh,
+    targets: &'a VertexData<Option<f64>>,
+    loops: &'a [LoopConstraint<'a>],
+    system: VertexSystem,
+    /// Sparse incidence of every loop.
+    ells: Vec<Vec<(usize, f64)>>,
+}
+
+impl<'a> Problem<'a> {
+    fn new(
+        mesh: &'a HalfedgeMesh,
+        targets: &'a VertexData<Option<f64>>,
+        loops: &'a [LoopConstraint<'a>],
+    ) -> Result<Self, CompensationError> {
+        if targets.len() != mesh.num_vertices() {
+            return Err(CompensationError::TargetCount { got: targets.len(), expected: mesh.num_vertices() });
+        }
+        for (v, t) in targets.iter() {
+            if let Some(t) = *t {
+                if !mesh.is_interior_vertex(v) {
+                    return Err(CompensationError::NotInterior { vertex: v });
+                }
+                if !t.is_finite() {
+                    return Err(CompensationError::NonFinite { vertex: v, value: t });
+                }
+            }
+        }
+        for (index, l) in loops.iter().enumerate() {
+            check_loop(mesh, l.halfedges).map_err(|source| CompensationError::Loop { index, source })?;
+            if !l.target.is_finite() {
+                return Err(CompensationError::NonFiniteLoop { index, value: l.target });
+            }
+        }
+        let system = VertexSystem::new(mesh, targets)?;
+        let ells = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
+        Ok(Self { mesh, targets, loops, system, ells })
+    }
+
+    /// ω per edge minimising `Σ ω_e² / c_e` under the constraints, for weights `c`.
+    fn solve(&self, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
+        let mesh = self.mesh;
+        let solver = self.system.factor(c)?;
+        let b: Vec<f64> = self.system.unknowns.iter().map(|&v| self.targets[v].unwrap_or(0.0)).collect();
+        let mut omega = self.system.gradient(mesh, &solver.solve(&b));
+        for (o, ce) in omega.iter_mut().zip(c) {
+            *o *= ce;
+        }
+        if !self.loops.is_empty() {
+            let zs: Vec<Vec<f64>> = self.ells.iter().map(|ell| self.system.project(mesh, &solver, ell, c)).collect();
+            let m = self.loops.len();
+            let g = DMatrix::from_fn(m, m, |i, j| dot(&self.ells[i], &zs[j]));
+            let g = 0.5 * (&g + g.transpose());
+            let rhs = DVector::from_fn(m, |i, _| self.loops[i].target - dot(&self.ells[i], &omega));
+            let scale = g.diagonal().amax().max(f64::MIN_POSITIVE);
+            let chol = nalgebra::Cholesky::new(g.clone()).ok_or(CompensationError::DependentLoops)?;
+            if chol.l().diagonal().iter().any(|d| d * d < 1e-10 * scale) {
+                return Err(CompensationError::DependentLoops);
+            }
+            let mu = chol.solve(&rhs);
+            for (j, z) in zs.iter().enumerate() {
+                for (o, zi) in omega.iter_mut().zip(z) {
+                    *o += mu[j] * zi;
+                }
+            }
+        }
+        Ok(omega)
+    }
+
+    /// Per halfedge, with its largest value and the residuals of every constraint.
+    fn finish(&self, omega: &[f64]) -> Compensation {
+        let mesh = self.mesh;
+        let mut per_halfedge = mesh.halfedge_data(0.0);
+        let (mut max_abs, mut max_edge) = (0.0f64, None);
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let w = if mesh.is_boundary_edge(e) { 0.0 } else { omega[e.index()] };
+            per_halfedge[h] = w;
+            per_halfedge[mesh.twin(h)] = -w;
+            if w.abs() > max_abs || max_edge.is_none() {
+                max_abs = w.abs();
+                max_edge = Some(e);
+            }
+        }
+        let mut residual = 0.0f64;
+        for (v, t) in self.targets.iter() {
+            if let Some(t) = t {
+                let s: f64 = mesh.incoming(v).map(|h| per_halfedge[h]).sum();
+                residual = residual.max((s - t).abs());
+            }
+        }
+        for l in self.loops {
+            let s: f64 = l.halfedges.iter().map(|&h| per_halfedge[h]).sum();
+            residual = residual.max((s - l.target).abs());
+        }
+        Compensation { omega: per_halfedge, max_abs, max_edge, residual }
+    }
+}
+
+/// `Σ_γ ω = ℓ · ω` per edge (signed by the edge's canonical halfedge), as sparse entries.
+fn incidence(mesh: &HalfedgeMesh, halfedges: &[HalfedgeId]) -> Vec<(usize, f64)> {
+    halfedges
+        .iter()
+        .map(|&h| {
+            let e = mesh.edge(h);
+            (e.index(), if mesh.edge_halfedge(e) == h { 1.0 } else { -1.0 })
+        })
+        .collect()
+}
+
+fn dot(sparse: &[(usize, f64)], dense: &[f64]) -> f64 {
+    sparse.iter().map(|&(i, s)| s * dense[i]).sum()
+}
+
+/// The weighted graph Laplacian `d₀ᵀ C d₀` of the constrained vertices (minus one pin per fully
+/// constrained component): its pattern, analysed once.
+struct VertexSystem {
+    /// Vertex of every unknown.
+    unknowns: Vec<VertexId>,
+    /// Unknown of every vertex.
+    slot: Vec<Option<usize>>,
+    /// The pattern; `None` when nothing is unknown.
+    pattern: Option<SpdPattern>,
+    /// For every pattern entry, its edge (entries come 3 or 4 per edge, in edge order).
+    entry_edge: Vec<(usize, f64)>,
+}
+
+/// A factored [`VertexSystem`] (or nothing to solve).
+struct Factored(Option<SpdSolver>);
+
+impl Factored {
+    fn solve(&self, b: &[f64]) -> Vec<f64> {
+        self.0.as_ref().map_or_else(Vec::new, |s| s.solve(b))
+    }
+}
+
+impl VertexSystem {
+    fn new(mesh: &HalfedgeMesh, targets: &VertexData<Option<f64>>) -> Result<Self, CompensationError> {
+        let comps = mesh.components();
+        let nc = comps.components.len();
+        let (mut free, mut sum, mut pin) = (vec![false; nc], vec![0.0; nc], vec![None; nc]);
+        let mut scale = vec![0.0f64; nc];
+        for v in mesh.vertices() {
+            let Some(f) = mesh.vertex_faces(v).next() else { continue };
+            let c = comps.face_component[f] as usize;
+            match targets[v] {
+                None => free[c] = true,
+                Some(t) => {
+                    sum[c] += t;
+                    scale[c] += t.abs();
+                    pin[c].get_or_insert(v);
+                }
+            }
+        }
+        let mut pinned = vec![false; mesh.num_vertices()];
+        for c in 0..nc {
+            if !free[c] {
+                if sum[c].abs() > 1e-8 * (1.0 + scale[c]) {
+                    return Err(CompensationError::Unbalanced { component: c, sum: sum[c] });
+                }
+                if let Some(p) = pin[c] {
+                    pinned[p.index()] = true;
+                }
+            }
+        }
+        let mut slot = vec![None; mesh.num_vertices()];
+        let mut unknowns = Vec::new();
+        for (v, t) in targets.iter() {
+            if t.is_some() && !pinned[v.index()] {
+                slot[v.index()] = Some(unknowns.len());
+                unknowns.push(v);
+            }
+        }
+        let mut entries = Vec::with_capacity(4 * mesh.num_edges());
+        let mut entry_edge = Vec::with_capacity(4 * mesh.num_edges());
+        for e in mesh.edges() {
+            let [a, b] = mesh.edge_vertices(e).map(|v| slot[v.index()]);
+            for (x, y) in [(a, b), (b, a)] {
+                if let Some(x) = x {
+                    entries.push((x, x));
+                    entry_edge.push((e.index(), 1.0));
+                    if let Some(y) = y {
+                        entries.push((x, y));
+                        entry_edge.push((e.index(), -1.0));
+                    }
+                }
+            }
+        }
+        let pattern = if unknowns.is_empty() {
+            None
+        } else {
+            Some(SpdPattern::new(unknowns.len(), entries).ok_or(CompensationError::Factorization)?)
+        };
+        Ok(Self { unknowns, slot, pattern, entry_edge })
+    }
+
+    fn factor(&self, c: &[f64]) -> Result<Factored, CompensationError> {
+        let Some(pattern) = &self.pattern else { return Ok(Factored(None)) };
+        let values: Vec<f64> = self.entry_edge.iter().map(|&(e, s)| s * c[e]).collect();
+        pattern.factor(&values).map(|s| Factored(Some(s))).ok_or(CompensationError::Factorization)
+    }
+
+    /// `u(head) − u(tail)` on canonical halfedges, u = 0 off the unknowns.
+    fn gradient(&self, mesh: &HalfedgeMesh, u: &[f64]) -> Vec<f64> {
+        let at = |v: VertexId| self.slot[v.index()].map_or(0.0, |i| u[i]);
+        mesh.edges()
+            .map(|e| {
+                let h = mesh.edge_halfedge(e);
+                at(mesh.head(h)) - at(mesh.tail(h))
+            })
+            .collect()
+    }
+
+    /// `C ℓ − C d₀ M⁻¹ d₀ᵀ C ℓ`: the part of the loop's weighted incidence that changes no
+    /// vertex sum.
+    fn project(&self, mesh: &HalfedgeMesh, solver: &Factored, ell: &[(usize, f64)], c: &[f64]) -> Vec<f64> {
+        let mut rhs = vec![0.0; self.unknowns.len()];
+        for &(e, s) in ell {
+            let h = mesh.edge_halfedge(EdgeId::new(e));
+            // The canonical halfedge points into its head and out of its tail.
+            if let Some(i) = self.slot[mesh.head(h).index()] {
+                rhs[i] += s * c[e];
+            }
+            if let Some(i) = self.slot[mesh.tail(h).index()] {
+                rhs[i] -= s * c[e];
+            }
+        }
+        let w = solver.solve(&rhs);
+        let mut z: Vec<f64> = self.gradient(mesh, &w).iter().zip(c).map(|(g, ce)| -g * ce).collect();
+        for &(e, s) in ell {
+            z[e] += s * c[e];
+        }
+        z
+    }
+}
