@@ -92,6 +92,14 @@ pub enum CompensationError {
     /// around a constrained vertex, or two homologous loops).
     #[error("the loop constraints are dependent")]
     DependentLoops,
+    /// The base form is not finite.
+    #[error("base form on {edge} is {value}, not finite")]
+    NonFiniteBase {
+        /// The edge.
+        edge: EdgeId,
+        /// Its value.
+        value: f64,
+    },
     /// The bound of a bounded compensation is not a positive number.
     #[error("bound {bound} is not a positive number")]
     BadBound {
@@ -258,13 +266,31 @@ pub fn bounded_compensation(
     loops: &[LoopConstraint<'_>],
     options: &BoundOptions,
 ) -> Result<BoundedCompensation, CompensationError> {
+    bounded(Problem::new(mesh, targets, loops)?, options)
+}
+
+/// [`bounded_compensation`] closest to a given form `base` instead of closest to 0: minimises
+/// `Σ (ω_e − base_e)² / c_e` under the same constraints and bound. With `base` the form a
+/// source metric's field has in the embedding (DESIGN §3.6), the result is that field wherever
+/// it already meets every constraint and the bound, and moves it as little as it can elsewhere.
+pub fn bounded_compensation_near(
+    mesh: &HalfedgeMesh,
+    targets: &VertexData<Option<f64>>,
+    loops: &[LoopConstraint<'_>],
+    base: &HalfedgeData<f64>,
+    options: &BoundOptions,
+) -> Result<BoundedCompensation, CompensationError> {
+    bounded(Problem::new(mesh, targets, loops)?.with_base(base)?, options)
+}
+
+fn bounded(problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCompensation, CompensationError> {
+    let (mesh, targets) = (problem.mesh, problem.targets);
     if options.n == 0 {
         return Err(CompensationError::ZeroOrder);
     }
     if !(options.bound.is_finite() && options.bound > 0.0) {
         return Err(CompensationError::BadBound { bound: options.bound });
     }
-    let problem = Problem::new(mesh, targets, loops)?;
     // A vertex whose target exceeds what its ring can turn under π/N is forced (DESIGN §3.4a):
     // its edges cannot all stay under the limit, so they are left alone rather than pushing
     // the excess outwards.
@@ -319,6 +345,8 @@ struct Problem<'a> {
     system: VertexSystem,
     /// Sparse incidence of every loop.
     ells: Vec<Vec<(usize, f64)>>,
+    /// The form ω is sought closest to, per edge (on canonical halfedges); zero by default.
+    base: Vec<f64>,
 }
 
 impl<'a> Problem<'a> {
@@ -348,14 +376,38 @@ impl<'a> Problem<'a> {
         }
         let system = VertexSystem::new(mesh, targets)?;
         let ells = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
-        Ok(Self { mesh, targets, loops, system, ells })
+        Ok(Self { mesh, targets, loops, system, ells, base: vec![0.0; mesh.num_edges()] })
     }
 
-    /// ω per edge minimising `Σ ω_e² / c_e` under the constraints, for weights `c`.
+    /// Seeks ω closest to `base` (antisymmetric per halfedge) instead of closest to 0.
+    fn with_base(mut self, base: &HalfedgeData<f64>) -> Result<Self, CompensationError> {
+        if base.len() != self.mesh.num_halfedges() {
+            return Err(CompensationError::TargetCount { got: base.len(), expected: self.mesh.num_halfedges() });
+        }
+        self.base = self
+            .mesh
+            .edges()
+            .map(|e| if self.mesh.is_boundary_edge(e) { 0.0 } else { base[self.mesh.edge_halfedge(e)] })
+            .collect();
+        if let Some(e) = self.base.iter().position(|x| !x.is_finite()) {
+            return Err(CompensationError::NonFiniteBase { edge: EdgeId::new(e), value: self.base[e] });
+        }
+        Ok(self)
+    }
+
+    /// ω per edge minimising `Σ (ω_e − ω⁰_e)² / c_e` under the constraints, for weights `c`
+    /// (ω⁰ the base form): the least-norm correction of ω⁰ for the constraints it misses.
     fn solve(&self, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
         let mesh = self.mesh;
         let solver = self.system.factor(c)?;
-        let b: Vec<f64> = self.system.unknowns.iter().map(|&v| self.targets[v].unwrap_or(0.0)).collect();
+        let mut base_sums = vec![0.0; mesh.num_vertices()];
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            base_sums[mesh.head(h).index()] += self.base[e.index()];
+            base_sums[mesh.tail(h).index()] -= self.base[e.index()];
+        }
+        let b: Vec<f64> =
+            self.system.unknowns.iter().map(|&v| self.targets[v].unwrap_or(0.0) - base_sums[v.index()]).collect();
         let mut omega = self.system.gradient(mesh, &solver.solve(&b));
         for (o, ce) in omega.iter_mut().zip(c) {
             *o *= ce;
@@ -365,7 +417,9 @@ impl<'a> Problem<'a> {
             let m = self.loops.len();
             let g = DMatrix::from_fn(m, m, |i, j| dot(&self.ells[i], &zs[j]));
             let g = 0.5 * (&g + g.transpose());
-            let rhs = DVector::from_fn(m, |i, _| self.loops[i].target - dot(&self.ells[i], &omega));
+            let rhs = DVector::from_fn(m, |i, _| {
+                self.loops[i].target - dot(&self.ells[i], &self.base) - dot(&self.ells[i], &omega)
+            });
             let scale = g.diagonal().amax().max(f64::MIN_POSITIVE);
             let chol = nalgebra::Cholesky::new(g.clone()).ok_or(CompensationError::DependentLoops)?;
             if chol.l().diagonal().iter().any(|d| d * d < 1e-10 * scale) {
@@ -377,6 +431,9 @@ impl<'a> Problem<'a> {
                     *o += mu[j] * zi;
                 }
             }
+        }
+        for (o, b) in omega.iter_mut().zip(&self.base) {
+            *o += b;
         }
         Ok(omega)
     }

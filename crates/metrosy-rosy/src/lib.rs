@@ -52,6 +52,7 @@ mod transfer;
 
 pub use compensation::{
     BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, bounded_compensation,
+    bounded_compensation_near,
     compensation, least_turning, loop_target, vertex_targets,
 };
 pub use field::{FieldError, RosyField, VertexDirection};
