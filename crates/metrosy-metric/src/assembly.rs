@@ -1,0 +1,94 @@
+//! A Laplacian-type matrix on a fixed pattern: values refilled from edge weights in O(E).
+
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use metrosy_mesh::{EdgeData, HalfedgeMesh};
+
+/// The pattern of a mesh's vertex Laplacian (diagonal plus one entry per edge on each side),
+/// with the position of every edge's four entries precomputed, so that refilling values for
+/// new weights is a scatter without sorting.
+///
+/// `L_ii = Σ_j w_ij`, `L_ij = −w_ij`: the cotan Laplacian for cotan weights, the Hessian of
+/// the Ricci energy for power-centre weights.
+#[derive(Clone, Debug)]
+pub struct LaplacianPattern {
+    matrix: SparseColMat<usize, f64>,
+    /// Positions in the value array of `(i,j)`, `(j,i)`, `(i,i)`, `(j,j)` per edge.
+    edge_positions: Vec<[usize; 4]>,
+    /// Position of every diagonal entry.
+    diagonal_positions: Vec<usize>,
+}
+
+impl LaplacianPattern {
+    /// The pattern of `mesh` (every vertex has a diagonal entry, unreferenced ones included).
+    pub fn new(mesh: &HalfedgeMesh) -> Self {
+        let n = mesh.num_vertices();
+        let mut rows: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
+        for e in mesh.edges() {
+            let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
+            rows[j].push(i);
+            rows[i].push(j);
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::with_capacity(n + 2 * mesh.num_edges());
+        for col in &mut rows {
+            col.sort_unstable();
+            row_idx.extend_from_slice(col);
+            col_ptr.push(row_idx.len());
+        }
+        let position = |row: usize, col: usize| {
+            let range = col_ptr[col]..col_ptr[col + 1];
+            range.start + row_idx[range].binary_search(&row).expect("entry is in the pattern by construction")
+        };
+        let diagonal_positions: Vec<usize> = (0..n).map(|i| position(i, i)).collect();
+        let edge_positions = mesh
+            .edges()
+            .map(|e| {
+                let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
+                [position(i, j), position(j, i), diagonal_positions[i], diagonal_positions[j]]
+            })
+            .collect();
+        let nnz = row_idx.len();
+        let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        Self { matrix: SparseColMat::new(symbolic, vec![0.0; nnz]), edge_positions, diagonal_positions }
+    }
+
+    /// Refills the values from per-edge weights.
+    pub fn fill(&mut self, weights: &EdgeData<f64>) {
+        let values = self.matrix.val_mut();
+        values.fill(0.0);
+        for (pos, &w) in self.edge_positions.iter().zip(weights.as_slice()) {
+            values[pos[0]] -= w;
+            values[pos[1]] -= w;
+            values[pos[2]] += w;
+            values[pos[3]] += w;
+        }
+    }
+
+    /// The matrix with the values of the last [`fill`](Self::fill) (zeros before).
+    pub fn matrix(&self) -> &SparseColMat<usize, f64> {
+        &self.matrix
+    }
+
+    /// The stored values, in the order of the pattern.
+    pub fn values(&self) -> &[f64] {
+        self.matrix.val()
+    }
+
+    /// Position of the diagonal entry of every vertex among the stored values.
+    pub fn diagonal_positions(&self) -> &[usize] {
+        &self.diagonal_positions
+    }
+
+    /// `y = L x`.
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        let m = self.matrix.as_ref();
+        let mut y = vec![0.0; x.len()];
+        for (j, &xj) in x.iter().enumerate().take(m.ncols()) {
+            for (i, &a) in m.row_idx_of_col_raw(j).iter().zip(m.val_of_col(j)) {
+                y[*i] += a * xj;
+            }
+        }
+        y
+    }
+}

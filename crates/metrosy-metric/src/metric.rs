@@ -1,0 +1,101 @@
+//! [`ConeMetric`]: the result of every solver.
+
+use metrosy_mesh::intrinsic::{face_lengths, triangle_angles};
+use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData};
+
+/// Which solver made a metric.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Method {
+    /// One linear solve (Ben-Chen, Gotsman, Bunin 2008): approximate.
+    LinearScaling,
+    /// Newton on the vertex-scaling energy (Springborn, Schröder, Pinkall 2008).
+    VertexScaling,
+    /// Newton on the inversive-distance Ricci energy (Chow–Luo 2003; Yang et al. 2009).
+    RicciFlow,
+}
+
+/// The triangulation a metric's lengths live on.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Triangulation {
+    /// The input connectivity: `lengths` has one entry per input edge.
+    #[default]
+    Input,
+    // A later `Intrinsic { .. }` variant will carry a flipped (intrinsic Delaunay) connectivity and
+    // its map back to the input faces.
+}
+
+/// One Newton iteration, as reported to progress callbacks and kept in [`ConeMetric::history`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterationRecord {
+    /// 1 for the first step (0 for the state before any step).
+    pub iteration: usize,
+    /// `max |K̂ − K|` over the free vertices after the step.
+    pub max_residual: f64,
+    /// The convex energy after the step (vertex scaling), `NaN` when the method has no closed-form energy.
+    pub energy: f64,
+    /// The step length accepted by the line search (1 = full Newton step).
+    pub step: f64,
+}
+
+/// A discrete metric conformal to the input: per-vertex factors `u`, the lengths they give,
+/// and what was achieved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConeMetric {
+    /// Edge lengths of the new metric (on [`ConeMetric::triangulation`]).
+    pub lengths: EdgeData<f64>,
+    /// Conformal factor per vertex: `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` for vertex scaling, `r_i = e^{u_i} γ_i`
+    /// for Ricci flow.
+    pub u: VertexData<f64>,
+    /// Achieved curvature: angle defect inside, geodesic curvature on the boundary (`NaN` at
+    /// vertices of invalid triangles).
+    pub curvature: VertexData<f64>,
+    /// `max |K̂ − K|` over every vertex with a target (free vertices and the gauge vertex of each
+    /// closed component); `∞` when some triangle is invalid.
+    pub max_residual: f64,
+    /// Newton iterations taken (1 for linear scaling).
+    pub iterations: usize,
+    /// One record per iteration.
+    pub history: Vec<IterationRecord>,
+    /// The solver.
+    pub method: Method,
+    /// The connectivity the lengths live on.
+    pub triangulation: Triangulation,
+    /// Faces whose new lengths break the triangle inequality (only linear scaling, which is
+    /// approximate, returns such a metric; the exact solvers fail instead).
+    pub invalid_faces: Vec<FaceId>,
+}
+
+/// Faces whose lengths break the triangle inequality.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{} faces break the triangle inequality, first {:?}", .faces.len(), .faces.first())]
+pub struct InvalidTriangles {
+    /// The faces, in increasing order.
+    pub faces: Vec<FaceId>,
+}
+
+impl ConeMetric {
+    /// Checks every triangle (not only the first bad one) against the triangle inequality.
+    pub fn check_triangles(&self, mesh: &HalfedgeMesh) -> Result<(), InvalidTriangles> {
+        let faces = invalid_faces(mesh, &self.lengths);
+        if faces.is_empty() { Ok(()) } else { Err(InvalidTriangles { faces }) }
+    }
+    /// Whether the metric meets its targets to `tolerance`.
+    pub fn converged(&self, tolerance: f64) -> bool {
+        self.invalid_faces.is_empty() && self.max_residual <= tolerance
+    }
+}
+
+/// Every face whose lengths are not a strict Euclidean triangle.
+pub(crate) fn invalid_faces(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Vec<FaceId> {
+    if lengths.len() != mesh.num_edges() {
+        return mesh.faces().collect();
+    }
+    mesh.faces()
+        .filter(|&f| {
+            let l = face_lengths(mesh, lengths, f);
+            triangle_angles(l[0], l[1], l[2]).is_none()
+        })
+        .collect()
+}

@@ -1,0 +1,74 @@
+//! Options of the Newton solvers.
+
+/// Backtracking line search: try steps `1, shrink, shrink², …` and accept the first that keeps
+/// every triangle valid and decreases enough (Armijo on the energy, or on the residual norm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct LineSearch {
+    /// Factor the step shrinks by after a rejected trial, in (0, 1).
+    pub shrink: f64,
+    /// Armijo constant `c` in `E(u + tδ) ≤ E(u) + c t ∇E·δ` (or `‖r(u + tδ)‖ ≤ (1 − c t) ‖r(u)‖`).
+    pub sufficient_decrease: f64,
+    /// Rejected trials before the line search gives up.
+    pub max_backtracks: usize,
+}
+
+impl Default for LineSearch {
+    fn default() -> Self {
+        Self { shrink: 0.5, sufficient_decrease: 1e-4, max_backtracks: 40 }
+    }
+}
+
+impl LineSearch {
+    /// Sets [`LineSearch::shrink`].
+    pub fn with_shrink(mut self, shrink: f64) -> Self {
+        self.shrink = shrink;
+        self
+    }
+    /// Sets [`LineSearch::sufficient_decrease`].
+    pub fn with_sufficient_decrease(mut self, c: f64) -> Self {
+        self.sufficient_decrease = c;
+        self
+    }
+    /// Sets [`LineSearch::max_backtracks`].
+    pub fn with_max_backtracks(mut self, n: usize) -> Self {
+        self.max_backtracks = n;
+        self
+    }
+}
+
+/// Options of the Newton solvers ([`crate::vertex_scaling`], [`crate::ricci_flow`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct NewtonOptions {
+    /// Stop when `max |K̂ − K| ≤ tolerance` over the free vertices.
+    pub tolerance: f64,
+    /// Newton steps before giving up with [`crate::MetricError::NotConverged`].
+    pub max_iterations: usize,
+    /// The line search.
+    pub line_search: LineSearch,
+}
+
+impl Default for NewtonOptions {
+    fn default() -> Self {
+        Self { tolerance: 1e-10, max_iterations: 100, line_search: LineSearch::default() }
+    }
+}
+
+impl NewtonOptions {
+    /// Sets [`NewtonOptions::tolerance`].
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+    /// Sets [`NewtonOptions::max_iterations`].
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n;
+        self
+    }
+    /// Sets [`NewtonOptions::line_search`].
+    pub fn with_line_search(mut self, line_search: LineSearch) -> Self {
+        self.line_search = line_search;
+        self
+    }
+}

@@ -1,0 +1,386 @@
+//! A sparse symmetric positive definite solver with pinned (Dirichlet) unknowns, over faer's
+//! supernodal Cholesky.
+//!
+//! Newton methods on meshes solve one system per iteration whose sparsity pattern never changes
+//! (the cotan Laplacian of the current metric). [`SpdSolver`] therefore splits the work:
+//! [`SpdSolver::new`] fixes the pattern, the pinned unknowns and the map from the full matrix to
+//! the reduced one, and runs the symbolic analysis (ordering, elimination tree) once;
+//! [`SpdSolver::factorize`] only copies new values into the reduced matrix and factorizes them
+//! numerically; [`SpdSolver::solve`] and friends then solve for any number of right-hand sides.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::LltError;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::{MatMut, Side};
+
+/// A failure of [`SpdSolver`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SolverError {
+    /// The matrix is not square.
+    #[error("the matrix is {rows} × {cols}, not square")]
+    NotSquare {
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+    },
+    /// A pinned index is not a row of the matrix.
+    #[error("pinned unknown {index} is out of range for a {size} × {size} matrix")]
+    PinnedOutOfRange {
+        /// The index.
+        index: usize,
+        /// The matrix size.
+        size: usize,
+    },
+    /// The values given to [`SpdSolver::factorize`] do not fit the pattern of [`SpdSolver::new`].
+    #[error(
+        "the matrix has {got} stored entries in a {size} × {size} pattern, expected the {expected} of the analysed pattern"
+    )]
+    PatternMismatch {
+        /// Stored entries expected.
+        expected: usize,
+        /// Stored entries given.
+        got: usize,
+        /// Matrix size given.
+        size: usize,
+    },
+    /// A stored value is not finite.
+    #[error("entry ({row}, {col}) of the matrix is {value}")]
+    NonFiniteEntry {
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+        /// The value.
+        value: f64,
+    },
+    /// The reduced matrix is not positive definite.
+    #[error(
+        "the matrix is not positive definite: the Cholesky pivot at elimination step {pivot} is not positive{}",
+        match .column { Some(c) => format!(" (unknown {c} has diagonal {:e})", .diagonal), None => String::new() }
+    )]
+    NotPositiveDefinite {
+        /// Position of the failing pivot in faer's fill-reducing elimination order.
+        pivot: usize,
+        /// The first free unknown (index in the full matrix) whose diagonal entry is not positive,
+        /// if any: the usual culprit (an unreferenced vertex, a component without a pinned vertex
+        /// has a positive diagonal but a singular block, in which case this is `None`).
+        column: Option<usize>,
+        /// Its diagonal value (`0` when `column` is `None`).
+        diagonal: f64,
+    },
+    /// A right-hand side or a vector of pinned values has the wrong length.
+    #[error("a vector of length {got} was given for {expected} unknowns")]
+    VectorLength {
+        /// Length given.
+        got: usize,
+        /// Length expected.
+        expected: usize,
+    },
+    /// [`SpdSolver::solve`] was called before a successful [`SpdSolver::factorize`].
+    #[error("the solver has no numeric factorization yet")]
+    NotFactorized,
+    /// faer failed for a reason other than the matrix (index overflow, out of memory).
+    #[error("sparse Cholesky failed: {0}")]
+    Faer(String),
+}
+
+/// A coupling entry `A[free row, pinned col]`, moved to the right-hand side for Dirichlet values.
+#[derive(Clone, Copy, Debug)]
+struct Coupling {
+    reduced_row: usize,
+    full_position: usize,
+    pinned_col: usize,
+}
+
+/// Solves `A x = b` for a sparse symmetric positive definite `A` (faer `SparseColMat<usize, f64>`,
+/// both triangles stored), with some unknowns pinned to given values.
+///
+/// Pinned unknowns are eliminated: the free block `A_ff` (its lower triangle) is what is
+/// factorized, and `A_fp x_p` moves to the right-hand side. The map from the full matrix to the
+/// reduced one is built once, so refactorizing new values with the same pattern costs one copy
+/// and one numeric Cholesky factorization; the symbolic analysis is never repeated.
+///
+/// ```
+/// use faer::sparse::{SparseColMat, Triplet};
+/// use metrosy_metric::SpdSolver;
+///
+/// // The path Laplacian on 3 vertices, pinned at vertex 0 (u_0 = 1).
+/// let t = |i, j, v| Triplet::new(i, j, v);
+/// let a = SparseColMat::<usize, f64>::try_new_from_triplets(
+///     3, 3, &[t(0, 0, 1.0), t(1, 1, 2.0), t(2, 2, 1.0), t(0, 1, -1.0), t(1, 0, -1.0), t(1, 2, -1.0), t(2, 1, -1.0)],
+/// ).unwrap();
+/// let mut solver = SpdSolver::new(a.symbolic(), &[0]).unwrap();
+/// solver.factorize(a.as_ref()).unwrap();
+/// let x = solver.solve_with_pinned(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0]).unwrap();
+/// assert!(x.iter().all(|&xi| (xi - 1.0).abs() < 1e-12));
+/// ```
+#[derive(Clone, Debug)]
+pub struct SpdSolver {
+    size: usize,
+    full_col_ptr: Vec<usize>,
+    full_row_idx: Vec<usize>,
+    /// Reduced index of every full unknown, `usize::MAX` when pinned.
+    reduced_of: Vec<usize>,
+    /// Full index of every reduced unknown.
+    free: Vec<usize>,
+    pinned: Vec<usize>,
+    /// Lower triangle of the free block; its values are refilled by `factorize`.
+    reduced: SparseColMat<usize, f64>,
+    /// For every stored entry of `reduced`, its position in the full matrix's values.
+    source: Vec<usize>,
+    couplings: Vec<Coupling>,
+    /// `A[free row, pinned col]` of the last factorized values, one per coupling.
+    coupling_values: Vec<f64>,
+    symbolic: SymbolicLlt<usize>,
+    numeric: Option<Llt<usize, f64>>,
+}
+
+/// The sparse Laplacian-type solver of the metric and holonomy crates; another name for [`SpdSolver`].
+pub type LaplacianSolver = SpdSolver;
+
+impl SpdSolver {
+    /// Analyses the pattern of a symmetric matrix (both triangles stored) with the unknowns in
+    /// `pinned` eliminated. Duplicates in `pinned` are allowed.
+    pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>, pinned: &[usize]) -> Result<Self, SolverError> {
+        let (rows, cols) = (pattern.nrows(), pattern.ncols());
+        if rows != cols {
+            return Err(SolverError::NotSquare { rows, cols });
+        }
+        let size = rows;
+        let mut is_pinned = vec![false; size];
+        for &p in pinned {
+            if p >= size {
+                return Err(SolverError::PinnedOutOfRange { index: p, size });
+            }
+            is_pinned[p] = true;
+        }
+        let mut reduced_of = vec![usize::MAX; size];
+        let mut free = Vec::with_capacity(size);
+        for (i, &p) in is_pinned.iter().enumerate() {
+            if !p {
+                reduced_of[i] = free.len();
+                free.push(i);
+            }
+        }
+        let pinned: Vec<usize> = (0..size).filter(|&i| is_pinned[i]).collect();
+
+        let (full_col_ptr, full_row_idx) = compressed(pattern);
+        let mut col_ptr = Vec::with_capacity(free.len() + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::new();
+        let mut source = Vec::new();
+        let mut couplings = Vec::new();
+        for (rj, &j) in free.iter().enumerate() {
+            // Rows in a column are sorted and `reduced_of` is increasing, so the reduced column stays sorted.
+            for pos in full_col_ptr[j]..full_col_ptr[j + 1] {
+                let i = full_row_idx[pos];
+                let ri = reduced_of[i];
+                if ri != usize::MAX && ri >= rj {
+                    row_idx.push(ri);
+                    source.push(pos);
+                }
+            }
+            col_ptr.push(row_idx.len());
+        }
+        for &p in &pinned {
+            for pos in full_col_ptr[p]..full_col_ptr[p + 1] {
+                let ri = reduced_of[full_row_idx[pos]];
+                if ri != usize::MAX {
+                    couplings.push(Coupling { reduced_row: ri, full_position: pos, pinned_col: p });
+                }
+            }
+        }
+        let n = free.len();
+        let values = vec![0.0; row_idx.len()];
+        let reduced_pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let reduced = SparseColMat::new(reduced_pattern, values);
+        let symbolic =
+            SymbolicLlt::try_new(reduced.symbolic(), Side::Lower).map_err(|e| SolverError::Faer(format!("{e:?}")))?;
+        Ok(Self {
+            size,
+            full_col_ptr,
+            full_row_idx,
+            reduced_of,
+            free,
+            pinned,
+            reduced,
+            source,
+            coupling_values: vec![0.0; couplings.len()],
+            couplings,
+            symbolic,
+            numeric: None,
+        })
+    }
+
+    /// Size of the full system.
+    pub fn size(&self) -> usize {
+        self.size
+    }
+    /// The pinned unknowns, sorted and without duplicates.
+    pub fn pinned(&self) -> &[usize] {
+        &self.pinned
+    }
+    /// The free unknowns, in the order of the reduced system.
+    pub fn free(&self) -> &[usize] {
+        &self.free
+    }
+
+    /// Numerically factorizes `a`, which must have the pattern given to [`SpdSolver::new`].
+    pub fn factorize(&mut self, a: SparseColMatRef<'_, usize, f64>) -> Result<(), SolverError> {
+        let (col_ptr, row_idx) = compressed(a.symbolic());
+        if a.nrows() != self.size
+            || a.ncols() != self.size
+            || col_ptr != self.full_col_ptr
+            || row_idx != self.full_row_idx
+        {
+            return Err(SolverError::PatternMismatch {
+                expected: self.full_row_idx.len(),
+                got: row_idx.len(),
+                size: a.nrows(),
+            });
+        }
+        let values = gather_values(a);
+        self.factorize_values(&values)
+    }
+
+    /// Numerically factorizes the matrix whose stored values, in the (compressed) order of the
+    /// pattern given to [`SpdSolver::new`], are `values`. This is the allocation-free path for
+    /// callers that fill values of a fixed pattern themselves.
+    pub fn factorize_values(&mut self, values: &[f64]) -> Result<(), SolverError> {
+        if values.len() != self.full_row_idx.len() {
+            return Err(SolverError::PatternMismatch {
+                expected: self.full_row_idx.len(),
+                got: values.len(),
+                size: self.size,
+            });
+        }
+        self.numeric = None;
+        for (j, w) in self.full_col_ptr.windows(2).enumerate() {
+            for pos in w[0]..w[1] {
+                if !values[pos].is_finite() {
+                    return Err(SolverError::NonFiniteEntry {
+                        row: self.full_row_idx[pos],
+                        col: j,
+                        value: values[pos],
+                    });
+                }
+            }
+        }
+        for (a, c) in self.coupling_values.iter_mut().zip(&self.couplings) {
+            *a = values[c.full_position];
+        }
+        let dst = self.reduced.val_mut();
+        for (d, &s) in dst.iter_mut().zip(&self.source) {
+            *d = values[s];
+        }
+        match Llt::try_new_with_symbolic(self.symbolic.clone(), self.reduced.as_ref(), Side::Lower) {
+            Ok(llt) => {
+                self.numeric = Some(llt);
+                Ok(())
+            }
+            Err(LltError::Numeric(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index })) => {
+                let culprit = self.free.iter().find_map(|&j| {
+                    let d = (self.full_col_ptr[j]..self.full_col_ptr[j + 1])
+                        .find(|&pos| self.full_row_idx[pos] == j)
+                        .map_or(0.0, |pos| values[pos]);
+                    (d <= 0.0).then_some((j, d))
+                });
+                Err(SolverError::NotPositiveDefinite {
+                    pivot: index,
+                    column: culprit.map(|c| c.0),
+                    diagonal: culprit.map_or(0.0, |c| c.1),
+                })
+            }
+            Err(e) => Err(SolverError::Faer(format!("{e:?}"))),
+        }
+    }
+
+    /// Solves `A x = b` with the pinned unknowns at 0; `b` has one entry per unknown (its pinned
+    /// entries are ignored) and the solution has 0 at pinned unknowns.
+    pub fn solve(&self, rhs: &[f64]) -> Result<Vec<f64>, SolverError> {
+        let zeros = vec![0.0; self.size];
+        self.solve_with_pinned(rhs, &zeros)
+    }
+
+    /// Solves `A x = b` with `x[p] = values[p]` at every pinned `p` (other entries of `values`
+    /// are ignored).
+    pub fn solve_with_pinned(&self, rhs: &[f64], values: &[f64]) -> Result<Vec<f64>, SolverError> {
+        let mut out = self.solve_many_with_pinned(&[rhs], &[values])?;
+        Ok(out.pop().unwrap_or_default())
+    }
+
+    /// Solves for several right-hand sides at once (pinned unknowns at 0).
+    pub fn solve_many(&self, rhs: &[&[f64]]) -> Result<Vec<Vec<f64>>, SolverError> {
+        let zeros = vec![0.0; self.size];
+        let values: Vec<&[f64]> = rhs.iter().map(|_| zeros.as_slice()).collect();
+        self.solve_many_with_pinned(rhs, &values)
+    }
+
+    /// Solves for several right-hand sides, each with its own pinned values.
+    pub fn solve_many_with_pinned(&self, rhs: &[&[f64]], values: &[&[f64]]) -> Result<Vec<Vec<f64>>, SolverError> {
+        let llt = self.numeric.as_ref().ok_or(SolverError::NotFactorized)?;
+        if values.len() != rhs.len() {
+            return Err(SolverError::VectorLength { got: values.len(), expected: rhs.len() });
+        }
+        for v in rhs.iter().chain(values) {
+            if v.len() != self.size {
+                return Err(SolverError::VectorLength { got: v.len(), expected: self.size });
+            }
+        }
+        let n = self.free.len();
+        let k = rhs.len();
+        let mut buf = vec![0.0; n * k];
+        for (c, (b, x_p)) in rhs.iter().zip(values).enumerate() {
+            let col = &mut buf[c * n..(c + 1) * n];
+            for (r, &i) in self.free.iter().enumerate() {
+                col[r] = b[i];
+            }
+            for (c, &a) in self.couplings.iter().zip(&self.coupling_values) {
+                col[c.reduced_row] -= a * x_p[c.pinned_col];
+            }
+        }
+        if n > 0 && k > 0 {
+            llt.solve_in_place(MatMut::from_column_major_slice_mut(&mut buf, n, k));
+        }
+        Ok((0..k)
+            .map(|c| {
+                let mut x = vec![0.0; self.size];
+                for &p in &self.pinned {
+                    x[p] = values[c][p];
+                }
+                for (r, &i) in self.free.iter().enumerate() {
+                    x[i] = buf[c * n + r];
+                }
+                x
+            })
+            .collect())
+    }
+
+    /// Reduced index of full unknown `i`, `None` when pinned or out of range.
+    pub fn reduced_index(&self, i: usize) -> Option<usize> {
+        self.reduced_of.get(i).copied().filter(|&r| r != usize::MAX)
+    }
+}
+
+/// Column pointers and row indices of a pattern, compressed (faer may store per-column counts).
+fn compressed(p: SymbolicSparseColMatRef<'_, usize>) -> (Vec<usize>, Vec<usize>) {
+    let mut col_ptr = Vec::with_capacity(p.ncols() + 1);
+    col_ptr.push(0);
+    let mut row_idx = Vec::with_capacity(p.compute_nnz());
+    for j in 0..p.ncols() {
+        row_idx.extend(p.row_idx_of_col_raw(j).iter().map(|i| *i));
+        col_ptr.push(row_idx.len());
+    }
+    (col_ptr, row_idx)
+}
+
+fn gather_values(a: SparseColMatRef<'_, usize, f64>) -> Vec<f64> {
+    let mut v = Vec::with_capacity(a.compute_nnz());
+    for j in 0..a.ncols() {
+        v.extend_from_slice(a.val_of_col(j));
+    }
+    v
+}
