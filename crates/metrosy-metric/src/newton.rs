@@ -231,6 +231,7 @@ pub(crate) fn newton<S: Scheme>(
     progress(&first);
     let mut history = vec![first];
     let mut iteration = 0;
+    let mut blocked = 0;
     while residual > options.tolerance {
         if iteration == options.max_iterations {
             let metric = finish(mesh, setup, state, iteration, history, S::METHOD);
@@ -244,12 +245,16 @@ pub(crate) fn newton<S: Scheme>(
         let r_norm = norm(&r);
         let mut t = 1.0;
         let mut accepted = None;
-        let mut last_invalid = Vec::new();
+        // Faces invalid at the shortest step the triangle inequality rejected, and whether the
+        // last rejection was theirs.
+        let mut blocking = Vec::new();
+        let mut last_invalid = false;
         for _ in 0..=ls.max_backtracks {
             let u: Vec<f64> = state.u.iter().zip(&delta).map(|(u, d)| u + t * d).collect();
             let trial = evaluate(scheme, mesh, setup, u);
             if !trial.invalid.is_empty() {
-                last_invalid = trial.invalid;
+                last_invalid = true;
+                blocking = trial.invalid;
                 t *= ls.shrink;
                 continue;
             }
@@ -267,13 +272,13 @@ pub(crate) fn newton<S: Scheme>(
                 accepted = Some(trial);
                 break;
             }
-            last_invalid.clear();
+            last_invalid = false;
             t *= ls.shrink;
         }
         let Some(next) = accepted else {
-            if !last_invalid.is_empty() {
+            if last_invalid {
                 return Err(MetricError::DegenerateTriangles {
-                    faces: last_invalid,
+                    faces: blocking,
                     residual,
                     iterations: iteration - 1,
                 });
@@ -281,6 +286,11 @@ pub(crate) fn newton<S: Scheme>(
             let metric = finish(mesh, setup, state, iteration - 1, history, S::METHOD);
             return Err(MetricError::NotConverged { iterations: iteration - 1, residual, metric: Box::new(metric) });
         };
+        blocked = if !blocking.is_empty() && t < ls.blocked_step { blocked + 1 } else { 0 };
+        if blocked >= ls.blocked_iterations.max(1) {
+            let residual = next.max_free_residual(setup);
+            return Err(MetricError::DegenerateTriangles { faces: blocking, residual, iterations: iteration });
+        }
         state = next;
         residual = state.max_free_residual(setup);
         let record = IterationRecord { iteration, max_residual: residual, energy: energy_of(&state), step: t };

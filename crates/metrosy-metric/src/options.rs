@@ -11,11 +11,23 @@ pub struct LineSearch {
     pub sufficient_decrease: f64,
     /// Rejected trials before the line search gives up.
     pub max_backtracks: usize,
+    /// A step that the triangle inequality cuts below this length is *blocked*…
+    pub blocked_step: f64,
+    /// …and after this many consecutive blocked iterations the target is taken to need a
+    /// different triangulation: [`crate::MetricError::DegenerateTriangles`]. (Newton then creeps
+    /// towards the boundary of the set of valid metrics, where the minimiser lies.)
+    pub blocked_iterations: usize,
 }
 
 impl Default for LineSearch {
     fn default() -> Self {
-        Self { shrink: 0.5, sufficient_decrease: 1e-4, max_backtracks: 40 }
+        Self {
+            shrink: 0.5,
+            sufficient_decrease: 1e-4,
+            max_backtracks: 40,
+            blocked_step: 1.0 / 16.0,
+            blocked_iterations: 6,
+        }
     }
 }
 
@@ -28,6 +40,12 @@ impl LineSearch {
     /// Sets [`LineSearch::sufficient_decrease`].
     pub fn with_sufficient_decrease(mut self, c: f64) -> Self {
         self.sufficient_decrease = c;
+        self
+    }
+    /// Sets [`LineSearch::blocked_step`] and [`LineSearch::blocked_iterations`].
+    pub fn with_blocking(mut self, step: f64, iterations: usize) -> Self {
+        self.blocked_step = step;
+        self.blocked_iterations = iterations;
         self
     }
     /// Sets [`LineSearch::max_backtracks`].
