@@ -277,11 +277,7 @@ pub(crate) fn newton<S: Scheme>(
         }
         let Some(next) = accepted else {
             if last_invalid {
-                return Err(MetricError::DegenerateTriangles {
-                    faces: blocking,
-                    residual,
-                    iterations: iteration - 1,
-                });
+                return Err(MetricError::DegenerateTriangles { faces: blocking, residual, iterations: iteration - 1 });
             }
             let metric = finish(mesh, setup, state, iteration - 1, history, S::METHOD);
             return Err(MetricError::NotConverged { iterations: iteration - 1, residual, metric: Box::new(metric) });
