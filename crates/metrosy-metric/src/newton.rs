@@ -327,10 +327,10 @@ pub(crate) mod tests {
         let hd = pattern.apply(dir);
         let scale = hd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let mut err = 0.0f64;
-        for i in 0..u.len() {
+        for (i, hdi) in hd.iter().enumerate() {
             // K_i = 2π − Θ_i.
             let fd = -(plus.angle_sum[i] - minus.angle_sum[i]) / (2.0 * h);
-            err = err.max((fd - hd[i]).abs());
+            err = err.max((fd - hdi).abs());
         }
         err / scale
     }

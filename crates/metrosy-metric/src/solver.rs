@@ -175,8 +175,7 @@ impl SpdSolver {
         let mut couplings = Vec::new();
         for (rj, &j) in free.iter().enumerate() {
             // Rows in a column are sorted and `reduced_of` is increasing, so the reduced column stays sorted.
-            for pos in full_col_ptr[j]..full_col_ptr[j + 1] {
-                let i = full_row_idx[pos];
+            for (pos, &i) in full_row_idx.iter().enumerate().take(full_col_ptr[j + 1]).skip(full_col_ptr[j]) {
                 let ri = reduced_of[i];
                 if ri != usize::MAX && ri >= rj {
                     row_idx.push(ri);
@@ -258,16 +257,9 @@ impl SpdSolver {
             });
         }
         self.numeric = None;
-        for (j, w) in self.full_col_ptr.windows(2).enumerate() {
-            for pos in w[0]..w[1] {
-                if !values[pos].is_finite() {
-                    return Err(SolverError::NonFiniteEntry {
-                        row: self.full_row_idx[pos],
-                        col: j,
-                        value: values[pos],
-                    });
-                }
-            }
+        if let Some(pos) = values.iter().position(|v| !v.is_finite()) {
+            let col = self.full_col_ptr.partition_point(|&start| start <= pos) - 1;
+            return Err(SolverError::NonFiniteEntry { row: self.full_row_idx[pos], col, value: values[pos] });
         }
         for (a, c) in self.coupling_values.iter_mut().zip(&self.couplings) {
             *a = values[c.full_position];
@@ -371,7 +363,7 @@ fn compressed(p: SymbolicSparseColMatRef<'_, usize>) -> (Vec<usize>, Vec<usize>)
     col_ptr.push(0);
     let mut row_idx = Vec::with_capacity(p.compute_nnz());
     for j in 0..p.ncols() {
-        row_idx.extend(p.row_idx_of_col_raw(j).iter().map(|i| *i));
+        row_idx.extend(p.row_idx_of_col_raw(j).iter().copied());
         col_ptr.push(row_idx.len());
     }
     (col_ptr, row_idx)
@@ -383,4 +375,70 @@ fn gather_values(a: SparseColMatRef<'_, usize, f64>) -> Vec<f64> {
         v.extend_from_slice(a.val_of_col(j));
     }
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::LaplacianPattern;
+    use metrosy_mesh::{intrinsic, shapes};
+
+    fn laplacian() -> (metrosy_mesh::SurfaceMesh, LaplacianPattern) {
+        let mesh = shapes::icosphere(2);
+        let angles = intrinsic::corner_angles(&mesh, &mesh.edge_lengths()).unwrap();
+        let mut pattern = LaplacianPattern::new(&mesh);
+        pattern.fill(&intrinsic::cotan_weights(&mesh, &angles));
+        (mesh, pattern)
+    }
+
+    #[test]
+    fn dirichlet_solve_satisfies_the_free_rows() {
+        let (mesh, pattern) = laplacian();
+        let n = mesh.num_vertices();
+        let pinned = [0, 7, 30];
+        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &pinned).unwrap();
+        solver.factorize(pattern.matrix().as_ref()).unwrap();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let values: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+        let x = solver.solve_with_pinned(&b, &values).unwrap();
+        let ax = pattern.apply(&x);
+        for i in 0..n {
+            if pinned.contains(&i) {
+                assert_eq!(x[i], values[i]);
+            } else {
+                assert!((ax[i] - b[i]).abs() < 1e-10, "row {i}: {} vs {}", ax[i], b[i]);
+            }
+        }
+        // Several right-hand sides at once give the same answers.
+        let b2: Vec<f64> = b.iter().map(|x| 2.0 * x + 1.0).collect();
+        let many = solver.solve_many(&[&b, &b2]).unwrap();
+        assert_eq!(many[0], solver.solve(&b).unwrap());
+        assert_eq!(many[1], solver.solve(&b2).unwrap());
+    }
+
+    #[test]
+    fn failures_are_typed() {
+        let (mesh, pattern) = laplacian();
+        let n = mesh.num_vertices();
+        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[0]).unwrap();
+        assert_eq!(solver.solve(&vec![0.0; n]).unwrap_err(), SolverError::NotFactorized);
+        assert_eq!(
+            SpdSolver::new(pattern.matrix().symbolic(), &[n]).unwrap_err(),
+            SolverError::PinnedOutOfRange { index: n, size: n }
+        );
+        let err = solver.factorize_values(&[1.0]).unwrap_err();
+        assert!(matches!(err, SolverError::PatternMismatch { got: 1, .. }));
+        // A negated Laplacian is negative definite: the failing unknown is named.
+        let negated: Vec<f64> = pattern.values().iter().map(|v| -v).collect();
+        match solver.factorize_values(&negated).unwrap_err() {
+            SolverError::NotPositiveDefinite { column: Some(1), diagonal, .. } => assert!(diagonal < 0.0),
+            other => panic!("{other:?}"),
+        }
+        let mut nan = pattern.values().to_vec();
+        nan[5] = f64::NAN;
+        assert!(matches!(solver.factorize_values(&nan).unwrap_err(), SolverError::NonFiniteEntry { .. }));
+        assert_eq!(solver.solve(&[1.0]).unwrap_err(), SolverError::NotFactorized);
+        solver.factorize_values(pattern.values()).unwrap();
+        assert_eq!(solver.solve(&[1.0]).unwrap_err(), SolverError::VectorLength { got: 1, expected: n });
+    }
 }

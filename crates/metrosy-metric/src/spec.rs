@@ -258,3 +258,75 @@ impl ConeSpec {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::nalgebra::Point3;
+    use metrosy_mesh::{SurfaceMesh, shapes};
+
+    fn two_spheres() -> SurfaceMesh {
+        let a = shapes::icosphere(0);
+        let n = a.num_vertices() as u32;
+        let mut p = a.positions().as_slice().to_vec();
+        p.extend(a.positions().as_slice().iter().map(|q| q + Point3::new(5.0, 0.0, 0.0).coords));
+        let mut t = a.triangles();
+        t.extend(a.triangles().iter().map(|f| f.map(|v| v + n)));
+        SurfaceMesh::new(p, t).unwrap()
+    }
+
+    #[test]
+    fn gauss_bonnet_is_checked_per_component() {
+        let mesh = two_spheres();
+        // 8 cones of π/2 on each sphere is fine; 16 on the first and none on the second is not,
+        // although the total is right.
+        let per: Vec<_> = (0..8).chain(12..20).map(|i| (VertexId::new(i), 1)).collect();
+        assert!(ConeSpec::from_cones(&mesh, &per, 4).is_ok());
+        let mut lopsided: Vec<_> = (0..12).map(|i| (VertexId::new(i), 1)).collect();
+        lopsided.extend((12..16).map(|i| (VertexId::new(i), 1)));
+        match ConeSpec::from_cones(&mesh, &lopsided, 4) {
+            Err(SpecError::GaussBonnet { component: 0, sum, expected, euler_characteristic: 2 }) => {
+                assert!((sum - 6.0 * PI).abs() < 1e-12 && (expected - 2.0 * TAU).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_cones_are_named() {
+        let mesh = shapes::icosphere(1);
+        let n = mesh.num_vertices();
+        let err = ConeSpec::from_cones(&mesh, &[(VertexId::new(n), 1)], 4).unwrap_err();
+        assert_eq!(err, SpecError::UnknownVertex { vertex: VertexId::new(n), out_of_range: true, value: PI / 2.0 });
+        let err = ConeSpec::from_cones(&mesh, &[(VertexId::new(1), 4)], 4).unwrap_err();
+        assert!(matches!(err, SpecError::NonPositiveConeAngle { angle, .. } if angle == 0.0));
+        let err = ConeSpec::from_cones(&mesh, &[(VertexId::new(1), 1), (VertexId::new(1), 1)], 4).unwrap_err();
+        assert_eq!(err, SpecError::DuplicateCone { vertex: VertexId::new(1) });
+        assert_eq!(ConeSpec::from_cones(&mesh, &[], 0).unwrap_err(), SpecError::ZeroSymmetry { n: 0 });
+        let mut k = mesh.vertex_data(0.0);
+        k[VertexId::new(3)] = f64::NAN;
+        let err = ConeSpec::new(&mesh, k, Boundary::FixedLengths).unwrap_err();
+        assert!(matches!(err, SpecError::NonFinite { vertex, .. } if vertex == VertexId::new(3)));
+        let err = ConeSpec::new(&mesh, VertexData::filled(3, 0.0), Boundary::FixedLengths).unwrap_err();
+        assert_eq!(err, SpecError::VertexCount { got: 3, expected: n });
+        assert!(err.to_string().contains('3'));
+    }
+
+    #[test]
+    fn unreferenced_and_boundary_vertices_carry_no_cone() {
+        // One triangle and a stray vertex.
+        let p =
+            vec![Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0), Point3::new(0.0, 1.0, 0.0), Point3::origin()];
+        let mesh = SurfaceMesh::new(p, vec![[0, 1, 2]]).unwrap();
+        let err = ConeSpec::from_cones(&mesh, &[(VertexId::new(3), 1)], 4).unwrap_err();
+        assert!(matches!(err, SpecError::UnknownVertex { out_of_range: false, .. }));
+        let err = ConeSpec::from_cones(&mesh, &[(VertexId::new(0), 1)], 4).unwrap_err();
+        assert_eq!(err, SpecError::ConeOnFixedBoundary { vertex: VertexId::new(0), value: PI / 2.0 });
+        // With geodesic curvature, the disk's targets must sum to 2π.
+        let k = VertexData::from_vec(vec![2.0 * PI / 3.0, 2.0 * PI / 3.0, 2.0 * PI / 3.0, 0.0]);
+        assert!(ConeSpec::new(&mesh, mesh.vertex_data(0.0), Boundary::GeodesicCurvature(k)).is_ok());
+        let k = VertexData::from_vec(vec![2.0, 2.0, 2.0, 0.0]);
+        let err = ConeSpec::new(&mesh, mesh.vertex_data(0.0), Boundary::GeodesicCurvature(k)).unwrap_err();
+        assert!(matches!(err, SpecError::GaussBonnet { .. }));
+    }
+}

@@ -1,0 +1,281 @@
+//! Theorems the solvers must satisfy, over built-in shapes with random small perturbations.
+
+use metrosy_mesh::nalgebra::Point3;
+use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic, shapes};
+use metrosy_metric::{
+    Boundary, ConeMetric, ConeSpec, MetricError, NewtonOptions, SpecError, linear_scaling, ricci_flow, vertex_scaling,
+};
+use proptest::prelude::*;
+use std::f64::consts::TAU;
+
+/// A bumpy square grid: a disk with a boundary.
+fn disk(n: usize) -> SurfaceMesh {
+    let mut p = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
+            p.push(Point3::new(x, y, 0.2 * (3.0 * x).sin() * (2.0 * y).cos()));
+        }
+    }
+    let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
+    let mut t = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    SurfaceMesh::new(p, t).unwrap()
+}
+
+fn shape(which: usize) -> SurfaceMesh {
+    match which % 4 {
+        0 => shapes::icosphere(1),
+        1 => shapes::torus(3.0, 1.0, 12, 8),
+        2 => shapes::genus_surface(2, 1),
+        _ => disk(6),
+    }
+}
+
+/// Moves every vertex by up to `amount` times the mean edge length.
+fn perturbed(mesh: &SurfaceMesh, jitter: &[f64], amount: f64) -> SurfaceMesh {
+    let l = mesh.edge_lengths();
+    let mean = l.as_slice().iter().sum::<f64>() / l.len() as f64;
+    let moved = mesh
+        .positions()
+        .iter()
+        .map(|(v, p)| {
+            let k = 3 * v.index();
+            let d = |i: usize| amount * mean * jitter[(k + i) % jitter.len()];
+            Point3::new(p.x + d(0), p.y + d(1), p.z + d(2))
+        })
+        .collect();
+    mesh.with_positions(moved).unwrap()
+}
+
+fn curvature(mesh: &SurfaceMesh, lengths: &EdgeData<f64>) -> VertexData<f64> {
+    intrinsic::curvatures(mesh, &intrinsic::corner_angles(mesh, lengths).unwrap())
+}
+
+/// The spec whose targets are the curvature of `lengths` (interior only, fixed boundary).
+fn spec_of(mesh: &SurfaceMesh, lengths: &EdgeData<f64>) -> Option<ConeSpec> {
+    intrinsic::check_triangles(mesh, lengths).ok()?;
+    let mut k = curvature(mesh, lengths);
+    for v in mesh.vertices() {
+        if mesh.is_boundary_vertex(v) {
+            k[v] = 0.0;
+        }
+    }
+    Some(ConeSpec::new(mesh, k, Boundary::FixedLengths).unwrap())
+}
+
+/// A random conformal factor, 0 on the boundary.
+fn factor(mesh: &SurfaceMesh, values: &[f64]) -> VertexData<f64> {
+    mesh.vertices().map(|v| if mesh.is_boundary_vertex(v) { 0.0 } else { values[v.index() % values.len()] }).collect()
+}
+
+fn scaled(mesh: &SurfaceMesh, lengths: &EdgeData<f64>, u: &VertexData<f64>) -> EdgeData<f64> {
+    mesh.edges()
+        .map(|e| {
+            let [i, j] = mesh.edge_vertices(e);
+            (0.5 * (u[i] + u[j])).exp() * lengths[e]
+        })
+        .collect()
+}
+
+fn assert_gauss_bonnet(mesh: &SurfaceMesh, m: &ConeMetric) {
+    let k = curvature(mesh, &m.lengths);
+    assert!(intrinsic::gauss_bonnet_defect(mesh, &k).abs() < 1e-9);
+    assert!(intrinsic::gauss_bonnet_defect(mesh, &m.curvature).abs() < 1e-9);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(24) })]
+
+    #[test]
+    fn conformal_factor_is_recovered_up_to_the_gauge(
+        which in 0usize..4,
+        jitter in prop::collection::vec(-1.0f64..1.0, 64),
+        values in prop::collection::vec(-0.3f64..0.3, 61),
+    ) {
+        let mesh = perturbed(&shape(which), &jitter, 0.05);
+        let l = mesh.edge_lengths();
+        let u_true = factor(&mesh, &values);
+        // A factor that breaks a triangle has no curvature to aim at: such cases are skipped.
+        let spec = spec_of(&mesh, &scaled(&mesh, &l, &u_true));
+        prop_assume!(spec.is_some());
+        let spec = spec.unwrap();
+        let options = NewtonOptions::default();
+
+        let m = vertex_scaling(&mesh, &l, &spec, &options).unwrap();
+        prop_assert!(m.max_residual <= 1e-10);
+        m.check_triangles(&mesh).unwrap();
+        assert_gauss_bonnet(&mesh, &m);
+        // Closed: u is pinned at one vertex, so it matches u_true up to a constant; with a
+        // fixed boundary it matches exactly.
+        let closed = mesh.num_boundary_halfedges() == 0;
+        let gauge = VertexId::new(0); // the lowest vertex of the (single) component
+        let shift = if closed { u_true[gauge] - m.u[gauge] } else { 0.0 };
+        for v in mesh.vertices() {
+            prop_assert!((m.u[v] + shift - u_true[v]).abs() < 1e-8, "{}: {} vs {}", v, m.u[v] + shift, u_true[v]);
+        }
+
+        // Ricci flow meets the same curvature (with its own lengths).
+        let r = ricci_flow(&mesh, &l, &spec, &options).unwrap();
+        prop_assert!(r.max_residual <= 1e-10);
+        r.check_triangles(&mesh).unwrap();
+        assert_gauss_bonnet(&mesh, &r);
+        for (v, &k) in r.curvature.iter().filter(|(v, _)| mesh.is_interior_vertex(*v)) {
+            prop_assert!((k - spec.target()[v]).abs() <= 1e-10);
+        }
+    }
+
+    #[test]
+    fn linear_scaling_is_the_first_newton_step(
+        which in 0usize..4,
+        jitter in prop::collection::vec(-1.0f64..1.0, 64),
+        values in prop::collection::vec(-0.2f64..0.2, 61),
+    ) {
+        let mesh = perturbed(&shape(which), &jitter, 0.05);
+        let l = mesh.edge_lengths();
+        let spec = spec_of(&mesh, &scaled(&mesh, &l, &factor(&mesh, &values)));
+        prop_assume!(spec.is_some());
+        let spec = spec.unwrap();
+        let linear = linear_scaling(&mesh, &l, &spec).unwrap();
+        let one = NewtonOptions::default().with_max_iterations(1);
+        let first = match vertex_scaling(&mesh, &l, &spec, &one) {
+            Ok(m) => m,
+            Err(MetricError::NotConverged { metric, .. }) => *metric,
+            Err(e) => panic!("{e}"),
+        };
+        // The claim holds for a full first step, which a small factor gives.
+        prop_assume!(first.history.last().is_some_and(|r| r.step == 1.0));
+        for v in mesh.vertices() {
+            prop_assert!((first.u[v] - linear.u[v]).abs() <= 1e-12 * (1.0 + linear.u[v].abs()));
+        }
+        prop_assert!(linear.invalid_faces.is_empty());
+        prop_assert_eq!(linear.max_residual, first.max_residual);
+        assert_gauss_bonnet(&mesh, &linear);
+    }
+
+    #[test]
+    fn current_curvature_as_target_leaves_the_metric(
+        which in 0usize..4,
+        jitter in prop::collection::vec(-1.0f64..1.0, 64),
+    ) {
+        let mesh = perturbed(&shape(which), &jitter, 0.1);
+        let l = mesh.edge_lengths();
+        let spec = spec_of(&mesh, &l).unwrap();
+        for m in [
+            vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default()).unwrap(),
+            ricci_flow(&mesh, &l, &spec, &NewtonOptions::default()).unwrap(),
+        ] {
+            prop_assert!(m.iterations <= 1);
+            prop_assert!(m.u.as_slice().iter().all(|u| u.abs() < 1e-12));
+            for (e, &x) in m.lengths.iter() {
+                prop_assert!((x - l[e]).abs() <= 1e-12 * l[e]);
+            }
+        }
+    }
+
+    #[test]
+    fn specs_breaking_gauss_bonnet_are_rejected_before_solving(
+        which in 0usize..3,
+        vertex in 0usize..40,
+        excess in prop_oneof![-1.0f64..-1e-6, 1e-6f64..1.0],
+    ) {
+        let mesh = shape(which);
+        let l = mesh.edge_lengths();
+        let mut k = curvature(&mesh, &l);
+        let v = VertexId::new(vertex % mesh.num_vertices());
+        k[v] += excess;
+        let expected = TAU * mesh.euler_characteristic() as f64;
+        match ConeSpec::new(&mesh, k, Boundary::FixedLengths) {
+            Err(SpecError::GaussBonnet { sum, expected: e, component: 0, .. }) => {
+                prop_assert!((e - expected).abs() < 1e-12);
+                prop_assert!((sum - expected - excess).abs() < 1e-9);
+            }
+            other => prop_assert!(false, "{:?}", other),
+        }
+        // A spec valid for another mesh is checked again by the solvers.
+        let other = shapes::icosphere(2);
+        let spec = spec_of(&other, &other.edge_lengths()).unwrap();
+        let is_spec_error = |r: Result<ConeMetric, MetricError>| matches!(r, Err(MetricError::Spec(_)));
+        prop_assert!(is_spec_error(vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default())));
+        prop_assert!(is_spec_error(ricci_flow(&mesh, &l, &spec, &NewtonOptions::default())));
+        prop_assert!(is_spec_error(linear_scaling(&mesh, &l, &spec)));
+    }
+}
+
+#[test]
+fn geodesic_curvature_boundary_flattens_a_disk_into_a_round_polygon() {
+    let mesh = disk(6);
+    let l = mesh.edge_lengths();
+    let boundary: Vec<_> = mesh.vertices().filter(|&v| mesh.is_boundary_vertex(v)).collect();
+    let mut k = mesh.vertex_data(0.0);
+    for &v in &boundary {
+        k[v] = TAU / boundary.len() as f64;
+    }
+    let spec = ConeSpec::new(&mesh, mesh.vertex_data(0.0), Boundary::GeodesicCurvature(k.clone())).unwrap();
+    for m in [
+        vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default()).unwrap(),
+        ricci_flow(&mesh, &l, &spec, &NewtonOptions::default()).unwrap(),
+    ] {
+        assert!(m.max_residual <= 1e-10);
+        m.check_triangles(&mesh).unwrap();
+        for v in mesh.vertices() {
+            let want = if mesh.is_boundary_vertex(v) { k[v] } else { 0.0 };
+            assert!((m.curvature[v] - want).abs() <= 1e-10, "{v}: {} vs {want}", m.curvature[v]);
+        }
+        // The boundary moved: u is free there (the gauge vertex excepted).
+        assert!(boundary.iter().any(|&v| m.u[v].abs() > 1e-3));
+    }
+}
+
+#[test]
+fn extreme_cones_leave_invalid_triangles_in_linear_scaling_and_typed_errors_in_newton() {
+    let mesh = shapes::icosphere(1);
+    let l = mesh.edge_lengths();
+    // Cone angles of π/4 at two neighbours and 3π/2 at a third vertex.
+    let [a, b] = mesh.edge_vertices(metrosy_mesh::EdgeId::new(0));
+    let c = mesh.vertices().find(|&v| v != a && v != b && !mesh.vertex_neighbors(a).any(|w| w == v)).unwrap();
+    let spec = ConeSpec::from_cones(&mesh, &[(a, 7), (b, 7), (c, 2)], 8).unwrap();
+    let linear = linear_scaling(&mesh, &l, &spec).unwrap();
+    println!("linear: {} invalid faces, residual {}", linear.invalid_faces.len(), linear.max_residual);
+    assert!(!linear.invalid_faces.is_empty());
+    assert_eq!(linear.max_residual, f64::INFINITY);
+    assert_eq!(linear.check_triangles(&mesh).unwrap_err().faces, linear.invalid_faces);
+    for result in [
+        vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default()),
+        ricci_flow(&mesh, &l, &spec, &NewtonOptions::default()),
+    ] {
+        match result {
+            Ok(m) => {
+                assert!(m.max_residual <= 1e-10);
+                m.check_triangles(&mesh).unwrap();
+            }
+            Err(MetricError::DegenerateTriangles { faces, residual, .. }) => {
+                println!("blocked by {faces:?} at {residual}");
+                assert!(!faces.is_empty() && residual > 1e-10);
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
+
+#[test]
+fn progress_sees_every_iteration() {
+    let mesh = shapes::torus(3.0, 1.0, 16, 8);
+    let l = mesh.edge_lengths();
+    let spec = ConeSpec::from_cones(&mesh, &[], 4).unwrap();
+    let mut seen = Vec::new();
+    let m =
+        metrosy_metric::vertex_scaling_with_progress(&mesh, &l, &spec, &NewtonOptions::default(), |r| seen.push(*r))
+            .unwrap();
+    assert!(m.iterations >= 2);
+    assert_eq!(seen, m.history);
+    assert_eq!(seen.len(), m.iterations + 1);
+    assert!(seen.windows(2).all(|w| w[1].energy < w[0].energy));
+    let err = vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default().with_tolerance(-1.0)).unwrap_err();
+    assert!(matches!(err, MetricError::Option { name: "tolerance", .. }));
+}
