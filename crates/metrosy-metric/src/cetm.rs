@@ -9,6 +9,14 @@
 //! Hessian is the cotan Laplacian of the current metric, `w_ij = ½(cot α + cot β)`; `E` is
 //! convex on the set of `u` where every triangle is valid, so Newton with a backtracking
 //! line search on `E` converges wherever the solution keeps every triangle valid.
+//!
+//! The line search tests Armijo's condition on `E` while the predicted decrease is above the
+//! rounding error of `E` (a sum over all faces); closer to the solution, where energy
+//! differences drown in rounding, it tests sufficient decrease of the residual norm instead.
+//! Every trial step keeps all triangles valid; when the triangle inequality keeps cutting the
+//! step short (the minimiser lies where some triangle degenerates), the solver stops with
+//! [`MetricError::DegenerateTriangles`] naming the blocking faces: such targets need intrinsic
+//! Delaunay edge flips, which are not implemented yet.
 
 use crate::error::MetricError;
 use crate::lobachevsky::lobachevsky;

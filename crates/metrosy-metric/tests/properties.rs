@@ -279,3 +279,30 @@ fn progress_sees_every_iteration() {
     let err = vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default().with_tolerance(-1.0)).unwrap_err();
     assert!(matches!(err, MetricError::Option { name: "tolerance", .. }));
 }
+
+#[test]
+fn unreferenced_vertices_keep_u_zero() {
+    let torus = shapes::torus(3.0, 1.0, 12, 8);
+    let mut p = torus.positions().as_slice().to_vec();
+    p.push(Point3::new(10.0, 0.0, 0.0));
+    let mesh = SurfaceMesh::new(p, torus.triangles()).unwrap();
+    let stray = VertexId::new(mesh.num_vertices() - 1);
+    let l = mesh.edge_lengths();
+    let bump: Vec<f64> = (0..mesh.num_vertices()).map(|i| 0.1 * (i as f64).sin()).collect();
+    let mut u = factor(&mesh, &bump);
+    u[stray] = 0.0;
+    let spec = spec_of(&mesh, &scaled(&mesh, &l, &u)).unwrap();
+    assert_eq!(
+        ConeSpec::from_cones(&mesh, &[(stray, 0)], 4).unwrap_err(),
+        SpecError::UnknownVertex { vertex: stray, out_of_range: false, value: 0.0 }
+    );
+    for m in [
+        vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default()).unwrap(),
+        ricci_flow(&mesh, &l, &spec, &NewtonOptions::default()).unwrap(),
+        linear_scaling(&mesh, &l, &spec).unwrap(),
+    ] {
+        assert_eq!(m.u[stray], 0.0);
+        assert_eq!(m.curvature[stray], 0.0);
+        assert_gauss_bonnet(&mesh, &m);
+    }
+}
