@@ -24,7 +24,7 @@ use crate::metric::{ConeMetric, IterationRecord, Method};
 use crate::newton::{Scheme, Setup, newton};
 use crate::options::NewtonOptions;
 use crate::spec::ConeSpec;
-use metrosy_mesh::intrinsic::check_triangles;
+use metrosy_mesh::intrinsic::{check_triangles, triangle_area};
 use metrosy_mesh::{EdgeData, HalfedgeMesh};
 use std::f64::consts::FRAC_PI_2;
 
@@ -47,10 +47,13 @@ impl Scheme for VertexScaling<'_> {
     fn face(&self, _: [usize; 3], _: [f64; 3], l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64) {
         let mut energy = 0.0;
         let mut w = [0.0; 3];
+        // ½ cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (8 A): no trigonometry for the weights.
+        let sq = l.map(|x| x * x);
+        let inv_8a = triangle_area(l[0], l[1], l[2]).map_or(f64::NAN, |a| 0.125 / a);
         for k in 0..3 {
             let lambda = 2.0 * l[k].ln();
             energy += (opposite[k] - FRAC_PI_2) * lambda + 2.0 * lobachevsky(opposite[k]);
-            w[k] = 0.5 / opposite[k].tan();
+            w[k] = (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_8a;
         }
         (w, energy)
     }

@@ -38,7 +38,12 @@ pub(crate) fn clausen(theta: f64) -> f64 {
     let mut p = q;
     let mut sum = 0.0;
     for &c in coefficients() {
-        sum += c * p;
+        let term = c * p;
+        sum += term;
+        // Terms fall by at least q ≤ 1/4 each: stop once they no longer change the sum.
+        if term < 1e-17 * sum {
+            break;
+        }
         p *= q;
     }
     t - t * t.abs().ln() + t * sum
