@@ -175,3 +175,29 @@ fn rocker_arm_flat_torus() {
     let spec = ConeSpec::from_cones(&mesh, &[], 4).unwrap();
     assert_eq!(solve_both("rocker_arm_1250", &mesh, &spec), CONVERGED);
 }
+
+/// Directional's `.sings` format: `N count`, then `vertex k` lines.
+fn read_sings(relative: &str) -> Option<(u32, Vec<(VertexId, i32)>)> {
+    let text = std::fs::read_to_string(metrosy_tests::shared_file(relative)?).unwrap();
+    let mut numbers = text.split_whitespace().map(|x| x.parse::<i64>().unwrap());
+    let (n, count) = (numbers.next().unwrap() as u32, numbers.next().unwrap() as usize);
+    let cones = (0..count).map(|_| (VertexId::new(numbers.next().unwrap() as usize), numbers.next().unwrap() as i32));
+    Some((n, cones.collect()))
+}
+
+#[test]
+fn shared_corner_specs() {
+    for (mesh_name, spec_name) in
+        [("bimba_1k.obj", "specs/bimba_1k_corners.sings"), ("venus_100k.obj", "specs/venus_100k_corners.sings")]
+    {
+        let (Some(mesh), Some((n, cones))) = (load(mesh_name), read_sings(spec_name)) else { return };
+        let spec = ConeSpec::from_cones(&mesh, &cones, n).unwrap();
+        // Eight index-1/4 cones at the vertices nearest the bounding-box corners: extremities
+        // where, as on fertility, a triangle next to the cones is pushed past its triangle
+        // inequality (bimba_1k: face 1090; venus_100k also has input caps with corner angles
+        // near 170°). Without intrinsic flips both solvers stop with the typed error naming the
+        // face; `solve_both` checks that it is that error (or a converged, checked metric).
+        let outcome = solve_both(mesh_name, &mesh, &spec);
+        println!("{mesh_name} corners: {outcome:?}");
+    }
+}

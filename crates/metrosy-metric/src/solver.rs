@@ -64,9 +64,10 @@ pub enum SolverError {
     NotPositiveDefinite {
         /// Position of the failing pivot in faer's fill-reducing elimination order.
         pivot: usize,
-        /// The first free unknown (index in the full matrix) whose diagonal entry is not positive,
-        /// if any: the usual culprit (an unreferenced vertex, a component without a pinned vertex
-        /// has a positive diagonal but a singular block, in which case this is `None`).
+        /// The first free unknown (index in the full matrix) whose diagonal entry is not
+        /// positive, if there is one (an unreferenced vertex left free, a negated matrix). `None`
+        /// when every diagonal is positive but the matrix is still singular or indefinite, as the
+        /// Laplacian of a closed component with no pinned vertex.
         column: Option<usize>,
         /// Its diagonal value (`0` when `column` is `None`).
         diagonal: f64,
