@@ -39,6 +39,7 @@
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
 mod compensation;
+mod design;
 mod field;
 mod forced;
 pub mod io;
@@ -47,6 +48,7 @@ mod metric_view;
 mod propagate;
 mod report;
 mod solver;
+mod spread;
 mod topology;
 mod transfer;
 
@@ -65,3 +67,8 @@ pub use topology::{
     TopologyError, TurningNumber, VertexIndices, index_by_defect, loop_turning, turning_number, vertex_indices,
 };
 pub use transfer::source_form;
+pub use design::{
+    Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,
+    design, design_with,
+};
+pub use spread::SpreadBall;
