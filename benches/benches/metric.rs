@@ -58,6 +58,22 @@ fn cones(mesh: &SurfaceMesh, count: usize, k: i32) -> ConeSpec {
     ConeSpec::from_cones(mesh, &chosen, 4).unwrap()
 }
 
+/// The curvature of `e^{(u_i+u_j)/2} ℓ_ij` for a smooth `u` of amplitude 0.5 over the mesh.
+fn smooth_factor_target(mesh: &SurfaceMesh) -> ConeSpec {
+    let l = mesh.edge_lengths();
+    let d = mesh.bounding_diagonal();
+    let u: Vec<f64> = mesh.vertices().map(|v| 0.5 * (3.0 * mesh.position(v).x / d).sin()).collect();
+    let scaled: metrosy_mesh::EdgeData<f64> = mesh
+        .edges()
+        .map(|e| {
+            let [i, j] = mesh.edge_vertices(e);
+            (0.5 * (u[i.index()] + u[j.index()])).exp() * l[e]
+        })
+        .collect();
+    let k = intrinsic::curvatures(mesh, &intrinsic::corner_angles(mesh, &scaled).unwrap());
+    ConeSpec::new(mesh, k, metrosy_metric::Boundary::FixedLengths).unwrap()
+}
+
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh, spec: &ConeSpec) {
     let lengths = mesh.edge_lengths();
     let options = NewtonOptions::default();
@@ -101,7 +117,10 @@ fn metric(c: &mut Criterion) {
         }
     }
     if let Some(mesh) = load("venus_100k.obj") {
-        bench_mesh(c, "venus_100k", &mesh, &cones(&mesh, 8, 1));
+        // Flattening venus_100k to cones is blocked by its caps (corner angles near 170°) until
+        // intrinsic flips exist; time instead the recovery of a smooth conformal factor, a full
+        // Newton solve at the same size.
+        bench_mesh(c, "venus_100k (smooth conformal factor)", &mesh, &smooth_factor_target(&mesh));
     }
 }
 

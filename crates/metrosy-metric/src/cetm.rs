@@ -31,6 +31,9 @@ use std::f64::consts::FRAC_PI_2;
 /// The vertex-scaling scheme on input lengths `ℓ`.
 pub(crate) struct VertexScaling<'a> {
     pub lengths: &'a EdgeData<f64>,
+    /// Whether to compute the energy (its Lobachevsky terms dominate a face pass; linear
+    /// scaling does not need them).
+    pub energy: bool,
 }
 
 impl Scheme for VertexScaling<'_> {
@@ -51,11 +54,12 @@ impl Scheme for VertexScaling<'_> {
         let sq = l.map(|x| x * x);
         let inv_8a = triangle_area(l[0], l[1], l[2]).map_or(f64::NAN, |a| 0.125 / a);
         for k in 0..3 {
-            let lambda = 2.0 * l[k].ln();
-            energy += (opposite[k] - FRAC_PI_2) * lambda + 2.0 * lobachevsky(opposite[k]);
             w[k] = (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_8a;
+            if self.energy {
+                energy += (opposite[k] - FRAC_PI_2) * 2.0 * l[k].ln() + 2.0 * lobachevsky(opposite[k]);
+            }
         }
-        (w, energy)
+        (w, if self.energy { energy } else { f64::NAN })
     }
 }
 
@@ -85,7 +89,7 @@ pub fn vertex_scaling_with_progress(
     spec.validate(mesh)?;
     check_triangles(mesh, lengths)?;
     let setup = Setup::new(mesh, spec);
-    newton(&VertexScaling { lengths }, mesh, &setup, options, &mut progress)
+    newton(&VertexScaling { lengths, energy: true }, mesh, &setup, options, &mut progress)
 }
 
 #[cfg(test)]
@@ -100,7 +104,7 @@ mod tests {
         let mesh = shapes::icosphere(2);
         let lengths = mesh.edge_lengths();
         let (_, setup) = closed_setup(&mesh);
-        let scheme = VertexScaling { lengths: &lengths };
+        let scheme = VertexScaling { lengths: &lengths, energy: true };
         let n = mesh.num_vertices();
         let u = pseudo_random(n, 1, 0.2);
         let dir = pseudo_random(n, 2, 1.0);
@@ -113,7 +117,7 @@ mod tests {
         let mesh = shapes::icosphere(1);
         let lengths = mesh.edge_lengths();
         let (_, setup) = closed_setup(&mesh);
-        let scheme = VertexScaling { lengths: &lengths };
+        let scheme = VertexScaling { lengths: &lengths, energy: true };
         let n = mesh.num_vertices();
         let u = pseudo_random(n, 3, 0.3);
         let dir = pseudo_random(n, 4, 1.0);

@@ -26,11 +26,11 @@ pub fn linear_scaling(
     spec.validate(mesh)?;
     check_triangles(mesh, lengths)?;
     let setup = Setup::new(mesh, spec);
-    let scheme = VertexScaling { lengths };
+    let scheme = VertexScaling { lengths, energy: false };
     let start = evaluate(&scheme, mesh, &setup, vec![0.0; mesh.num_vertices()]);
     let u = Hessian::new(mesh, &setup)?.step(&start, &setup)?;
     let state = evaluate(&scheme, mesh, &setup, u);
     let residual = if state.invalid.is_empty() { state.max_free_residual(&setup) } else { f64::INFINITY };
-    let record = IterationRecord { iteration: 1, max_residual: residual, energy: state.energy, step: 1.0 };
+    let record = IterationRecord { iteration: 1, max_residual: residual, energy: f64::NAN, step: 1.0 };
     Ok(finish(mesh, &setup, state, 1, vec![record], Method::LinearScaling))
 }

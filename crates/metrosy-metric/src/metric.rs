@@ -33,7 +33,8 @@ pub struct IterationRecord {
     pub iteration: usize,
     /// `max |K̂ − K|` over the free vertices after the step.
     pub max_residual: f64,
-    /// The convex energy after the step (vertex scaling), `NaN` when the method has no closed-form energy.
+    /// The convex energy after the step (vertex scaling); `NaN` for Ricci flow, whose energy has
+    /// no closed form, and for linear scaling, which does not evaluate it.
     pub energy: f64,
     /// The step length accepted by the line search (1 = full Newton step).
     pub step: f64,
