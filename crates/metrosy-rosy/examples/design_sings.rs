@@ -29,7 +29,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("comparison: {:?}", d.comparison);
     for s in &d.spread {
-        println!("spread: vertex {} k {} over {} vertices ({} rings), measured {}", s.ball.vertex.0, s.ball.k, s.ball.vertices.len(), s.ball.rings, s.measured);
+        println!(
+            "spread: vertex {} k {} over {} vertices ({} rings), measured {}",
+            s.ball.vertex.0,
+            s.ball.k,
+            s.ball.vertices.len(),
+            s.ball.rings,
+            s.measured
+        );
     }
     for l in &d.loops {
         println!("loop {} len {}: target {} measured {:?}", l.kind, l.dual_loop.len(), l.target, l.measured);

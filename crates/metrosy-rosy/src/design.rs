@@ -237,7 +237,12 @@ fn check_poincare_hopf(mesh: &SurfaceMesh, spec: &RosySpec) -> Result<(), Design
     }
     for (c, comp) in comps.components.iter().enumerate() {
         if comp.boundary_loops == 0 && sums[c] != comp.euler_characteristic * i64::from(spec.n) {
-            return Err(DesignError::PoincareHopf { component: c, sum: sums[c], n: spec.n, chi: comp.euler_characteristic });
+            return Err(DesignError::PoincareHopf {
+                component: c,
+                sum: sums[c],
+                n: spec.n,
+                chi: comp.euler_characteristic,
+            });
         }
     }
     Ok(())
@@ -376,7 +381,8 @@ pub fn design_with(
         let inside: f64 = b.vertices.iter().map(|&u| view3.defects()[u]).sum();
         constraints.push((b.halfedges().to_vec(), sector * f64::from(b.k) - inside));
     }
-    let c3: Vec<LoopConstraint<'_>> = constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
+    let c3: Vec<LoopConstraint<'_>> =
+        constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
     let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
     let bound = BoundOptions::for_order(n).with_bound(limit).with_max_rounds(options.max_rounds);
     let bounded = bounded_compensation_near(mesh, &targets3, &c3, &clamped, &bound)?;
@@ -457,7 +463,8 @@ fn source_metric(
     if spec.source == MetricSource::Input {
         return (None, MetricSource::Input, None);
     }
-    let fallback = |reason: String| (None, MetricSource::Input, Some(format!("{reason}; compensating the input metric instead")));
+    let fallback =
+        |reason: String| (None, MetricSource::Input, Some(format!("{reason}; compensating the input metric instead")));
     if let Some(&(v, k)) = spec.singularities.iter().find(|s| i64::from(s.1) >= i64::from(spec.n)) {
         return fallback(format!("index {k}/{} at {v} has cone angle ≤ 0 and cannot be a cone of a metric", spec.n));
     }

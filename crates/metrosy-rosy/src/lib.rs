@@ -48,14 +48,19 @@ mod metric_view;
 mod propagate;
 mod report;
 mod solver;
+mod spec_file;
 mod spread;
+mod streamlines;
 mod topology;
 mod transfer;
 
 pub use compensation::{
     BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, bounded_compensation,
-    bounded_compensation_near,
-    compensation, least_turning, loop_target, vertex_targets,
+    bounded_compensation_near, compensation, least_turning, loop_target, vertex_targets,
+};
+pub use design::{
+    Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,
+    design, design_with,
 };
 pub use field::{FieldError, RosyField, VertexDirection};
 pub use forced::{ForcedVertex, forced_vertices};
@@ -63,12 +68,10 @@ pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps,
 pub use metric_view::MetricView;
 pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};
 pub use report::{Comparison, ComponentBalance, IndexDifference, LoopTurning, Singularity, TopologyReport};
+pub use spec_file::{BaseEntry, LoopEntry, SingularityEntry, SpecFile, SpecFileError};
+pub use spread::SpreadBall;
+pub use streamlines::{Streamline, StreamlineError, StreamlineOptions, trace_streamlines};
 pub use topology::{
     TopologyError, TurningNumber, VertexIndices, index_by_defect, loop_turning, turning_number, vertex_indices,
 };
 pub use transfer::source_form;
-pub use design::{
-    Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,
-    design, design_with,
-};
-pub use spread::SpreadBall;

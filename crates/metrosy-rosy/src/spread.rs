@@ -44,7 +44,9 @@ fn ball(mesh: &HalfedgeMesh, v: VertexId, rings: usize, inside: &mut [bool]) -> 
         frontier = next;
     }
     // The loop around the ball must stay off the boundary: no member on it, and no neighbour.
-    let ok = members.iter().all(|&u| mesh.is_interior_vertex(u) && mesh.vertex_neighbors(u).all(|w| mesh.is_interior_vertex(w)));
+    let ok = members
+        .iter()
+        .all(|&u| mesh.is_interior_vertex(u) && mesh.vertex_neighbors(u).all(|w| mesh.is_interior_vertex(w)));
     ok.then_some(members)
 }
 

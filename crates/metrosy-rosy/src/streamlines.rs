@@ -1,0 +1,297 @@
+//! Streamlines of an N-RoSy field traced across faces, evenly spaced, for drawing.
+
+use crate::field::RosyField;
+use metrosy_holonomy::Connection;
+use metrosy_mesh::{FaceData, FaceId, HalfedgeId, SurfaceMesh, VertexId};
+use nalgebra::{Point3, Vector2, Vector3};
+use std::collections::HashMap;
+use std::f64::consts::TAU;
+
+/// How to trace streamlines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StreamlineOptions {
+    /// Distance between neighbouring lines, as a fraction of the bounding box diagonal.
+    pub spacing: f64,
+    /// A line stops when it comes closer than `spacing · stop_ratio` to another line.
+    pub stop_ratio: f64,
+    /// Longest line, as a multiple of the bounding box diagonal.
+    pub max_length: f64,
+    /// Seed faces tried at most (every face when larger than the mesh).
+    pub max_seeds: usize,
+}
+
+impl Default for StreamlineOptions {
+    fn default() -> Self {
+        Self { spacing: 0.02, stop_ratio: 0.5, max_length: 3.0, max_seeds: 200_000 }
+    }
+}
+
+impl StreamlineOptions {
+    /// With this spacing (fraction of the bounding box diagonal).
+    pub fn with_spacing(mut self, spacing: f64) -> Self {
+        self.spacing = spacing;
+        self
+    }
+}
+
+/// One traced line: its points on the surface and the faces it crosses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Streamline {
+    /// Points on the surface (edge crossings, seed in between).
+    pub points: Vec<Point3<f64>>,
+    /// Which of the field's N directions family it follows at its seed (0 … N−1).
+    pub family: u32,
+}
+
+/// Why streamlines could not be traced.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StreamlineError {
+    /// Spacing or lengths not positive and finite.
+    #[error("streamline option {name} = {value} must be positive and finite")]
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The field does not fit the mesh.
+    #[error("the field has {got} faces, the mesh {expected}")]
+    FaceCount {
+        /// Faces of the field.
+        got: usize,
+        /// Faces of the mesh.
+        expected: usize,
+    },
+}
+
+/// A uniform hash grid of line points, for the spacing test.
+struct Grid {
+    cell: f64,
+    cells: HashMap<[i64; 3], Vec<(Point3<f64>, Vector3<f64>, u32)>>,
+}
+
+impl Grid {
+    fn key(&self, p: &Point3<f64>) -> [i64; 3] {
+        [p.x, p.y, p.z].map(|x| (x / self.cell).floor() as i64)
+    }
+    fn insert(&mut self, p: Point3<f64>, direction: Vector3<f64>, line: u32) {
+        self.cells.entry(self.key(&p)).or_default().push((p, direction, line));
+    }
+    /// Whether a point of another line running roughly parallel to `direction` (lines of the
+    /// other families may cross) lies within `r`.
+    fn near(&self, p: &Point3<f64>, direction: &Vector3<f64>, r: f64, line: u32) -> bool {
+        let k = self.key(p);
+        let reach = (r / self.cell).ceil() as i64;
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                for dz in -reach..=reach {
+                    if let Some(points) = self.cells.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
+                        for (q, d, l) in points {
+                            if *l != line && d.dot(direction).abs() > 0.7 && (q - p).norm() < r {
+                                return true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// The face in the plane: 2D corners in the face's 3D frame.
+struct Flat {
+    origin: Point3<f64>,
+    x: Vector3<f64>,
+    y: Vector3<f64>,
+    corners: [Vector2<f64>; 3],
+}
+
+fn flatten(mesh: &SurfaceMesh, f: FaceId) -> Option<Flat> {
+    let frame = mesh.face_frame(f)?;
+    let vs = mesh.face_vertices(f).map(|v| *mesh.position(v));
+    let to2 = |p: &Point3<f64>| Vector2::new((p - vs[0]).dot(&frame.x), (p - vs[0]).dot(&frame.y));
+    Some(Flat { origin: vs[0], x: frame.x, y: frame.y, corners: [to2(&vs[0]), to2(&vs[1]), to2(&vs[2])] })
+}
+
+fn cross2(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Traces evenly spaced streamlines of `field`: lines follow the nearest of the N directions
+/// from face to face (transport by the embedding's connection), stop at the boundary, in the
+/// 1-ring of a singular vertex, near another line and at the maximal length.
+pub fn trace_streamlines(
+    mesh: &SurfaceMesh,
+    field: &RosyField,
+    singular: &[VertexId],
+    options: &StreamlineOptions,
+) -> Result<Vec<Streamline>, StreamlineError> {
+    for (name, value) in
+        [("spacing", options.spacing), ("stop_ratio", options.stop_ratio), ("max_length", options.max_length)]
+    {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(StreamlineError::Option { name, value });
+        }
+    }
+    if field.angles().len() != mesh.num_faces() {
+        return Err(StreamlineError::FaceCount { got: field.angles().len(), expected: mesh.num_faces() });
+    }
+    let connection = match Connection::of_embedding(mesh) {
+        Ok(c) => c,
+        // Invalid embedded triangles: nothing sensible to trace.
+        Err(_) => return Ok(Vec::new()),
+    };
+    let diag = mesh.bounding_diagonal();
+    let spacing = options.spacing * diag;
+    let max_len = options.max_length * diag;
+    let n = field.n().max(1);
+    let sector = TAU / f64::from(n);
+    let mut blocked: FaceData<bool> = mesh.face_data(false);
+    for &v in singular {
+        if v.index() < mesh.num_vertices() {
+            for f in mesh.vertex_faces(v) {
+                blocked[f] = true;
+            }
+        }
+    }
+    let flats: Vec<Option<Flat>> = mesh.faces().map(|f| flatten(mesh, f)).collect();
+    let mut grid = Grid { cell: spacing.max(1e-300), cells: HashMap::new() };
+    let mut lines: Vec<Streamline> = Vec::new();
+    // Seeds in a fixed scrambled order, so that lines spread evenly and output is reproducible.
+    let nf = mesh.num_faces();
+    let stride = (0..).map(|k| nf / 2 + 1 + k).find(|&s| gcd(s, nf) == 1).unwrap_or(1);
+    let families = if n % 2 == 0 { n / 2 } else { n };
+    for s in 0..nf.min(options.max_seeds) {
+        let f = FaceId::new((s * stride) % nf);
+        let Some(flat) = &flats[f.index()] else { continue };
+        if blocked[f] {
+            continue;
+        }
+        let centroid2 = (flat.corners[0] + flat.corners[1] + flat.corners[2]) / 3.0;
+        let centroid = flat.origin + flat.x * centroid2.x + flat.y * centroid2.y;
+        for family in 0..families {
+            let theta = field.angle(f) + sector * f64::from(family);
+            if grid.near(&centroid, &(flat.x * theta.cos() + flat.y * theta.sin()), spacing, u32::MAX) {
+                continue;
+            }
+            let id = lines.len() as u32;
+            let mut halves = Vec::new();
+            let directions: &[f64] = if n % 2 == 0 || n == 1 { &[0.0, std::f64::consts::PI] } else { &[0.0] };
+            for &turn in directions {
+                let ctx = Trace { mesh, field, connection: &connection, flats: &flats, blocked: &blocked, sector };
+                halves.push(ctx.run(
+                    f,
+                    centroid2,
+                    theta + turn,
+                    spacing * options.stop_ratio,
+                    max_len / 2.0,
+                    &grid,
+                    id,
+                ));
+            }
+            let mut points: Vec<Point3<f64>> =
+                halves.get(1).map(|h| h.iter().rev().copied().collect()).unwrap_or_default();
+            points.push(centroid);
+            points.extend(halves[0].iter().copied());
+            if points.len() < 3 {
+                continue;
+            }
+            for (i, p) in points.iter().enumerate() {
+                let (a, b) = (points[i.saturating_sub(1)], points[(i + 1).min(points.len() - 1)]);
+                grid.insert(*p, (b - a).try_normalize(0.0).unwrap_or_else(Vector3::zeros), id);
+            }
+            lines.push(Streamline { points, family });
+        }
+    }
+    Ok(lines)
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+struct Trace<'a> {
+    mesh: &'a SurfaceMesh,
+    field: &'a RosyField,
+    connection: &'a Connection,
+    flats: &'a [Option<Flat>],
+    blocked: &'a FaceData<bool>,
+    sector: f64,
+}
+
+impl Trace<'_> {
+    /// Follows the field from `start` (2D in face `f`) with heading `theta`, returning the edge
+    /// crossings.
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &self,
+        mut f: FaceId,
+        mut q: Vector2<f64>,
+        mut theta: f64,
+        stop: f64,
+        max_len: f64,
+        grid: &Grid,
+        id: u32,
+    ) -> Vec<Point3<f64>> {
+        let mut out = Vec::new();
+        let mut length = 0.0;
+        let mut last: Option<Point3<f64>> = None;
+        let mut entered: Option<usize> = None;
+        let max_steps = 4 * self.mesh.num_faces() + 16;
+        for _ in 0..max_steps {
+            let Some(flat) = &self.flats[f.index()] else { break };
+            // Snap the heading to the nearest field direction in this face.
+            let base = self.field.angle(f);
+            theta = base + ((theta - base) / self.sector).round() * self.sector;
+            let d = Vector2::new(theta.cos(), theta.sin());
+            let mut best: Option<(f64, usize)> = None;
+            for i in 0..3 {
+                if Some(i) == entered {
+                    continue;
+                }
+                let (a, b) = (flat.corners[i], flat.corners[(i + 1) % 3]);
+                let e = b - a;
+                let denom = cross2(d, e);
+                if denom.abs() < 1e-300 {
+                    continue;
+                }
+                let t = cross2(a - q, e) / denom;
+                let s = cross2(a - q, d) / denom;
+                if t > 1e-12 && (-1e-9..=1.0 + 1e-9).contains(&s) && best.is_none_or(|(bt, _)| t < bt) {
+                    best = Some((t, i));
+                }
+            }
+            let Some((t, i)) = best else { break };
+            let exit = q + d * t;
+            let p = flat.origin + flat.x * exit.x + flat.y * exit.y;
+            if let Some(l) = last {
+                length += (p - l).norm();
+            }
+            let heading = flat.x * d.x + flat.y * d.y;
+            if length > max_len || grid.near(&p, &heading, stop, id) {
+                break;
+            }
+            out.push(p);
+            last = Some(p);
+            let h = HalfedgeId::new(3 * f.index() + i);
+            let twin = self.mesh.twin(h);
+            let Some(g) = self.mesh.face(twin) else { break };
+            if self.blocked[g] {
+                break;
+            }
+            let Some(gflat) = &self.flats[g.index()] else { break };
+            theta += self.connection.angle(h);
+            let j = twin.index() - 3 * g.index();
+            // Same point expressed in g: along the shared edge at the same fraction.
+            let (a, b) = (flat.corners[i], flat.corners[(i + 1) % 3]);
+            let frac = ((exit - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+            let (ga, gb) = (gflat.corners[j], gflat.corners[(j + 1) % 3]);
+            q = gb + (ga - gb) * frac;
+            entered = Some(j);
+            f = g;
+        }
+        out
+    }
+}
