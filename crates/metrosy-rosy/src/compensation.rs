@@ -15,9 +15,9 @@
 //! The lead may later move the sparse solve to the metric crate's shared solver.
 
 use crate::metric_view::MetricView;
-use crate::solver::{SpdPattern, SpdSolver};
 use crate::topology::{TopologyError, check_loop, loop_turning};
-use metrosy_mesh::{EdgeId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
+use metrosy_mesh::{EdgeData, EdgeId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
+use metrosy_metric::{LaplacianPattern, SpdSolver};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::{PI, TAU};
 
@@ -203,7 +203,7 @@ pub fn compensation(
     targets: &VertexData<Option<f64>>,
     loops: &[LoopConstraint<'_>],
 ) -> Result<Compensation, CompensationError> {
-    let problem = Problem::new(mesh, targets, loops)?;
+    let mut problem = Problem::new(mesh, targets, loops)?;
     let omega = problem.solve(&vec![1.0; mesh.num_edges()])?;
     Ok(problem.finish(&omega))
 }
@@ -283,7 +283,7 @@ pub fn bounded_compensation_near(
     bounded(Problem::new(mesh, targets, loops)?.with_base(base)?, options)
 }
 
-fn bounded(problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCompensation, CompensationError> {
+fn bounded(mut problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCompensation, CompensationError> {
     let (mesh, targets) = (problem.mesh, problem.targets);
     if options.n == 0 {
         return Err(CompensationError::ZeroOrder);
@@ -397,9 +397,9 @@ impl<'a> Problem<'a> {
 
     /// ω per edge minimising `Σ (ω_e − ω⁰_e)² / c_e` under the constraints, for weights `c`
     /// (ω⁰ the base form): the least-norm correction of ω⁰ for the constraints it misses.
-    fn solve(&self, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
+    fn solve(&mut self, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
         let mesh = self.mesh;
-        let solver = self.system.factor(c)?;
+        self.system.factor(c)?;
         let mut base_sums = vec![0.0; mesh.num_vertices()];
         for e in mesh.edges() {
             let h = mesh.edge_halfedge(e);
@@ -408,12 +408,13 @@ impl<'a> Problem<'a> {
         }
         let b: Vec<f64> =
             self.system.unknowns.iter().map(|&v| self.targets[v].unwrap_or(0.0) - base_sums[v.index()]).collect();
-        let mut omega = self.system.gradient(mesh, &solver.solve(&b));
+        let mut omega = self.system.gradient(mesh, &self.system.solve(&b)?);
         for (o, ce) in omega.iter_mut().zip(c) {
             *o *= ce;
         }
         if !self.loops.is_empty() {
-            let zs: Vec<Vec<f64>> = self.ells.iter().map(|ell| self.system.project(mesh, &solver, ell, c)).collect();
+            let zs: Vec<Vec<f64>> =
+                self.ells.iter().map(|ell| self.system.project(mesh, ell, c)).collect::<Result<_, _>>()?;
             let m = self.loops.len();
             let g = DMatrix::from_fn(m, m, |i, j| dot(&self.ells[i], &zs[j]));
             let g = 0.5 * (&g + g.transpose());
@@ -484,25 +485,15 @@ fn dot(sparse: &[(usize, f64)], dense: &[f64]) -> f64 {
 }
 
 /// The weighted graph Laplacian `d₀ᵀ C d₀` of the constrained vertices (minus one pin per fully
-/// constrained component): its pattern, analysed once.
+/// constrained component): the metric crate's fixed-pattern Laplacian with every other vertex
+/// pinned, analysed once; new weights are a scatter and a numeric refactorization.
 struct VertexSystem {
     /// Vertex of every unknown.
     unknowns: Vec<VertexId>,
     /// Unknown of every vertex.
     slot: Vec<Option<usize>>,
-    /// The pattern; `None` when nothing is unknown.
-    pattern: Option<SpdPattern>,
-    /// For every pattern entry, its edge (entries come 3 or 4 per edge, in edge order).
-    entry_edge: Vec<(usize, f64)>,
-}
-
-/// A factored [`VertexSystem`] (or nothing to solve).
-struct Factored(Option<SpdSolver>);
-
-impl Factored {
-    fn solve(&self, b: &[f64]) -> Vec<f64> {
-        self.0.as_ref().map_or_else(Vec::new, |s| s.solve(b))
-    }
+    /// The pattern and its solver; `None` when nothing is unknown.
+    system: Option<(LaplacianPattern, SpdSolver)>,
 }
 
 impl VertexSystem {
@@ -542,33 +533,36 @@ impl VertexSystem {
                 unknowns.push(v);
             }
         }
-        let mut entries = Vec::with_capacity(4 * mesh.num_edges());
-        let mut entry_edge = Vec::with_capacity(4 * mesh.num_edges());
-        for e in mesh.edges() {
-            let [a, b] = mesh.edge_vertices(e).map(|v| slot[v.index()]);
-            for (x, y) in [(a, b), (b, a)] {
-                if let Some(x) = x {
-                    entries.push((x, x));
-                    entry_edge.push((e.index(), 1.0));
-                    if let Some(y) = y {
-                        entries.push((x, y));
-                        entry_edge.push((e.index(), -1.0));
-                    }
-                }
-            }
-        }
-        let pattern = if unknowns.is_empty() {
+        let system = if unknowns.is_empty() {
             None
         } else {
-            Some(SpdPattern::new(unknowns.len(), entries).ok_or(CompensationError::Factorization)?)
+            let fixed: Vec<usize> = (0..mesh.num_vertices()).filter(|&v| slot[v].is_none()).collect();
+            let pattern = LaplacianPattern::new(mesh);
+            let solver =
+                SpdSolver::new(pattern.matrix().symbolic(), &fixed).map_err(|_| CompensationError::Factorization)?;
+            Some((pattern, solver))
         };
-        Ok(Self { unknowns, slot, pattern, entry_edge })
+        Ok(Self { unknowns, slot, system })
     }
 
-    fn factor(&self, c: &[f64]) -> Result<Factored, CompensationError> {
-        let Some(pattern) = &self.pattern else { return Ok(Factored(None)) };
-        let values: Vec<f64> = self.entry_edge.iter().map(|&(e, s)| s * c[e]).collect();
-        pattern.factor(&values).map(|s| Factored(Some(s))).ok_or(CompensationError::Factorization)
+    /// Factors the system for weights `c`.
+    fn factor(&mut self, c: &[f64]) -> Result<(), CompensationError> {
+        if let Some((pattern, solver)) = &mut self.system {
+            pattern.fill(&EdgeData::from_vec(c.to_vec()));
+            solver.factorize_values(pattern.values()).map_err(|_| CompensationError::Factorization)?;
+        }
+        Ok(())
+    }
+
+    /// Solves the factored system for a right-hand side given per unknown.
+    fn solve(&self, b: &[f64]) -> Result<Vec<f64>, CompensationError> {
+        let Some((_, solver)) = &self.system else { return Ok(Vec::new()) };
+        let mut full = vec![0.0; self.slot.len()];
+        for (&v, &x) in self.unknowns.iter().zip(b) {
+            full[v.index()] = x;
+        }
+        let x = solver.solve(&full).map_err(|_| CompensationError::Factorization)?;
+        Ok(self.unknowns.iter().map(|v| x[v.index()]).collect())
     }
 
     /// `u(head) − u(tail)` on canonical halfedges, u = 0 off the unknowns.
@@ -584,7 +578,7 @@ impl VertexSystem {
 
     /// `C ℓ − C d₀ M⁻¹ d₀ᵀ C ℓ`: the part of the loop's weighted incidence that changes no
     /// vertex sum.
-    fn project(&self, mesh: &HalfedgeMesh, solver: &Factored, ell: &[(usize, f64)], c: &[f64]) -> Vec<f64> {
+    fn project(&self, mesh: &HalfedgeMesh, ell: &[(usize, f64)], c: &[f64]) -> Result<Vec<f64>, CompensationError> {
         let mut rhs = vec![0.0; self.unknowns.len()];
         for &(e, s) in ell {
             let h = mesh.edge_halfedge(EdgeId::new(e));
@@ -596,11 +590,11 @@ impl VertexSystem {
                 rhs[i] -= s * c[e];
             }
         }
-        let w = solver.solve(&rhs);
+        let w = self.solve(&rhs)?;
         let mut z: Vec<f64> = self.gradient(mesh, &w).iter().zip(c).map(|(g, ce)| -g * ce).collect();
         for &(e, s) in ell {
             z[e] += s * c[e];
         }
-        z
+        Ok(z)
     }
 }

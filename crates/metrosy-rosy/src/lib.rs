@@ -47,6 +47,7 @@ mod matching;
 mod metric_view;
 mod propagate;
 mod report;
+#[allow(dead_code)] // The editor moves to metrosy_metric::SpdSolver when it lands; then this goes.
 mod solver;
 mod spec_file;
 mod spread;
