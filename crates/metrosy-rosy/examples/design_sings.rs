@@ -30,12 +30,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("comparison: {:?}", d.comparison);
     for s in &d.spread {
         println!(
-            "spread: vertex {} k {} over {} vertices ({} rings), measured {}",
-            s.ball.vertex.0,
-            s.ball.k,
-            s.ball.vertices.len(),
-            s.ball.rings,
-            s.measured
+            "spread: vertex {} k {} over {:?} ({} rings), measured {}",
+            s.ball.vertex.0, s.ball.k, s.ball.distribution, s.ball.rings, s.measured
         );
     }
     for l in &d.loops {

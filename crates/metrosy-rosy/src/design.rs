@@ -9,7 +9,7 @@ use crate::forced::{ForcedVertex, forced_vertices};
 use crate::metric_view::MetricView;
 use crate::propagate::{BaseDirection, PropagationError, PropagationOptions, parallel_field};
 use crate::report::{Comparison, TopologyReport};
-use crate::spread::{SpreadBall, spread_ball};
+use crate::spread::{SpreadBall, spread, spread_exact};
 use crate::topology::{TopologyError, loop_turning, turning_number};
 use crate::transfer::source_form;
 use metrosy_holonomy::{BasisError, BasisOptions, DualLoop, GeneratorKind, HomologyBasis};
@@ -91,11 +91,19 @@ pub struct DesignOptions {
     pub max_rounds: usize,
     /// Most vertex rings a singularity may be spread over.
     pub max_spread_rings: usize,
+    /// Share of its ring's turning a vertex of a spread ball may be given.
+    pub spread_load: f64,
 }
 
 impl Default for DesignOptions {
     fn default() -> Self {
-        Self { newton: NewtonOptions::default(), jump_margin: 0.95, max_rounds: 100, max_spread_rings: 4 }
+        Self {
+            newton: NewtonOptions::default(),
+            jump_margin: 0.95,
+            max_rounds: 100,
+            max_spread_rings: 4,
+            spread_load: 0.8,
+        }
     }
 }
 
@@ -354,20 +362,50 @@ pub fn design_with(
         source_form(mesh, &rho_src, view3.connection()).map_err(TopologyError::from)?
     };
 
-    // 4. Singularities no vertex can carry in 3D are spread over a ball of rings.
-    let mut targets3 = targets3;
-    let mut balls = Vec::new();
+    // 4. What no vertex can carry in 3D (a large index, a forced vertex) is spread over a ball.
+    let mut k3 = mesh.vertex_data(0i32);
     for &(v, k) in &spec.singularities {
-        let demand = targets3[v].unwrap_or(0.0);
-        if demand.abs() < mesh.valence(v) as f64 * limit {
+        k3[v] = k;
+    }
+    let mut taken = vec![false; mesh.num_vertices()];
+    let mut balls = Vec::new();
+    let overloaded: Vec<VertexId> =
+        mesh.vertices().filter(|&v| targets3[v].is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit)).collect();
+    for v in overloaded {
+        if taken[v.index()] {
             continue;
         }
-        let total = |b: &[VertexId]| sector * f64::from(k) - b.iter().map(|&u| view3.defects()[u]).sum::<f64>();
-        if let Some(ball) = spread_ball(mesh, v, k, total, limit, options.max_spread_rings) {
-            for &u in &ball.vertices {
-                targets3[u] = None;
+        if let Some(ball) =
+            spread(mesh, v, k3[v], view3.defects(), n, options.spread_load, options.max_spread_rings, &taken)
+        {
+            progress(&format!(
+                "spreading k = {} at {v} over {} vertices ({} rings)",
+                ball.k,
+                ball.distribution.len(),
+                ball.rings
+            ));
+            for &(u, _) in &ball.distribution {
+                taken[u.index()] = true;
             }
             balls.push(ball);
+        }
+    }
+    // A ball may swallow other prescribed singularities: re-check each ball's total.
+    let mut targets3 = targets3;
+    for ball in &mut balls {
+        let total: i32 = ball.distribution.iter().map(|&(u, _)| k3[u]).sum();
+        if total != ball.k {
+            let members: Vec<VertexId> = ball.distribution.iter().map(|d| d.0).collect();
+            match spread_exact(mesh, &members, total, view3.defects(), n, options.spread_load) {
+                Some(d) => {
+                    ball.k = total;
+                    ball.distribution = d;
+                }
+                None => continue,
+            }
+        }
+        for &(u, ku) in &ball.distribution {
+            targets3[u] = Some(sector * f64::from(ku) - view3.defects()[u]);
         }
     }
 
@@ -376,10 +414,6 @@ pub fn design_with(
     for d in &designed {
         let a3 = loop_turning(mesh, &view3, d.dual_loop.halfedges())?;
         constraints.push((d.dual_loop.halfedges().to_vec(), d.target as f64 * sector + a3));
-    }
-    for b in &balls {
-        let inside: f64 = b.vertices.iter().map(|&u| view3.defects()[u]).sum();
-        constraints.push((b.halfedges().to_vec(), sector * f64::from(b.k) - inside));
     }
     let c3: Vec<LoopConstraint<'_>> =
         constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
@@ -415,7 +449,7 @@ pub fn design_with(
     let report = TopologyReport::new(mesh, &field, &view3)?;
     let mut in_ball = vec![usize::MAX; mesh.num_vertices()];
     for (i, b) in balls.iter().enumerate() {
-        for &u in &b.vertices {
+        for &(u, _) in &b.distribution {
             in_ball[u.index()] = i;
         }
     }

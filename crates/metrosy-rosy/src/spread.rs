@@ -1,109 +1,131 @@
-//! Spreading a singularity that one vertex cannot carry over the smallest ball of vertex rings
-//! around it (DESIGN §2, "what one vertex can carry").
+//! Spreading what one vertex cannot carry over the smallest ball of vertex rings around it
+//! (DESIGN §2 "what one vertex can carry", §3.4a forced vertices).
 //!
-//! With principal matching every jump is below π/N, so a ring of d edges turns less than dπ/N.
-//! A singularity whose demand `|2πk/N − K(v)|` exceeds that is spread: the vertex constraints
-//! inside a ball B are replaced by one constraint on the dual loop around B, which asks for the
-//! whole index, `Σ_∂B ω = 2πk/N − Σ_B K`. Inside B the field may then split it among vertices,
-//! whose indices sum to k/N.
+//! With principal matching every jump is below π/N, so a vertex of valence d whose demand
+//! `|2πk/N − K(v)|` reaches `d·π/N` cannot have index k/N. Its k is then distributed as whole
+//! numbers over the vertices of a ball of rings around it, each within what its own ring can
+//! turn, summing to k: a large index becomes a cluster of smaller ones, and a forced regular
+//! vertex (k = 0) a zero-sum cluster. Every vertex keeps an explicit target, so the compensation
+//! meets them all and the field is exact away from the balls.
 
-use metrosy_holonomy::DualLoop;
-use metrosy_mesh::{HalfedgeId, HalfedgeMesh, VertexId};
+use metrosy_mesh::{HalfedgeMesh, VertexData, VertexId};
+use std::f64::consts::TAU;
 
-/// A singularity spread over a ball of vertices.
+/// What one vertex could not carry, spread over a ball.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpreadBall {
-    /// The prescribed singular vertex.
+    /// The vertex whose demand exceeded its ring.
     pub vertex: VertexId,
-    /// Its k (index k/N).
+    /// The k prescribed there (0 for a forced regular vertex), plus any prescribed singularity
+    /// the ball swallowed.
     pub k: i32,
-    /// The vertices of the ball (the vertex and its rings).
-    pub vertices: Vec<VertexId>,
-    /// Number of rings.
+    /// Number of rings of the ball.
     pub rings: usize,
-    /// The counter-clockwise dual loop around the ball.
-    pub dual_loop: DualLoop,
+    /// The vertices of the ball and the k given to each (summing to `k`).
+    pub distribution: Vec<(VertexId, i32)>,
 }
 
-/// The vertices within `rings` rings of `v`, or `None` if the ball reaches the boundary.
-fn ball(mesh: &HalfedgeMesh, v: VertexId, rings: usize, inside: &mut [bool]) -> Option<Vec<VertexId>> {
-    let mut members = vec![v];
+/// The whole-number range of k a vertex can carry: `|2πk/N − K| < load · valence · π/N`.
+fn range(defect: f64, valence: usize, n: f64, load: f64) -> (i64, i64) {
+    let reach = load * valence as f64 * std::f64::consts::PI / n;
+    let lo = (n * (defect - reach) / TAU).floor() as i64 + 1;
+    let hi = (n * (defect + reach) / TAU).ceil() as i64 - 1;
+    (lo, hi)
+}
+
+/// Distributes `k` over `members` within their ranges, closest to each one's natural index
+/// `N K/2π`; `None` when the ranges cannot sum to `k`.
+fn distribute(
+    members: &[VertexId],
+    k: i64,
+    defects: &VertexData<f64>,
+    valence: impl Fn(VertexId) -> usize,
+    n: f64,
+    load: f64,
+) -> Option<Vec<(VertexId, i32)>> {
+    let ranges: Vec<(i64, i64)> = members.iter().map(|&v| range(defects[v], valence(v), n, load)).collect();
+    if ranges.iter().any(|r| r.0 > r.1) {
+        return None;
+    }
+    let (lo, hi): (i64, i64) = ranges.iter().fold((0, 0), |a, r| (a.0 + r.0, a.1 + r.1));
+    if k < lo || k > hi {
+        return None;
+    }
+    let natural: Vec<f64> = members.iter().map(|&v| n * defects[v] / TAU).collect();
+    let mut ks: Vec<i64> = natural.iter().zip(&ranges).map(|(x, r)| (x.round() as i64).clamp(r.0, r.1)).collect();
+    let mut sum: i64 = ks.iter().sum();
+    // One unit at a time to the vertex that ends up least far from its natural index, relative
+    // to its reach: the heaviest loads stay spread out.
+    while sum != k {
+        let step = (k - sum).signum();
+        let best = (0..members.len()).filter(|&i| (ranges[i].0..=ranges[i].1).contains(&(ks[i] + step))).min_by(
+            |&a, &b| {
+                let cost =
+                    |i: usize| ((ks[i] + step) as f64 - natural[i]).abs() / (ranges[i].1 - ranges[i].0 + 1) as f64;
+                cost(a).total_cmp(&cost(b)).then(a.cmp(&b))
+            },
+        )?;
+        ks[best] += step;
+        sum += step;
+    }
+    Some(members.iter().zip(ks).map(|(&v, k)| (v, k as i32)).collect())
+}
+
+/// The smallest ball (at most `max_rings` rings) around `v`, avoiding `taken` vertices and the
+/// boundary, over which `k` can be distributed; `None` if there is none.
+pub(crate) fn spread(
+    mesh: &HalfedgeMesh,
+    v: VertexId,
+    k: i32,
+    defects: &VertexData<f64>,
+    n: u32,
+    load: f64,
+    max_rings: usize,
+    taken: &[bool],
+) -> Option<SpreadBall> {
+    let mut inside = vec![false; mesh.num_vertices()];
     inside[v.index()] = true;
+    let mut members = vec![v];
     let mut frontier = vec![v];
-    for _ in 0..rings {
+    for rings in 1..=max_rings {
         let mut next = Vec::new();
         for &u in &frontier {
             for w in mesh.vertex_neighbors(u) {
-                if !inside[w.index()] {
+                if !inside[w.index()] && !taken[w.index()] && mesh.is_interior_vertex(w) {
                     inside[w.index()] = true;
                     members.push(w);
                     next.push(w);
                 }
             }
         }
-        frontier = next;
-    }
-    // The loop around the ball must stay off the boundary: no member on it, and no neighbour.
-    let ok = members
-        .iter()
-        .all(|&u| mesh.is_interior_vertex(u) && mesh.vertex_neighbors(u).all(|w| mesh.is_interior_vertex(w)));
-    ok.then_some(members)
-}
-
-/// The counter-clockwise dual loop around the vertex set marked `inside`, starting from an
-/// edge that enters it at `start`.
-fn loop_around(mesh: &HalfedgeMesh, inside: &[bool], start: VertexId) -> Option<DualLoop> {
-    let first = mesh.incoming(start).find(|&h| !inside[mesh.tail(h).index()] && mesh.face(h).is_some())?;
-    let mut halfedges = vec![first];
-    let mut h = first;
-    for _ in 0..mesh.num_halfedges() {
-        let t = mesh.twin(h);
-        mesh.face(t)?;
-        let n = mesh.next(t);
-        // Leave the face through the other edge that enters the set.
-        let next = if inside[mesh.head(n).index()] { n } else { mesh.prev(t) };
-        if next == first {
-            return DualLoop::new(mesh, halfedges).ok();
-        }
-        halfedges.push(next);
-        h = next;
-    }
-    None
-}
-
-/// The ball of `rings` rings around `v` that the loop around it can carry `demand` with every
-/// jump under `limit` (the smallest such ball, at most `max_rings`), or `None`.
-pub(crate) fn spread_ball(
-    mesh: &HalfedgeMesh,
-    v: VertexId,
-    k: i32,
-    demand: impl Fn(&[VertexId]) -> f64,
-    limit: f64,
-    max_rings: usize,
-) -> Option<SpreadBall> {
-    let mut inside = vec![false; mesh.num_vertices()];
-    for rings in 1..=max_rings {
-        inside.iter_mut().for_each(|x| *x = false);
-        let vertices = ball(mesh, v, rings, &mut inside)?;
-        let boundary = vertices.iter().rev().find(|&&u| mesh.vertex_neighbors(u).any(|w| !inside[w.index()]))?;
-        let dual_loop = loop_around(mesh, &inside, *boundary)?;
-        // A simple closed loop crosses every edge leaving the ball exactly once.
-        let leaving: usize =
-            vertices.iter().map(|&u| mesh.vertex_neighbors(u).filter(|w| !inside[w.index()]).count()).sum();
-        if dual_loop.len() != leaving {
+        if next.is_empty() {
             return None;
         }
-        if demand(&vertices).abs() < dual_loop.len() as f64 * limit {
-            return Some(SpreadBall { vertex: v, k, vertices, rings, dual_loop });
+        frontier = next;
+        // What the whole ball turns must cross the edges leaving it, each under the limit.
+        let leaving: usize =
+            members.iter().map(|&u| mesh.vertex_neighbors(u).filter(|w| !inside[w.index()]).count()).sum();
+        let demand = (TAU * f64::from(k) / f64::from(n) - members.iter().map(|&u| defects[u]).sum::<f64>()).abs();
+        if demand >= load * leaving as f64 * std::f64::consts::PI / f64::from(n) {
+            continue;
+        }
+        if let Some(distribution) = distribute(&members, i64::from(k), defects, |u| mesh.valence(u), f64::from(n), load)
+        {
+            return Some(SpreadBall { vertex: v, k, rings, distribution });
         }
     }
     None
 }
 
-/// The halfedges of a ball's loop.
-impl SpreadBall {
-    /// The halfedges its loop crosses.
-    pub fn halfedges(&self) -> &[HalfedgeId] {
-        self.dual_loop.halfedges()
-    }
+/// Distributes `k` over exactly these vertices (used when a ball swallowed other prescribed
+/// singularities and its total changed).
+pub(crate) fn spread_exact(
+    mesh: &HalfedgeMesh,
+    members: &[VertexId],
+    k: i32,
+    defects: &VertexData<f64>,
+    n: u32,
+    load: f64,
+) -> Option<Vec<(VertexId, i32)>> {
+    distribute(members, i64::from(k), defects, |u| mesh.valence(u), f64::from(n), load)
 }
