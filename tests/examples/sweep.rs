@@ -38,6 +38,7 @@ fn main() {
             }
             specs.push(("pairs", pairs));
             for (kind, sings) in specs {
+                let sings_copy = sings.clone();
                 let t = std::time::Instant::now();
                 match design(&mesh, &RosySpec::new(n, sings)) {
                     Ok(d) => println!(
@@ -56,6 +57,15 @@ fn main() {
                         t.elapsed().as_secs_f64()
                     ),
                     Err(e) => println!("{name} N={n} {kind}: ERROR {e}"),
+                }
+                if std::env::var("SWEEP_DETAIL").is_ok() {
+                    if let Ok(d) = design(&mesh, &RosySpec::new(n, sings_copy.clone())) {
+                        if !d.is_exact() {
+                            println!("   excess {:?}", d.comparison.excess);
+                            println!("   spread {:?}", d.spread.iter().map(|s| &s.ball.distribution).collect::<Vec<_>>());
+                            println!("   forced {:?}", d.forced.iter().map(|f| (f.vertex, f.valence, f.defect)).collect::<Vec<_>>());
+                        }
+                    }
                 }
             }
         }
