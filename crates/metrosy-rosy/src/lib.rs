@@ -39,6 +39,7 @@
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
 mod compensation;
+mod editor;
 mod field;
 mod forced;
 pub mod io;
@@ -54,6 +55,7 @@ pub use compensation::{
     BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, bounded_compensation,
     compensation, least_turning, loop_target, vertex_targets,
 };
+pub use editor::{ConstraintChange, DualWeights, EditResult, Editor, EditorError, EditorOptions, EditorStats};
 pub use field::{FieldError, RosyField, VertexDirection};
 pub use forced::{ForcedVertex, forced_vertices};
 pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
