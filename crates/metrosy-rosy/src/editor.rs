@@ -539,9 +539,10 @@ impl Editor {
         let nf = self.frames.len();
         let has = self.components_with(system);
         // Fixed faces: the constrained ones and all faces of unconstrained components.
-        let fixed: Vec<bool> = (0..nf)
-            .map(|f| !has[self.face_component[f] as usize] || system.values.contains_key(&FaceId(f as u32)))
-            .collect();
+        let mut fixed: Vec<bool> = self.face_component.iter().map(|&c| !has[c as usize]).collect();
+        for f in system.values.keys() {
+            fixed[f.index()] = true;
+        }
         let faces: Vec<FaceId> = system.values.keys().copied().collect();
         if system.factored_for.as_ref() != Some(&faces) || system.solver.is_none() {
             let rows = self.pattern.row_idx();
