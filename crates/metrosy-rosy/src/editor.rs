@@ -104,7 +104,14 @@ pub enum EditorError {
         /// The weight.
         weight: f64,
     },
-    /// The Laplacian with Dirichlet rows could not be analysed or factored (cannot happen with
+    /// The symbolic analysis of the Laplacian's pattern failed (cannot happen for a pattern
+    /// built from a mesh; reported instead of a panic).
+    #[error("the symbolic analysis of the face Laplacian's pattern ({faces} faces) failed")]
+    Analysis {
+        /// Faces of the mesh.
+        faces: usize,
+    },
+    /// The Laplacian with Dirichlet rows could not be factored (cannot happen with
     /// positive weights; reported instead of a panic).
     #[error("the face Laplacian of the {system} constraints is not positive definite")]
     Factorization {
@@ -239,11 +246,11 @@ struct System {
 /// editor.set_orientation(FaceId(0), Vector3::new(0.3, 0.1, 1.0)).unwrap();
 /// let edit = editor.field().unwrap();
 /// assert_eq!(editor.stats().factorizations(), before.factorizations());
-/// if edit.preserved {
-///     let old = TopologyReport::new(&torus, &field, &metric).unwrap();
-///     let new = TopologyReport::new(&torus, &edit.field, &metric).unwrap();
-///     assert_eq!(old.singularities, new.singularities);
-/// }
+/// // One orientation constraint on a closed surface: ψ is constant, the topology is kept.
+/// assert!(edit.preserved);
+/// let old = TopologyReport::new(&torus, &field, &metric).unwrap();
+/// let new = TopologyReport::new(&torus, &edit.field, &metric).unwrap();
+/// assert_eq!(old.singularities, new.singularities);
 /// ```
 pub struct Editor {
     field: RosyField,
@@ -264,6 +271,7 @@ pub struct Editor {
     orientation: System,
     length: System,
     solves: usize,
+    symbolic_analyses: usize,
 }
 
 /// Tolerance on `|red_N(θ'_g − θ'_f − ρ) − (δ + ψ_g − ψ_f)|`: a misread jump is off by ≈ 2π/N.
@@ -351,8 +359,7 @@ impl Editor {
             }
             col_ptr.push(row_idx.len());
         }
-        let pattern =
-            FixedPattern::new(nf, col_ptr, row_idx).ok_or(EditorError::Factorization { system: "orientation" })?;
+        let pattern = FixedPattern::new(nf, col_ptr, row_idx).ok_or(EditorError::Analysis { faces: nf })?;
         let comps = mesh.components();
         Ok(Self {
             field,
@@ -369,6 +376,8 @@ impl Editor {
             orientation: System::default(),
             length: System::default(),
             solves: 0,
+            // The pattern is analysed here and nowhere else: every later factorization reuses it.
+            symbolic_analyses: 1,
         })
     }
 
@@ -379,7 +388,7 @@ impl Editor {
     /// Work done so far.
     pub fn stats(&self) -> EditorStats {
         EditorStats {
-            symbolic_analyses: 1,
+            symbolic_analyses: self.symbolic_analyses,
             orientation_factorizations: self.orientation.factorizations,
             length_factorizations: self.length.factorizations,
             solves: self.solves,

@@ -104,6 +104,33 @@ fn rotated_direction(mesh: &SurfaceMesh, field: &RosyField, face: FaceId, by: f6
     mesh.face_frame(face).unwrap().direction(field.angle(face) + by)
 }
 
+/// A `k × k` grid of the square `[0, 3]²` lifted to the graph of `z = 0.3 sin x cos y`: a
+/// curved disk with boundary.
+fn wavy_grid(k: usize) -> SurfaceMesh {
+    let id = |i: usize, j: usize| (i * (k + 1) + j) as u32;
+    let mut p = Vec::new();
+    for i in 0..=k {
+        for j in 0..=k {
+            let (x, y) = (3.0 * i as f64 / k as f64, 3.0 * j as f64 / k as f64);
+            p.push(Point3::new(x, y, 0.3 * x.sin() * y.cos()));
+        }
+    }
+    let mut t = Vec::new();
+    for i in 0..k {
+        for j in 0..k {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    SurfaceMesh::new(p, t).unwrap()
+}
+
+/// The projection of the x axis into every face.
+fn x_field(mesh: &SurfaceMesh, n: u32) -> RosyField {
+    let angles = mesh.faces().map(|f| mesh.face_frame(f).unwrap().angle_of(&Vector3::x())).collect();
+    RosyField::new(n, angles).unwrap()
+}
+
 fn distinct_faces(mesh: &SurfaceMesh, count: usize, rng: &mut Rng) -> Vec<FaceId> {
     let mut faces = Vec::new();
     while faces.len() < count {
@@ -181,6 +208,43 @@ proptest! {
         prop_assert_eq!(&before, &topology(&report(&mesh, &edit.field, &metric, &loops)));
         prop_assert!(before.1.len() >= 5, "vertex loops and the two handles");
         prop_assert_eq!(ed.preserving_field().unwrap(), edit.field);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// With boundary: the rotation is harmonic with natural (Neumann) boundary rows, and
+    /// moderate edits keep the index of every interior vertex.
+    #[test]
+    fn edits_of_a_disk_keep_interior_indices(seed in any::<u64>(), n in 1u32..5, count in 2usize..6) {
+        let mesh = wavy_grid(20);
+        let metric = MetricView::of_embedding(&mesh).unwrap();
+        let base = x_field(&mesh, n);
+        let mut ed = editor(&mesh, &metric, &base);
+        let mut rng = Rng(seed);
+        let limit = 0.3 * PI / n as f64;
+        let faces = distinct_faces(&mesh, count, &mut rng);
+        let mut desired = Vec::new();
+        for &f in &faces {
+            let d = rotated_direction(&mesh, &base, f, rng.uniform(-limit, limit));
+            ed.set_orientation(f, d).unwrap();
+            desired.push(mesh.face_frame(f).unwrap().angle_of(&d));
+        }
+        let edit = ed.field().unwrap();
+        prop_assert!(edit.preserved, "max jump {} of {}", edit.max_jump, edit.jump_limit);
+        for (i, &f) in faces.iter().enumerate() {
+            prop_assert!(red_n(edit.field.angle(f) - desired[i], n).abs() < 1e-12);
+        }
+        prop_assert!(harmonic_residual(&mesh, edit.rotation.as_slice(), &faces) < 1e-9);
+        let interior: Vec<Vec<HalfedgeId>> = mesh
+            .vertices()
+            .filter(|&v| mesh.is_interior_vertex(v))
+            .step_by(37)
+            .map(|v| DualLoop::around_vertex(&mesh, v).unwrap().halfedges().to_vec())
+            .collect();
+        prop_assert_eq!(topology(&report(&mesh, &base, &metric, &interior)),
+            topology(&report(&mesh, &edit.field, &metric, &interior)));
     }
 }
 
