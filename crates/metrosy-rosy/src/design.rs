@@ -9,7 +9,7 @@ use crate::forced::{ForcedVertex, forced_vertices};
 use crate::metric_view::MetricView;
 use crate::propagate::{BaseDirection, PropagationError, PropagationOptions, parallel_field};
 use crate::report::{Comparison, TopologyReport};
-use crate::spread::{SpreadBall, spread, spread_exact};
+use crate::spread::{SpreadBall, SpreadLimits, spread, spread_exact};
 use crate::topology::{TopologyError, loop_turning, turning_number};
 use crate::transfer::source_form;
 use metrosy_holonomy::{BasisError, BasisOptions, DualLoop, GeneratorKind, HomologyBasis};
@@ -371,13 +371,13 @@ pub fn design_with(
     let mut balls = Vec::new();
     let overloaded: Vec<VertexId> =
         mesh.vertices().filter(|&v| targets3[v].is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit)).collect();
+    let limits =
+        SpreadLimits { defects: view3.defects(), n, load: options.spread_load, max_rings: options.max_spread_rings };
     for v in overloaded {
         if taken[v.index()] {
             continue;
         }
-        if let Some(ball) =
-            spread(mesh, v, k3[v], view3.defects(), n, options.spread_load, options.max_spread_rings, &taken)
-        {
+        if let Some(ball) = spread(mesh, v, k3[v], &limits, &taken) {
             progress(&format!(
                 "spreading k = {} at {v} over {} vertices ({} rings)",
                 ball.k,

@@ -40,6 +40,7 @@
 
 mod compensation;
 mod design;
+mod editor;
 mod field;
 mod forced;
 pub mod io;
@@ -47,8 +48,6 @@ mod matching;
 mod metric_view;
 mod propagate;
 mod report;
-#[allow(dead_code)] // The editor moves to metrosy_metric::SpdSolver when it lands; then this goes.
-mod solver;
 mod spec_file;
 mod spread;
 mod streamlines;
@@ -63,6 +62,7 @@ pub use design::{
     Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,
     design, design_with,
 };
+pub use editor::{ConstraintChange, DualWeights, EditResult, Editor, EditorError, EditorOptions, EditorStats};
 pub use field::{FieldError, RosyField, VertexDirection};
 pub use forced::{ForcedVertex, forced_vertices};
 pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};

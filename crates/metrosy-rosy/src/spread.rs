@@ -71,18 +71,29 @@ fn distribute(
     Some(members.iter().zip(ks).map(|(&v, k)| (v, k as i32)).collect())
 }
 
+/// The metric and bounds a spread works with.
+#[derive(Clone, Copy)]
+pub(crate) struct SpreadLimits<'a> {
+    /// Angle defects in the embedding.
+    pub(crate) defects: &'a VertexData<f64>,
+    /// N.
+    pub(crate) n: u32,
+    /// Share of a ring's turning a vertex may be given.
+    pub(crate) load: f64,
+    /// Most rings.
+    pub(crate) max_rings: usize,
+}
+
 /// The smallest ball (at most `max_rings` rings) around `v`, avoiding `taken` vertices and the
 /// boundary, over which `k` can be distributed; `None` if there is none.
 pub(crate) fn spread(
     mesh: &HalfedgeMesh,
     v: VertexId,
     k: i32,
-    defects: &VertexData<f64>,
-    n: u32,
-    load: f64,
-    max_rings: usize,
+    limits: &SpreadLimits<'_>,
     taken: &[bool],
 ) -> Option<SpreadBall> {
+    let SpreadLimits { defects, n, load, max_rings } = *limits;
     let mut inside = vec![false; mesh.num_vertices()];
     inside[v.index()] = true;
     let mut members = vec![v];

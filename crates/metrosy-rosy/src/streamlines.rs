@@ -65,10 +65,13 @@ pub enum StreamlineError {
     },
 }
 
+/// A point of a traced line, its unit tangent and the line it belongs to.
+type Sample = (Point3<f64>, Vector3<f64>, u32);
+
 /// A uniform hash grid of line points, for the spacing test.
 struct Grid {
     cell: f64,
-    cells: HashMap<[i64; 3], Vec<(Point3<f64>, Vector3<f64>, u32)>>,
+    cells: HashMap<[i64; 3], Vec<Sample>>,
 }
 
 impl Grid {
