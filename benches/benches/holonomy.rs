@@ -3,32 +3,18 @@
 //! or `../shared/meshes` beside the workspace).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use metrosy_benches::{cholesky_unit, shared_mesh};
 use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, develop, holonomy};
-use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, shapes};
 use std::hint::black_box;
-use std::path::PathBuf;
-
-fn shared(name: &str) -> Option<SurfaceMesh> {
-    let dir = std::env::var_os("METROSY_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes"));
-    let options = tobj::LoadOptions { triangulate: true, ..Default::default() };
-    let (models, _) = tobj::load_obj(dir.join(name), &options).ok()?;
-    let (mut p, mut t) = (Vec::new(), Vec::new());
-    for m in models {
-        let o = p.len() as u32;
-        p.extend(m.mesh.positions.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])));
-        t.extend(m.mesh.indices.chunks_exact(3).map(|c| [c[0] + o, c[1] + o, c[2] + o]));
-    }
-    SurfaceMesh::new(p, t).ok()
-}
 
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {
     let lengths = mesh.edge_lengths();
     let options = BasisOptions::default();
     let mut group = c.benchmark_group(format!("holonomy/{name} ({} faces)", mesh.num_faces()));
     group.sample_size(10);
+    let mut unit = cholesky_unit(mesh, &lengths);
+    group.bench_function("unit: symbolic + numeric Cholesky + solve", |b| b.iter(&mut unit));
     group.bench_function("basis", |b| b.iter(|| HomologyBasis::new(mesh, &lengths, &options).unwrap()));
     let basis = HomologyBasis::new(mesh, &lengths, &options).unwrap();
     group.bench_function("connection + holonomy of the basis", |b| {
@@ -54,7 +40,7 @@ fn benches(c: &mut Criterion) {
     let genus2 = shapes::subdivide(&shapes::subdivide(&shapes::genus_surface(2, 8)));
     bench_mesh(c, "genus2", &genus2);
     for name in ["venus_100k.obj", "botijo.obj"] {
-        if let Some(mesh) = shared(name) {
+        if let Some(mesh) = shared_mesh(name) {
             bench_mesh(c, name, &mesh);
         }
     }

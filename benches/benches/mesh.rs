@@ -2,16 +2,10 @@
 //! parse alone of the same file.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use metrosy_benches::meshes_dir;
 use metrosy_mesh::{io, shapes};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
-
-fn meshes_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("METROSY_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes"));
-    dir.join("INDEX.md").is_file().then_some(dir)
-}
+use std::path::Path;
 
 fn tobj_parse(path: &Path) -> usize {
     let opts = tobj::LoadOptions { single_index: false, triangulate: true, ..Default::default() };

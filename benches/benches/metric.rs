@@ -3,39 +3,9 @@
 //! beside the workspace) or, when they are absent, on a built-in genus-2 surface.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_mesh::nalgebra::Point3;
+use metrosy_benches::{cholesky_unit, shared_mesh};
 use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, shapes};
-use metrosy_metric::{
-    ConeSpec, LaplacianPattern, NewtonOptions, SpdSolver, linear_scaling, ricci_flow, vertex_scaling,
-};
-use std::path::PathBuf;
-
-// TODO: replace by metrosy_mesh::io once merged.
-fn load(name: &str) -> Option<SurfaceMesh> {
-    let dir = std::env::var_os("METROSY_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes"));
-    let text = std::fs::read_to_string(dir.join(name)).ok()?;
-    let (mut points, mut tris) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it.take(3).filter_map(|x| x.parse().ok()).collect();
-                points.push(Point3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> =
-                    it.filter_map(|x| x.split('/').next()?.parse::<u32>().ok().map(|i| i - 1)).collect();
-                for k in 1..idx.len().saturating_sub(1) {
-                    tris.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    SurfaceMesh::new(points, tris).ok()
-}
+use metrosy_metric::{ConeSpec, NewtonOptions, linear_scaling, ricci_flow, vertex_scaling};
 
 /// `count` cones of index `k/4`, spread by farthest-point sampling over the vertices whose
 /// one-ring triangles are all acute (so that no flips are needed).
@@ -77,10 +47,7 @@ fn smooth_factor_target(mesh: &SurfaceMesh) -> ConeSpec {
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh, spec: &ConeSpec) {
     let lengths = mesh.edge_lengths();
     let options = NewtonOptions::default();
-    let angles = intrinsic::corner_angles(mesh, &lengths).unwrap();
-    let mut pattern = LaplacianPattern::new(mesh);
-    pattern.fill(&intrinsic::cotan_weights(mesh, &angles));
-    let rhs: Vec<f64> = (0..mesh.num_vertices()).map(|i| (i as f64).sin()).collect();
+    let mut unit = cholesky_unit(mesh, &lengths);
     match (vertex_scaling(mesh, &lengths, spec, &options), ricci_flow(mesh, &lengths, spec, &options)) {
         (Ok(a), Ok(b)) => eprintln!(
             "{name}: V = {}, CETM {} iterations ({:e}), Ricci flow {} iterations ({:e})",
@@ -94,13 +61,7 @@ fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh, spec: &ConeSpec
     }
     let mut group = c.benchmark_group(format!("metric/{name}"));
     group.sample_size(10);
-    group.bench_function("unit: symbolic + numeric Cholesky + solve", |b| {
-        b.iter(|| {
-            let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[0]).unwrap();
-            solver.factorize_values(pattern.values()).unwrap();
-            solver.solve(&rhs).unwrap()
-        })
-    });
+    group.bench_function("unit: symbolic + numeric Cholesky + solve", |b| b.iter(&mut unit));
     group.bench_function("linear scaling", |b| b.iter(|| linear_scaling(mesh, &lengths, spec).unwrap()));
     group.bench_function("CETM", |b| b.iter(|| vertex_scaling(mesh, &lengths, spec, &options)));
     group.bench_function("Ricci flow", |b| b.iter(|| ricci_flow(mesh, &lengths, spec, &options)));
@@ -108,7 +69,7 @@ fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh, spec: &ConeSpec
 }
 
 fn metric(c: &mut Criterion) {
-    match load("amphora.obj") {
+    match shared_mesh("amphora.obj") {
         // Genus 2: eight cones of index −1/4 sum to 2πχ = −4π.
         Some(mesh) => bench_mesh(c, "amphora", &mesh, &cones(&mesh, 8, -1)),
         None => {
@@ -116,7 +77,7 @@ fn metric(c: &mut Criterion) {
             bench_mesh(c, "genus_surface(2, 4)", &mesh, &cones(&mesh, 8, -1));
         }
     }
-    if let Some(mesh) = load("venus_100k.obj") {
+    if let Some(mesh) = shared_mesh("venus_100k.obj") {
         // Flattening venus_100k to cones is blocked by its caps (corner angles near 170°) until
         // intrinsic flips exist; time instead the recovery of a smooth conformal factor, a full
         // Newton solve at the same size.
