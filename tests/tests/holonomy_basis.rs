@@ -7,37 +7,12 @@
 mod common;
 
 use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, develop, develop_disk, holonomy, reduce_angle};
-use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use std::path::Path;
 
-// TODO: replace by metrosy_mesh::io once merged.
+/// A shared mesh through the library's own reader.
 fn read_obj(path: &Path) -> SurfaceMesh {
-    let text = std::fs::read_to_string(path).unwrap();
-    let (mut p, mut t) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut w = line.split_whitespace();
-        match w.next() {
-            Some("v") => {
-                let c: Vec<f64> = w.take(3).map(|x| x.parse().unwrap()).collect();
-                p.push(Point3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let n = p.len() as i64;
-                let ids: Vec<u32> = w
-                    .map(|x| {
-                        let i: i64 = x.split('/').next().unwrap().parse().unwrap();
-                        (if i < 0 { n + i } else { i - 1 }) as u32
-                    })
-                    .collect();
-                for k in 1..ids.len() - 1 {
-                    t.push([ids[0], ids[k], ids[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    SurfaceMesh::new(p, t).unwrap()
+    metrosy_mesh::io::load(path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// `(file, boundary loops, genus)` of every good mesh in `INDEX.md`.

@@ -1,32 +1,12 @@
 //! Flat cone metrics on the shared real meshes: CETM and Ricci flow to 1e-10.
 
-use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_metric::{ConeMetric, ConeSpec, MetricError, NewtonOptions, ricci_flow, vertex_scaling};
 use std::f64::consts::TAU;
 
-// TODO: replace by metrosy_mesh::io once merged.
+/// A shared mesh through the library's own reader.
 fn load(name: &str) -> Option<SurfaceMesh> {
-    let path = metrosy_tests::meshes_dir()?.join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let (mut points, mut tris) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|x| x.parse().unwrap()).collect();
-                points.push(Point3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it.map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
-                for k in 1..idx.len() - 1 {
-                    tris.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    Some(SurfaceMesh::new(points, tris).unwrap())
+    metrosy_mesh::io::load(name).ok()
 }
 
 /// `count` well-spread vertices among `candidates` by farthest-point sampling (Euclidean),

@@ -13,27 +13,9 @@ use metrosy_rosy::{
 use std::f64::consts::PI;
 use std::path::Path;
 
-// TODO: replace by metrosy_mesh::io once merged.
+/// A shared mesh through the library's own reader.
 fn read_obj(path: &Path) -> SurfaceMesh {
-    let text = std::fs::read_to_string(path).expect("readable OBJ");
-    let (mut p, mut t) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|x| x.parse().expect("coordinate")).collect();
-                p.push(Point3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let c: Vec<u32> = it.map(|x| x.split('/').next().unwrap().parse::<u32>().expect("index") - 1).collect();
-                for k in 1..c.len() - 1 {
-                    t.push([c[0], c[k], c[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    SurfaceMesh::new(p, t).expect("valid mesh")
+    metrosy_mesh::io::load(path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The vertices nearest the 8 corners of the bounding box, each with index +1/4.

@@ -2,32 +2,15 @@
 
 use metrosy_holonomy::Connection;
 use metrosy_mesh::SurfaceMesh;
-use metrosy_mesh::nalgebra::{Point3, Vector3};
+use metrosy_mesh::nalgebra::Vector3;
 use metrosy_rosy::io::{RawfieldOptions, format_rawfield, parse_rawfield, read_rawfield, read_sings};
 use metrosy_rosy::{MetricView, TopologyReport, jumps};
 use std::f64::consts::TAU;
 use std::path::Path;
 
-// TODO: replace by metrosy_mesh::io once merged.
+/// A shared mesh through the library's own reader.
 fn read_obj(path: &Path) -> SurfaceMesh {
-    let text = std::fs::read_to_string(path).expect("readable OBJ");
-    let (mut p, mut t) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it.take(3).map(|x| x.parse().expect("coordinate")).collect();
-                p.push(Point3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let c: Vec<u32> = it.map(|x| x.split('/').next().unwrap().parse::<u32>().expect("index") - 1).collect();
-                assert_eq!(c.len(), 3, "triangles only");
-                t.push([c[0], c[1], c[2]]);
-            }
-            _ => {}
-        }
-    }
-    SurfaceMesh::new(p, t).expect("valid reference mesh")
+    metrosy_mesh::io::load(path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn check(name: &str, expected_count: usize, expected_chi: i64) {
