@@ -5,6 +5,7 @@ use crate::CliError;
 use crate::builtin;
 use metrosy_mesh::io::{self, MeshSource};
 use metrosy_mesh::nalgebra::Point3;
+use metrosy_mesh::{SurfaceMesh, validate};
 
 /// A mesh as read, before validation.
 pub(crate) struct Soup {
@@ -22,7 +23,10 @@ pub(crate) struct Soup {
 pub(crate) fn read(spec: &str) -> Result<Soup, CliError> {
     if let Some(name) = spec.strip_prefix("builtin:") {
         let mesh = builtin::mesh(name).ok_or_else(|| {
-            CliError(format!("there is no built-in mesh '{name}'; the built-ins are: {}", builtin::NAMES.join(", ")))
+            CliError::input(format!(
+                "there is no built-in mesh '{name}'; the built-ins are: {}",
+                builtin::NAMES.join(", ")
+            ))
         })?;
         return Ok(Soup {
             name: spec.to_string(),
@@ -31,6 +35,39 @@ pub(crate) fn read(spec: &str) -> Result<Soup, CliError> {
             polygons_triangulated: 0,
         });
     }
-    let MeshSource { positions, triangles, polygons_triangulated, .. } = io::read_source(spec)?;
+    let MeshSource { positions, triangles, polygons_triangulated, .. } =
+        io::read_source(spec).map_err(|e| CliError::input(format!("cannot read mesh {spec}: {e}")))?;
     Ok(Soup { name: spec.to_string(), positions, triangles, polygons_triangulated })
+}
+
+/// Most validation problems listed in an error message.
+const LISTED_PROBLEMS: usize = 8;
+
+/// Reads and validates `spec`; a mesh with any problem is an error that lists them. Unreferenced
+/// vertices and zero-area faces are refused too: fields and specs are numbered by the file's
+/// vertices and faces, so the CLI never drops them silently.
+pub(crate) fn load_mesh(spec: &str) -> Result<(String, SurfaceMesh), CliError> {
+    let soup = read(spec)?;
+    let report = validate(&soup.positions, &soup.triangles);
+    if !report.problems.is_empty() {
+        let fatal: Vec<String> = report.problems.iter().map(|p| p.to_string()).collect();
+        let mut message = format!(
+            "{spec} is not a clean manifold, consistently oriented triangle mesh ({} problem{}): {}",
+            fatal.len(),
+            if fatal.len() == 1 { "" } else { "s" },
+            fatal.iter().take(LISTED_PROBLEMS).cloned().collect::<Vec<_>>().join("; ")
+        );
+        if fatal.len() > LISTED_PROBLEMS {
+            message.push_str(&format!("; and {} more", fatal.len() - LISTED_PROBLEMS));
+        }
+        message.push_str(
+            ". Repair the mesh (weld duplicate vertices, remove unreferenced vertices, degenerate and duplicate \
+             faces and non-manifold parts, orient consistently; metrosy_mesh::repair has each step) and try \
+             again; `metrosy info MESH` lists every problem.",
+        );
+        return Err(CliError::input(message));
+    }
+    let mesh = SurfaceMesh::new(soup.positions, soup.triangles)
+        .map_err(|e| CliError::input(format!("{spec} is not a valid mesh: {e}")))?;
+    Ok((soup.name, mesh))
 }

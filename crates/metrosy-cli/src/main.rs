@@ -1,8 +1,23 @@
 //! `metrosy`: design, check and look at RoSy fields with prescribed topology.
+//!
+//! Exit codes: 0 success, 1 a field whose topology is not the prescribed one (or an invalid mesh
+//! for `info`), 2 bad input (unreadable or invalid mesh, spec or field; a spec the design
+//! rejects).
 
 mod builtin;
+mod check;
+mod demo;
+mod design_cmd;
 mod info;
 mod input;
+mod loops;
+mod metric_cmd;
+mod outputs;
+mod picture;
+mod progress;
+mod render_cmd;
+mod sampling;
+mod spec;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,27 +39,61 @@ enum Command {
     /// validation problem. MESH is an OBJ, OFF or PLY file, or `builtin:NAME`
     /// (genus2 … genus5, torus, sphere); without it, a built-in genus-2 surface.
     Info(info::InfoArgs),
+    /// Design a field with the singularities (and turning numbers) of a spec; writes the field,
+    /// its singularities, a report and pictures into a folder.
+    Design(design_cmd::DesignArgs),
+    /// The built-in demo: eight −1/4 singularities and one single singularity on a genus-2 surface.
+    Demo(demo::DemoArgs),
+    /// The homology basis loops of a mesh with their lengths and holonomies.
+    Loops(loops::LoopsArgs),
+    /// Solve for the flat cone metric of a spec and report the solver.
+    Metric(metric_cmd::MetricArgs),
+    /// The topology (singularities) of any field, optionally compared with a spec.
+    Check(check::CheckArgs),
+    /// Render a mesh, alone or with a field's streamlines and singularities, to PNG or SVG.
+    Render(render_cmd::RenderArgs),
 }
 
-/// An error for the user: one paragraph, no backtrace.
-pub(crate) struct CliError(String);
+/// An error for the user: one paragraph, no backtrace, and the exit code it ends with.
+pub(crate) struct CliError {
+    message: String,
+    code: u8,
+}
+
+impl CliError {
+    /// Bad input (exit code 2).
+    pub(crate) fn input(message: impl Into<String>) -> Self {
+        Self { message: message.into(), code: 2 }
+    }
+    /// The message.
+    pub(crate) fn message(&self) -> &str {
+        &self.message
+    }
+}
 
 impl<E: std::error::Error> From<E> for CliError {
     fn from(e: E) -> Self {
-        CliError(e.to_string())
+        CliError::input(e.to_string())
     }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let quiet = cli.quiet;
     let result = match cli.command {
         Command::Info(args) => info::run(&args),
+        Command::Design(args) => design_cmd::run(&args, quiet),
+        Command::Demo(args) => demo::run(&args, quiet),
+        Command::Loops(args) => loops::run(&args, quiet),
+        Command::Metric(args) => metric_cmd::run(&args, quiet),
+        Command::Check(args) => check::run(&args),
+        Command::Render(args) => render_cmd::run(&args),
     };
     match result {
         Ok(code) => code,
-        Err(CliError(message)) => {
+        Err(CliError { message, code }) => {
             eprintln!("error: {message}");
-            ExitCode::FAILURE
+            ExitCode::from(code)
         }
     }
 }

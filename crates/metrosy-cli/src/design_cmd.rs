@@ -1,0 +1,301 @@
+//! `metrosy design`: a field with the spec's topology, its report and pictures.
+
+use crate::outputs::Outputs;
+use crate::picture::{self, FieldLayer, PictureArgs};
+use crate::progress::Progress;
+use crate::{CliError, demo, input, spec};
+use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_render::Image;
+use metrosy_rosy::{
+    Comparison, Design, DesignOptions, ForcedVertex, MetricSource, RosySpec, Timings, TopologyReport, design_with, io,
+};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Arguments of `metrosy design`.
+#[derive(clap::Args)]
+pub(crate) struct DesignArgs {
+    /// The mesh (OBJ, OFF, PLY or builtin:NAME); without it, the built-in demo mesh and spec.
+    mesh: Option<String>,
+    /// The spec: Directional `.sings` (`N count`, then `vertex k` lines: index k/N) or a JSON
+    /// spec {"n", "singularities": [{"vertex", "k"}], "loops": [{"faces" | "vertices",
+    /// "turning"}], "base": {"face", "direction"}, "metric": "flat_cone" | "linear_scaling" |
+    /// "input"}.
+    #[arg(long)]
+    spec: Option<PathBuf>,
+    /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
+    /// field.svg, streamlines.obj.
+    #[arg(long)]
+    out: PathBuf,
+    /// Print the report JSON to stdout.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    picture: PictureArgs,
+}
+
+/// A spread singularity in the report.
+#[derive(Serialize)]
+struct SpreadJson {
+    vertex: u32,
+    k: i32,
+    rings: usize,
+    vertices: Vec<u32>,
+    measured: i32,
+}
+
+/// A designed loop in the report.
+#[derive(Serialize)]
+struct LoopJson {
+    kind: &'static str,
+    faces: Vec<u32>,
+    target: i64,
+    measured: Option<i64>,
+    holonomy_source: f64,
+    holonomy_input: f64,
+}
+
+#[derive(Serialize)]
+struct IterationJson {
+    iteration: usize,
+    max_residual: f64,
+    energy: f64,
+    step: f64,
+}
+
+#[derive(Serialize)]
+struct MetricJson {
+    method: String,
+    max_residual: f64,
+    iterations: usize,
+    history: Vec<IterationJson>,
+}
+
+#[derive(Serialize)]
+struct Moved {
+    max: f64,
+    mean: f64,
+}
+
+/// `report.json`.
+#[derive(Serialize)]
+pub(crate) struct DesignReport<'a> {
+    mesh: &'a str,
+    vertices: usize,
+    faces: usize,
+    n: u32,
+    exact: bool,
+    /// Why not exact, if not.
+    problems: Vec<String>,
+    prescribed: Vec<(u32, i32)>,
+    topology: &'a TopologyReport,
+    comparison: &'a Comparison,
+    spread: Vec<SpreadJson>,
+    loops: Vec<LoopJson>,
+    source: MetricSource,
+    fallback: Option<&'a str>,
+    max_omega: f64,
+    moved: Moved,
+    rounds: usize,
+    forced: &'a [ForcedVertex],
+    metric: Option<MetricJson>,
+    timings: &'a Timings,
+    streamlines: usize,
+}
+
+/// Why a design is not exact, one sentence per problem.
+pub(crate) fn problems(d: &Design) -> Vec<String> {
+    let mut out = Vec::new();
+    let c = &d.comparison;
+    let list = |v: &[(u32, i32)]| v.iter().take(6).map(|(v, k)| format!("v{v} (k={k})")).collect::<Vec<_>>().join(", ");
+    if !c.excess.is_empty() {
+        out.push(format!("{} unwanted singularities: {}", c.excess.len(), list(&c.excess)));
+    }
+    if !c.missing.is_empty() {
+        out.push(format!("{} prescribed singularities missing: {}", c.missing.len(), list(&c.missing)));
+    }
+    for &(v, want, got) in c.wrong.iter().take(6) {
+        out.push(format!("v{v} has k = {got} instead of {want}"));
+    }
+    if !c.duplicates.is_empty() {
+        out.push(format!("vertices listed twice in the spec: {:?}", c.duplicates));
+    }
+    for s in d.spread.iter().filter(|s| s.measured != s.ball.k) {
+        out.push(format!(
+            "the singularity k = {} at {} spread over {} rings sums to {} there",
+            s.ball.k, s.ball.vertex, s.ball.rings, s.measured
+        ));
+    }
+    for l in d.loops.iter().filter(|l| l.measured != Some(l.target)) {
+        out.push(format!("a {} loop turns {:?} instead of {}", l.kind, l.measured, l.target));
+    }
+    if !d.forced.is_empty() && !out.is_empty() {
+        out.push(format!(
+            "{} vertices cannot carry their angle defect without a singularity (forced): {}",
+            d.forced.len(),
+            d.forced.iter().take(6).map(|f| format!("v{}", f.vertex)).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    out
+}
+
+/// Everything a design writes, in memory; and the picture.
+pub(crate) struct Rendered {
+    pub outputs: Outputs,
+    pub image: Image,
+    pub report_json: String,
+    pub exact: bool,
+    pub problems: Vec<String>,
+}
+
+/// The output files of a finished design.
+pub(crate) fn render_design(
+    name: &str,
+    mesh: &SurfaceMesh,
+    spec: &RosySpec,
+    d: &Design,
+    args: &PictureArgs,
+) -> Result<Rendered, CliError> {
+    let singularities: Vec<(VertexId, i32)> =
+        d.report.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect();
+    let layer = FieldLayer {
+        field: &d.field,
+        singularities: singularities.clone(),
+        loops: d.loops.iter().map(|l| &l.dual_loop).collect(),
+    };
+    let (scene, streamlines) = picture::scene(mesh, Some(&layer), args)?;
+    let (image, png) = picture::png(&scene, args)?;
+    let svg = picture::svg(&scene, args)?;
+    let problems = problems(d);
+    let report = DesignReport {
+        mesh: name,
+        vertices: mesh.num_vertices(),
+        faces: mesh.num_faces(),
+        n: spec.n,
+        exact: d.is_exact(),
+        problems: problems.clone(),
+        prescribed: spec.singularities.iter().map(|(v, k)| (v.0, *k)).collect(),
+        topology: &d.report,
+        comparison: &d.comparison,
+        spread: d
+            .spread
+            .iter()
+            .map(|s| SpreadJson {
+                vertex: s.ball.vertex.0,
+                k: s.ball.k,
+                rings: s.ball.rings,
+                vertices: s.ball.vertices.iter().map(|v| v.0).collect(),
+                measured: s.measured,
+            })
+            .collect(),
+        loops: d
+            .loops
+            .iter()
+            .map(|l| LoopJson {
+                kind: l.kind,
+                faces: l.dual_loop.faces().map(|f| f.0).collect(),
+                target: l.target,
+                measured: l.measured,
+                holonomy_source: l.holonomy_source,
+                holonomy_input: l.holonomy_input,
+            })
+            .collect(),
+        source: d.source,
+        fallback: d.fallback.as_deref(),
+        max_omega: d.max_omega,
+        moved: Moved { max: d.moved.0, mean: d.moved.1 },
+        rounds: d.rounds,
+        forced: &d.forced,
+        metric: d.metric.as_ref().map(|m| MetricJson {
+            method: format!("{:?}", m.method),
+            max_residual: m.max_residual,
+            iterations: m.iterations,
+            history: m
+                .history
+                .iter()
+                .map(|r| IterationJson {
+                    iteration: r.iteration,
+                    max_residual: r.max_residual,
+                    energy: r.energy,
+                    step: r.step,
+                })
+                .collect(),
+        }),
+        timings: &d.timings,
+        streamlines: streamlines.len(),
+    };
+    let report_json = serde_json::to_string_pretty(&report)? + "\n";
+    let rawfield =
+        io::format_rawfield(&d.field, mesh).map_err(|e| CliError::input(format!("cannot write the field: {e}")))?;
+    let mut outputs = Outputs::default();
+    outputs.add("field.rawfield", rawfield);
+    outputs.add("singularities.sings", io::format_sings(d.field.n(), &singularities));
+    outputs.add("report.json", report_json.clone());
+    outputs.add("field.png", png);
+    outputs.add("field.svg", svg);
+    outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
+    Ok(Rendered { outputs, image, report_json, exact: d.is_exact(), problems })
+}
+
+/// Runs the design with progress on stderr.
+pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, quiet: bool) -> Result<Design, CliError> {
+    let mut progress = Progress::new(quiet);
+    design_with(mesh, spec, &DesignOptions::default(), |m| progress.note(m)).map_err(|e| {
+        CliError::input(format!(
+            "the design failed: {e} (check the spec against the mesh: vertex numbers are 0-based, and on a \
+             closed surface the k of all singularities must sum to N·χ)"
+        ))
+    })
+}
+
+/// Prints the summary of a finished design on stderr.
+pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: bool) {
+    if r.exact {
+        if !quiet {
+            eprintln!(
+                "{label}: exact: {} singularities, {} loops, source {:?}; written to {}",
+                d.report.singularities.len(),
+                d.loops.len(),
+                d.source,
+                dir.display()
+            );
+        }
+    } else {
+        eprintln!(
+            "{label}: the field's topology is not the prescribed one: {}. The outputs in {} show the field as it is.",
+            r.problems.join("; "),
+            dir.display()
+        );
+    }
+    if let (Some(reason), false) = (&d.fallback, quiet) {
+        eprintln!("{label}: note: {reason}");
+    }
+}
+
+pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> {
+    let (name, mesh, spec) = match (&args.mesh, &args.spec) {
+        (Some(m), Some(s)) => {
+            let (name, mesh) = input::load_mesh(m)?;
+            let spec = spec::read(s, &mesh)?;
+            (name, mesh, spec)
+        }
+        (Some(_), None) => return Err(CliError::input("give the spec with --spec SPEC (.sings or .json)")),
+        (None, None) => {
+            let mesh = demo::mesh();
+            let spec = demo::eight_spec(&mesh);
+            (demo::MESH_NAME.to_string(), mesh, spec)
+        }
+        (None, Some(_)) => {
+            return Err(CliError::input("--spec needs a mesh: metrosy design MESH --spec SPEC --out DIR"));
+        }
+    };
+    let d = run_design(&mesh, &spec, quiet)?;
+    let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
+    r.outputs.commit(&args.out)?;
+    if args.json {
+        print!("{}", r.report_json);
+    }
+    summary("design", &d, &r, &args.out, quiet);
+    Ok(if r.exact { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}

@@ -1,0 +1,159 @@
+//! `metrosy metric`: the flat cone metric of a spec by one of the three methods, with its solver
+//! report and, on request, the conformal factor and lengths as files.
+
+use crate::outputs::Outputs;
+use crate::progress::Progress;
+use crate::{CliError, input, spec};
+use metrosy_metric::{
+    ConeMetric, ConeSpec, MetricError, NewtonOptions, linear_scaling, ricci_flow_with_progress,
+    vertex_scaling_with_progress,
+};
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The solver.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub(crate) enum MethodArg {
+    /// Linear scaling: one solve, approximate.
+    Linear,
+    /// Exact vertex scaling (CETM), Newton.
+    Cetm,
+    /// Discrete Ricci flow (inversive distance circle packing), Newton.
+    Ricci,
+}
+
+/// Arguments of `metrosy metric`.
+#[derive(clap::Args)]
+pub(crate) struct MetricArgs {
+    /// The mesh (OBJ, OFF, PLY or builtin:NAME).
+    mesh: String,
+    /// The spec (`.sings` or JSON): its singularities are the cones.
+    #[arg(long)]
+    spec: PathBuf,
+    /// The solver.
+    #[arg(long, value_enum, default_value = "cetm")]
+    method: MethodArg,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Write conformal_factor.csv, edge_lengths.csv and mesh_u.ply into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct Iteration {
+    iteration: usize,
+    max_residual: f64,
+    energy: f64,
+    step: f64,
+}
+
+#[derive(Serialize)]
+struct MetricJson {
+    mesh: String,
+    method: String,
+    cones: usize,
+    converged: bool,
+    max_residual: f64,
+    iterations: usize,
+    invalid_faces: usize,
+    history: Vec<Iteration>,
+}
+
+pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> {
+    let (name, mesh) = input::load_mesh(&args.mesh)?;
+    let spec = spec::read(&args.spec, &mesh)?;
+    let cones = ConeSpec::from_cones(&mesh, &spec.singularities, spec.n)
+        .map_err(|e| CliError::input(format!("spec {}: {e}", args.spec.display())))?;
+    let lengths = mesh.edge_lengths();
+    let options = NewtonOptions::default();
+    let mut progress = Progress::new(quiet);
+    let mut note = |r: &metrosy_metric::IterationRecord| {
+        progress.note(&format!("iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
+    };
+    let result = match args.method {
+        MethodArg::Linear => linear_scaling(&mesh, &lengths, &cones),
+        MethodArg::Cetm => vertex_scaling_with_progress(&mesh, &lengths, &cones, &options, &mut note),
+        MethodArg::Ricci => ricci_flow_with_progress(&mesh, &lengths, &cones, &options, &mut note),
+    };
+    // A metric that stopped at the iteration limit is still reported (and written).
+    let (metric, failure): (ConeMetric, Option<String>) = match result {
+        Ok(m) => (m, None),
+        Err(MetricError::NotConverged { metric, .. }) => {
+            (*metric, Some(format!("{:?} did not converge in {} iterations", args.method, options.max_iterations)))
+        }
+        Err(e) => return Err(CliError::input(format!("the {:?} solve failed: {e}", args.method))),
+    };
+    let report = MetricJson {
+        mesh: name,
+        method: format!("{:?}", metric.method),
+        cones: spec.singularities.len(),
+        converged: metric.invalid_faces.is_empty() && metric.converged(options.tolerance),
+        max_residual: metric.max_residual,
+        iterations: metric.iterations,
+        invalid_faces: metric.invalid_faces.len(),
+        history: metric
+            .history
+            .iter()
+            .map(|r| Iteration { iteration: r.iteration, max_residual: r.max_residual, energy: r.energy, step: r.step })
+            .collect(),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!("mesh              {}", report.mesh);
+        println!("method            {}", report.method);
+        println!("cones             {}", report.cones);
+        println!("max residual      {:.3e}", report.max_residual);
+        println!("iterations        {}", report.iterations);
+        println!("invalid triangles {}", report.invalid_faces);
+        for r in &report.history {
+            println!(
+                "  {:>3}  residual {:.3e}  energy {:.6e}  step {:.3}",
+                r.iteration, r.max_residual, r.energy, r.step
+            );
+        }
+    }
+    if let Some(dir) = &args.out {
+        let mut out = Outputs::default();
+        let mut u = String::from("vertex,u\n");
+        for v in mesh.vertices() {
+            let _ = writeln!(u, "{},{}", v.0, metric.u[v]);
+        }
+        out.add("conformal_factor.csv", u);
+        let mut l = String::from("edge,v0,v1,length\n");
+        for e in mesh.edges() {
+            let [a, b] = mesh.edge_vertices(e);
+            let _ = writeln!(l, "{},{},{},{}", e.0, a.0, b.0, metric.lengths[e]);
+        }
+        out.add("edge_lengths.csv", l);
+        out.add("mesh_u.ply", ply_with_u(&mesh, &metric));
+        out.commit(dir)?;
+    }
+    if let Some(f) = failure {
+        eprintln!("{f}; the report shows the last iterate");
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// ASCII PLY with a per-vertex `u` property.
+fn ply_with_u(mesh: &metrosy_mesh::SurfaceMesh, metric: &ConeMetric) -> String {
+    let mut s = format!(
+        "ply\nformat ascii 1.0\ncomment metrosy conformal factor u\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nproperty double u\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        mesh.num_vertices(),
+        mesh.num_faces()
+    );
+    for v in mesh.vertices() {
+        let p = mesh.position(v);
+        let _ = writeln!(s, "{} {} {} {}", p.x, p.y, p.z, metric.u[v]);
+    }
+    for f in mesh.faces() {
+        let [a, b, c] = mesh.face_vertices(f);
+        let _ = writeln!(s, "3 {} {} {}", a.0, b.0, c.0);
+    }
+    s
+}

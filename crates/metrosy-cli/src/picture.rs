@@ -1,0 +1,204 @@
+//! The pictures of a field: shaded mesh, streamlines, singularities as discs (red positive, blue
+//! negative, sized by |k|), short per-face crosses on small meshes, basis loops through edge
+//! midpoints.
+
+use crate::CliError;
+use metrosy_holonomy::DualLoop;
+use metrosy_mesh::nalgebra::{Point3, Vector3};
+use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_render::{Image, Marker, Polyline, RenderOptions, Rgba, Scene, render, render_svg};
+use metrosy_rosy::{RosyField, Streamline, StreamlineOptions, trace_streamlines};
+
+/// Meshes with fewer faces than this also get a small cross per face.
+const CROSS_FACE_LIMIT: usize = 3000;
+
+/// Picture settings shared by the commands that draw.
+#[derive(clap::Args, Clone, Debug)]
+pub(crate) struct PictureArgs {
+    /// Picture size in pixels, WIDTHxHEIGHT (closed meshes are drawn from the front and back).
+    #[arg(long, default_value = "1600x800", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Streamline spacing as a fraction of the bounding box diagonal.
+    #[arg(long, default_value_t = 0.02)]
+    pub spacing: f64,
+    /// Also draw the basis loops (the loops whose turning numbers were designed).
+    #[arg(long)]
+    pub loops: bool,
+}
+
+impl Default for PictureArgs {
+    fn default() -> Self {
+        Self { size: (1600, 800), spacing: 0.02, loops: false }
+    }
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("'{s}' is not a size like 1600x800");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    Ok((w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?))
+}
+
+/// Colour of a singularity of index `k/N`: red positive, blue negative.
+pub(crate) fn singularity_color(k: i32) -> Rgba {
+    if k > 0 { Rgba::rgb(215, 38, 38) } else { Rgba::rgb(35, 85, 215) }
+}
+
+/// Disc radius in pixels: grows with |k| (relative to one quarter turn), bounded.
+fn singularity_radius(k: i32, n: u32) -> f32 {
+    let index = (k.unsigned_abs() as f32) / n.max(1) as f32;
+    (6.0 + 7.0 * (4.0 * index).sqrt()).min(24.0)
+}
+
+/// Streamline colours per direction family (dark, so they read on the light surface).
+const FAMILY_COLORS: [Rgba; 3] = [Rgba::rgb(25, 25, 30), Rgba::rgb(150, 70, 10), Rgba::rgb(20, 110, 60)];
+const LOOP_COLORS: [Rgba; 6] = [
+    Rgba::rgb(230, 120, 0),
+    Rgba::rgb(0, 150, 110),
+    Rgba::rgb(160, 40, 170),
+    Rgba::rgb(200, 170, 0),
+    Rgba::rgb(0, 140, 200),
+    Rgba::rgb(200, 60, 100),
+];
+
+/// A field and what to draw with it.
+pub(crate) struct FieldLayer<'a> {
+    pub field: &'a RosyField,
+    /// Singularities as measured: `(vertex, k)`.
+    pub singularities: Vec<(VertexId, i32)>,
+    /// Loops to draw if asked for.
+    pub loops: Vec<&'a DualLoop>,
+}
+
+/// The scene and the streamlines it draws.
+pub(crate) fn scene<'a>(
+    mesh: &'a SurfaceMesh,
+    layer: Option<&FieldLayer<'_>>,
+    args: &PictureArgs,
+) -> Result<(Scene<'a>, Vec<Streamline>), CliError> {
+    let mut scene = Scene::new(mesh);
+    let Some(layer) = layer else {
+        return Ok((scene, Vec::new()));
+    };
+    let n = layer.field.n();
+    if mesh.num_faces() < CROSS_FACE_LIMIT {
+        for line in crosses(mesh, layer.field)? {
+            scene = scene.with_polyline(line);
+        }
+    }
+    let singular: Vec<VertexId> = layer.singularities.iter().map(|s| s.0).collect();
+    let streamlines =
+        trace_streamlines(mesh, layer.field, &singular, &StreamlineOptions::default().with_spacing(args.spacing))
+            .map_err(|e| CliError::input(format!("cannot trace streamlines: {e}")))?;
+    for s in &streamlines {
+        let color = if n == 1 { FAMILY_COLORS[0] } else { FAMILY_COLORS[s.family as usize % 2] };
+        scene = scene.with_polyline(Polyline { points: s.points.clone(), color, width: 1.6, closed: false });
+    }
+    if args.loops {
+        for (i, l) in layer.loops.iter().enumerate() {
+            let points = l
+                .halfedges()
+                .iter()
+                .map(|&h| {
+                    let [a, b] = mesh.edge_vertices(mesh.edge(h));
+                    Point3::from((mesh.position(a).coords + mesh.position(b).coords) * 0.5)
+                })
+                .collect();
+            scene = scene.with_polyline(Polyline {
+                points,
+                color: LOOP_COLORS[i % LOOP_COLORS.len()],
+                width: 4.0,
+                closed: true,
+            });
+        }
+    }
+    for &(v, k) in &layer.singularities {
+        scene = scene.with_marker(Marker {
+            position: *mesh.position(v),
+            color: singularity_color(k),
+            radius: singularity_radius(k, n),
+        });
+    }
+    Ok((scene, streamlines))
+}
+
+/// Short segments from each face's centroid along its N directions.
+fn crosses(mesh: &SurfaceMesh, field: &RosyField) -> Result<Vec<Polyline>, CliError> {
+    let vectors = field.vectors(mesh).map_err(|e| CliError::input(format!("cannot draw the field: {e}")))?;
+    let n = field.n() as usize;
+    let lengths = mesh.edge_lengths();
+    let mean = lengths.as_slice().iter().sum::<f64>() / lengths.len().max(1) as f64;
+    let reach = 0.3 * mean;
+    let color = Rgba::rgb(110, 115, 130);
+    let mut out = Vec::with_capacity(mesh.num_faces() * n);
+    for f in mesh.faces() {
+        let c = mesh.face_vertices(f).iter().map(|&v| mesh.position(v).coords).sum::<Vector3<f64>>() / 3.0;
+        for d in &vectors[f.index() * n..(f.index() + 1) * n] {
+            let norm = d.norm();
+            if norm > 0.0 {
+                let tip = c + d * (reach / norm);
+                out.push(Polyline {
+                    points: vec![Point3::from(c), Point3::from(tip)],
+                    color,
+                    width: 0.8,
+                    closed: false,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Render options for a picture of this size.
+pub(crate) fn options(args: &PictureArgs) -> RenderOptions {
+    RenderOptions::default().with_size(args.size.0, args.size.1)
+}
+
+/// The PNG bytes of a scene.
+pub(crate) fn png(scene: &Scene<'_>, args: &PictureArgs) -> Result<(Image, Vec<u8>), CliError> {
+    let image = render(scene, &options(args)).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
+    let bytes = image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))?;
+    Ok((image, bytes))
+}
+
+/// The SVG text of a scene.
+pub(crate) fn svg(scene: &Scene<'_>, args: &PictureArgs) -> Result<String, CliError> {
+    render_svg(scene, &options(args)).map_err(|e| CliError::input(format!("cannot render: {e}")))
+}
+
+/// Images stacked top to bottom on white.
+pub(crate) fn stack(images: &[Image]) -> Image {
+    let width = images.iter().map(|i| i.width).max().unwrap_or(16);
+    let height: u32 = images.iter().map(|i| i.height).sum();
+    let mut rgba = vec![255u8; (width * height * 4) as usize];
+    let mut top = 0u32;
+    for img in images {
+        for y in 0..img.height {
+            let src = &img.rgba[(y * img.width * 4) as usize..((y + 1) * img.width * 4) as usize];
+            let start = (((top + y) * width) * 4) as usize;
+            rgba[start..start + src.len()].copy_from_slice(src);
+        }
+        top += img.height;
+    }
+    Image { width, height, rgba }
+}
+
+/// Streamlines as OBJ polylines (`v` and `l` records).
+pub(crate) fn streamlines_obj(lines: &[Streamline]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from("# metrosy streamlines: one `l` polyline per line\n");
+    let mut next = 1usize;
+    for line in lines {
+        for p in &line.points {
+            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+        }
+        if line.points.len() >= 2 {
+            s.push('l');
+            for i in 0..line.points.len() {
+                let _ = write!(s, " {}", next + i);
+            }
+            s.push('\n');
+        }
+        next += line.points.len();
+    }
+    s
+}

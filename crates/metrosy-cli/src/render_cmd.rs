@@ -1,0 +1,43 @@
+//! `metrosy render`: a mesh, alone or with a field, to PNG or SVG.
+
+use crate::picture::{self, FieldLayer, PictureArgs};
+use crate::{CliError, check, input, outputs};
+use metrosy_mesh::VertexId;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `metrosy render`.
+#[derive(clap::Args)]
+pub(crate) struct RenderArgs {
+    /// The mesh (OBJ, OFF, PLY or builtin:NAME).
+    mesh: String,
+    /// A field (`.rawfield`): drawn with its streamlines and detected singularities.
+    field: Option<PathBuf>,
+    /// The picture: PNG, or SVG if the name ends in .svg.
+    #[arg(long)]
+    out: PathBuf,
+    #[command(flatten)]
+    picture: PictureArgs,
+}
+
+pub(crate) fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
+    let (_, mesh) = input::load_mesh(&args.mesh)?;
+    let field = args.field.as_ref().map(|p| check::read_field(p, &mesh)).transpose()?;
+    let layer = match &field {
+        Some(f) => {
+            let report = check::report(&mesh, f)?;
+            Some(FieldLayer {
+                field: f,
+                singularities: report.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect(),
+                loops: Vec::new(),
+            })
+        }
+        None => None,
+    };
+    let (scene, _) = picture::scene(&mesh, layer.as_ref(), &args.picture)?;
+    let is_svg = args.out.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let bytes =
+        if is_svg { picture::svg(&scene, &args.picture)?.into_bytes() } else { picture::png(&scene, &args.picture)?.1 };
+    outputs::write_atomic(&args.out, &bytes)?;
+    Ok(ExitCode::SUCCESS)
+}
