@@ -3,7 +3,7 @@
 
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
-use metrosy_holonomy::{BasisOptions, Connection, Generator, GeneratorKind, HomologyBasis, holonomy};
+use metrosy_holonomy::{BasisOptions, Connection, Generator, GeneratorKind, HomologyBasis, holonomy, reduce_angle};
 use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling_with_progress};
 use metrosy_rosy::{MetricView, loop_turning};
 use serde::Serialize;
@@ -29,7 +29,10 @@ struct LoopJson {
     component: usize,
     faces: Vec<u32>,
     length: f64,
+    /// Σ ρ along the loop in the input metric (radians, not reduced).
     holonomy: f64,
+    /// The same reduced to (−π, π]: the rotation a vector comes back with.
+    holonomy_reduced: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     holonomy_cone_metric: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -86,11 +89,13 @@ pub(crate) fn run(args: &LoopsArgs, quiet: bool) -> Result<ExitCode, CliError> {
             }
             None => (None, None),
         };
+        let input_holonomy = holonomy(&input_connection, &g.dual_loop)?;
         Ok(LoopJson {
             component: g.component,
             faces: g.dual_loop.faces().map(|f| f.0).collect(),
             length: g.length,
-            holonomy: holonomy(&input_connection, &g.dual_loop)?,
+            holonomy: input_holonomy,
+            holonomy_reduced: reduce_angle(input_holonomy),
             holonomy_cone_metric,
             default_turning,
             independent: match g.kind {
@@ -124,11 +129,12 @@ fn print_text(out: &LoopsJson) {
     for (label, list) in [("generator", &out.generators), ("boundary", &out.boundary_loops)] {
         for (i, l) in list.iter().enumerate() {
             print!(
-                "{label} {i:>2}  component {}  {:>5} faces  length {:>10.4}  holonomy {:>9.5}",
+                "{label} {i:>2}  component {}  {:>5} faces  length {:>10.4}  holonomy {:>10.5} (reduced {:>8.5})",
                 l.component,
                 l.faces.len(),
                 l.length,
-                l.holonomy
+                l.holonomy,
+                l.holonomy_reduced
             );
             if let (Some(h), Some(t)) = (l.holonomy_cone_metric, l.default_turning) {
                 print!("  cone-metric holonomy {h:>9.5}  default turning {t}");

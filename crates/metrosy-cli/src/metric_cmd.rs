@@ -85,7 +85,14 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         Err(MetricError::NotConverged { metric, .. }) => {
             (*metric, Some(format!("{:?} did not converge in {} iterations", args.method, options.max_iterations)))
         }
-        Err(e) => return Err(CliError::input(format!("the {:?} solve failed: {e}", args.method))),
+        Err(e) => {
+            return Err(CliError::input(format!(
+                "the {:?} solve for the cones of {} failed: {e}. Try another --method (linear always returns, \
+                 possibly with invalid triangles) or cones away from small or sliver triangles",
+                args.method,
+                args.spec.display()
+            )));
+        }
     };
     let report = MetricJson {
         mesh: name,

@@ -1,0 +1,325 @@
+//! The `metrosy` binary on the shared meshes and on bad input: exit codes, files written (and not
+//! written), reports that match the references.
+
+use metrosy_tests::{meshes_dir, shared_file};
+use serde_json::Value;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn metrosy(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("metrosy-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+/// `(vertex, k)` pairs of a `.sings` text.
+fn sings_set(text: &str) -> BTreeSet<(u64, i64)> {
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let t: Vec<i64> = l.split_whitespace().map(|x| x.parse().expect("integer")).collect();
+            (t[0] as u64, t[1])
+        })
+        .collect()
+}
+
+const DESIGN_FILES: [&str; 6] =
+    ["field.rawfield", "singularities.sings", "report.json", "field.png", "field.svg", "streamlines.obj"];
+
+fn assert_design_files(dir: &Path) {
+    for f in DESIGN_FILES {
+        let p = dir.join(f);
+        let len = std::fs::metadata(&p).unwrap_or_else(|_| panic!("{} missing", p.display())).len();
+        assert!(len > 0, "{} is empty", p.display());
+    }
+    let png = std::fs::read(dir.join("field.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let svg = std::fs::read_to_string(dir.join("field.svg")).unwrap();
+    assert!(svg.contains("<svg"), "field.svg is not SVG");
+    let leftovers: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left behind: {leftovers:?}");
+}
+
+#[test]
+fn bimba_corners_design_is_exact_and_writes_every_file() {
+    let Some(meshes) = meshes_dir() else { return };
+    let Some(spec) = shared_file("specs/bimba_1k_corners.sings") else { return };
+    let out = scratch("bimba");
+    let o = metrosy(&[
+        "--quiet",
+        "design",
+        s(&meshes.join("bimba_1k.obj")),
+        "--spec",
+        s(&spec),
+        "--out",
+        s(&out),
+        "--json",
+        "--size",
+        "400x200",
+    ]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    assert_design_files(&out);
+    let stdout: Value = serde_json::from_slice(&o.stdout).expect("--json prints JSON");
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(stdout, file, "stdout and report.json differ");
+    assert_eq!(file["exact"], Value::Bool(true));
+    // The detected singularities written are exactly the prescribed ones.
+    let written = sings_set(&std::fs::read_to_string(out.join("singularities.sings")).unwrap());
+    assert_eq!(written, sings_set(&std::fs::read_to_string(&spec).unwrap()));
+    let obj = std::fs::read_to_string(out.join("streamlines.obj")).unwrap();
+    assert!(obj.lines().any(|l| l.starts_with("l ")) && obj.lines().any(|l| l.starts_with("v ")));
+    // The written field, checked against the written singularities, is exact.
+    let c = metrosy(&[
+        "check",
+        s(&meshes.join("bimba_1k.obj")),
+        s(&out.join("field.rawfield")),
+        s(&out.join("singularities.sings")),
+    ]);
+    assert!(c.status.success(), "{}", stderr(&c));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn bumpy_reference_spec_designs_exactly() {
+    let (Some(mesh), Some(spec)) =
+        (shared_file("reference/directional/bumpy.obj"), shared_file("reference/directional/bumpy.sings"))
+    else {
+        return;
+    };
+    let out = scratch("bumpy");
+    let o = metrosy(&["--quiet", "design", s(&mesh), "--spec", s(&spec), "--out", s(&out), "--size", "300x150"]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    assert_design_files(&out);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn check_reports_exactly_the_reference_singularities() {
+    for name in ["eight", "bumpy"] {
+        let (Some(mesh), Some(field), Some(sings)) = (
+            shared_file(&format!("reference/directional/{name}.obj")),
+            shared_file(&format!("reference/directional/{name}.rawfield")),
+            shared_file(&format!("reference/directional/{name}.sings")),
+        ) else {
+            return;
+        };
+        let o = metrosy(&["check", s(&mesh), s(&field), s(&sings), "--json"]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["exact"], Value::Bool(true), "{name}");
+        let found: BTreeSet<(u64, i64)> = v["topology"]["singularities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| (s["vertex"].as_u64().unwrap(), s["k"].as_i64().unwrap()))
+            .collect();
+        assert_eq!(found, sings_set(&std::fs::read_to_string(&sings).unwrap()), "{name}");
+    }
+}
+
+#[test]
+fn check_against_a_wrong_spec_exits_1() {
+    let (Some(mesh), Some(field)) =
+        (shared_file("reference/directional/bumpy.obj"), shared_file("reference/directional/bumpy.rawfield"))
+    else {
+        return;
+    };
+    let dir = scratch("wrong-spec");
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("wrong.sings");
+    std::fs::write(&spec, "4 2\n1 1\n2 1\n").unwrap();
+    let o = metrosy(&["check", s(&mesh), s(&field), s(&spec)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn every_bad_mesh_is_refused_with_code_2_and_a_message() {
+    let Some(meshes) = meshes_dir() else { return };
+    let dir = scratch("bad");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(meshes.join("bad")).unwrap() {
+        let path = entry.unwrap().path();
+        for args in [vec!["render", s(&path), "--out", s(&dir.join("x.png"))], vec!["loops", s(&path)]] {
+            let o = metrosy(&args);
+            let err = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{}: {err}", path.display());
+            assert!(err.starts_with("error: ") && err.contains(s(&path)), "{}: {err}", path.display());
+            assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
+            assert_eq!(err.trim_end().lines().count(), 1, "one paragraph: {err}");
+        }
+        seen += 1;
+    }
+    assert!(seen >= 5, "expected the bad meshes, found {seen}");
+    assert!(!dir.join("x.png").exists());
+}
+
+#[test]
+fn a_failing_design_leaves_no_files() {
+    let Some(meshes) = meshes_dir() else { return };
+    let dir = scratch("failing");
+    // Σ k = 2 on a sphere-like mesh, where Poincaré–Hopf needs N χ = 8.
+    let spec = std::env::temp_dir().join(format!("metrosy-cli-test-{}-ph.sings", std::process::id()));
+    std::fs::write(&spec, "4 2\n0 1\n5 1\n").unwrap();
+    let o = metrosy(&["design", s(&meshes.join("bimba_1k.obj")), "--spec", s(&spec), "--out", s(&dir)]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("Poincaré–Hopf") && !err.contains("panicked"), "{err}");
+    assert!(!dir.exists() || std::fs::read_dir(&dir).unwrap().next().is_none(), "partial files in {}", dir.display());
+    // A folder that exists keeps exactly what it had.
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("keep.txt"), "x").unwrap();
+    let o = metrosy(&["design", s(&meshes.join("bimba_1k.obj")), "--spec", s(&spec), "--out", s(&dir)]);
+    assert_eq!(o.status.code(), Some(2));
+    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, vec![std::ffi::OsString::from("keep.txt")]);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&spec);
+}
+
+#[test]
+fn bad_specs_and_fields_are_input_errors() {
+    let Some(meshes) = meshes_dir() else { return };
+    let dir = scratch("bad-input");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mesh = meshes.join("bimba_1k.obj");
+    let cases = [
+        ("broken.json", "{\n  \"n\": 4,\n  \"singularities\": [ { \"vertex\": 1 \"k\": 1 } ]\n}\n", "line 3"),
+        ("range.sings", "4 1\n999999 8\n", "line 2"),
+        ("unknown-field.json", "{ \"n\": 4, \"singularities\": [ { \"vertex\": 3, \"k\": 1 } ], \"oops\": 1 }", "oops"),
+    ];
+    for (name, text, needle) in cases {
+        let spec = dir.join(name);
+        std::fs::write(&spec, text).unwrap();
+        let o = metrosy(&["design", s(&mesh), "--spec", s(&spec), "--out", s(&dir.join("out"))]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(needle) && err.contains(name), "{name}: {err}");
+        assert!(!dir.join("out").exists());
+    }
+    let field = dir.join("short.rawfield");
+    std::fs::write(&field, "4 3\n1 0 0 0 1 0 -1 0 0 0 -1 0\n").unwrap();
+    let o = metrosy(&["check", s(&mesh), s(&field)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+    let o = metrosy(&["info", "builtin:nothing"]);
+    assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn demo_writes_both_designs_and_the_overview() {
+    let out = scratch("demo");
+    let o = metrosy(&["--quiet", "demo", "--out", s(&out), "--size", "400x200"]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    for sub in ["eight", "single"] {
+        assert_design_files(&out.join(sub));
+        let r: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join(sub).join("report.json")).unwrap()).unwrap();
+        assert_eq!(r["exact"], Value::Bool(true), "{sub}");
+    }
+    let eight = std::fs::read_to_string(out.join("eight/singularities.sings")).unwrap();
+    let set = sings_set(&eight);
+    assert_eq!(set.len(), 8);
+    assert!(set.iter().all(|&(_, k)| k == -1));
+    let single = std::fs::read_to_string(out.join("single/report.json")).unwrap();
+    let r: Value = serde_json::from_str(&single).unwrap();
+    assert_eq!(r["prescribed"].as_array().unwrap().len(), 1);
+    let png = std::fs::read(out.join("demo.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn loops_of_a_torus_are_two_generators() {
+    let o = metrosy(&["loops", "builtin:torus", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let g = v["generators"].as_array().unwrap();
+    assert_eq!(g.len(), 2);
+    assert!(v["boundary_loops"].as_array().unwrap().is_empty());
+    for l in g {
+        assert!(l["faces"].as_array().unwrap().len() >= 3);
+        assert!(l["length"].as_f64().unwrap() > 0.0);
+        assert!(l["holonomy"].as_f64().unwrap().is_finite());
+    }
+}
+
+#[test]
+fn loops_with_a_spec_add_cone_metric_holonomy() {
+    let Some(meshes) = meshes_dir() else { return };
+    let dir = scratch("loops-spec");
+    std::fs::create_dir_all(&dir).unwrap();
+    // bob_small is a torus (χ = 0): one +1/4 and one −1/4 cone.
+    let spec = dir.join("pair.sings");
+    std::fs::write(&spec, "4 2\n10 1\n200 -1\n").unwrap();
+    let o = metrosy(&["loops", s(&meshes.join("bob_small.obj")), "--spec", s(&spec), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["n"], 4);
+    for l in v["generators"].as_array().unwrap() {
+        assert!(l["holonomy_cone_metric"].as_f64().unwrap().is_finite());
+        assert!(l["default_turning"].is_i64());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn metric_writes_factor_lengths_and_a_readable_ply() {
+    let (Some(mesh), Some(spec)) =
+        (shared_file("reference/directional/bumpy.obj"), shared_file("reference/directional/bumpy.sings"))
+    else {
+        return;
+    };
+    let out = scratch("metric");
+    for method in ["linear", "cetm", "ricci"] {
+        let o = metrosy(&["metric", s(&mesh), "--spec", s(&spec), "--method", method, "--json", "--out", s(&out)]);
+        assert!(o.status.success(), "{method}: {}", stderr(&o));
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(v["max_residual"].as_f64().is_some(), "{method}");
+        if method != "linear" {
+            assert!(v["max_residual"].as_f64().unwrap() < 1e-6, "{method}: {v}");
+            assert!(!v["history"].as_array().unwrap().is_empty());
+        }
+    }
+    let ply = metrosy_mesh::io::load(out.join("mesh_u.ply")).expect("mesh_u.ply reads back");
+    let input = metrosy_mesh::io::load(&mesh).unwrap();
+    assert_eq!((ply.num_vertices(), ply.num_faces()), (input.num_vertices(), input.num_faces()));
+    let u = std::fs::read_to_string(out.join("conformal_factor.csv")).unwrap();
+    assert_eq!(u.lines().count(), input.num_vertices() + 1);
+    let l = std::fs::read_to_string(out.join("edge_lengths.csv")).unwrap();
+    assert_eq!(l.lines().count(), input.num_edges() + 1);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn render_writes_png_and_svg() {
+    let out = scratch("render");
+    std::fs::create_dir_all(&out).unwrap();
+    let o = metrosy(&["render", "builtin:torus", "--out", s(&out.join("t.png")), "--size", "200x100"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(&std::fs::read(out.join("t.png")).unwrap()[1..4], b"PNG");
+    let o = metrosy(&["render", "builtin:torus", "--out", s(&out.join("t.svg"))]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(out.join("t.svg")).unwrap().contains("<svg"));
+    let _ = std::fs::remove_dir_all(&out);
+}
