@@ -16,6 +16,7 @@ mod outputs;
 mod picture;
 mod progress;
 mod render_cmd;
+mod sample;
 mod sampling;
 mod spec;
 
@@ -50,6 +51,8 @@ enum Command {
     Metric(metric_cmd::MetricArgs),
     /// The topology (singularities) of any field, optionally compared with a spec.
     Check(check::CheckArgs),
+    /// Print a `.sings` spec of well-spread singularities (farthest-point sampling).
+    Sample(sample::SampleArgs),
     /// Render a mesh, alone or with a field's streamlines and singularities, to PNG or SVG.
     Render(render_cmd::RenderArgs),
 }
@@ -88,6 +91,7 @@ fn main() -> ExitCode {
         Command::Metric(args) => metric_cmd::run(&args, quiet),
         Command::Check(args) => check::run(&args),
         Command::Render(args) => render_cmd::run(&args),
+        Command::Sample(args) => sample::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -6,7 +6,7 @@ use crate::CliError;
 use metrosy_holonomy::DualLoop;
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{SurfaceMesh, VertexId};
-use metrosy_render::{Image, Marker, Polyline, RenderOptions, Rgba, Scene, render, render_svg};
+use metrosy_render::{Image, Marker, Polyline, RenderOptions, Rgba, Scene, View, Views, render, render_svg};
 use metrosy_rosy::{RosyField, Streamline, StreamlineOptions, trace_streamlines};
 
 /// Meshes with fewer faces than this also get a small cross per face.
@@ -24,11 +24,27 @@ pub(crate) struct PictureArgs {
     /// Also draw the basis loops (the loops whose turning numbers were designed).
     #[arg(long)]
     pub loops: bool,
+    /// Look straight at this vertex (front view along its normal, back view opposite, y up)
+    /// instead of the automatic principal-axis views.
+    #[arg(long, value_name = "VERTEX")]
+    pub look_at: Option<u32>,
+    /// Look along this direction X,Y,Z (front view; the back view looks the other way), y up.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_direction, allow_hyphen_values = true, conflicts_with = "look_at")]
+    pub view: Option<[f64; 3]>,
 }
 
 impl Default for PictureArgs {
     fn default() -> Self {
-        Self { size: (1600, 800), spacing: 0.02, loops: false }
+        Self { size: (1600, 800), spacing: 0.02, loops: false, look_at: None, view: None }
+    }
+}
+
+fn parse_direction(s: &str) -> Result<[f64; 3], String> {
+    let bad = || format!("'{s}' is not a direction like 0,0,-1");
+    let v: Vec<f64> = s.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    match v[..] {
+        [x, y, z] if [x, y, z].iter().all(|c| c.is_finite()) && (x != 0.0 || y != 0.0 || z != 0.0) => Ok([x, y, z]),
+        _ => Err(bad()),
     }
 }
 
@@ -46,7 +62,7 @@ pub(crate) fn singularity_color(k: i32) -> Rgba {
 /// Disc radius in pixels: grows with |k| (relative to one quarter turn), bounded.
 fn singularity_radius(k: i32, n: u32) -> f32 {
     let index = (k.unsigned_abs() as f32) / n.max(1) as f32;
-    (6.0 + 7.0 * (4.0 * index).sqrt()).min(24.0)
+    (5.0 + 4.0 * (4.0 * index).sqrt()).min(18.0)
 }
 
 /// Streamline colours per direction family (dark, so they read on the light surface).
@@ -90,7 +106,9 @@ pub(crate) fn scene<'a>(
         trace_streamlines(mesh, layer.field, &singular, &StreamlineOptions::default().with_spacing(args.spacing))
             .map_err(|e| CliError::input(format!("cannot trace streamlines: {e}")))?;
     for s in &streamlines {
-        let color = if n == 1 { FAMILY_COLORS[0] } else { FAMILY_COLORS[s.family as usize % 2] };
+        // Families f and f + N/2 run along the same lines when N is even.
+        let distinct = if n % 2 == 0 { (n / 2).max(1) } else { n };
+        let color = FAMILY_COLORS[(s.family % distinct) as usize % FAMILY_COLORS.len()];
         scene = scene.with_polyline(Polyline { points: s.points.clone(), color, width: 1.6, closed: false });
     }
     if args.loops {
@@ -148,21 +166,36 @@ fn crosses(mesh: &SurfaceMesh, field: &RosyField) -> Result<Vec<Polyline>, CliEr
     Ok(out)
 }
 
-/// Render options for a picture of this size.
-pub(crate) fn options(args: &PictureArgs) -> RenderOptions {
-    RenderOptions::default().with_size(args.size.0, args.size.1)
+/// Render options for a picture of this size and these views.
+pub(crate) fn options(mesh: &SurfaceMesh, args: &PictureArgs) -> Result<RenderOptions, CliError> {
+    let options = RenderOptions::default().with_size(args.size.0, args.size.1);
+    let up = Vector3::y();
+    if let Some(d) = args.view {
+        let forward = Vector3::from(d);
+        return Ok(options.with_views(Views::Custom(vec![View::new(forward, up), View::new(-forward, up)])));
+    }
+    let Some(v) = args.look_at else {
+        return Ok(options);
+    };
+    if v as usize >= mesh.num_vertices() {
+        return Err(CliError::input(format!("--look-at {v}: the mesh has {} vertices (0-based)", mesh.num_vertices())));
+    }
+    let normal: Vector3<f64> = mesh.vertex_faces(VertexId(v)).map(|f| mesh.face_area_vector(f)).sum();
+    let forward = -normal.try_normalize(0.0).unwrap_or_else(Vector3::z);
+    Ok(options.with_views(Views::Custom(vec![View::new(forward, up), View::new(-forward, up)])))
 }
 
 /// The PNG bytes of a scene.
 pub(crate) fn png(scene: &Scene<'_>, args: &PictureArgs) -> Result<(Image, Vec<u8>), CliError> {
-    let image = render(scene, &options(args)).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
+    let image =
+        render(scene, &options(scene.mesh, args)?).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
     let bytes = image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))?;
     Ok((image, bytes))
 }
 
 /// The SVG text of a scene.
 pub(crate) fn svg(scene: &Scene<'_>, args: &PictureArgs) -> Result<String, CliError> {
-    render_svg(scene, &options(args)).map_err(|e| CliError::input(format!("cannot render: {e}")))
+    render_svg(scene, &options(scene.mesh, args)?).map_err(|e| CliError::input(format!("cannot render: {e}")))
 }
 
 /// Images stacked top to bottom on white.
