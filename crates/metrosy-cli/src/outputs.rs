@@ -58,3 +58,23 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     out.add(&name, bytes);
     out.commit(&dir).map(|_| ())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn commit_writes_every_file_and_no_temporaries() {
+        let dir = std::env::temp_dir().join(format!("metrosy-outputs-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut out = Outputs::default();
+        out.add("a.txt", "one");
+        out.add("b.bin", vec![0u8, 1, 2]);
+        let written = out.commit(&dir.join("sub")).ok().unwrap();
+        assert_eq!(written.len(), 2);
+        assert_eq!(std::fs::read_to_string(dir.join("sub/a.txt")).unwrap(), "one");
+        let names: Vec<_> = std::fs::read_dir(dir.join("sub")).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

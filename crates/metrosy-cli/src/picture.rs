@@ -181,7 +181,16 @@ pub(crate) fn options(mesh: &SurfaceMesh, args: &PictureArgs) -> Result<RenderOp
         return Err(CliError::input(format!("--look-at {v}: the mesh has {} vertices (0-based)", mesh.num_vertices())));
     }
     let normal: Vector3<f64> = mesh.vertex_faces(VertexId(v)).map(|f| mesh.face_area_vector(f)).sum();
-    let forward = -normal.try_normalize(0.0).unwrap_or_else(Vector3::z);
+    // Inward-oriented closed meshes (negative signed volume) have inward normals.
+    let volume: f64 = mesh
+        .faces()
+        .map(|f| {
+            let [a, b, c] = mesh.face_vertices(f).map(|v| mesh.position(v).coords);
+            a.dot(&b.cross(&c))
+        })
+        .sum();
+    let outward = if volume < 0.0 { -normal } else { normal };
+    let forward = -outward.try_normalize(0.0).unwrap_or_else(Vector3::z);
     Ok(options.with_views(Views::Custom(vec![View::new(forward, up), View::new(-forward, up)])))
 }
 
@@ -234,4 +243,52 @@ pub(crate) fn streamlines_obj(lines: &[Streamline]) -> String {
         next += line.points.len();
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    #[test]
+    fn sizes_and_directions_parse_or_explain() {
+        assert_eq!(parse_size("800x400"), Ok((800, 400)));
+        assert!(parse_size("800").is_err() && parse_size("ax4").is_err());
+        assert_eq!(parse_direction("0,0,-1"), Ok([0.0, 0.0, -1.0]));
+        assert!(parse_direction("0,0,0").is_err() && parse_direction("1,2").is_err());
+    }
+
+    #[test]
+    fn obj_polylines_index_their_own_points() {
+        let line =
+            |n: usize| Streamline { points: (0..n).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect(), family: 0 };
+        let obj = streamlines_obj(&[line(3), line(2)]);
+        let ls: Vec<&str> = obj.lines().filter(|l| l.starts_with("l ")).collect();
+        assert_eq!(ls, vec!["l 1 2 3", "l 4 5"]);
+        assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), 5);
+    }
+
+    #[test]
+    fn stacked_images_keep_their_pixels() {
+        let a = Image { width: 2, height: 1, rgba: vec![1; 8] };
+        let b = Image { width: 3, height: 2, rgba: vec![2; 24] };
+        let s = stack(&[a, b]);
+        assert_eq!((s.width, s.height), (3, 3));
+        assert_eq!(s.pixel(0, 0), [1; 4]);
+        assert_eq!(s.pixel(2, 0), [255; 4]);
+        assert_eq!(s.pixel(2, 2), [2; 4]);
+    }
+
+    #[test]
+    fn look_at_checks_the_vertex_and_faces_it() {
+        let mesh = shapes::icosphere(2);
+        let args = PictureArgs { look_at: Some(u32::MAX), ..PictureArgs::default() };
+        assert!(options(&mesh, &args).is_err());
+        let v = VertexId(5);
+        let args = PictureArgs { look_at: Some(v.0), ..PictureArgs::default() };
+        let Views::Custom(views) = options(&mesh, &args).ok().unwrap().views else { panic!("custom views") };
+        // On the outward unit sphere the front view looks at the vertex: along −p.
+        let p = mesh.position(v).coords.normalize();
+        assert!((views[0].forward + p).norm() < 0.05, "{:?} vs {p:?}", views[0].forward);
+    }
 }

@@ -70,3 +70,33 @@ pub(crate) fn farthest_points(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId>
     }
     picked
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    #[test]
+    fn samples_are_distinct_deterministic_and_spread() {
+        let mesh = shapes::icosphere(3);
+        let a = farthest_points(&mesh, 8);
+        assert_eq!(a, farthest_points(&mesh, 8));
+        let set: std::collections::HashSet<_> = a.iter().collect();
+        assert_eq!(set.len(), 8);
+        // Eight points on the unit sphere, farthest-point sampled, are far apart (a cube's
+        // vertices are 1.15 apart; random points would come much closer).
+        let mut min = f64::INFINITY;
+        for (i, p) in a.iter().enumerate() {
+            for q in &a[i + 1..] {
+                min = min.min((mesh.position(*p) - mesh.position(*q)).norm());
+            }
+        }
+        assert!(min > 0.8, "closest pair {min}");
+    }
+
+    #[test]
+    fn never_more_samples_than_vertices() {
+        let mesh = shapes::icosphere(0);
+        assert_eq!(farthest_points(&mesh, 100).len(), mesh.num_vertices());
+    }
+}
