@@ -48,10 +48,17 @@ fn parse_direction(s: &str) -> Result<[f64; 3], String> {
     }
 }
 
+/// Largest picture side: the supersampled frame of a larger one takes gigabytes.
+const MAX_SIDE: u32 = 4096;
+
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let bad = || format!("'{s}' is not a size like 1600x800");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok((w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?))
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    if !(16..=MAX_SIDE).contains(&w) || !(16..=MAX_SIDE).contains(&h) {
+        return Err(format!("{w}x{h}: each side must be 16 … {MAX_SIDE} pixels"));
+    }
+    Ok((w, h))
 }
 
 /// Colour of a singularity of index `k/N`: red positive, blue negative.
@@ -254,6 +261,7 @@ mod tests {
     fn sizes_and_directions_parse_or_explain() {
         assert_eq!(parse_size("800x400"), Ok((800, 400)));
         assert!(parse_size("800").is_err() && parse_size("ax4").is_err());
+        assert!(parse_size("8192x8192").is_err() && parse_size("8x100").is_err());
         assert_eq!(parse_direction("0,0,-1"), Ok([0.0, 0.0, -1.0]));
         assert!(parse_direction("0,0,0").is_err() && parse_direction("1,2").is_err());
     }

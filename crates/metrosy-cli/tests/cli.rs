@@ -77,6 +77,8 @@ fn bimba_corners_design_is_exact_and_writes_every_file() {
         "400x200",
     ]);
     assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    // bimba's cone metric falls back to the input metric: under --quiet even that note is silent.
+    assert_eq!(stderr(&o), "", "--quiet prints nothing for an exact design");
     assert_design_files(&out);
     let stdout: Value = serde_json::from_slice(&o.stdout).expect("--json prints JSON");
     let file: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
