@@ -41,7 +41,8 @@ struct SpreadJson {
     vertex: u32,
     k: i32,
     rings: usize,
-    vertices: Vec<u32>,
+    /// The ball's vertices and the k given to each.
+    distribution: Vec<(u32, i32)>,
     measured: i32,
 }
 
@@ -185,7 +186,7 @@ pub(crate) fn render_design(
                 vertex: s.ball.vertex.0,
                 k: s.ball.k,
                 rings: s.ball.rings,
-                vertices: s.ball.vertices.iter().map(|v| v.0).collect(),
+                distribution: s.ball.distribution.iter().map(|&(v, k)| (v.0, k)).collect(),
                 measured: s.measured,
             })
             .collect(),

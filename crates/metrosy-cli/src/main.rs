@@ -8,6 +8,7 @@ mod builtin;
 mod check;
 mod demo;
 mod design_cmd;
+mod edit;
 mod info;
 mod input;
 mod loops;
@@ -55,6 +56,9 @@ enum Command {
     Sample(sample::SampleArgs),
     /// Render a mesh, alone or with a field's streamlines and singularities, to PNG or SVG.
     Render(render_cmd::RenderArgs),
+    /// Apply orientation and length constraints at chosen faces to a designed field (harmonic
+    /// interpolation; the topology does not change).
+    Edit(edit::EditArgs),
 }
 
 /// An error for the user: one paragraph, no backtrace, and the exit code it ends with.
@@ -92,6 +96,7 @@ fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Render(args) => render_cmd::run(&args),
         Command::Sample(args) => sample::run(&args),
+        Command::Edit(args) => edit::run(&args, quiet),
     };
     match result {
         Ok(code) => code,

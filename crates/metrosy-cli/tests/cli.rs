@@ -325,3 +325,41 @@ fn render_writes_png_and_svg() {
     assert!(std::fs::read_to_string(out.join("t.svg")).unwrap().contains("<svg"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn edit_meets_its_constraints_and_keeps_the_topology() {
+    let out = scratch("edit");
+    let design = out.join("design");
+    let o = metrosy(&["--quiet", "design", "--out", s(&design), "--size", "400x200"]);
+    assert!(o.status.success(), "design: {}", stderr(&o));
+    let constraints = out.join("constraints.json");
+    std::fs::write(
+        &constraints,
+        r#"{"orientation": [{"face": 10, "direction": [1, 0, 0]}], "length": [{"face": 10, "length": 2.5}, {"face": 300, "length": 0.5}]}"#,
+    )
+    .unwrap();
+    let o = metrosy(&["--quiet", "edit", s(&design), "--constraints", s(&constraints), "--json", "--size", "400x200"]);
+    assert!(o.status.success(), "edit: exit {:?}: {}", o.status.code(), stderr(&o));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["preserved"], Value::Bool(true));
+    assert_eq!(r["singularities_unchanged"], Value::Bool(true));
+    let before = sings_set(&std::fs::read_to_string(design.join("singularities.sings")).unwrap());
+    let after: BTreeSet<(u64, i64)> = r["topology"]["singularities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (s["vertex"].as_u64().unwrap(), s["k"].as_i64().unwrap()))
+        .collect();
+    assert_eq!(before, after);
+    // The edited field has the prescribed length at face 10: its rawfield vectors have norm 2.5.
+    let raw = std::fs::read_to_string(design.join("edited/field.rawfield")).unwrap();
+    let line: Vec<f64> = raw.lines().nth(11).unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let norm = (line[0] * line[0] + line[1] * line[1] + line[2] * line[2]).sqrt();
+    assert!((norm - 2.5).abs() < 1e-9, "length at face 10: {norm}");
+    // A constraint on a face that does not exist is an input error.
+    std::fs::write(&constraints, r#"{"orientation": [{"face": 99999999, "direction": [1, 0, 0]}]}"#).unwrap();
+    let o = metrosy(&["--quiet", "edit", s(&design), "--constraints", s(&constraints)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+    let _ = std::fs::remove_dir_all(&out);
+}
