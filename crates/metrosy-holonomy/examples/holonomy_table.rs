@@ -1,43 +1,71 @@
-//! Prints the homology generators of a mesh with their length and holonomy in the input metric
-//! (the paper's Fig. 9 table): `cargo run --example holonomy_table -- [mesh.obj]`, default a
-//! built-in genus-2 surface.
+//! The paper's Fig. 9 table: every homology generator of a mesh with its length and its holonomy,
+//! in the input metric and in a flat cone metric whose cones have angles in (π/2)Z. There the
+//! holonomy of a loop around a cone is a multiple of π/2, but that of a handle generally is not:
+//! it is what the harmonic part of the compensation cancels, down to a multiple of 2π/N.
+//!
+//! `cargo run --release -p metrosy-holonomy --example holonomy_table -- [MESH [COUNT K]]`: COUNT
+//! cones of curvature 2πK/4 placed by farthest-point sampling (default: 4|χ| cones with K = ±1,
+//! the sign of χ); without MESH, a built-in genus-2 surface.
 
 use metrosy_holonomy::{BasisOptions, Connection, GeneratorKind, HomologyBasis, develop, holonomy, reduce_angle};
-use metrosy_mesh::nalgebra::Point3;
-use metrosy_mesh::{SurfaceMesh, shapes};
+use metrosy_mesh::{SurfaceMesh, VertexId, io, shapes};
+use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling};
 use std::f64::consts::PI;
 
-fn load(path: &str) -> Result<SurfaceMesh, Box<dyn std::error::Error>> {
-    let options = tobj::LoadOptions { triangulate: true, ..Default::default() };
-    let (models, _) = tobj::load_obj(path, &options)?;
-    let (mut positions, mut triangles) = (Vec::new(), Vec::new());
-    for m in models {
-        let offset = positions.len() as u32;
-        positions.extend(m.mesh.positions.chunks_exact(3).map(|p| Point3::new(p[0], p[1], p[2])));
-        triangles.extend(m.mesh.indices.chunks_exact(3).map(|t| [t[0] + offset, t[1] + offset, t[2] + offset]));
+/// `count` interior vertices by farthest-point sampling (deterministic), among those whose
+/// triangles are all acute at them, so that the flat cone metric needs no edge flips.
+fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
+    let angles = metrosy_mesh::intrinsic::corner_angles(mesh, &mesh.edge_lengths()).expect("valid triangles");
+    let interior: Vec<VertexId> = mesh
+        .vertices()
+        .filter(|&v| mesh.is_interior_vertex(v))
+        .filter(|&v| mesh.vertex_faces(v).flat_map(|f| mesh.face_halfedges(f)).all(|h| angles[h] < 1.5))
+        .collect();
+    let mut chosen = vec![interior[7 % interior.len()]];
+    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
+    while chosen.len() < count {
+        let Some((i, _)) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else { break };
+        chosen.push(interior[i]);
+        for (j, &w) in interior.iter().enumerate() {
+            dist[j] = dist[j].min((mesh.position(w) - mesh.position(interior[i])).norm());
+        }
     }
-    Ok(SurfaceMesh::new(positions, triangles)?)
+    chosen
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let (name, mesh) = match std::env::args().nth(1) {
-        Some(path) => (path.clone(), load(&path)?),
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (name, mesh) = match args.first() {
+        Some(path) => (path.clone(), io::load(path)?),
         None => ("built-in genus-2 surface".to_string(), shapes::genus_surface(2, 3)),
     };
+    let chi = mesh.euler_characteristic();
+    let count: usize = args.get(1).map_or(Ok(4 * chi.unsigned_abs() as usize), |s| s.parse())?;
+    let k: i32 = args.get(2).map_or(Ok(if chi > 0 { 1 } else { -1 }), |s| s.parse())?;
     let lengths = mesh.edge_lengths();
     let rho = Connection::from_lengths(&mesh, &lengths)?;
     let basis = HomologyBasis::new(&mesh, &lengths, &BasisOptions::default())?;
-    println!("{name}: {} vertices, {} faces", mesh.num_vertices(), mesh.num_faces());
-    for (i, c) in basis.components.iter().enumerate() {
-        println!(
-            "component {i}: genus {}, {} boundary loops, χ = {}",
-            c.genus, c.boundary_loops, c.euler_characteristic
-        );
-    }
+    let cones: Vec<_> = spread_out(&mesh, count).into_iter().map(|v| (v, k)).collect();
+    let flat = vertex_scaling(&mesh, &lengths, &ConeSpec::from_cones(&mesh, &cones, 4)?, &NewtonOptions::default());
+    println!("{name}: {} vertices, {} faces, χ = {chi}", mesh.num_vertices(), mesh.num_faces());
+    let flat_rho = match &flat {
+        Ok(m) => {
+            println!(
+                "flat cone metric: {count} cones of curvature 2π·{k}/4, {} Newton iterations, max residual {:.1e}",
+                m.iterations, m.max_residual
+            );
+            Some(Connection::from_lengths(&mesh, &m.lengths)?)
+        }
+        Err(e) => {
+            println!("flat cone metric: not available ({e})");
+            None
+        }
+    };
+    println!();
     println!(
-        "{:>4} {:<18} {:>7} {:>10} {:>12} {:>9} {:>11}",
-        "#", "loop", "faces", "length", "holonomy", "/ (π/2)", "|transl.|"
+        "| # | loop | faces | length | holonomy, input | holonomy, flat | flat / (π/2) | flat \\|translation\\| |"
     );
+    println!("|---|---|---|---|---|---|---|---|");
     for (i, g) in basis.generators.iter().enumerate() {
         let kind = match g.kind {
             GeneratorKind::Handle { .. } => "handle".to_string(),
@@ -46,17 +74,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             GeneratorKind::Cone { vertex } => format!("cone {vertex}"),
         };
-        let hol = reduce_angle(holonomy(&rho, &g.dual_loop)?);
-        let motion = develop(&mesh, &lengths, &g.dual_loop)?.holonomy;
+        let input = reduce_angle(holonomy(&rho, &g.dual_loop)?);
+        let (flat_hol, quarter, translation) = match (&flat_rho, &flat) {
+            (Some(r), Ok(m)) => {
+                let h = reduce_angle(holonomy(r, &g.dual_loop)?);
+                let t = develop(&mesh, &m.lengths, &g.dual_loop)?.holonomy.translation.norm();
+                (format!("{h:.6}"), format!("{:.6}", h / (PI / 2.0)), format!("{t:.4}"))
+            }
+            _ => ("—".into(), "—".into(), "—".into()),
+        };
         println!(
-            "{:>4} {:<18} {:>7} {:>10.4} {:>12.6} {:>9.4} {:>11.4}",
-            i,
-            kind,
+            "| {i} | {kind} | {} | {:.4} | {input:.6} | {flat_hol} | {quarter} | {translation} |",
             g.dual_loop.len(),
-            g.length,
-            hol,
-            hol / (PI / 2.0),
-            motion.translation.norm()
+            g.length
         );
     }
     Ok(())
