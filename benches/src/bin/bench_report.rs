@@ -130,6 +130,7 @@ fn main() {
             goals.push((format!("{group}: one edit ≤ 5 ms"), human(t), t <= 5e6));
         }
     }
+    memory(&root, &mut md);
     let _ = writeln!(md, "## Goals\n\n| goal | measured | met |\n|---|---|---|");
     for (goal, measured, met) in &goals {
         let _ = writeln!(md, "| {goal} | {measured} | {} |", if *met { "yes" } else { "**no**" });
@@ -137,4 +138,53 @@ fn main() {
     let out = root.join("docs/BENCHMARKS.md");
     std::fs::write(&out, md).expect("docs/ is writable");
     println!("wrote {} ({} groups)", out.display(), groups.len());
+}
+
+/// Peak resident memory of `metrosy` runs (from `/usr/bin/time -v`), when both are available.
+fn memory(root: &Path, md: &mut String) {
+    let bin = root.join("target/release/metrosy");
+    if !bin.is_file() || !Path::new("/usr/bin/time").is_file() {
+        let _ = writeln!(md, "## Peak memory\n\nnot measured: needs `/usr/bin/time` and `cargo build --release -p metrosy-cli`.\n");
+        return;
+    }
+    let tmp = std::env::temp_dir().join(format!("metrosy-bench-report-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&tmp);
+    // A 1M-face mesh: a torus of 2 · 250 · 500 triangles, subdivided once.
+    let big = metrosy_mesh::shapes::subdivide(&metrosy_mesh::shapes::torus(3.0, 1.0, 250, 500));
+    let big_path = tmp.join("torus_1m.obj");
+    if metrosy_mesh::io::save(&big_path, big.positions().as_slice(), &big.triangles()).is_err() {
+        return;
+    }
+    let peak = |args: &[&str]| -> Option<(f64, f64)> {
+        let out = std::process::Command::new("/usr/bin/time").arg("-v").arg(&bin).args(args).output().ok()?;
+        let err = String::from_utf8_lossy(&out.stderr);
+        let kb: f64 = err.lines().find_map(|l| l.trim().strip_prefix("Maximum resident set size (kbytes): "))?.trim().parse().ok()?;
+        let wall = err.lines().find_map(|l| l.trim().strip_prefix("Elapsed (wall clock) time (h:mm:ss or m:ss): "))?;
+        let secs = wall.rsplit(':').next()?.parse::<f64>().ok()? + wall.split(':').rev().nth(1).and_then(|m| m.parse::<f64>().ok()).unwrap_or(0.0) * 60.0;
+        Some((kb / 1024.0, secs))
+    };
+    let _ = writeln!(md, "## Peak memory\n\n| run | peak RSS | wall time |\n|---|---|---|");
+    let big_str = big_path.to_string_lossy().into_owned();
+    let mut runs: Vec<(String, Vec<String>)> = vec![(format!("`metrosy info` of a {}-face torus (load, validate, build)", big.num_faces()), vec!["info".into(), big_str.clone()])];
+    let spec = tmp.join("torus_1m.sings");
+    // A torus (χ = 0) takes two ±1/4 pairs.
+    let _ = std::fs::write(&spec, "4 4\n10 1\n250000 -1\n125000 1\n375000 -1\n");
+    runs.push((format!("`metrosy design` of the {}-face torus, two ±1/4 pairs (whole design, pictures off)", big.num_faces()), vec!["--quiet".into(), "design".into(), big_str, "--spec".into(), spec.to_string_lossy().into_owned(), "--out".into(), tmp.join("out").to_string_lossy().into_owned(), "--size".into(), "64x32".into()]));
+    if let Some(dir) = metrosy_benches::meshes_dir() {
+        let venus = dir.join("venus_100k.obj").to_string_lossy().into_owned();
+        runs.insert(0, ("`metrosy info` of venus_100k".into(), vec!["info".into(), venus]));
+    }
+    for (what, args) in runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        match peak(&args) {
+            Some((mib, secs)) => {
+                let _ = writeln!(md, "| {what} | {mib:.0} MiB | {secs:.2} s |");
+            }
+            None => {
+                let _ = writeln!(md, "| {what} | failed | — |");
+            }
+        }
+    }
+    let _ = writeln!(md);
+    let _ = std::fs::remove_dir_all(&tmp);
 }

@@ -43,16 +43,18 @@ pub(crate) fn read(spec: &str) -> Result<Soup, CliError> {
 /// Most validation problems listed in an error message.
 const LISTED_PROBLEMS: usize = 8;
 
-/// Reads and validates `spec`; a mesh with any problem is an error that lists them. Unreferenced
-/// vertices and zero-area faces are refused too: fields and specs are numbered by the file's
-/// vertices and faces, so the CLI never drops them silently.
+/// Reads and validates `spec`. A mesh with a fatal problem (not a manifold, consistently
+/// oriented triangle mesh) is an error that lists them; non-fatal ones (unreferenced vertices,
+/// zero-area faces) are reported on stderr and the mesh is used as it is — unreferenced vertices
+/// keep their numbers and are ignored, a zero-area face fails where geometry needs it. Nothing
+/// is repaired.
 pub(crate) fn load_mesh(spec: &str) -> Result<(String, SurfaceMesh), CliError> {
     let soup = read(spec)?;
     let report = validate(&soup.positions, &soup.triangles);
-    if !report.problems.is_empty() {
-        let fatal: Vec<String> = report.problems.iter().map(|p| p.to_string()).collect();
+    if report.has_fatal() {
+        let fatal: Vec<String> = report.fatal().map(|p| p.to_string()).collect();
         let mut message = format!(
-            "{spec} is not a clean manifold, consistently oriented triangle mesh ({} problem{}): {}",
+            "{spec} is not a manifold, consistently oriented triangle mesh ({} problem{}): {}",
             fatal.len(),
             if fatal.len() == 1 { "" } else { "s" },
             fatal.iter().take(LISTED_PROBLEMS).cloned().collect::<Vec<_>>().join("; ")
@@ -61,11 +63,14 @@ pub(crate) fn load_mesh(spec: &str) -> Result<(String, SurfaceMesh), CliError> {
             message.push_str(&format!("; and {} more", fatal.len() - LISTED_PROBLEMS));
         }
         message.push_str(
-            ". Repair the mesh (weld duplicate vertices, remove unreferenced vertices, degenerate and duplicate \
-             faces and non-manifold parts, orient consistently; metrosy_mesh::repair has each step) and try \
-             again; `metrosy info MESH` lists every problem.",
+            ". Repair the mesh (weld duplicate vertices, remove degenerate and duplicate faces and non-manifold \
+             parts, orient consistently; metrosy_mesh::repair has each step) and try again; `metrosy info MESH` \
+             lists every problem.",
         );
         return Err(CliError::input(message));
+    }
+    for warning in report.warnings() {
+        eprintln!("warning: {spec}: {warning}");
     }
     let mesh = SurfaceMesh::new(soup.positions, soup.triangles)
         .map_err(|e| CliError::input(format!("{spec} is not a valid mesh: {e}")))?;

@@ -155,7 +155,7 @@ fn check_against_a_wrong_spec_exits_1() {
 }
 
 #[test]
-fn every_bad_mesh_is_refused_with_code_2_and_a_message() {
+fn every_bad_mesh_is_refused_with_code_2_and_a_message_but_warnings_only_warn() {
     let Some(meshes) = meshes_dir() else { return };
     let dir = scratch("bad");
     let mut seen = 0;
@@ -164,6 +164,13 @@ fn every_bad_mesh_is_refused_with_code_2_and_a_message() {
         for args in [vec!["render", s(&path), "--out", s(&dir.join("x.png"))], vec!["loops", s(&path)]] {
             let o = metrosy(&args);
             let err = stderr(&o);
+            if path.ends_with("stanford_bunny.obj") {
+                // Only non-fatal problems: used as it is, with the 1113 unreferenced vertices reported.
+                assert!(o.status.success(), "{}: {err}", path.display());
+                assert!(err.contains("1113 unreferenced vertices"), "{err}");
+                let _ = std::fs::remove_file(dir.join("x.png"));
+                continue;
+            }
             assert_eq!(o.status.code(), Some(2), "{}: {err}", path.display());
             assert!(err.starts_with("error: ") && err.contains(s(&path)), "{}: {err}", path.display());
             assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
