@@ -343,7 +343,11 @@ fn face_rosy(
     for (vector, c) in xyz.chunks_exact(3).enumerate() {
         let v = nalgebra::Vector3::new(c[0], c[1], c[2]);
         let len = v.norm();
-        if len == 0.0 || !len.is_finite() {
+        if !len.is_finite() {
+            // Finite components whose norm overflows: not a zero vector.
+            return Err(FormatErrorKind::NonFinite { value: len });
+        }
+        if len == 0.0 {
             return Err(FormatErrorKind::ZeroVector { face, vector });
         }
         let sine = frame.normal.dot(&v).abs() / len;

@@ -148,3 +148,17 @@ fn rawfield_errors_name_line_and_face() {
     assert!(matches!(parse_rawfield("", &mesh, &opts).unwrap_err().kind, K::MissingHeader));
     assert!(matches!(parse_rawfield("0 320\n", &mesh, &opts).unwrap_err().kind, K::ZeroOrder));
 }
+
+/// Found by review: a vector of finite components whose length overflows was reported as zero.
+#[test]
+fn rawfield_vector_with_overflowing_length_is_not_called_zero() {
+    let mesh = metrosy_mesh::shapes::icosphere(0);
+    let mut text = format!("1 {}\n", mesh.num_faces());
+    text.push_str("1e200 1e200 1e200\n");
+    for _ in 1..mesh.num_faces() {
+        text.push_str("1 0 0\n");
+    }
+    let e = parse_rawfield(&text, &mesh, &RawfieldOptions::default()).unwrap_err();
+    assert_eq!(e.line, 2);
+    assert!(matches!(e.kind, K::NonFinite { value } if value == f64::INFINITY), "{e}");
+}

@@ -58,7 +58,8 @@ pub enum ParseErrorKind {
         /// Largest count that could fit.
         max: u64,
     },
-    /// The file holds fewer records than its header declares.
+    /// The file holds fewer records than its header declares, or more (then `found` is
+    /// `declared + 1`, at the first record past the declared ones).
     #[error("header declares {declared} {element}, but the file holds {found}")]
     CountMismatch {
         /// Element counted.

@@ -98,6 +98,13 @@ pub fn parse(bytes: &[u8]) -> Result<MeshSource, ParseError> {
         }
         polygons += usize::from(k > 3);
     }
+    // Records past the declared faces would otherwise be dropped without a word.
+    if let Some((line, _)) = records.next() {
+        return Err(ParseError::at(
+            line,
+            ParseErrorKind::CountMismatch { element: "faces", declared: nf, found: nf.saturating_add(1) },
+        ));
+    }
     Ok(MeshSource { positions, triangles, polygons_triangulated: polygons, format: Format::Off })
 }
 
@@ -134,6 +141,18 @@ mod tests {
         assert_eq!(e.line, Some(4));
         let e = parse(b"PLY\n").unwrap_err();
         assert!(matches!(e.kind, ParseErrorKind::Header(_)));
+    }
+
+    /// Found by review: records after the declared faces used to be ignored.
+    #[test]
+    fn records_past_the_declared_faces_are_an_error() {
+        let e = parse(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n3 0 2 1\n").unwrap_err();
+        assert_eq!(
+            (e.line, e.kind),
+            (Some(8), ParseErrorKind::CountMismatch { element: "faces", declared: 1, found: 2 })
+        );
+        // Comments and blank lines after the last face are fine.
+        assert!(parse(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n# end\n\n").is_ok());
     }
 
     #[test]

@@ -260,6 +260,19 @@ pub fn parse(bytes: &[u8]) -> Result<MeshSource, ParseError> {
             _ => 0,
         };
         let roles: Vec<u8> = e.properties.iter().map(|(n, _)| role(n)).collect();
+        // A coordinate declared as a list, or indices declared as a scalar, would otherwise be
+        // skipped and read as nothing.
+        for ((name, prop), &r) in e.properties.iter().zip(&roles) {
+            let expected = match (r, prop) {
+                (1..=3, Property::List { .. }) => "a scalar",
+                (4, Property::Scalar(_)) => "a list",
+                _ => continue,
+            };
+            return Err(header_error(
+                e.line,
+                format!("property {} of element {} must be {expected}", lossy(name), e.name),
+            ));
+        }
         if e.name == "vertex" {
             for (axis, what) in [(1, "vertex property x"), (2, "vertex property y"), (3, "vertex property z")] {
                 if !roles.contains(&axis) {
@@ -441,6 +454,30 @@ element face 1\nproperty list uchar uint vertex_indices\nend_header\n";
             parse(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n")
                 .unwrap_err();
         assert_eq!((e.line, e.kind), (Some(3), ParseErrorKind::MissingField { what: "vertex property z" }));
+    }
+
+    /// Found by review: coordinates declared as lists, or indices as a scalar, used to be
+    /// skipped silently (zero coordinates, no triangles).
+    #[test]
+    fn coordinates_must_be_scalars_and_indices_a_list() {
+        let e = parse(
+            b"ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\n\
+property float z\nend_header\n1 5 0 0\n",
+        )
+        .unwrap_err();
+        assert_eq!(
+            (e.line, e.kind),
+            (Some(3), ParseErrorKind::Header("property x of element vertex must be a scalar".into()))
+        );
+        let e = parse(
+            b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+property float z\nelement face 1\nproperty int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n2\n",
+        )
+        .unwrap_err();
+        assert_eq!(
+            (e.line, e.kind),
+            (Some(7), ParseErrorKind::Header("property vertex_indices of element face must be a list".into()))
+        );
     }
 
     #[test]
