@@ -9,6 +9,7 @@ use metrosy_mesh::{FaceData, FaceId, MeshError, Problem, SurfaceMesh, VertexId, 
 use metrosy_rosy::RosyField;
 use metrosy_rosy::io::{FormatError, FormatErrorKind, RawfieldOptions, format_rawfield, parse_rawfield, parse_sings};
 use metrosy_tests::meshes_dir;
+use std::f64::consts::PI;
 
 fn parse_err(bytes: &[u8], format: Format) -> ParseError {
     match io::parse(bytes, format) {
@@ -267,7 +268,7 @@ fn sliver_triangles() {
     assert!(thin.warnings().is_empty());
     let angles = intrinsic::corner_angles(&thin, &thin.edge_lengths()).unwrap();
     let largest = angles.as_slice().iter().copied().fold(0.0, f64::max);
-    assert!(largest < std::f64::consts::PI && largest > 3.1415, "{largest}");
+    assert!(largest < PI && largest > PI - 1e-5, "{largest}");
     let thinner = sliver(1e-9);
     assert!(thinner.warnings().is_empty(), "{:?}", thinner.warnings());
     let e = intrinsic::corner_angles(&thinner, &thinner.edge_lengths()).unwrap_err();
@@ -330,6 +331,26 @@ fn other_fatal_soups() {
     assert_eq!((e.line, e.kind), (Some(3), ParseErrorKind::TooFewCorners { corners: 2 }));
     let e = parse_err(b"v 0 0 0\nv 1 0 0\nv 0 1 x\n", Format::Obj);
     assert_eq!((e.line, e.kind), (Some(3), ParseErrorKind::BadNumber { what: "vertex z", token: "x".into() }));
+}
+
+#[test]
+fn header_and_records_disagree() {
+    // OFF: a face past the declared ones.
+    let e = parse_err(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", Format::Off);
+    assert_eq!((e.line, e.kind), (Some(7), ParseErrorKind::CountMismatch { element: "faces", declared: 1, found: 2 }));
+    // OFF: a vertex short: the face line is read as the last vertex, and the faces are missing.
+    let e = parse_err(b"OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", Format::Off);
+    assert_eq!((e.line, e.kind), (Some(6), ParseErrorKind::CountMismatch { element: "faces", declared: 1, found: 0 }));
+    // PLY: indices declared as a scalar would read no triangles at all.
+    let e = parse_err(
+        b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+element face 1\nproperty int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n2\n",
+        Format::PlyAscii,
+    );
+    assert_eq!(
+        (e.line, e.kind),
+        (Some(7), ParseErrorKind::Header("property vertex_indices of element face must be a list".into()))
+    );
 }
 
 // ---- .sings -----------------------------------------------------------------------------
