@@ -144,7 +144,10 @@ fn main() {
 fn memory(root: &Path, md: &mut String) {
     let bin = root.join("target/release/metrosy");
     if !bin.is_file() || !Path::new("/usr/bin/time").is_file() {
-        let _ = writeln!(md, "## Peak memory\n\nnot measured: needs `/usr/bin/time` and `cargo build --release -p metrosy-cli`.\n");
+        let _ = writeln!(
+            md,
+            "## Peak memory\n\nnot measured: needs `/usr/bin/time` and `cargo build --release -p metrosy-cli`.\n"
+        );
         return;
     }
     let tmp = std::env::temp_dir().join(format!("metrosy-bench-report-{}", std::process::id()));
@@ -158,18 +161,43 @@ fn memory(root: &Path, md: &mut String) {
     let peak = |args: &[&str]| -> Option<(f64, f64)> {
         let out = std::process::Command::new("/usr/bin/time").arg("-v").arg(&bin).args(args).output().ok()?;
         let err = String::from_utf8_lossy(&out.stderr);
-        let kb: f64 = err.lines().find_map(|l| l.trim().strip_prefix("Maximum resident set size (kbytes): "))?.trim().parse().ok()?;
+        let kb: f64 = err
+            .lines()
+            .find_map(|l| l.trim().strip_prefix("Maximum resident set size (kbytes): "))?
+            .trim()
+            .parse()
+            .ok()?;
         let wall = err.lines().find_map(|l| l.trim().strip_prefix("Elapsed (wall clock) time (h:mm:ss or m:ss): "))?;
-        let secs = wall.rsplit(':').next()?.parse::<f64>().ok()? + wall.split(':').rev().nth(1).and_then(|m| m.parse::<f64>().ok()).unwrap_or(0.0) * 60.0;
+        let secs = wall.rsplit(':').next()?.parse::<f64>().ok()?
+            + wall.split(':').rev().nth(1).and_then(|m| m.parse::<f64>().ok()).unwrap_or(0.0) * 60.0;
         Some((kb / 1024.0, secs))
     };
     let _ = writeln!(md, "## Peak memory\n\n| run | peak RSS | wall time |\n|---|---|---|");
     let big_str = big_path.to_string_lossy().into_owned();
-    let mut runs: Vec<(String, Vec<String>)> = vec![(format!("`metrosy info` of a {}-face torus (load, validate, build)", big.num_faces()), vec!["info".into(), big_str.clone()])];
+    let mut runs: Vec<(String, Vec<String>)> = vec![(
+        format!("`metrosy info` of a {}-face torus (load, validate, build)", big.num_faces()),
+        vec!["info".into(), big_str.clone()],
+    )];
     let spec = tmp.join("torus_1m.sings");
     // A torus (χ = 0) takes two ±1/4 pairs.
     let _ = std::fs::write(&spec, "4 4\n10 1\n250000 -1\n125000 1\n375000 -1\n");
-    runs.push((format!("`metrosy design` of the {}-face torus, two ±1/4 pairs (whole design, pictures off)", big.num_faces()), vec!["--quiet".into(), "design".into(), big_str, "--spec".into(), spec.to_string_lossy().into_owned(), "--out".into(), tmp.join("out").to_string_lossy().into_owned(), "--size".into(), "64x32".into()]));
+    runs.push((
+        format!(
+            "`metrosy design` of the {}-face torus, two ±1/4 pairs (whole design with its files, 64×32 pictures)",
+            big.num_faces()
+        ),
+        vec![
+            "--quiet".into(),
+            "design".into(),
+            big_str,
+            "--spec".into(),
+            spec.to_string_lossy().into_owned(),
+            "--out".into(),
+            tmp.join("out").to_string_lossy().into_owned(),
+            "--size".into(),
+            "64x32".into(),
+        ],
+    ));
     if let Some(dir) = metrosy_benches::meshes_dir() {
         let venus = dir.join("venus_100k.obj").to_string_lossy().into_owned();
         runs.insert(0, ("`metrosy info` of venus_100k".into(), vec!["info".into(), venus]));
