@@ -269,8 +269,10 @@ fn sliver_triangles() {
     let angles = intrinsic::corner_angles(&thin, &thin.edge_lengths()).unwrap();
     let largest = angles.as_slice().iter().copied().fold(0.0, f64::max);
     assert!(largest < PI && largest > PI - 1e-5, "{largest}");
+    // Thin enough that its lengths fail the triangle inequality in floating point: reported as
+    // numerically zero-area at validation, and named by every length-based geometry function.
     let thinner = sliver(1e-9);
-    assert!(thinner.warnings().is_empty(), "{:?}", thinner.warnings());
+    assert!(matches!(thinner.warnings(), [Problem::ZeroAreaFace { face: FaceId(0), .. }]), "{:?}", thinner.warnings());
     let e = intrinsic::corner_angles(&thinner, &thinner.edge_lengths()).unwrap_err();
     assert!(matches!(e, metrosy_mesh::GeometryError::Triangle(ref t) if t.face == FaceId(0)), "{e}");
     let flat = sliver(1e-17);

@@ -151,13 +151,16 @@ pub(crate) fn propagate_orientation(tris: &[[u32; 3]], groups: &EdgeGroups) -> O
     Orientation::Orientable { flip, flips }
 }
 
-/// Area of a triangle in space, and whether it is numerically zero relative to its size.
+/// Area of a triangle in space, and whether it is numerically zero: tiny relative to its size,
+/// or so thin that its edge lengths, in floating point, fail the strict triangle inequality (then
+/// no geometry computed from lengths can use it).
 pub(crate) fn embedded_area(p: [&Point3<f64>; 3]) -> (f64, bool) {
-    let (u, v) = (p[1] - p[0], p[2] - p[0]);
+    let (u, v, w) = (p[1] - p[0], p[2] - p[0], p[2] - p[1]);
     let area = 0.5 * u.cross(&v).norm();
-    let scale = u.norm_squared().max(v.norm_squared()).max((p[2] - p[1]).norm_squared());
+    let scale = u.norm_squared().max(v.norm_squared()).max(w.norm_squared());
+    let lengths_fail = crate::intrinsic::triangle_angles(u.norm(), w.norm(), v.norm()).is_none();
     // NaN counts as zero.
-    (area, area.is_nan() || area <= 4.0 * f64::EPSILON * scale)
+    (area, area.is_nan() || area <= 4.0 * f64::EPSILON * scale || lengths_fail)
 }
 
 /// Checks a triangle soup; collects every problem, each naming the element.
