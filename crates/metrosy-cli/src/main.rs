@@ -17,6 +17,7 @@ mod outputs;
 mod picture;
 mod progress;
 mod render_cmd;
+mod repair_cmd;
 mod sample;
 mod sampling;
 mod spec;
@@ -59,6 +60,10 @@ enum Command {
     /// Apply orientation and length constraints at chosen faces to a designed field (harmonic
     /// interpolation; the topology does not change).
     Edit(edit::EditArgs),
+    /// Apply the explicit repairs (weld, drop degenerate and duplicate faces, split pinch vertices,
+    /// orient, drop unreferenced vertices, optionally keep the largest component) and write the
+    /// repaired mesh to a new file.
+    Repair(repair_cmd::RepairArgs),
 }
 
 /// An error for the user: one paragraph, no backtrace, and the exit code it ends with.
@@ -97,6 +102,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render_cmd::run(&args),
         Command::Sample(args) => sample::run(&args),
         Command::Edit(args) => edit::run(&args, quiet),
+        Command::Repair(args) => repair_cmd::run(&args, quiet),
     };
     match result {
         Ok(code) => code,

@@ -370,3 +370,26 @@ fn edit_meets_its_constraints_and_keeps_the_topology() {
     assert!(!stderr(&o).contains("panicked"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn repair_writes_a_mesh_that_builds_and_refuses_what_it_cannot_fix() {
+    let Some(meshes) = meshes_dir() else { return };
+    let out = scratch("repair");
+    std::fs::create_dir_all(&out).unwrap();
+    let fixed = out.join("teapot.obj");
+    let o = metrosy(&["repair", s(&meshes.join("bad/teapot.obj")), "--out", s(&fixed)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = String::from_utf8_lossy(&o.stdout);
+    assert!(report.contains("403 vertices merged") && report.contains("1 split"), "{report}");
+    let o = metrosy(&["info", s(&fixed), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["components"], 4);
+    // A Möbius band cannot be oriented: nothing is written.
+    let moebius = out.join("moebius.obj");
+    let o = metrosy(&["repair", s(&meshes.join("bad/moebius.obj")), "--out", s(&moebius)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("non-orientable"), "{}", stderr(&o));
+    assert!(!moebius.exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -247,7 +247,17 @@ impl DualLoop {
             }
             halfedges.extend(sweep.into_iter().rev());
         }
-        Self::new(mesh, halfedges)
+        // Where the path turns sharply the sweeps can step into a face and straight back out;
+        // cancelling those pairs keeps the homotopy class and leaves a loop without backtracks.
+        Self::new(mesh, cancel_backtracks(mesh, halfedges))
+    }
+
+    /// The same loop with every backtrack (crossing `h` then straight back across `twin h`)
+    /// cancelled, cyclically; homotopic to this one. `None` if nothing is left (the loop was
+    /// contractible by backtracks alone).
+    pub fn without_backtracks(&self, mesh: &HalfedgeMesh) -> Option<Self> {
+        let reduced = cancel_backtracks(mesh, self.halfedges.clone());
+        (!reduced.is_empty()).then_some(Self { halfedges: reduced, mesh_halfedges: self.mesh_halfedges })
     }
 
     /// The crossings `h_1 … h_m`.
@@ -319,4 +329,45 @@ pub(crate) fn midpoint_length(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, half
             }
         })
         .sum()
+}
+
+/// Cancels consecutive pairs `h, twin h` (also across the end of the cycle).
+fn cancel_backtracks(mesh: &HalfedgeMesh, halfedges: Vec<HalfedgeId>) -> Vec<HalfedgeId> {
+    let mut stack: Vec<HalfedgeId> = Vec::with_capacity(halfedges.len());
+    for h in halfedges {
+        if stack.last().is_some_and(|&top| mesh.twin(top) == h) {
+            stack.pop();
+        } else {
+            stack.push(h);
+        }
+    }
+    // Cyclic ends: the last crossing undone by the first.
+    let mut start = 0;
+    while stack.len() - start >= 2 && mesh.twin(stack[stack.len() - 1]) == stack[start] {
+        stack.pop();
+        start += 1;
+    }
+    stack.drain(..start);
+    stack
+}
+
+#[cfg(test)]
+mod backtrack_tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    #[test]
+    fn backtracks_cancel_cyclically() {
+        let mesh = shapes::icosphere(1);
+        let around = DualLoop::around_vertex(&mesh, VertexId(0)).unwrap();
+        let mut h = around.halfedges().to_vec();
+        // Step into the next face and straight back, in the middle and across the end.
+        let detour = mesh.next(mesh.twin(h[2]));
+        h.insert(3, detour);
+        h.insert(4, mesh.twin(detour));
+        let with = DualLoop::new(&mesh, h).unwrap();
+        assert_eq!(with.without_backtracks(&mesh).unwrap().halfedges(), around.halfedges());
+        let there_and_back = DualLoop::new(&mesh, vec![detour, mesh.twin(detour)]).unwrap();
+        assert!(there_and_back.without_backtracks(&mesh).is_none());
+    }
 }

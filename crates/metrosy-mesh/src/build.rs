@@ -93,6 +93,20 @@ pub(crate) fn group_edges(n_vertices: usize, tris: &[[u32; 3]], good: &[bool]) -
     EdgeGroups { halfedges, starts }
 }
 
+/// Across a manifold edge (group of two halfedges), the corners `3f + i` at each end point belong
+/// to the same fan. Fans do not continue across non-manifold edges, so that their end points are
+/// reported too.
+pub(crate) fn join_fans(tris: &[[u32; 3]], group: &[u32], fans: &mut UnionFind) {
+    let [x, y] = *group else { return };
+    let (a, b) = corner(tris, x);
+    let corner_at = |h: u32, v: u32| {
+        let base = h - h % 3;
+        (base..base + 3).find(|&c| tris[(c / 3) as usize][(c % 3) as usize] == v).unwrap_or(h)
+    };
+    fans.union(corner_at(x, a), corner_at(y, a));
+    fans.union(corner_at(x, b), corner_at(y, b));
+}
+
 /// Result of propagating an orientation over the faces across their manifold edges.
 pub(crate) enum Orientation {
     /// `flip[f]` makes every component consistent; `flips` is the number of flipped faces.
@@ -257,16 +271,7 @@ pub(crate) fn analyse(
             conflicts += 1;
             first_conflict.get_or_insert([VertexId(a.min(b)), VertexId(a.max(b))]);
         }
-        // Across a manifold edge, the corners at each end point belong to the same fan. Fans do
-        // not continue across non-manifold edges, so that their end points are reported too.
-        let corner_at = |h: u32, v: u32| {
-            let base = h - h % 3;
-            (base..base + 3).find(|&c| tris[(c / 3) as usize][(c % 3) as usize] == v).unwrap_or(h)
-        };
-        if let [x, y] = *g {
-            fans.union(corner_at(x, a), corner_at(y, a));
-            fans.union(corner_at(x, b), corner_at(y, b));
-        }
+        join_fans(tris, g, &mut fans);
     }
     // Non-manifold vertices: corners of one vertex in more than one fan.
     let mut first_root = vec![INVALID; nv];

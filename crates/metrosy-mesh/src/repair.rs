@@ -19,7 +19,7 @@
 //! assert_eq!(mesh.num_boundary_loops(), 1);
 //! ```
 
-use crate::build::{EdgeGroups, Orientation, UnionFind, embedded_area, group_edges, propagate_orientation};
+use crate::build::{EdgeGroups, Orientation, UnionFind, embedded_area, group_edges, join_fans, propagate_orientation};
 use crate::ids::{FaceId, VertexId};
 use crate::io::MeshSource;
 use crate::mesh::SurfaceMesh;
@@ -429,5 +429,88 @@ mod tests {
         assert!(matches!(orient_consistently(&m), Err(RepairError::NonOrientable { .. })));
         m.triangles.push([0, 1, 99]);
         assert!(matches!(orient_consistently(&m), Err(RepairError::IndexOutOfRange { index: 99, .. })));
+    }
+}
+
+/// What [`split_pinched_vertices`] changed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PinchReport {
+    /// Every vertex whose faces formed more than one fan, with the new vertices made for its
+    /// second, third, … fans (copies of its position).
+    pub split: Vec<(VertexId, Vec<VertexId>)>,
+}
+
+/// Splits every pinch vertex (faces around it forming several fans, like two cones touching at
+/// their tips, or boundary loops meeting at a point) into one vertex per fan: the first fan keeps
+/// the vertex, each other fan gets a new vertex at the same position, appended after the others.
+/// Faces with an index out of range are left alone.
+pub fn split_pinched_vertices(soup: &Soup) -> (Soup, PinchReport) {
+    let nv = soup.positions.len();
+    let tris = &soup.triangles;
+    let good: Vec<bool> = tris.iter().map(|t| soup.in_range(t)).collect();
+    let groups = group_edges(nv, tris, &good);
+    let mut fans = UnionFind::new(3 * tris.len());
+    for g in groups.groups() {
+        join_fans(tris, g, &mut fans);
+    }
+    let mut out = soup.clone();
+    let mut first_root = vec![u32::MAX; nv];
+    let mut new_vertex: HashMap<u32, u32> = HashMap::new();
+    let mut split: Vec<(VertexId, Vec<VertexId>)> = Vec::new();
+    for c in 0..3 * tris.len() as u32 {
+        let (f, i) = ((c / 3) as usize, (c % 3) as usize);
+        if !good[f] {
+            continue;
+        }
+        let v = tris[f][i];
+        let root = fans.find(c);
+        if first_root[v as usize] == u32::MAX {
+            first_root[v as usize] = root;
+        } else if first_root[v as usize] != root {
+            let w = *new_vertex.entry(root).or_insert_with(|| {
+                out.positions.push(soup.positions[v as usize]);
+                let w = (out.positions.len() - 1) as u32;
+                match split.iter_mut().find(|(s, _)| s.0 == v) {
+                    Some((_, copies)) => copies.push(VertexId(w)),
+                    None => split.push((VertexId(v), vec![VertexId(w)])),
+                }
+                w
+            });
+            out.triangles[f][i] = w;
+        }
+    }
+    (out, PinchReport { split })
+}
+
+#[cfg(test)]
+mod pinch_tests {
+    use super::*;
+
+    #[test]
+    fn two_tetrahedra_touching_at_a_tip_are_split() {
+        // Two closed tetrahedra sharing vertex 0 only.
+        let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+        let positions = vec![
+            p(0.0, 0.0, 0.0),
+            p(1.0, 0.0, 0.0),
+            p(0.0, 1.0, 0.0),
+            p(0.0, 0.0, 1.0),
+            p(-1.0, 0.0, 0.0),
+            p(0.0, -1.0, 0.0),
+            p(0.0, 0.0, -1.0),
+        ];
+        let tet = |a: u32, b: u32, c: u32, d: u32| [[a, c, b], [a, b, d], [a, d, c], [b, c, d]];
+        let mut triangles = tet(0, 1, 2, 3).to_vec();
+        triangles.extend(tet(0, 4, 5, 6));
+        let soup = Soup { positions, triangles };
+        assert!(soup.clone().build().is_err(), "a pinch vertex does not build");
+        let (fixed, report) = split_pinched_vertices(&soup);
+        assert_eq!(report.split, vec![(VertexId(0), vec![VertexId(7)])]);
+        assert_eq!(fixed.positions[7], fixed.positions[0]);
+        let mesh = fixed.build().expect("split mesh builds");
+        assert_eq!(mesh.components().components.len(), 2);
+        let (again, none) = split_pinched_vertices(&Soup::from(&mesh));
+        assert!(none.split.is_empty());
+        assert_eq!(again.triangles, mesh.triangles());
     }
 }
