@@ -3,7 +3,7 @@
 //! beside the workspace) or, when they are absent, on a built-in genus-2 surface.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::{cholesky_unit, shared_mesh};
+use metrosy_benches::{cholesky_unit, shared_mesh, smooth_factor_target};
 use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, shapes};
 use metrosy_metric::{ConeSpec, NewtonOptions, linear_scaling, ricci_flow, vertex_scaling};
 
@@ -26,22 +26,6 @@ fn cones(mesh: &SurfaceMesh, count: usize, k: i32) -> ConeSpec {
         }
     }
     ConeSpec::from_cones(mesh, &chosen, 4).unwrap()
-}
-
-/// The curvature of `e^{(u_i+u_j)/2} ℓ_ij` for a smooth `u` of amplitude 0.5 over the mesh.
-fn smooth_factor_target(mesh: &SurfaceMesh) -> ConeSpec {
-    let l = mesh.edge_lengths();
-    let d = mesh.bounding_diagonal();
-    let u: Vec<f64> = mesh.vertices().map(|v| 0.5 * (3.0 * mesh.position(v).x / d).sin()).collect();
-    let scaled: metrosy_mesh::EdgeData<f64> = mesh
-        .edges()
-        .map(|e| {
-            let [i, j] = mesh.edge_vertices(e);
-            (0.5 * (u[i.index()] + u[j.index()])).exp() * l[e]
-        })
-        .collect();
-    let k = intrinsic::curvatures(mesh, &intrinsic::corner_angles(mesh, &scaled).unwrap());
-    ConeSpec::new(mesh, k, metrosy_metric::Boundary::FixedLengths).unwrap()
 }
 
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh, spec: &ConeSpec) {

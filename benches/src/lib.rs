@@ -36,3 +36,48 @@ pub fn cholesky_unit(mesh: &SurfaceMesh, lengths: &EdgeData<f64>) -> impl FnMut(
         solver.solve(&rhs).expect("factorized")
     }
 }
+
+/// Median wall-clock seconds of `reps` calls of `f` (after one warm-up call), with the last result.
+pub fn median_time<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut out = f();
+    let mut times = Vec::with_capacity(reps.max(1));
+    for _ in 0..reps.max(1) {
+        let t = std::time::Instant::now();
+        out = std::hint::black_box(f());
+        times.push(t.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], out)
+}
+
+/// `count` interior vertices spread by farthest-point sampling (deterministic).
+pub fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<metrosy_mesh::VertexId> {
+    let interior: Vec<_> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
+    let mut chosen = vec![interior[7 % interior.len()]];
+    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
+    while chosen.len() < count {
+        let (i, _) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("vertices");
+        chosen.push(interior[i]);
+        for (j, &w) in interior.iter().enumerate() {
+            dist[j] = dist[j].min((mesh.position(w) - mesh.position(interior[i])).norm());
+        }
+    }
+    chosen
+}
+
+/// The curvature of `e^{(u_i+u_j)/2} ℓ_ij` for a smooth `u` of amplitude 0.5 over the mesh: a
+/// CETM target that a full Newton solve recovers without flips.
+pub fn smooth_factor_target(mesh: &SurfaceMesh) -> metrosy_metric::ConeSpec {
+    let l = mesh.edge_lengths();
+    let d = mesh.bounding_diagonal();
+    let u: Vec<f64> = mesh.vertices().map(|v| 0.5 * (3.0 * mesh.position(v).x / d).sin()).collect();
+    let scaled: EdgeData<f64> = mesh
+        .edges()
+        .map(|e| {
+            let [i, j] = mesh.edge_vertices(e);
+            (0.5 * (u[i.index()] + u[j.index()])).exp() * l[e]
+        })
+        .collect();
+    let k = intrinsic::curvatures(mesh, &intrinsic::corner_angles(mesh, &scaled).expect("valid triangles"));
+    metrosy_metric::ConeSpec::new(mesh, k, metrosy_metric::Boundary::FixedLengths).expect("curvature per vertex")
+}
