@@ -27,19 +27,25 @@ const COLOURS: [[u8; 3]; 6] = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [2
 const COLOUR_NAMES: [&str; 6] = ["blue", "orange", "green", "red", "purple", "black"];
 
 /// Median seconds of `reps` calls (no warm-up when a single call is asked for: the big levels).
-fn time<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
+fn time<T>(reps: usize, f: impl FnMut() -> T) -> f64 {
+    time_last(reps, f).0
+}
+
+/// [`time`], with the last call's result.
+fn time_last<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut last = None;
     let mut times: Vec<f64> = (0..reps.max(1))
         .map(|_| {
             let t = Instant::now();
-            std::hint::black_box(f());
+            last = Some(std::hint::black_box(f()));
             t.elapsed().as_secs_f64()
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+    (times[times.len() / 2], last.expect("one call at least"))
 }
 
-fn stage_times(mesh: &SurfaceMesh, obj: &Path, reps: usize) -> [f64; 6] {
+fn stage_times(mesh: &SurfaceMesh, obj: &Path, reps: usize) -> ([f64; 6], String) {
     let load = time(reps, || io::load(obj).expect("mesh loads"));
     let lengths = mesh.edge_lengths();
     let lap = time(reps, || {
@@ -60,8 +66,13 @@ fn stage_times(mesh: &SurfaceMesh, obj: &Path, reps: usize) -> [f64; 6] {
     let sign = if chi > 0 { 1 } else { -1 };
     let sings: Vec<_> = spread_out(mesh, 4 * chi.unsigned_abs() as usize).into_iter().map(|v| (v, sign)).collect();
     let spec = RosySpec::new(4, sings);
-    let whole = time(reps, || design(mesh, &spec).expect("design"));
-    [load, lap, chol, cetm, basis, whole]
+    let (whole, d) = time_last(reps, || design(mesh, &spec).expect("design"));
+    let source = match &d.fallback {
+        Some(_) => "input metric (flat cone needs flips)".to_string(),
+        None => format!("{:?}", d.source),
+    };
+    let exact = if d.is_exact() { "exact" } else { "NOT exact" };
+    ([load, lap, chol, cetm, basis, whole], format!("{source}, {exact}"))
 }
 
 /// Least-squares slope of log t against log F.
@@ -171,6 +182,10 @@ fn plot(path: &Path, faces: &[f64], times: &[[f64; 6]]) {
         for &(x, y) in &pts {
             cv.disc(x, y, 4, *colour);
         }
+        // Legend: the stage's row number in docs/SCALING.md beside a stroke of its colour.
+        let y = top + 14.0 + 24.0 * s as f64;
+        cv.line((left + 20.0, y), (left + 50.0, y), 1, *colour);
+        cv.text(left as i64 + 60, y as i64 - 7, &(s + 1).to_string(), 3);
     }
     let file = std::fs::File::create(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w as u32, h as u32);
@@ -197,7 +212,7 @@ fn main() {
     std::fs::create_dir_all(&scratch).expect("scratch folder");
     let started = Instant::now();
     let mut mesh = io::load(dir.join(name)).expect("mesh loads");
-    let (mut faces, mut times) = (Vec::new(), Vec::new());
+    let (mut faces, mut times, mut sources) = (Vec::new(), Vec::new(), Vec::new());
     for level in 0..levels {
         if level > 0 {
             mesh = shapes::subdivide(&mesh);
@@ -207,7 +222,8 @@ fn main() {
         let triangles: Vec<[u32; 3]> = mesh.faces().map(|f| mesh.face_vertices(f).map(|v| v.0)).collect();
         io::save(&obj, &positions, &triangles).expect("OBJ written");
         let reps = if mesh.num_faces() > 200_000 { 1 } else { 3 };
-        let t = stage_times(&mesh, &obj, reps);
+        let (t, source) = stage_times(&mesh, &obj, reps);
+        sources.push(source);
         eprintln!("level {level}: {} faces, {t:?} ({:.0} s so far)", mesh.num_faces(), started.elapsed().as_secs_f64());
         faces.push(mesh.num_faces() as f64);
         times.push(t);
@@ -237,21 +253,26 @@ fn main() {
         std::thread::available_parallelism().map_or(0, |n| n.get()),
         started.elapsed().as_secs_f64()
     );
-    md.push_str("| stage | colour |");
+    md.push_str("| # | stage | colour |");
     for f in &faces {
         let _ = write!(md, " {f} F |");
     }
-    md.push_str(" log-log slope |\n|---|---|");
+    md.push_str(" log-log slope |\n|---|---|---|");
     md.push_str(&"---|".repeat(faces.len() + 1));
     md.push('\n');
     for s in 0..STAGES.len() {
-        let _ = write!(md, "| {} | {} |", STAGES[s], COLOUR_NAMES[s]);
+        let _ = write!(md, "| {} | {} | {} |", s + 1, STAGES[s], COLOUR_NAMES[s]);
         for t in &times {
             let _ = write!(md, " {} |", human(t[s]));
         }
         let column: Vec<f64> = times.iter().map(|t| t[s]).collect();
         let _ = writeln!(md, " {:.2} |", slope(&faces, &column));
     }
-    md.push_str("\n![time per stage against faces, log-log](images/scaling.png)\n\nAxes: faces (x) and seconds (y), both logarithmic; colours as in the table.\n");
+    md.push_str("| | design's metric | |");
+    for s in &sources {
+        let _ = write!(md, " {s} |");
+    }
+    md.push_str(" |\n");
+    md.push_str("\n![time per stage against faces, log-log](images/scaling.png)\n\nAxes: faces (x) and seconds (y), both logarithmic; colours and legend numbers as in the table.\n");
     std::fs::write(root.join("docs/SCALING.md"), md).expect("docs/SCALING.md written");
 }
