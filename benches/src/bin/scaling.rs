@@ -23,7 +23,8 @@ const STAGES: [&str; 6] = [
     "basis + holonomy",
     "whole design",
 ];
-const COLOURS: [[u8; 3]; 6] = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [0, 0, 0]];
+const COLOURS: [[u8; 3]; 6] =
+    [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [0, 0, 0]];
 const COLOUR_NAMES: [&str; 6] = ["blue", "orange", "green", "red", "purple", "black"];
 
 /// Median seconds of `reps` calls (no warm-up when a single call is asked for: the big levels).
@@ -240,7 +241,11 @@ fn main() {
     );
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l[l.find(':').map_or(0, |i| i + 1)..].trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l[l.find(':').map_or(0, |i| i + 1)..].trim().to_string())
+        })
         .unwrap_or_else(|| "unknown".into());
     let date = std::process::Command::new("date")
         .args(["-u", "+%Y-%m-%d %H:%M UTC"])

@@ -133,14 +133,9 @@ fn main() {
         let genus = (2 - mesh.euler_characteristic()) / 2;
         let ratio = |ours: f64, theirs: f64| format!("{:.4}", ours / theirs);
         let (pf, pg, ps, pm, pc, pe) = match row.paper_row {
-            Some((f, g, s, m, c, e)) => (
-                f.to_string(),
-                g.to_string(),
-                s.to_string(),
-                secs(m),
-                secs(c),
-                e.map_or("—".into(), secs),
-            ),
+            Some((f, g, s, m, c, e)) => {
+                (f.to_string(), g.to_string(), s.to_string(), secs(m), secs(c), e.map_or("—".into(), secs))
+            }
             None => ("—".into(), "—".into(), "—".into(), "—".into(), "—".into(), "—".into()),
         };
         let (rm, rc, re) = match row.paper_row {
@@ -179,7 +174,10 @@ fn main() {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {
-            s.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|s| s.trim().to_string())
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
         })
         .unwrap_or_else(|| "unknown".into());
     let date = std::process::Command::new("date")
