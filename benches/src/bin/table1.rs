@@ -125,6 +125,25 @@ fn main() {
         let reps = if mesh.num_faces() > 50_000 { 1 } else { 3 };
         let (t, d) = timed_design(&mesh, &spec, reps);
         let edit = edit_time(&mesh, &d);
+        // The minimal spec (4|χ| cones of ±1/4), whose flat cone metric needs fewer flips, times the
+        // metric stage like for like where the paper's spec falls back.
+        let chi = mesh.euler_characteristic();
+        let count = 4 * chi.unsigned_abs() as usize;
+        let minimal: Vec<_> = (if count == 0 { Vec::new() } else { spread_out(&mesh, count) })
+            .into_iter()
+            .map(|v| (v, if chi > 0 { 1 } else { -1 }))
+            .collect();
+        let (tm, dm) = if minimal.is_empty() {
+            (t, d.clone())
+        } else {
+            timed_design(&mesh, &RosySpec::new(4, minimal.clone()), reps)
+        };
+        let minimal_metric = if dm.fallback.is_none() {
+            let ratio = row.paper_row.map_or(String::new(), |p| format!("; ratio {:.4}", tm[0] / p.3));
+            format!("{} ({} cones{ratio})", secs(tm[0]), minimal.len())
+        } else {
+            format!("fell back too ({} cones)", minimal.len())
+        };
         let ours_name = if row.subdivisions > 0 {
             format!("{} ×{} subdivided", row.file.trim_end_matches(".obj"), row.subdivisions)
         } else {
@@ -144,7 +163,7 @@ fn main() {
         };
         let _ = writeln!(
             table,
-            "| {} | {pf} | {pg} | {ps} | {ours_name} | {} | {genus} | {} | {pm} | {} | {rm} | {pc} | {} | {rc} | {pe} | {} | {re} | {} | {} | {} |",
+            "| {} | {pf} | {pg} | {ps} | {ours_name} | {} | {genus} | {} | {pm} | {} | {rm} | {pc} | {} | {rc} | {pe} | {} | {re} | {} | {} | {} | {minimal_metric} |",
             row.paper,
             mesh.num_faces(),
             row.ks.len(),
@@ -199,7 +218,9 @@ fn main() {
          last column says the CETM attempt failed, the flat cone metric of the prescribed cones needs intrinsic edge \
          flips, which metrosy does not do yet: our \"Metric\" time is then the time of the failed Newton attempt, \
          and the field comes from compensating the input metric instead (still with exactly the prescribed \
-         singularities, column \"exact\"), so that ratio does not compare like with like.\n"
+         singularities, column \"exact\"), so that ratio does not compare like with like; the last column times instead the \
+         metric stage for 4|χ| cones of index ±1/4 spread over the mesh (the minimal spec of the benches), whose flat \
+         cone metric needs no flips on some of these meshes (where it still does, the column says so).\n"
     );
     let _ = writeln!(
         md,
@@ -208,9 +229,9 @@ fn main() {
         started.elapsed().as_secs_f64()
     );
     md.push_str(
-        "| paper's model | F | g | s | our mesh | F | g | s | Metric (s), paper | ours | ratio | Comp. (s), paper | ours | ratio | Edit (s), paper | ours | ratio | our whole design (s) | exact | our metric |\n",
+        "| paper's model | F | g | s | our mesh | F | g | s | Metric (s), paper | ours | ratio | Comp. (s), paper | ours | ratio | Edit (s), paper | ours | ratio | our whole design (s) | exact | our metric | ours: flat cone metric (s) of 4\\|χ\\| cones of ±1/4 |\n",
     );
-    md.push_str(&format!("|{}\n", "---|".repeat(20)));
+    md.push_str(&format!("|{}\n", "---|".repeat(21)));
     md.push_str(&table);
     md.push_str("\nPer row:\n\n");
     md.push_str(&notes);
