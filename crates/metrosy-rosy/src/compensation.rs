@@ -245,6 +245,11 @@ pub struct BoundedCompensation {
     pub within_bound: bool,
     /// Reweighting rounds used (0 when the least-norm ω already fits).
     pub rounds: usize,
+    /// Whether the exact repair (a dual potential, DESIGN §3.4a) ran after the reweighting and
+    /// brought every non-forced edge under the bound: `None` when it was not needed, `Some(false)`
+    /// when no ω meets the bound for these targets (a closed dual curve encloses more demand
+    /// than its edges can carry).
+    pub repaired: Option<bool>,
     /// Edges whose weight was lowered, in edge order.
     pub reweighted: Vec<EdgeId>,
     /// Edges at forced vertices (target beyond valence · π/N), left at their least-norm weight:
@@ -327,9 +332,25 @@ fn bounded(mut problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCo
         history.push(excess(&omega));
         rounds += 1;
     }
+    // What the reweighting left over the bound, the exact dual-potential repair removes
+    // (crate::repair), aiming a little under τ for a margin; it cannot fail on a feasible spec.
+    let mut repaired = None;
+    if history[rounds] > 0.0 {
+        let caps: Vec<f64> =
+            omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
+        let mut fixed = omega.clone();
+        repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps) {
+            Ok(_) => {
+                omega = fixed;
+                true
+            }
+            Err(_) => false,
+        });
+    }
     let compensation = problem.finish(&omega);
     Ok(BoundedCompensation {
         within_bound: compensation.max_abs < options.bound,
+        repaired,
         compensation,
         rounds,
         reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),

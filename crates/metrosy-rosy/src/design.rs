@@ -1,6 +1,7 @@
 //! The design pipeline (DESIGN §1, §3): spec → source metric → compensation in the source →
 //! read in the 3D frames → constrained re-solve in 3D → parallel field → topology report.
 
+use crate::clusters::{ForcedSet, resolve};
 use crate::compensation::{
     BoundOptions, CompensationError, LoopConstraint, bounded_compensation_near, compensation, vertex_targets,
 };
@@ -93,6 +94,8 @@ pub struct DesignOptions {
     pub max_spread_rings: usize,
     /// Share of its ring's turning a vertex of a spread ball may be given.
     pub spread_load: f64,
+    /// Most group-forced vertex sets the exact re-solve may give index (DESIGN §3.4a).
+    pub max_forced_sets: usize,
 }
 
 impl Default for DesignOptions {
@@ -103,6 +106,7 @@ impl Default for DesignOptions {
             max_rounds: 100,
             max_spread_rings: 4,
             spread_load: 0.8,
+            max_forced_sets: 400,
         }
     }
 }
@@ -428,7 +432,43 @@ pub fn design_with(
             PI / f64::from(n)
         ));
     }
-    let omega = bounded.compensation.omega;
+    let mut omega = bounded.compensation.omega;
+    let mut max_omega = bounded.compensation.max_abs;
+    let mut forced = forced;
+    if max_omega >= limit {
+        // The heuristic and the exact repair under the bound both failed: some closed dual curve
+        // cannot carry what it encloses, so units of k are moved across it (crate::clusters).
+        let mut assigned = k3.clone();
+        for ball in &balls {
+            for &(u, ku) in &ball.distribution {
+                assigned[u] = ku;
+            }
+        }
+        let mut per_edge: Vec<f64> = mesh.edges().map(|e| omega[mesh.edge_halfedge(e)]).collect();
+        let mut trial_targets = targets3.clone();
+        let mut trial_k = assigned.clone();
+        if let Some(sets) = resolve(
+            mesh,
+            &mut per_edge,
+            &mut trial_targets,
+            &mut trial_k,
+            n,
+            0.98 * limit,
+            options.max_forced_sets,
+        ) {
+            progress(&format!("3D re-solve: {} group-forced vertex sets given index", sets.len()));
+            for e in mesh.edges() {
+                let h = mesh.edge_halfedge(e);
+                omega[h] = per_edge[e.index()];
+                omega[mesh.twin(h)] = -per_edge[e.index()];
+            }
+            max_omega = per_edge.iter().fold(0.0f64, |a, w| a.max(w.abs()));
+            merge_clusters(mesh, &mut balls, &k3, &trial_k, &sets);
+            for set in &sets {
+                forced.push(group_forced(&view3, &k3, set, n));
+            }
+        }
+    }
     let (mut max_moved, mut sum_moved) = (0.0f64, 0.0);
     for e in mesh.edges() {
         let h = mesh.edge_halfedge(e);
@@ -478,7 +518,7 @@ pub fn design_with(
         source,
         fallback,
         metric,
-        max_omega: bounded.compensation.max_abs,
+        max_omega,
         omega,
         moved: (max_moved, sum_moved / mesh.num_edges().max(1) as f64),
         rounds: bounded.rounds,
@@ -518,5 +558,89 @@ fn source_metric(
         Ok(m) if m.invalid_faces.is_empty() => (Some(m), spec.source, None),
         Ok(m) => fallback(format!("linear scaling leaves {} invalid triangles", m.invalid_faces.len())),
         Err(e) => fallback(e.to_string()),
+    }
+}
+
+/// Folds the vertices the forced sets moved k between into clusters: each move joins its two
+/// ends, a move touching a spread ball joins that ball. Every cluster keeps the prescribed total.
+fn merge_clusters(
+    mesh: &SurfaceMesh,
+    balls: &mut Vec<SpreadBall>,
+    prescribed: &metrosy_mesh::VertexData<i32>,
+    assigned: &metrosy_mesh::VertexData<i32>,
+    sets: &[ForcedSet],
+) {
+    let nv = mesh.num_vertices();
+    let mut parent: Vec<usize> = (0..nv).collect();
+    fn find(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    let union = |parent: &mut Vec<usize>, a: usize, b: usize| {
+        let (ra, rb) = (find(parent, a), find(parent, b));
+        if ra != rb {
+            parent[ra.max(rb)] = ra.min(rb);
+        }
+    };
+    let mut member = vec![false; nv];
+    for ball in balls.iter() {
+        let first = ball.distribution[0].0.index();
+        for &(u, _) in &ball.distribution {
+            member[u.index()] = true;
+            union(&mut parent, first, u.index());
+        }
+    }
+    let mut centre = vec![None; nv];
+    for set in sets {
+        for &(a, b, _) in &set.moves {
+            member[a.index()] = true;
+            member[b.index()] = true;
+            union(&mut parent, a.index(), b.index());
+        }
+    }
+    for set in sets {
+        for &(a, _, _) in &set.moves {
+            let r = find(&mut parent, a.index());
+            centre[r].get_or_insert(a);
+        }
+    }
+    for ball in balls.iter() {
+        let r = find(&mut parent, ball.distribution[0].0.index());
+        centre[r] = Some(ball.vertex);
+    }
+    // Clusters in vertex order of their roots, each with its members in vertex order.
+    let mut groups: std::collections::BTreeMap<usize, Vec<VertexId>> = std::collections::BTreeMap::new();
+    for v in 0..nv {
+        if member[v] {
+            let r = find(&mut parent, v);
+            groups.entry(r).or_default().push(VertexId::new(v));
+        }
+    }
+    let old: Vec<SpreadBall> = std::mem::take(balls);
+    for (root, members) in groups {
+        let vertex = centre[root].unwrap_or(members[0]);
+        let rings = old.iter().filter(|b| members.contains(&b.distribution[0].0)).map(|b| b.rings).max().unwrap_or(0);
+        balls.push(SpreadBall {
+            vertex,
+            k: members.iter().map(|&u| prescribed[u]).sum(),
+            rings,
+            distribution: members.iter().map(|&u| (u, assigned[u])).collect(),
+        });
+    }
+}
+
+/// A group-forced set, reported as a forced vertex whose `group` lists the set.
+fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &ForcedSet, n: u32) -> ForcedVertex {
+    ForcedVertex {
+        vertex: set.vertices[0].0,
+        k: set.vertices.iter().map(|&v| k[v]).sum(),
+        defect: set.vertices.iter().map(|&v| view.defects()[v]).sum(),
+        valence: set.crossing,
+        demand: set.demand.abs(),
+        capacity: set.crossing as f64 * PI / f64::from(n),
+        group: set.vertices.iter().map(|v| v.0).collect(),
     }
 }

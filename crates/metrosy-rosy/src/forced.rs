@@ -9,7 +9,12 @@ use std::f64::consts::PI;
 
 /// A vertex whose prescribed index cannot be read from its ring: `|2πk/N − K(v)| ≥ d π/N`
 /// with d its valence, since each of its d jumps is at most π/N.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+///
+/// The design also reports group-forced sets here: vertex sets S inside a closed dual curve of
+/// d crossing edges with `|Σ_S (2πk/N − K)| ≥ d τ` (τ the bound of the re-solve), which had to
+/// be given index; then `group` lists S, `vertex` is its first vertex, `k` and `defect` are sums
+/// over S and `valence` is d.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ForcedVertex {
     /// The vertex.
     pub vertex: u32,
@@ -23,6 +28,8 @@ pub struct ForcedVertex {
     pub demand: f64,
     /// `d π/N`, the most they can turn.
     pub capacity: f64,
+    /// The vertices of a group-forced set; empty for a single forced vertex.
+    pub group: Vec<u32>,
 }
 
 /// Every interior vertex that `metric` forces, given the singularities `(v, k)` (k = 0 elsewhere).
@@ -51,6 +58,7 @@ pub fn forced_vertices(
                 valence,
                 demand: t.abs(),
                 capacity,
+                group: Vec::new(),
             });
         }
     }

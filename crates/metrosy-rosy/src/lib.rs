@@ -38,6 +38,7 @@
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
+mod clusters;
 mod compensation;
 mod design;
 mod editor;
@@ -47,6 +48,7 @@ pub mod io;
 mod matching;
 mod metric_view;
 mod propagate;
+mod repair;
 mod report;
 mod spec_file;
 mod spread;
