@@ -7,25 +7,28 @@
 //! spread singularity, k-sum) clusters; the repair is tried again until it succeeds.
 
 use crate::repair::{RepairFailure, repair};
-use metrosy_mesh::{EdgeId, HalfedgeMesh, VertexData, VertexId};
+use metrosy_mesh::{EdgeId, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use std::f64::consts::TAU;
 
 /// A set that the bound forced to carry index: the vertices inside a closed dual curve and what
 /// they demand.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct ForcedSet {
-    /// The vertices enclosed (the smaller side).
+    /// The vertices enclosed (the smaller side); empty for a curve that does not separate.
     pub(crate) vertices: Vec<VertexId>,
-    /// `Σ_S (2πk/N − K)` before units were moved.
+    /// The flux across the curve before units were moved (`Σ_S (2πk/N − K)` up to sign for a
+    /// separating curve).
     pub(crate) demand: f64,
     /// Edges crossing the curve.
     pub(crate) crossing: usize,
-    /// The unit moves, `(from, to)`, each of +1 (or −1 when the demand is negative) in k.
+    /// The unit moves `(from, to, 1)`: k one less at `from`, one more at `to`.
     pub(crate) moves: Vec<(VertexId, VertexId, i32)>,
 }
 
 /// Repairs `omega` (per edge, canonical halfedges) for the vertex `targets`, moving units of k
-/// across curves that cannot carry their demand. `k` and `targets` are updated with the moves.
+/// across curves that cannot carry their demand. `k` and `targets` are updated with the moves;
+/// edges with `on_loop` (crossed by a loop with a prescribed sum) are moved along only when
+/// nothing else crosses the curve.
 /// Returns the forced sets, or `None` when a curve could not be resolved (a non-separating curve,
 /// or `max_sets` exhausted).
 pub(crate) fn resolve(
@@ -33,6 +36,7 @@ pub(crate) fn resolve(
     omega: &mut [f64],
     targets: &mut VertexData<Option<f64>>,
     k: &mut VertexData<i32>,
+    on_loop: &[bool],
     n: u32,
     bound: f64,
     max_sets: usize,
@@ -52,65 +56,62 @@ pub(crate) fn resolve(
                 if sets.len() >= max_sets {
                     return None;
                 }
-                let set = enclose(mesh, &cut)?;
-                let mut inside = vec![false; mesh.num_vertices()];
-                for &v in &set {
-                    inside[v.index()] = true;
-                }
-                let demand: f64 = set.iter().filter_map(|&v| targets[v]).sum();
-                // Crossing edges, oriented from inside to outside.
-                let crossing: Vec<(EdgeId, VertexId, VertexId)> = cut
-                    .iter()
-                    .filter_map(|&e| {
-                        let [a, b] = mesh.edge_vertices(e);
-                        match (inside[a.index()], inside[b.index()]) {
-                            (true, false) => Some((e, a, b)),
-                            (false, true) => Some((e, b, a)),
-                            _ => None,
-                        }
-                    })
-                    .filter(|&(_, a, b)| targets[a].is_some() && targets[b].is_some())
-                    .collect();
-                if crossing.is_empty() {
-                    return None;
-                }
-                let capacity = crossing.len() as f64 * bound;
-                // Units out of S: the fewest that bring the demand well within the capacity.
-                let s = if demand > 0.0 { 1 } else { -1 };
-                let mut units = 0;
-                while (demand - f64::from(s * units) * unit).abs() >= 0.9 * capacity
-                    && f64::from(units) * unit <= demand.abs() + unit
-                {
+                // The curve crosses `cut` (each halfedge in the face it leaves) and must carry a
+                // flux F = Σ ω(h) < −(crossing)·bound: units are moved along crossing halfedges,
+                // tail to head, each adding one unit to F, until F is well within the bound.
+                let edges: Vec<EdgeId> = cut.iter().map(|&h| mesh.edge(h)).collect();
+                let flux: f64 = cut.iter().map(|&h| value(mesh, omega, h)).sum();
+                let capacity = cut.len() as f64 * bound;
+                let s = if flux < 0.0 { 1 } else { -1 };
+                let mut units = 1;
+                while (flux + f64::from(s * units) * unit).abs() >= 0.9 * capacity && f64::from(units) * unit <= flux.abs() {
                     units += 1;
                 }
-                let units = units.max(1);
-                let mut moves = Vec::new();
+                // Crossing halfedges oriented so that a move along them adds to |F|'s deficit side.
+                let candidates: Vec<HalfedgeId> = cut
+                    .iter()
+                    .map(|&h| if s > 0 { h } else { mesh.twin(h) })
+                    .filter(|&h| targets[mesh.tail(h)].is_some() && targets[mesh.head(h)].is_some())
+                    .collect();
+                // Edges that a designed loop crosses keep their ω, so that no turning number moves.
+                let free: Vec<HalfedgeId> = candidates.iter().copied().filter(|&h| !on_loop[mesh.edge(h).index()]).collect();
+                let candidates = if free.is_empty() { candidates } else { free };
+                if candidates.is_empty() {
+                    return None;
+                }
                 let load = |t: f64, v: VertexId| t.abs() / (mesh.valence(v) as f64 * bound);
+                let mut moves = Vec::new();
                 for _ in 0..units {
-                    // The crossing edge whose two ends stay least loaded after the move.
-                    let best = crossing
+                    // The crossing halfedge whose two ends stay least loaded after the move.
+                    let (_, h) = candidates
                         .iter()
-                        .map(|&(e, a, b)| {
-                            let ta = targets[a].unwrap_or(0.0) - f64::from(s) * unit;
-                            let tb = targets[b].unwrap_or(0.0) + f64::from(s) * unit;
-                            (load(ta, a).max(load(tb, b)), e, a, b)
+                        .map(|&h| {
+                            let (a, b) = (mesh.tail(h), mesh.head(h));
+                            let ta = targets[a].unwrap_or(0.0) - unit;
+                            let tb = targets[b].unwrap_or(0.0) + unit;
+                            (load(ta, a).max(load(tb, b)), h)
                         })
                         .min_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)))?;
-                    let (_, e, a, b) = best;
-                    k[a] -= s;
-                    k[b] += s;
-                    targets[a] = targets[a].map(|t| t - f64::from(s) * unit);
-                    targets[b] = targets[b].map(|t| t + f64::from(s) * unit);
-                    // The canonical halfedge points into its head: one unit more into b.
-                    let h = mesh.edge_halfedge(e);
-                    let into_b = if mesh.head(h) == b { 1.0 } else { -1.0 };
-                    omega[e.index()] += into_b * f64::from(s) * unit;
-                    moves.push((a, b, s));
+                    let (a, b) = (mesh.tail(h), mesh.head(h));
+                    k[a] -= 1;
+                    k[b] += 1;
+                    targets[a] = targets[a].map(|t| t - unit);
+                    targets[b] = targets[b].map(|t| t + unit);
+                    let e = mesh.edge(h);
+                    omega[e.index()] += if mesh.edge_halfedge(e) == h { unit } else { -unit };
+                    moves.push((a, b, 1));
                 }
-                sets.push(ForcedSet { vertices: set, demand, crossing: crossing.len(), moves });
+                let vertices = enclose(mesh, &edges).unwrap_or_default();
+                sets.push(ForcedSet { vertices, demand: flux, crossing: cut.len(), moves });
             }
         }
     }
+}
+
+/// ω on a halfedge from its per-edge value.
+fn value(mesh: &HalfedgeMesh, omega: &[f64], h: HalfedgeId) -> f64 {
+    let e = mesh.edge(h);
+    if mesh.edge_halfedge(e) == h { omega[e.index()] } else { -omega[e.index()] }
 }
 
 /// The vertices on the smaller side of the curve crossing `cut`; `None` when it does not

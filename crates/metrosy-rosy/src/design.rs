@@ -447,11 +447,18 @@ pub fn design_with(
         let mut per_edge: Vec<f64> = mesh.edges().map(|e| omega[mesh.edge_halfedge(e)]).collect();
         let mut trial_targets = targets3.clone();
         let mut trial_k = assigned.clone();
+        let mut on_loop = vec![false; mesh.num_edges()];
+        for (h, _) in &constraints {
+            for &g in h {
+                on_loop[mesh.edge(g).index()] = true;
+            }
+        }
         if let Some(sets) = resolve(
             mesh,
             &mut per_edge,
             &mut trial_targets,
             &mut trial_k,
+            &on_loop,
             n,
             0.98 * limit,
             options.max_forced_sets,
@@ -635,7 +642,7 @@ fn merge_clusters(
 /// A group-forced set, reported as a forced vertex whose `group` lists the set.
 fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &ForcedSet, n: u32) -> ForcedVertex {
     ForcedVertex {
-        vertex: set.vertices[0].0,
+        vertex: set.vertices.first().or(set.moves.first().map(|m| &m.0)).map_or(0, |v| v.0),
         k: set.vertices.iter().map(|&v| k[v]).sum(),
         defect: set.vertices.iter().map(|&v| view.defects()[v]).sum(),
         valence: set.crossing,

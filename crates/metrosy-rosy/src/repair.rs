@@ -13,14 +13,15 @@
 //! enclosed demand exceeds what its crossing edges can carry under the bound, and then no ω
 //! exists.
 
-use metrosy_mesh::{EdgeId, HalfedgeMesh};
+use metrosy_mesh::{HalfedgeId, HalfedgeMesh};
 use std::collections::VecDeque;
 
 /// Why no dual potential fits.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum RepairFailure {
-    /// The edges crossed by a closed dual curve whose edges cannot carry what it encloses.
-    Infeasible(Vec<EdgeId>),
+    /// A closed dual curve whose edges cannot carry the flux across it: the halfedges it crosses,
+    /// each in the face the curve leaves, with `Σ ω(h) < −Σ bound`.
+    Infeasible(Vec<HalfedgeId>),
     /// The relaxation budget ran out before a proof either way.
     Budget,
 }
@@ -43,8 +44,8 @@ pub(crate) fn repair(mesh: &HalfedgeMesh, omega: &mut [f64], bound: &[f64]) -> R
             continue;
         }
         let (a, b, w, c) = (a.index(), b.index(), omega[e.index()], bound[e.index()]);
-        arcs.push((a, b, c + w, e.index()));
-        arcs.push((b, a, c - w, e.index()));
+        arcs.push((a, b, c + w, h.index()));
+        arcs.push((b, a, c - w, mesh.twin(h).index()));
     }
     for &(a, ..) in &arcs {
         degree[a + 1] += 1;
@@ -89,7 +90,7 @@ pub(crate) fn repair(mesh: &HalfedgeMesh, omega: &mut [f64], bound: &[f64]) -> R
         }
         if relaxations >= next_check {
             if let Some(cycle) = parent_cycle(&parent) {
-                return Err(RepairFailure::Infeasible(cycle.into_iter().map(|f| EdgeId::new(parent_edge[f])).collect()));
+                return Err(RepairFailure::Infeasible(cycle.into_iter().map(|f| HalfedgeId::new(parent_edge[f])).collect()));
             }
             if relaxations > budget {
                 return Err(RepairFailure::Budget);
