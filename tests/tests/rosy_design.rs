@@ -39,13 +39,14 @@ fn specs(mesh: &SurfaceMesh, n: u32) -> Vec<(&'static str, Vec<(VertexId, i32)>)
     out
 }
 
-/// Known limits, stated in docs/GUIDE.md: where the bounded re-solve (a reweighting heuristic,
-/// not the LP of DESIGN §3.4a) does not get every jump under π/N.
-fn known_limit(mesh: &str, n: u32, kind: &str) -> bool {
-    matches!(
-        (mesh, n, kind),
-        ("bimba_1k.obj", 6, _) | ("genus3_3572.obj", 6, "single") | ("fertility_9k.obj", 3..=6, "single")
-    )
+/// Which symmetry orders and spec kinds run on a mesh: every one on the small meshes, N = 4
+/// minimal and pairs on the two large ones (botijo 82k faces, venus 100k with forced vertices), to
+/// keep the test short.
+fn runs(mesh: &str, n: u32, kind: &str) -> bool {
+    match mesh {
+        "botijo.obj" | "venus_100k.obj" => n == 4 && kind != "single",
+        _ => true,
+    }
 }
 
 #[test]
@@ -61,13 +62,15 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
         "fertility_9k.obj",
         "bunny.obj",
         "amphora.obj",
+        "botijo.obj",
+        "venus_100k.obj",
     ];
     let mut designs = 0;
     for name in meshes {
         let mesh = io::load(dir.join(name)).expect("shared mesh loads");
         for n in [1u32, 2, 3, 4, 6] {
             for (kind, sings) in specs(&mesh, n) {
-                if known_limit(name, n, kind) {
+                if !runs(name, n, kind) {
                     continue;
                 }
                 let d = design(&mesh, &RosySpec::new(n, sings.clone()))

@@ -25,6 +25,17 @@ pub(crate) struct ForcedSet {
     pub(crate) moves: Vec<(VertexId, VertexId, i32)>,
 }
 
+/// The bound and the effort of [`resolve`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ResolveLimits {
+    /// N.
+    pub(crate) n: u32,
+    /// Every |ω_e| is brought to at most this.
+    pub(crate) bound: f64,
+    /// Most forced curves resolved before giving up.
+    pub(crate) max_sets: usize,
+}
+
 /// Repairs `omega` (per edge, canonical halfedges) for the vertex `targets`, moving units of k
 /// across curves that cannot carry their demand. `k` and `targets` are updated with the moves;
 /// edges with `on_loop` (crossed by a loop with a prescribed sum) are moved along only when
@@ -37,10 +48,9 @@ pub(crate) fn resolve(
     targets: &mut VertexData<Option<f64>>,
     k: &mut VertexData<i32>,
     on_loop: &[bool],
-    n: u32,
-    bound: f64,
-    max_sets: usize,
+    limits: &ResolveLimits,
 ) -> Option<Vec<ForcedSet>> {
+    let ResolveLimits { n, bound, max_sets } = *limits;
     let caps = vec![bound; mesh.num_edges()];
     let unit = TAU / f64::from(n);
     let mut sets = Vec::new();
@@ -64,7 +74,9 @@ pub(crate) fn resolve(
                 let capacity = cut.len() as f64 * bound;
                 let s = if flux < 0.0 { 1 } else { -1 };
                 let mut units = 1;
-                while (flux + f64::from(s * units) * unit).abs() >= 0.9 * capacity && f64::from(units) * unit <= flux.abs() {
+                while (flux + f64::from(s * units) * unit).abs() >= 0.9 * capacity
+                    && f64::from(units) * unit <= flux.abs()
+                {
                     units += 1;
                 }
                 // Crossing halfedges oriented so that a move along them adds to |F|'s deficit side.
@@ -74,7 +86,8 @@ pub(crate) fn resolve(
                     .filter(|&h| targets[mesh.tail(h)].is_some() && targets[mesh.head(h)].is_some())
                     .collect();
                 // Edges that a designed loop crosses keep their ω, so that no turning number moves.
-                let free: Vec<HalfedgeId> = candidates.iter().copied().filter(|&h| !on_loop[mesh.edge(h).index()]).collect();
+                let free: Vec<HalfedgeId> =
+                    candidates.iter().copied().filter(|&h| !on_loop[mesh.edge(h).index()]).collect();
                 let candidates = if free.is_empty() { candidates } else { free };
                 if candidates.is_empty() {
                     return None;

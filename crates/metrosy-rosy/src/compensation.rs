@@ -336,8 +336,7 @@ fn bounded(mut problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCo
     // (crate::repair), aiming a little under τ for a margin; it cannot fail on a feasible spec.
     let mut repaired = None;
     if history[rounds] > 0.0 {
-        let caps: Vec<f64> =
-            omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
+        let caps: Vec<f64> = omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
         let mut fixed = omega.clone();
         repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps) {
             Ok(_) => {

@@ -1,7 +1,7 @@
 //! The design pipeline (DESIGN §1, §3): spec → source metric → compensation in the source →
 //! read in the 3D frames → constrained re-solve in 3D → parallel field → topology report.
 
-use crate::clusters::{ForcedSet, resolve};
+use crate::clusters::{ForcedSet, ResolveLimits, resolve};
 use crate::compensation::{
     BoundOptions, CompensationError, LoopConstraint, bounded_compensation_near, compensation, vertex_targets,
 };
@@ -459,9 +459,7 @@ pub fn design_with(
             &mut trial_targets,
             &mut trial_k,
             &on_loop,
-            n,
-            0.98 * limit,
-            options.max_forced_sets,
+            &ResolveLimits { n, bound: 0.98 * limit, max_sets: options.max_forced_sets },
         ) {
             progress(&format!("3D re-solve: {} group-forced vertex sets given index", sets.len()));
             for e in mesh.edges() {
@@ -620,8 +618,8 @@ fn merge_clusters(
     }
     // Clusters in vertex order of their roots, each with its members in vertex order.
     let mut groups: std::collections::BTreeMap<usize, Vec<VertexId>> = std::collections::BTreeMap::new();
-    for v in 0..nv {
-        if member[v] {
+    for (v, &m) in member.iter().enumerate() {
+        if m {
             let r = find(&mut parent, v);
             groups.entry(r).or_default().push(VertexId::new(v));
         }

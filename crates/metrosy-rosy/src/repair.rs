@@ -90,7 +90,9 @@ pub(crate) fn repair(mesh: &HalfedgeMesh, omega: &mut [f64], bound: &[f64]) -> R
         }
         if relaxations >= next_check {
             if let Some(cycle) = parent_cycle(&parent) {
-                return Err(RepairFailure::Infeasible(cycle.into_iter().map(|f| HalfedgeId::new(parent_edge[f])).collect()));
+                return Err(RepairFailure::Infeasible(
+                    cycle.into_iter().map(|f| HalfedgeId::new(parent_edge[f])).collect(),
+                ));
             }
             if relaxations > budget {
                 return Err(RepairFailure::Budget);
