@@ -39,12 +39,14 @@ fn specs(mesh: &SurfaceMesh, n: u32) -> Vec<(&'static str, Vec<(VertexId, i32)>)
     out
 }
 
-/// Which symmetry orders and spec kinds run on a mesh: every one on the small meshes, N = 4
-/// minimal and pairs on the two large ones (botijo 82k faces, venus 100k with forced vertices), to
-/// keep the test short.
+/// Which symmetry orders and spec kinds run on a mesh: every one on the small meshes, a few on
+/// the two large ones to keep the test short: botijo (82k faces, genus 5) N = 4 with its single
+/// index −32/4 (forced curves given index), venus (100k faces, forced valence-3 vertices) N = 4
+/// minimal and pairs and N = 6 minimal.
 fn runs(mesh: &str, n: u32, kind: &str) -> bool {
     match mesh {
-        "botijo.obj" | "venus_100k.obj" => n == 4 && kind != "single",
+        "botijo.obj" => n == 4,
+        "venus_100k.obj" => (n == 4 && kind != "single") || (n == 6 && kind == "minimal"),
         _ => true,
     }
 }
@@ -65,7 +67,7 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
         "botijo.obj",
         "venus_100k.obj",
     ];
-    let mut designs = 0;
+    let (mut designs, mut grouped) = (0, 0);
     for name in meshes {
         let mesh = io::load(dir.join(name)).expect("shared mesh loads");
         for n in [1u32, 2, 3, 4, 6] {
@@ -88,11 +90,27 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
                 assert!(d.report.poincare_hopf_holds(), "{name} N={n} {kind}");
                 let total: i64 = d.report.singularities.iter().map(|s| i64::from(s.k)).sum();
                 assert_eq!(total, mesh.euler_characteristic() * i64::from(n), "{name} N={n} {kind}");
+                // Vertex sets the bound forced to carry index are reported, with a flux their
+                // curve could not carry, and lie in the clusters the comparison left out.
+                for f in d.forced.iter().filter(|f| !f.group.is_empty()) {
+                    assert!(f.demand >= f.capacity, "{name} N={n} {kind}: {f:?}");
+                    assert!(
+                        f.group.iter().any(|&v| d.spread.iter().any(|s| s
+                            .ball
+                            .distribution
+                            .iter()
+                            .any(|u| u.0.0 == v))),
+                        "{name} N={n} {kind}: group-forced set outside every cluster"
+                    );
+                    grouped += 1;
+                }
                 designs += 1;
             }
         }
     }
     assert!(designs > 100, "only {designs} designs ran");
+    // bimba N = 6, fertility's single singularity and others need group-forced sets.
+    assert!(grouped > 0, "no design needed a group-forced set");
 }
 
 #[test]

@@ -21,6 +21,8 @@ pub(crate) struct ForcedSet {
     pub(crate) demand: f64,
     /// Edges crossing the curve.
     pub(crate) crossing: usize,
+    /// What they can carry under the bound, `crossing · bound`.
+    pub(crate) capacity: f64,
     /// The unit moves `(from, to, 1)`: k one less at `from`, one more at `to`.
     pub(crate) moves: Vec<(VertexId, VertexId, i32)>,
 }
@@ -115,7 +117,7 @@ pub(crate) fn resolve(
                     moves.push((a, b, 1));
                 }
                 let vertices = enclose(mesh, &edges).unwrap_or_default();
-                sets.push(ForcedSet { vertices, demand: flux, crossing: cut.len(), moves });
+                sets.push(ForcedSet { vertices, demand: flux, crossing: cut.len(), capacity, moves });
             }
         }
     }
@@ -173,4 +175,53 @@ fn enclose(mesh: &HalfedgeMesh, cut: &[EdgeId]) -> Option<Vec<VertexId>> {
         sides.into_iter().enumerate().filter(|(i, _)| *i != largest).flat_map(|(_, s)| s).collect();
     set.sort_unstable();
     Some(set)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{MetricView, compensation, vertex_targets};
+    use metrosy_mesh::shapes;
+
+    /// An index no ring can carry (5/4 at one vertex of an icosphere): units move off it until
+    /// every |ω| fits, each vertex sum meets the moved k, and the total k is kept.
+    #[test]
+    fn a_forced_vertex_is_resolved_into_a_cluster() {
+        let mesh = shapes::icosphere(2);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let n = 4;
+        let sings: Vec<_> = [(VertexId(0), 5)].into_iter().chain((1..4).map(|v| (VertexId(v * 20), 1))).collect();
+        let mut targets = vertex_targets(&mesh, &view, n, &sings).unwrap();
+        let mut omega: Vec<f64> = {
+            let c = compensation(&mesh, &targets, &[]).unwrap();
+            mesh.edges().map(|e| c.omega[mesh.edge_halfedge(e)]).collect()
+        };
+        let mut k = mesh.vertex_data(0);
+        for &(v, kv) in &sings {
+            k[v] = kv;
+        }
+        let bound = 0.9 * std::f64::consts::PI / f64::from(n);
+        let on_loop = vec![false; mesh.num_edges()];
+        let limits = ResolveLimits { n, bound, max_sets: 50 };
+        let sets = resolve(&mesh, &mut omega, &mut targets, &mut k, &on_loop, &limits).expect("resolved");
+        assert!(!sets.is_empty() && sets.iter().all(|s| !s.moves.is_empty() && s.demand.abs() >= s.capacity));
+        assert!(sets[0].vertices.contains(&VertexId(0)), "the first curve encloses the forced vertex");
+        assert_eq!(k.as_slice().iter().sum::<i32>(), 8);
+        assert!(k[VertexId(0)] < 5);
+        for w in &omega {
+            assert!(w.abs() <= bound + 1e-9);
+        }
+        for v in mesh.vertices() {
+            let t = TAU * f64::from(k[v]) / f64::from(n) - view.defects()[v];
+            assert!((targets[v].unwrap() - t).abs() < 1e-9);
+            let s: f64 = mesh
+                .incoming(v)
+                .map(|h| {
+                    let e = mesh.edge(h);
+                    if mesh.edge_halfedge(e) == h { omega[e.index()] } else { -omega[e.index()] }
+                })
+                .sum();
+            assert!((s - t).abs() < 1e-9, "{v}: {s} vs {t}");
+        }
+    }
 }

@@ -470,7 +470,7 @@ pub fn design_with(
             max_omega = per_edge.iter().fold(0.0f64, |a, w| a.max(w.abs()));
             merge_clusters(mesh, &mut balls, &k3, &trial_k, &sets);
             for set in &sets {
-                forced.push(group_forced(&view3, &k3, set, n));
+                forced.push(group_forced(&view3, &k3, set));
             }
         }
     }
@@ -637,15 +637,22 @@ fn merge_clusters(
     }
 }
 
-/// A group-forced set, reported as a forced vertex whose `group` lists the set.
-fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &ForcedSet, n: u32) -> ForcedVertex {
+/// A group-forced set, reported as a forced vertex whose `group` lists the set (for a curve that
+/// does not separate, the vertices units were moved from).
+fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &ForcedSet) -> ForcedVertex {
+    let mut group = set.vertices.clone();
+    if group.is_empty() {
+        group = set.moves.iter().map(|m| m.0).collect();
+        group.sort_unstable();
+        group.dedup();
+    }
     ForcedVertex {
-        vertex: set.vertices.first().or(set.moves.first().map(|m| &m.0)).map_or(0, |v| v.0),
-        k: set.vertices.iter().map(|&v| k[v]).sum(),
-        defect: set.vertices.iter().map(|&v| view.defects()[v]).sum(),
+        vertex: group.first().map_or(0, |v| v.0),
+        k: group.iter().map(|&v| k[v]).sum(),
+        defect: group.iter().map(|&v| view.defects()[v]).sum(),
         valence: set.crossing,
         demand: set.demand.abs(),
-        capacity: set.crossing as f64 * PI / f64::from(n),
-        group: set.vertices.iter().map(|v| v.0).collect(),
+        capacity: set.capacity,
+        group: group.iter().map(|v| v.0).collect(),
     }
 }

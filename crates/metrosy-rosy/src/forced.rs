@@ -11,9 +11,12 @@ use std::f64::consts::PI;
 /// with d its valence, since each of its d jumps is at most π/N.
 ///
 /// The design also reports group-forced sets here: vertex sets S inside a closed dual curve of
-/// d crossing edges with `|Σ_S (2πk/N − K)| ≥ d τ` (τ the bound of the re-solve), which had to
-/// be given index; then `group` lists S, `vertex` is its first vertex, `k` and `defect` are sums
-/// over S and `valence` is d.
+/// d crossing edges whose flux `|Σ_S (2πk/N − K)|` is at least `d τ` (τ the bound of the
+/// re-solve, 0.98 · jump margin · π/N), so that whole units of k had to be moved across the
+/// curve (a zero-sum cluster, reported in `Design::spread`). Then `group` lists S (for a curve
+/// around a handle, which encloses nothing, the vertices units were moved from), `vertex` is its
+/// first vertex, `k` and `defect` are sums over it, `valence` is d, `demand` the flux and
+/// `capacity` is `d τ`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ForcedVertex {
     /// The vertex.

@@ -135,3 +135,95 @@ fn parent_cycle(parent: &[usize]) -> Option<Vec<usize>> {
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{MetricView, compensation, vertex_targets};
+    use metrosy_mesh::{VertexId, shapes};
+    use proptest::prelude::*;
+
+    fn per_edge(mesh: &HalfedgeMesh, omega: &metrosy_mesh::HalfedgeData<f64>) -> Vec<f64> {
+        mesh.edges().map(|e| omega[mesh.edge_halfedge(e)]).collect()
+    }
+
+    fn sum(mesh: &HalfedgeMesh, omega: &[f64], hs: impl Iterator<Item = HalfedgeId>) -> f64 {
+        hs.map(|h| {
+            let e = mesh.edge(h);
+            if mesh.edge_halfedge(e) == h { omega[e.index()] } else { -omega[e.index()] }
+        })
+        .sum()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// A feasible ω buried under a large dual potential is brought back under the bound with
+        /// every vertex sum and every loop sum (here: the dual loops around each vertex and a
+        /// torus' two generators through the face cycles) unchanged.
+        #[test]
+        fn feasible_problems_are_repaired(seed in 0u64..1000, scale in 0.1f64..3.0) {
+            let mesh = shapes::torus(2.0, 0.7, 12, 8);
+            let view = MetricView::of_embedding(&mesh).unwrap();
+            let sings = [(VertexId(5), 1), (VertexId(50), -1)];
+            let targets = vertex_targets(&mesh, &view, 4, &sings).unwrap();
+            let fit = per_edge(&mesh, &compensation(&mesh, &targets, &[]).unwrap().omega);
+            let bound = 1.01 * fit.iter().fold(0.0f64, |a, w| a.max(w.abs()));
+            // A deterministic pseudo-random face potential.
+            let p: Vec<f64> = (0..mesh.num_faces())
+                .map(|f| {
+                    let x = (f as u64 + 1).wrapping_mul(6364136223846793005).wrapping_add(seed.wrapping_mul(1442695040888963407));
+                    scale * ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+                })
+                .collect();
+            let mut omega: Vec<f64> = mesh
+                .edges()
+                .map(|e| {
+                    let h = mesh.edge_halfedge(e);
+                    let (a, b) = (mesh.face(h).unwrap().index(), mesh.face(mesh.twin(h)).unwrap().index());
+                    fit[e.index()] + p[a] - p[b]
+                })
+                .collect();
+            let before = omega.clone();
+            repair(&mesh, &mut omega, &vec![bound; mesh.num_edges()]).unwrap();
+            for w in &omega {
+                prop_assert!(w.abs() <= bound + 1e-9, "{} > {}", w, bound);
+            }
+            for v in mesh.vertices() {
+                let (s0, s1) = (sum(&mesh, &before, mesh.incoming(v)), sum(&mesh, &omega, mesh.incoming(v)));
+                prop_assert!((s0 - s1).abs() < 1e-9);
+            }
+            // Both generators of the torus grid (two triangles per quad, as in shapes::torus).
+            let (nu, nv) = (12usize, 8usize);
+            let a = |i: usize, j: usize| 3 * 2 * ((i % nu) * nv + j % nv) as u32;
+            let meridian: Vec<HalfedgeId> =
+                (0..nv).flat_map(|j| [HalfedgeId(a(0, j) + 2), HalfedgeId(a(0, j) + 3 + 1)]).collect();
+            let longitude: Vec<HalfedgeId> = (0..nu).flat_map(|i| [HalfedgeId(a(i, 0) + 3), HalfedgeId(a(i, 0) + 1)]).collect();
+            for l in [meridian, longitude] {
+                crate::topology::check_loop(&mesh, &l).unwrap();
+                let (s0, s1) = (sum(&mesh, &before, l.iter().copied()), sum(&mesh, &omega, l.iter().copied()));
+                prop_assert!((s0 - s1).abs() < 1e-9);
+            }
+        }
+    }
+
+    /// A vertex asked to turn more than its ring can carry: the repair fails with a closed dual
+    /// curve around it whose flux certifies that no ω fits.
+    #[test]
+    fn infeasible_problems_give_a_certificate() {
+        let mesh = shapes::icosphere(2);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let n = 4;
+        let sings: Vec<_> = [(VertexId(0), 5)].into_iter().chain((1..4).map(|v| (VertexId(v * 20), 1))).collect();
+        let targets = vertex_targets(&mesh, &view, n, &sings).unwrap();
+        let mut omega = per_edge(&mesh, &compensation(&mesh, &targets, &[]).unwrap().omega);
+        let bound = 0.9 * std::f64::consts::PI / f64::from(n);
+        let Err(RepairFailure::Infeasible(cut)) = repair(&mesh, &mut omega, &vec![bound; mesh.num_edges()]) else {
+            panic!("a vertex of valence {} cannot turn 5·π/2", mesh.valence(VertexId(0)));
+        };
+        assert!(sum(&mesh, &omega, cut.iter().copied()) < -(cut.len() as f64) * bound);
+        for i in 0..cut.len() {
+            let prev = cut[(i + cut.len() - 1) % cut.len()];
+            assert_eq!(mesh.face(mesh.twin(cut[i])), mesh.face(prev), "not a closed dual curve");
+        }
+    }
+}
