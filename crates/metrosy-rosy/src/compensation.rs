@@ -11,7 +11,9 @@
 //!
 //! The norm is the plain sum over edges (unit weights), the least-norm ω that DESIGN §3.4a
 //! measures (on bimba_1k it turns 4 edges beyond π/4, as documented there).
-//! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound.
+//! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound, and
+//! where that heuristic stalls adds the exact dual potential of `crate::repair` (a system of
+//! difference constraints on the faces), which reaches the bound whenever any ω can.
 //! The lead may later move the sparse solve to the metric crate's shared solver.
 
 use crate::metric_view::MetricView;
@@ -263,8 +265,11 @@ pub struct BoundedCompensation {
 /// next solve routes that rotation through their neighbours; edges at forced vertices are left
 /// alone, so that what cannot be avoided stays in their rings. Stops when every other edge is
 /// under τ, after `max_rounds`, or when five rounds remove less than 1% of the excess. One
-/// symbolic analysis serves every round (the weighted Laplacian keeps its pattern). Not
-/// guaranteed to reach the bound; [`BoundedCompensation::within_bound`] says whether it did.
+/// symbolic analysis serves every round (the weighted Laplacian keeps its pattern). What is left
+/// over the bound then goes to an exact repair: a face potential (it changes no vertex or loop
+/// sum) found by shortest paths on the dual graph, which succeeds exactly when some ω meets
+/// every constraint with every non-forced edge under 0.98 τ. [`BoundedCompensation::within_bound`]
+/// says whether the bound was reached, [`BoundedCompensation::repaired`] whether the repair ran.
 pub fn bounded_compensation(
     mesh: &HalfedgeMesh,
     targets: &VertexData<Option<f64>>,

@@ -112,6 +112,11 @@ impl Default for DesignOptions {
 }
 
 impl DesignOptions {
+    /// With at most this many group-forced vertex sets given index by the 3D re-solve.
+    pub fn with_max_forced_sets(mut self, sets: usize) -> Self {
+        self.max_forced_sets = sets;
+        self
+    }
     /// With these Newton settings for the flat cone metric.
     pub fn with_newton(mut self, newton: NewtonOptions) -> Self {
         self.newton = newton;
@@ -185,7 +190,8 @@ pub struct Design {
     pub moved: (f64, f64),
     /// Reweighting rounds the 3D re-solve needed.
     pub rounds: usize,
-    /// Vertices where no regular face field exists for this spec.
+    /// Vertices where no regular face field exists for this spec, then the group-forced vertex
+    /// sets the 3D re-solve had to give index (`group` non-empty; see [`ForcedVertex`]).
     pub forced: Vec<ForcedVertex>,
     /// Time per stage.
     pub timings: Timings,

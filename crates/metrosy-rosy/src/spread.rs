@@ -11,15 +11,17 @@
 use metrosy_mesh::{HalfedgeMesh, VertexData, VertexId};
 use std::f64::consts::TAU;
 
-/// What one vertex could not carry, spread over a ball.
+/// What one vertex could not carry, spread over a ball; or a cluster that the 3D re-solve formed
+/// around a group-forced vertex set (see `ForcedVertex::group`), merged with any ball it touches.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpreadBall {
-    /// The vertex whose demand exceeded its ring.
+    /// The vertex whose demand exceeded its ring (for a cluster of the re-solve, the first vertex
+    /// a unit of k was moved from).
     pub vertex: VertexId,
     /// The k prescribed there (0 for a forced regular vertex), plus any prescribed singularity
     /// the ball swallowed.
     pub k: i32,
-    /// Number of rings of the ball.
+    /// Number of rings of the ball (0 for a cluster formed by the re-solve alone).
     pub rings: usize,
     /// The vertices of the ball and the k given to each (summing to `k`).
     pub distribution: Vec<(VertexId, i32)>,
