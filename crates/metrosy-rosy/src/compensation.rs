@@ -623,3 +623,42 @@ impl VertexSystem {
         Ok(z)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    /// Without reweighting rounds the exact repair alone brings ω under the bound, keeping every
+    /// constraint; an impossible bound is reported, not hidden.
+    #[test]
+    fn the_repair_reaches_the_bound_without_reweighting() {
+        let mesh = shapes::icosphere(2);
+        // A form that fits the bound, its vertex sums as targets, and a base far from it by a
+        // large face potential (which keeps the sums).
+        let fit: Vec<f64> = mesh.edges().map(|e| 0.3 * (0.7 * e.index() as f64).sin()).collect();
+        let mut base = mesh.halfedge_data(0.0);
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let p = |h: HalfedgeId| 2.0 * (1.3 * mesh.face(h).unwrap().index() as f64).sin();
+            base[h] = fit[e.index()] + p(h) - p(mesh.twin(h));
+            base[mesh.twin(h)] = -base[h];
+        }
+        let targets: VertexData<Option<f64>> =
+            mesh.vertices().map(|v| Some(mesh.incoming(v).map(|h| base[h]).sum::<f64>())).collect();
+        let opts = BoundOptions::for_order(4).with_bound(0.31 / 0.98).with_max_rounds(0);
+        let b = bounded_compensation_near(&mesh, &targets, &[], &base, &opts).unwrap();
+        assert_eq!((b.rounds, b.repaired, b.within_bound), (0, Some(true), true), "{}", b.compensation.max_abs);
+        assert!(b.compensation.residual < 1e-9, "{}", b.compensation.residual);
+        // Six +1/4 crowded into one ring cannot all be read under 0.05.
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let v0 = VertexId(0);
+        let mut sings: Vec<_> = std::iter::once(v0).chain(mesh.vertex_neighbors(v0)).map(|v| (v, 1)).collect();
+        sings.push((VertexId(40), 2));
+        let targets = vertex_targets(&mesh, &view, 4, &sings).unwrap();
+        let tight = BoundOptions::for_order(4).with_bound(0.05).with_max_rounds(0);
+        let b = bounded_compensation(&mesh, &targets, &[], &tight).unwrap();
+        assert_eq!((b.repaired, b.within_bound), (Some(false), false));
+        assert!(b.compensation.residual < 1e-9);
+    }
+}
