@@ -11,7 +11,9 @@
 //!
 //! The norm is the plain sum over edges (unit weights), the least-norm ω that DESIGN §3.4a
 //! measures (on bimba_1k it turns 4 edges beyond π/4, as documented there).
-//! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound.
+//! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound, and
+//! where that heuristic stalls adds the exact dual potential of `crate::repair` (a system of
+//! difference constraints on the faces), which reaches the bound whenever any ω can.
 //! The lead may later move the sparse solve to the metric crate's shared solver.
 
 use crate::metric_view::MetricView;
@@ -245,6 +247,11 @@ pub struct BoundedCompensation {
     pub within_bound: bool,
     /// Reweighting rounds used (0 when the least-norm ω already fits).
     pub rounds: usize,
+    /// Whether the exact repair (a dual potential, DESIGN §3.4a) ran after the reweighting and
+    /// brought every non-forced edge under the bound: `None` when it was not needed, `Some(false)`
+    /// when no ω meets the bound for these targets (a closed dual curve encloses more demand
+    /// than its edges can carry).
+    pub repaired: Option<bool>,
     /// Edges whose weight was lowered, in edge order.
     pub reweighted: Vec<EdgeId>,
     /// Edges at forced vertices (target beyond valence · π/N), left at their least-norm weight:
@@ -258,8 +265,11 @@ pub struct BoundedCompensation {
 /// next solve routes that rotation through their neighbours; edges at forced vertices are left
 /// alone, so that what cannot be avoided stays in their rings. Stops when every other edge is
 /// under τ, after `max_rounds`, or when five rounds remove less than 1% of the excess. One
-/// symbolic analysis serves every round (the weighted Laplacian keeps its pattern). Not
-/// guaranteed to reach the bound; [`BoundedCompensation::within_bound`] says whether it did.
+/// symbolic analysis serves every round (the weighted Laplacian keeps its pattern). What is left
+/// over the bound then goes to an exact repair: a face potential (it changes no vertex or loop
+/// sum) found by shortest paths on the dual graph, which succeeds exactly when some ω meets
+/// every constraint with every non-forced edge under 0.98 τ. [`BoundedCompensation::within_bound`]
+/// says whether the bound was reached, [`BoundedCompensation::repaired`] whether the repair ran.
 pub fn bounded_compensation(
     mesh: &HalfedgeMesh,
     targets: &VertexData<Option<f64>>,
@@ -327,9 +337,24 @@ fn bounded(mut problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCo
         history.push(excess(&omega));
         rounds += 1;
     }
+    // What the reweighting left over the bound, the exact dual-potential repair removes
+    // (crate::repair), aiming a little under τ for a margin; it cannot fail on a feasible spec.
+    let mut repaired = None;
+    if history[rounds] > 0.0 {
+        let caps: Vec<f64> = omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
+        let mut fixed = omega.clone();
+        repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps) {
+            Ok(_) => {
+                omega = fixed;
+                true
+            }
+            Err(_) => false,
+        });
+    }
     let compensation = problem.finish(&omega);
     Ok(BoundedCompensation {
         within_bound: compensation.max_abs < options.bound,
+        repaired,
         compensation,
         rounds,
         reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),
@@ -596,5 +621,44 @@ impl VertexSystem {
             z[e] += s * c[e];
         }
         Ok(z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    /// Without reweighting rounds the exact repair alone brings ω under the bound, keeping every
+    /// constraint; an impossible bound is reported, not hidden.
+    #[test]
+    fn the_repair_reaches_the_bound_without_reweighting() {
+        let mesh = shapes::icosphere(2);
+        // A form that fits the bound, its vertex sums as targets, and a base far from it by a
+        // large face potential (which keeps the sums).
+        let fit: Vec<f64> = mesh.edges().map(|e| 0.3 * (0.7 * e.index() as f64).sin()).collect();
+        let mut base = mesh.halfedge_data(0.0);
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let p = |h: HalfedgeId| 2.0 * (1.3 * mesh.face(h).unwrap().index() as f64).sin();
+            base[h] = fit[e.index()] + p(h) - p(mesh.twin(h));
+            base[mesh.twin(h)] = -base[h];
+        }
+        let targets: VertexData<Option<f64>> =
+            mesh.vertices().map(|v| Some(mesh.incoming(v).map(|h| base[h]).sum::<f64>())).collect();
+        let opts = BoundOptions::for_order(4).with_bound(0.31 / 0.98).with_max_rounds(0);
+        let b = bounded_compensation_near(&mesh, &targets, &[], &base, &opts).unwrap();
+        assert_eq!((b.rounds, b.repaired, b.within_bound), (0, Some(true), true), "{}", b.compensation.max_abs);
+        assert!(b.compensation.residual < 1e-9, "{}", b.compensation.residual);
+        // Six +1/4 crowded into one ring cannot all be read under 0.05.
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let v0 = VertexId(0);
+        let mut sings: Vec<_> = std::iter::once(v0).chain(mesh.vertex_neighbors(v0)).map(|v| (v, 1)).collect();
+        sings.push((VertexId(40), 2));
+        let targets = vertex_targets(&mesh, &view, 4, &sings).unwrap();
+        let tight = BoundOptions::for_order(4).with_bound(0.05).with_max_rounds(0);
+        let b = bounded_compensation(&mesh, &targets, &[], &tight).unwrap();
+        assert_eq!((b.repaired, b.within_bound), (Some(false), false));
+        assert!(b.compensation.residual < 1e-9);
     }
 }
