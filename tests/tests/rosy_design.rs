@@ -186,7 +186,10 @@ fn spot_low_flat_cone_and_input_sources_agree() {
     let targets = vertex_targets(&mesh, &view, 4, &sings).unwrap();
     let worst = targets.as_slice().iter().flatten().fold(0.0f64, |a, t| a.max(t.abs()));
     assert!(worst <= 1e-9, "co-exact source {worst}");
+    // The report also reads the output in the source metric and lists where the two disagree.
+    assert!(flat.report.differences.is_some());
     let input = design(&mesh, &RosySpec::new(4, sings).with_source(MetricSource::Input)).unwrap();
+    assert!(input.report.differences.is_none());
     assert!(flat.is_exact() && input.is_exact());
     assert_eq!(flat.report.singularities, input.report.singularities);
 }

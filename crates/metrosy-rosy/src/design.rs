@@ -497,7 +497,11 @@ pub fn design_with(
         prop = prop.with_base(face, BaseDirection::Vector(dir));
     }
     let field = parallel_field(mesh, &rho, n, &prop)?.field;
-    let report = TopologyReport::new(mesh, &field, &view3)?;
+    let mut report = TopologyReport::new(mesh, &field, &view3)?;
+    if source != MetricSource::Input {
+        // Where the output's indices read in the source metric differ from those in the embedding.
+        report = report.with_comparison(mesh, &field, &view3, &view_src)?;
+    }
     let mut in_ball = vec![usize::MAX; mesh.num_vertices()];
     for (i, b) in balls.iter().enumerate() {
         for &(u, _) in &b.distribution {
