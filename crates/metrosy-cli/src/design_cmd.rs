@@ -272,6 +272,21 @@ pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: 
     if let (Some(reason), false) = (&d.fallback, quiet) {
         eprintln!("{label}: note: {reason}");
     }
+    if !quiet {
+        const SHOWN: usize = 4;
+        for f in d.forced.iter().take(SHOWN) {
+            eprintln!(
+                "{label}: note: forced at vertex {} (turning {:.3} > {:.3} its edges can carry; a zero-sum cluster there): {}",
+                f.vertex, f.demand, f.capacity, f.fix
+            );
+        }
+        if d.forced.len() > SHOWN {
+            eprintln!(
+                "{label}: note: … and {} more forced places (report.json lists them all)",
+                d.forced.len() - SHOWN
+            );
+        }
+    }
 }
 
 pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> {

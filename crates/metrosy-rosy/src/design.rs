@@ -476,7 +476,7 @@ pub fn design_with(
             max_omega = per_edge.iter().fold(0.0f64, |a, w| a.max(w.abs()));
             merge_clusters(mesh, &mut balls, &k3, &trial_k, &sets);
             for set in &sets {
-                forced.push(group_forced(&view3, &k3, set));
+                forced.push(group_forced(&view3, &k3, set, n));
             }
         }
     }
@@ -649,7 +649,7 @@ fn merge_clusters(
 
 /// A group-forced set, reported as a forced vertex whose `group` lists the set (for a curve that
 /// does not separate, the vertices units were moved from).
-fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &ForcedSet) -> ForcedVertex {
+fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &ForcedSet, n: u32) -> ForcedVertex {
     let mut group = set.vertices.clone();
     if group.is_empty() {
         group = set.moves.iter().map(|m| m.0).collect();
@@ -664,5 +664,11 @@ fn group_forced(view: &MetricView, k: &metrosy_mesh::VertexData<i32>, set: &Forc
         demand: set.demand.abs(),
         capacity: set.capacity,
         group: group.iter().map(|v| v.0).collect(),
+        fix: crate::forced::fix_text(
+            group.first().map_or(0, |v| v.0),
+            &group.iter().map(|v| v.0).collect::<Vec<_>>(),
+            group.iter().map(|&v| view.defects()[v]).sum(),
+            n,
+        ),
     }
 }

@@ -33,6 +33,24 @@ pub struct ForcedVertex {
     pub capacity: f64,
     /// The vertices of a group-forced set; empty for a single forced vertex.
     pub group: Vec<u32>,
+    /// What the user can do about it.
+    pub fix: String,
+}
+
+/// The fix to suggest for a forced vertex (or a forced group) of total defect `defect`.
+pub(crate) fn fix_text(vertex: u32, group: &[u32], defect: f64, n: u32) -> String {
+    let natural = (f64::from(n) * defect / std::f64::consts::TAU).round();
+    if group.len() > 1 {
+        format!(
+            "the region of {} vertices around vertex {vertex} encloses more turning than its boundary edges can carry: \
+             put singularities summing to k = {natural} (index {natural}/{n}) there, or remesh it finer",
+            group.len()
+        )
+    } else {
+        format!(
+            "put a singularity of k = {natural} (index {natural}/{n}) at vertex {vertex}, or remesh its neighbourhood"
+        )
+    }
 }
 
 /// Every interior vertex that `metric` forces, given the singularities `(v, k)` (k = 0 elsewhere).
@@ -62,6 +80,7 @@ pub fn forced_vertices(
                 demand: t.abs(),
                 capacity,
                 group: Vec::new(),
+                fix: fix_text(v.0, &[], metric.defects()[v], n),
             });
         }
     }
