@@ -15,8 +15,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 fn cotan(mesh: &SurfaceMesh) -> faer::sparse::SparseColMat<usize, f64> {
-    let angles = intrinsic::corner_angles(mesh, &mesh.edge_lengths()).expect("valid triangles");
-    metrosy_mesh::cotan_laplacian(mesh, &intrinsic::cotan_weights(mesh, &angles))
+    let weights = intrinsic::cotan_weights_from_lengths(mesh, &mesh.edge_lengths()).expect("valid triangles");
+    metrosy_mesh::cotan_laplacian(mesh, &weights)
 }
 
 fn write_lines(path: &Path, text: String) {

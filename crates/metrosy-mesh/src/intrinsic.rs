@@ -157,6 +157,29 @@ pub fn cotan_weights(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> EdgeDat
     w
 }
 
+/// Cotangent weights per edge straight from the lengths, without trigonometry:
+/// `½ cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (8A)` per face (A by Kahan's Heron). Same values as
+/// [`cotan_weights`] of [`corner_angles`]; fails on a face that breaks the triangle inequality.
+pub fn cotan_weights_from_lengths(
+    mesh: &HalfedgeMesh,
+    lengths: &EdgeData<f64>,
+) -> Result<EdgeData<f64>, GeometryError> {
+    check_len(mesh, lengths)?;
+    let mut w = mesh.edge_data(0.0);
+    for f in mesh.faces() {
+        let l = face_lengths(mesh, lengths, f);
+        let area = triangle_area(l[0], l[1], l[2])
+            .filter(|_| triangle_angles(l[0], l[1], l[2]).is_some())
+            .ok_or(TriangleInequalityError { face: f, lengths: l })?;
+        let sq = l.map(|x| x * x);
+        let inv_8a = 0.125 / area;
+        for (k, e) in mesh.face_edges(f).into_iter().enumerate() {
+            w[e] += (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_8a;
+        }
+    }
+    Ok(w)
+}
+
 /// Edge angles `φ_f(h)`: the direction of face halfedge `h` (tail → head) in the frame of
 /// `face(h)`, whose origin is the face's first halfedge, laid out by the lengths. In `(−π, π]`;
 /// boundary halfedges get 0.
@@ -170,4 +193,26 @@ pub fn edge_angles(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> HalfedgeD
         phi[h2] = angles[h0] - PI;
     }
     phi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    #[test]
+    fn cotan_weights_from_lengths_equal_those_from_angles() {
+        for mesh in [shapes::icosphere(2), shapes::torus(3.0, 1.0, 12, 7), shapes::genus_surface(2, 2)] {
+            let l = mesh.edge_lengths();
+            let a = cotan_weights(&mesh, &corner_angles(&mesh, &l).unwrap());
+            let b = cotan_weights_from_lengths(&mesh, &l).unwrap();
+            for e in mesh.edges() {
+                assert!((a[e] - b[e]).abs() <= 1e-12 * (1.0 + a[e].abs()), "{e}: {} vs {}", a[e], b[e]);
+            }
+        }
+        let mesh = shapes::icosphere(0);
+        let mut bad = mesh.edge_lengths();
+        bad.as_mut_slice()[0] = 10.0;
+        assert!(matches!(cotan_weights_from_lengths(&mesh, &bad), Err(GeometryError::Triangle(_))));
+    }
 }

@@ -2,25 +2,39 @@
 
 use crate::halfedge::HalfedgeMesh;
 use crate::ids::{EdgeData, FaceData, VertexData};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 
 /// The positive semi-definite cotan Laplacian `L_ii = Σ_j w_ij`, `L_ij = −w_ij` from per-edge
-/// weights (see [`crate::intrinsic::cotan_weights`]), `V × V` with both triangles stored.
-/// Assembly is O(E); rows of unreferenced vertices are empty.
+/// weights (see [`crate::intrinsic::cotan_weights_from_lengths`]), `V × V` with both triangles
+/// stored. Assembled column by column from the vertex rings in O(E) (a sort of each ring, no
+/// global triplet sort); rows of unreferenced vertices are empty.
 pub fn cotan_laplacian(mesh: &HalfedgeMesh, weights: &EdgeData<f64>) -> SparseColMat<usize, f64> {
-    let mut triplets = Vec::with_capacity(4 * mesh.num_edges());
-    let mut diagonal = vec![0.0; mesh.num_vertices()];
-    for e in mesh.edges() {
-        let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
-        let w = weights[e];
-        triplets.push(Triplet::new(i, j, -w));
-        triplets.push(Triplet::new(j, i, -w));
-        diagonal[i] += w;
-        diagonal[j] += w;
-    }
-    triplets.extend(diagonal.iter().enumerate().map(|(i, &d)| Triplet::new(i, i, d)));
     let n = mesh.num_vertices();
-    SparseColMat::try_new_from_triplets(n, n, &triplets).expect("indices are in range by construction")
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(n + 2 * mesh.num_edges());
+    let mut values = Vec::with_capacity(n + 2 * mesh.num_edges());
+    let mut column: Vec<(usize, f64)> = Vec::with_capacity(16);
+    col_ptr.push(0);
+    for v in mesh.vertices() {
+        column.clear();
+        let mut diagonal = 0.0;
+        for h in mesh.outgoing(v) {
+            let w = weights[mesh.edge(h)];
+            column.push((mesh.head(h).index(), -w));
+            diagonal += w;
+        }
+        if mesh.is_referenced(v) {
+            column.push((v.index(), diagonal));
+        }
+        column.sort_unstable_by_key(|e| e.0);
+        for &(r, x) in &column {
+            row_idx.push(r);
+            values.push(x);
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    SparseColMat::new(symbolic, values)
 }
 
 /// Lumped (barycentric) mass: a third of the area of every incident face, per vertex.
