@@ -3,25 +3,10 @@
 //! spends 0.27 s on compensation) and venus_100k: design end to end, the compensation alone.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::{cholesky_unit, shared_mesh};
-use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_benches::{cholesky_unit, shared_mesh, spread_out};
+use metrosy_mesh::SurfaceMesh;
 use metrosy_rosy::{BoundOptions, MetricView, RosySpec, bounded_compensation, design, vertex_targets};
 use std::hint::black_box;
-
-/// `count` interior vertices by farthest-point sampling (deterministic).
-fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
-    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let mut chosen = vec![interior[7 % interior.len()]];
-    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
-    while chosen.len() < count {
-        let (i, _) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("vertices");
-        chosen.push(interior[i]);
-        for (j, &w) in interior.iter().enumerate() {
-            dist[j] = dist[j].min((mesh.position(w) - mesh.position(interior[i])).norm());
-        }
-    }
-    chosen
-}
 
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {
     let chi = mesh.euler_characteristic();

@@ -29,3 +29,24 @@ pub fn shared_file(relative: &str) -> Option<PathBuf> {
     let p = meshes_dir()?.join("..").join(relative);
     p.exists().then_some(p)
 }
+
+/// `count` interior vertices of `mesh` spread out by farthest-point sampling, starting from the
+/// `start`-th interior vertex (deterministic), for well-separated singularities.
+pub fn spread_out(mesh: &metrosy_mesh::SurfaceMesh, count: usize, start: usize) -> Vec<metrosy_mesh::VertexId> {
+    let interior: Vec<_> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
+    if interior.is_empty() {
+        return Vec::new();
+    }
+    let first = interior[start % interior.len()];
+    let mut chosen = vec![first];
+    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(first)).norm()).collect();
+    while chosen.len() < count.min(interior.len()) {
+        let (i, _) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("interior vertices");
+        let v = interior[i];
+        chosen.push(v);
+        for (d, &w) in dist.iter_mut().zip(&interior) {
+            *d = d.min((mesh.position(w) - mesh.position(v)).norm());
+        }
+    }
+    chosen
+}

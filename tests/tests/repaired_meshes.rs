@@ -20,19 +20,8 @@ fn repaired(name: &str) -> Option<SurfaceMesh> {
     Some(mesh)
 }
 
-/// Interior vertices spread out by farthest-point sampling.
 fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
-    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let mut chosen = vec![interior[0]];
-    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
-    while chosen.len() < count {
-        let (i, _) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap();
-        chosen.push(interior[i]);
-        for (j, &w) in interior.iter().enumerate() {
-            dist[j] = dist[j].min((mesh.position(w) - mesh.position(interior[i])).norm());
-        }
-    }
-    chosen
+    metrosy_tests::spread_out(mesh, count, 0)
 }
 
 #[test]

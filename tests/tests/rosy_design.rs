@@ -6,20 +6,8 @@ use metrosy_mesh::{SurfaceMesh, VertexId, io};
 use metrosy_rosy::{MetricSource, MetricView, RosySpec, design, io as rosy_io, vertex_targets};
 use metrosy_tests::meshes_dir;
 
-/// `count` interior vertices spread out by farthest-point sampling from a deterministic start.
 fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
-    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let mut chosen = vec![interior[7 % interior.len()]];
-    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
-    while chosen.len() < count {
-        let (i, _) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("interior vertices");
-        let v = interior[i];
-        chosen.push(v);
-        for (j, &w) in interior.iter().enumerate() {
-            dist[j] = dist[j].min((mesh.position(w) - mesh.position(v)).norm());
-        }
-    }
-    chosen
+    metrosy_tests::spread_out(mesh, count, 7)
 }
 
 /// The three spec kinds of the issue: minimal (|χ|·N singularities of index ±1/N), single (one
