@@ -127,6 +127,39 @@ pub fn parallel_field(
     if n == 0 {
         return Err(FieldError::ZeroOrder.into());
     }
+    let mut angles = mesh.face_data(f64::NAN);
+    let mut tree = mesh.face_data(None);
+    let mut reached = mesh.face_data(false);
+    let mut queue = VecDeque::new();
+    let mut spread = |f0: FaceId, a0: f64, angles: &mut FaceData<f64>, reached: &mut FaceData<bool>| {
+        angles[f0] = a0;
+        reached[f0] = true;
+        queue.push_back(f0);
+        while let Some(f) = queue.pop_front() {
+            for h in mesh.face_halfedges(f) {
+                if let Some(g) = mesh.opposite_face(h)
+                    && !reached[g]
+                {
+                    reached[g] = true;
+                    angles[g] = connection.transport(h, angles[f]);
+                    tree[g] = Some(h);
+                    queue.push_back(g);
+                }
+            }
+        }
+    };
+    let mut bases = Vec::new();
+    if options.bases.is_empty() {
+        // Every component from its lowest face: the first unreached face in face order.
+        for f in mesh.faces() {
+            if !reached[f] {
+                bases.push(f);
+                spread(f, options.default_angle, &mut angles, &mut reached);
+            }
+        }
+        let field = RosyField::new(n, angles)?;
+        return Ok(ParallelField { field, tree, bases });
+    }
     let comps = mesh.components();
     let mut base_of: Vec<Option<(FaceId, f64)>> = vec![None; comps.components.len()];
     for &(face, dir) in &options.bases {
@@ -153,13 +186,8 @@ pub fn parallel_field(
         }
         base_of[component] = Some((face, angle));
     }
-    let mut angles = mesh.face_data(f64::NAN);
-    let mut tree = mesh.face_data(None);
-    let mut reached = mesh.face_data(false);
-    let mut bases = Vec::with_capacity(base_of.len());
-    let mut queue = VecDeque::new();
-    // Components are numbered by their lowest face, so the first unreached face of a component
-    // in face order is its lowest one.
+    // Components are numbered by their lowest face, so the first face of a component in face
+    // order is its lowest one.
     let mut lowest: Vec<Option<FaceId>> = vec![None; base_of.len()];
     for f in mesh.faces() {
         let c = comps.face_component[f] as usize;
@@ -168,21 +196,7 @@ pub fn parallel_field(
     for (c, base) in base_of.iter().enumerate() {
         let Some((f0, a0)) = base.or(lowest[c].map(|f| (f, options.default_angle))) else { continue };
         bases.push(f0);
-        angles[f0] = a0;
-        reached[f0] = true;
-        queue.push_back(f0);
-        while let Some(f) = queue.pop_front() {
-            for h in mesh.face_halfedges(f) {
-                if let Some(g) = mesh.opposite_face(h)
-                    && !reached[g]
-                {
-                    reached[g] = true;
-                    angles[g] = connection.transport(h, angles[f]);
-                    tree[g] = Some(h);
-                    queue.push_back(g);
-                }
-            }
-        }
+        spread(f0, a0, &mut angles, &mut reached);
     }
     let field = RosyField::new(n, angles)?;
     Ok(ParallelField { field, tree, bases })
