@@ -81,3 +81,26 @@ pub fn smooth_factor_target(mesh: &SurfaceMesh) -> metrosy_metric::ConeSpec {
     let k = intrinsic::curvatures(mesh, &intrinsic::corner_angles(mesh, &scaled).expect("valid triangles"));
     metrosy_metric::ConeSpec::new(mesh, k, metrosy_metric::Boundary::FixedLengths).expect("curvature per vertex")
 }
+
+/// The CPU model (from `/proc/cpuinfo`) and the number of cores, for the reports' headers.
+pub fn machine() -> (String, usize) {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into());
+    (cpu, std::thread::available_parallelism().map_or(0, |n| n.get()))
+}
+
+/// The current date and time in UTC (`date -u`), for the reports' headers.
+pub fn utc_now() -> String {
+    std::process::Command::new("date")
+        .args(["-u", "+%Y-%m-%d %H:%M UTC"])
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default()
+}

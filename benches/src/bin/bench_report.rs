@@ -63,15 +63,7 @@ fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut groups = BTreeMap::new();
     collect(&root.join("target/criterion"), &mut groups);
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown".into());
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let (cpu, cores) = metrosy_benches::machine();
     let mut md = String::new();
     let _ = writeln!(md, "# Benchmarks\n");
     let _ = writeln!(
@@ -79,7 +71,7 @@ fn main() {
         "Made by `benches/src/bin/bench_report.rs` from criterion's results of one session; every number below comes from that run.\n"
     );
     let _ = writeln!(md, "- machine: {cpu}, {cores} cores; `{}`", command("uname", &["-sm"]));
-    let _ = writeln!(md, "- date: {}", command("date", &["-u", "+%Y-%m-%d %H:%M UTC"]));
+    let _ = writeln!(md, "- date: {}", metrosy_benches::utc_now());
     let _ = writeln!(
         md,
         "- reproduce: `cargo bench -p metrosy-benches && cargo run -p metrosy-benches --bin bench_report`"

@@ -239,23 +239,12 @@ fn main() {
          least-squares fit of log t against log F: 1 is linear, 1.5 is what sparse Cholesky of a planar-like \
          pattern is expected to approach.\n"
     );
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l[l.find(':').map_or(0, |i| i + 1)..].trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown".into());
-    let date = std::process::Command::new("date")
-        .args(["-u", "+%Y-%m-%d %H:%M UTC"])
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_default();
+    let (cpu, cores) = metrosy_benches::machine();
+    let date = metrosy_benches::utc_now();
     let _ = writeln!(
         md,
         "- machine: {cpu}, {} cores, shared with other work\n- date: {date}\n- command: `cargo run --release -p metrosy-benches --bin scaling -- {name} {levels}` ({:.0} s in all)\n- the whole design uses the minimal spec (4|χ| singularities of k = ±1, spread by farthest-point sampling); CETM recovers the smooth conformal factor of `benches/benches/metric.rs`\n",
-        std::thread::available_parallelism().map_or(0, |n| n.get()),
+        cores,
         started.elapsed().as_secs_f64()
     );
     md.push_str("| # | stage | colour |");

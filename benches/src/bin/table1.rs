@@ -190,20 +190,8 @@ fn main() {
         );
         eprintln!("{} done ({:.0} s)", row.file, started.elapsed().as_secs_f64());
     }
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|s| s.trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown".into());
-    let date = std::process::Command::new("date")
-        .args(["-u", "+%Y-%m-%d %H:%M UTC"])
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_default();
+    let (cpu, cores) = metrosy_benches::machine();
+    let date = metrosy_benches::utc_now();
     let mut md = String::from("# The paper's Table 1, redone\n\n");
     let _ = writeln!(
         md,
@@ -225,7 +213,7 @@ fn main() {
     let _ = writeln!(
         md,
         "- machine: {cpu}, {} cores, shared with other work\n- date: {date}\n- command: `cargo run --release -p metrosy-benches --bin table1` ({:.0} s in all)\n",
-        std::thread::available_parallelism().map_or(0, |n| n.get()),
+        cores,
         started.elapsed().as_secs_f64()
     );
     md.push_str(
