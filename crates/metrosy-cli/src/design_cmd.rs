@@ -1,5 +1,6 @@
 //! `metrosy design`: a field with the spec's topology, its report and pictures.
 
+use crate::metric_cmd::IterationJson;
 use crate::outputs::Outputs;
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
@@ -55,14 +56,6 @@ struct LoopJson {
     measured: Option<i64>,
     holonomy_source: f64,
     holonomy_input: f64,
-}
-
-#[derive(Serialize)]
-struct IterationJson {
-    iteration: usize,
-    max_residual: f64,
-    energy: f64,
-    step: f64,
 }
 
 #[derive(Serialize)]
@@ -212,16 +205,7 @@ pub(crate) fn render_design(
             method: format!("{:?}", m.method),
             max_residual: m.max_residual,
             iterations: m.iterations,
-            history: m
-                .history
-                .iter()
-                .map(|r| IterationJson {
-                    iteration: r.iteration,
-                    max_residual: r.max_residual,
-                    energy: r.energy,
-                    step: r.step,
-                })
-                .collect(),
+            history: m.history.iter().map(IterationJson::from).collect(),
         }),
         timings: &d.timings,
         streamlines: streamlines.len(),

@@ -43,12 +43,19 @@ pub(crate) struct MetricArgs {
     out: Option<PathBuf>,
 }
 
+/// One Newton iteration in a JSON report (also used by `design`'s report).
 #[derive(Serialize)]
-struct Iteration {
+pub(crate) struct IterationJson {
     iteration: usize,
     max_residual: f64,
     energy: f64,
     step: f64,
+}
+
+impl From<&metrosy_metric::IterationRecord> for IterationJson {
+    fn from(r: &metrosy_metric::IterationRecord) -> Self {
+        Self { iteration: r.iteration, max_residual: r.max_residual, energy: r.energy, step: r.step }
+    }
 }
 
 #[derive(Serialize)]
@@ -60,7 +67,7 @@ struct MetricJson {
     max_residual: f64,
     iterations: usize,
     invalid_faces: usize,
-    history: Vec<Iteration>,
+    history: Vec<IterationJson>,
 }
 
 pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> {
@@ -102,11 +109,7 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         max_residual: metric.max_residual,
         iterations: metric.iterations,
         invalid_faces: metric.invalid_faces.len(),
-        history: metric
-            .history
-            .iter()
-            .map(|r| Iteration { iteration: r.iteration, max_residual: r.max_residual, energy: r.energy, step: r.step })
-            .collect(),
+        history: metric.history.iter().map(IterationJson::from).collect(),
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
