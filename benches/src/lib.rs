@@ -71,13 +71,7 @@ pub fn smooth_factor_target(mesh: &SurfaceMesh) -> metrosy_metric::ConeSpec {
     let l = mesh.edge_lengths();
     let d = mesh.bounding_diagonal();
     let u: Vec<f64> = mesh.vertices().map(|v| 0.5 * (3.0 * mesh.position(v).x / d).sin()).collect();
-    let scaled: EdgeData<f64> = mesh
-        .edges()
-        .map(|e| {
-            let [i, j] = mesh.edge_vertices(e);
-            (0.5 * (u[i.index()] + u[j.index()])).exp() * l[e]
-        })
-        .collect();
+    let scaled = intrinsic::scale_conformally(mesh, &l, &u).expect("one factor per vertex");
     let k = intrinsic::curvatures(mesh, &intrinsic::corner_angles(mesh, &scaled).expect("valid triangles"));
     metrosy_metric::ConeSpec::new(mesh, k, metrosy_metric::Boundary::FixedLengths).expect("curvature per vertex")
 }

@@ -24,6 +24,14 @@ pub enum GeometryError {
     /// A triangle is invalid.
     #[error(transparent)]
     Triangle(#[from] TriangleInequalityError),
+    /// The number of conformal factors does not match the number of vertices.
+    #[error("{got} conformal factors given for a mesh with {expected} vertices")]
+    FactorCount {
+        /// Factors given.
+        got: usize,
+        /// Vertices of the mesh.
+        expected: usize,
+    },
     /// The number of lengths does not match the number of edges.
     #[error("{got} edge lengths given for a mesh with {expected} edges")]
     LengthCount {
@@ -180,6 +188,27 @@ pub fn cotan_weights_from_lengths(
     Ok(w)
 }
 
+/// The vertex-scaled metric `ℓ̃_ij = e^{(u_i + u_j)/2} ℓ_ij`: a discrete conformal deformation of
+/// `lengths` by the factor `u` (one value per vertex). Triangles may become invalid; check with
+/// [`check_triangles`].
+pub fn scale_conformally(
+    mesh: &HalfedgeMesh,
+    lengths: &EdgeData<f64>,
+    u: &[f64],
+) -> Result<EdgeData<f64>, GeometryError> {
+    check_len(mesh, lengths)?;
+    if u.len() != mesh.num_vertices() {
+        return Err(GeometryError::FactorCount { got: u.len(), expected: mesh.num_vertices() });
+    }
+    Ok(mesh
+        .edges()
+        .map(|e| {
+            let [i, j] = mesh.edge_vertices(e);
+            (0.5 * (u[i.index()] + u[j.index()])).exp() * lengths[e]
+        })
+        .collect())
+}
+
 /// Edge angles `φ_f(h)`: the direction of face halfedge `h` (tail → head) in the frame of
 /// `face(h)`, whose origin is the face's first halfedge, laid out by the lengths. In `(−π, π]`;
 /// boundary halfedges get 0.
@@ -199,6 +228,18 @@ pub fn edge_angles(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> HalfedgeD
 mod tests {
     use super::*;
     use crate::shapes;
+
+    #[test]
+    fn a_constant_factor_scales_every_length() {
+        let mesh = shapes::torus(3.0, 1.0, 8, 5);
+        let l = mesh.edge_lengths();
+        let scaled = scale_conformally(&mesh, &l, &vec![0.5; mesh.num_vertices()]).unwrap();
+        for e in mesh.edges() {
+            assert!((scaled[e] - 0.5f64.exp() * l[e]).abs() <= 1e-14 * l[e]);
+        }
+        let short = scale_conformally(&mesh, &l, &[0.0]);
+        assert_eq!(short, Err(GeometryError::FactorCount { got: 1, expected: mesh.num_vertices() }));
+    }
 
     #[test]
     fn cotan_weights_from_lengths_equal_those_from_angles() {

@@ -75,12 +75,7 @@ fn factor(mesh: &SurfaceMesh, values: &[f64]) -> VertexData<f64> {
 }
 
 fn scaled(mesh: &SurfaceMesh, lengths: &EdgeData<f64>, u: &VertexData<f64>) -> EdgeData<f64> {
-    mesh.edges()
-        .map(|e| {
-            let [i, j] = mesh.edge_vertices(e);
-            (0.5 * (u[i] + u[j])).exp() * lengths[e]
-        })
-        .collect()
+    metrosy_mesh::intrinsic::scale_conformally(mesh, lengths, u.as_slice()).expect("one factor per vertex")
 }
 
 fn assert_gauss_bonnet(mesh: &SurfaceMesh, m: &ConeMetric) {

@@ -158,13 +158,7 @@ fn indices_in_two_metrics() {
     let mesh = jitter(&shape(0), 0.2, &mut Rng(11));
     let m3 = MetricView::of_embedding(&mesh).unwrap();
     let u = mesh.positions().map(|p| 0.3 * (2.0 * p.x).sin() + 0.2 * p.z);
-    let lengths = mesh
-        .edges()
-        .map(|e| {
-            let [a, b] = mesh.edge_vertices(e);
-            m3.lengths()[e] * (0.5 * (u[a] + u[b])).exp()
-        })
-        .collect();
+    let lengths = metrosy_mesh::intrinsic::scale_conformally(&mesh, m3.lengths(), u.as_slice()).unwrap();
     let src = MetricView::from_lengths(&mesh, &lengths).unwrap();
     let n = 4;
     let field = random_field(&mesh, n, &mut Rng(12));
@@ -220,13 +214,7 @@ fn source_form_reproduces_the_source_field() {
     let mesh = jitter(&shape(2), 0.2, &mut Rng(21));
     let m3 = MetricView::of_embedding(&mesh).unwrap();
     let u = mesh.positions().map(|p| 0.4 * p.x.sin() + 0.1 * p.y);
-    let lengths = mesh
-        .edges()
-        .map(|e| {
-            let [a, b] = mesh.edge_vertices(e);
-            m3.lengths()[e] * (0.5 * (u[a] + u[b])).exp()
-        })
-        .collect();
+    let lengths = metrosy_mesh::intrinsic::scale_conformally(&mesh, m3.lengths(), u.as_slice()).unwrap();
     let src = MetricView::from_lengths(&mesh, &lengths).unwrap();
     let omega = source_form(&mesh, src.connection(), m3.connection()).unwrap();
     let opts = PropagationOptions::default().with_default_angle(0.7);

@@ -1,6 +1,6 @@
 //! Property tests of the paper's theorems as DESIGN §4 states them (items 3, 4 and 5).
 
-use metrosy_mesh::{EdgeData, SurfaceMesh, VertexId, shapes};
+use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
 use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling};
 use metrosy_rosy::{
     MetricSource, MetricView, PropagationOptions, RosySpec, TopologyReport, design, jumps, parallel_field,
@@ -92,10 +92,7 @@ proptest! {
             let ring: Vec<f64> = mesh.vertex_neighbors(v).map(|w| u[w.index() % u.len()]).collect();
             ring.iter().sum::<f64>() / ring.len().max(1) as f64
         }).collect();
-        let lengths: EdgeData<f64> = mesh.edges().map(|e| {
-            let [a, b] = mesh.edge_vertices(e);
-            base[e] * ((smooth[a.index()] + smooth[b.index()]) / 2.0).exp()
-        }).collect();
+        let lengths = metrosy_mesh::intrinsic::scale_conformally(&mesh, &base, &smooth).unwrap();
         let view3 = MetricView::of_embedding(&mesh).unwrap();
         let deformed = MetricView::from_lengths(&mesh, &lengths).unwrap();
         let delta = jumps(&mesh, &d.field, view3.connection()).unwrap();
