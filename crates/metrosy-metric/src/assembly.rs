@@ -21,18 +21,27 @@ pub struct LaplacianPattern {
 impl LaplacianPattern {
     /// The pattern of `mesh` (every vertex has a diagonal entry, unreferenced ones included).
     pub fn new(mesh: &HalfedgeMesh) -> Self {
-        let n = mesh.num_vertices();
+        let edges: Vec<[usize; 2]> = mesh.edges().map(|e| mesh.edge_vertices(e).map(|v| v.index())).collect();
+        Self::from_edges(mesh.num_vertices(), &edges)
+    }
+
+    /// The pattern of a Laplacian on `n` vertices with one weight per entry of `edges`. Edges
+    /// may repeat a pair (they share the entries) or join a vertex to itself (they add nothing):
+    /// both happen in intrinsic triangulations.
+    pub fn from_edges(n: usize, edges: &[[usize; 2]]) -> Self {
         let mut rows: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
-        for e in mesh.edges() {
-            let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
-            rows[j].push(i);
-            rows[i].push(j);
+        for &[i, j] in edges {
+            if i != j {
+                rows[j].push(i);
+                rows[i].push(j);
+            }
         }
         let mut col_ptr = Vec::with_capacity(n + 1);
         col_ptr.push(0);
-        let mut row_idx = Vec::with_capacity(n + 2 * mesh.num_edges());
+        let mut row_idx = Vec::with_capacity(n + 2 * edges.len());
         for col in &mut rows {
             col.sort_unstable();
+            col.dedup();
             row_idx.extend_from_slice(col);
             col_ptr.push(row_idx.len());
         }
@@ -41,12 +50,10 @@ impl LaplacianPattern {
             range.start + row_idx[range].binary_search(&row).expect("entry is in the pattern by construction")
         };
         let diagonal_positions: Vec<usize> = (0..n).map(|i| position(i, i)).collect();
-        let edge_positions = mesh
-            .edges()
-            .map(|e| {
-                let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
-                [position(i, j), position(j, i), diagonal_positions[i], diagonal_positions[j]]
-            })
+        // A loop's four entries all sit on the diagonal and cancel.
+        let edge_positions = edges
+            .iter()
+            .map(|&[i, j]| [position(i, j), position(j, i), diagonal_positions[i], diagonal_positions[j]])
             .collect();
         let nnz = row_idx.len();
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
@@ -55,9 +62,14 @@ impl LaplacianPattern {
 
     /// Refills the values from per-edge weights.
     pub fn fill(&mut self, weights: &EdgeData<f64>) {
+        self.fill_slice(weights.as_slice());
+    }
+
+    /// Refills the values from weights in the order of the edges the pattern was built from.
+    pub fn fill_slice(&mut self, weights: &[f64]) {
         let values = self.matrix.val_mut();
         values.fill(0.0);
-        for (pos, &w) in self.edge_positions.iter().zip(weights.as_slice()) {
+        for (pos, &w) in self.edge_positions.iter().zip(weights) {
             values[pos[0]] -= w;
             values[pos[1]] -= w;
             values[pos[2]] += w;

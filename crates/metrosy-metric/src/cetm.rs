@@ -22,7 +22,7 @@ use crate::error::MetricError;
 use crate::lobachevsky::lobachevsky;
 use crate::metric::{ConeMetric, IterationRecord, Method};
 use crate::newton::{Scheme, Setup, newton};
-use crate::options::NewtonOptions;
+use crate::options::{Flips, NewtonOptions};
 use crate::spec::ConeSpec;
 use metrosy_mesh::intrinsic::{check_triangles, triangle_area};
 use metrosy_mesh::{EdgeData, HalfedgeMesh};
@@ -48,19 +48,25 @@ impl Scheme for VertexScaling<'_> {
     }
 
     fn face(&self, _: [usize; 3], _: [f64; 3], l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64) {
-        let mut energy = 0.0;
-        let mut w = [0.0; 3];
-        // ½ cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (8 A): no trigonometry for the weights.
-        let sq = l.map(|x| x * x);
-        let inv_8a = triangle_area(l[0], l[1], l[2]).map_or(f64::NAN, |a| 0.125 / a);
-        for k in 0..3 {
-            w[k] = (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_8a;
-            if self.energy {
-                energy += (opposite[k] - FRAC_PI_2) * 2.0 * l[k].ln() + 2.0 * lobachevsky(opposite[k]);
-            }
-        }
-        (w, if self.energy { energy } else { f64::NAN })
+        face_terms(l, l.map(|x| 2.0 * x.ln()), opposite, self.energy)
     }
+}
+
+/// A valid triangle's cotan weights `½ cot α_k` (per side `k`) and energy term, from its lengths
+/// `l`, log-lengths `λ̃ = 2 log l` and opposite angles.
+pub(crate) fn face_terms(l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3], with_energy: bool) -> ([f64; 3], f64) {
+    let mut energy = 0.0;
+    let mut w = [0.0; 3];
+    // ½ cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (8 A): no trigonometry for the weights.
+    let sq = l.map(|x| x * x);
+    let inv_8a = triangle_area(l[0], l[1], l[2]).map_or(f64::NAN, |a| 0.125 / a);
+    for k in 0..3 {
+        w[k] = (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_8a;
+        if with_energy {
+            energy += (opposite[k] - FRAC_PI_2) * log_l[k] + 2.0 * lobachevsky(opposite[k]);
+        }
+    }
+    (w, if with_energy { energy } else { f64::NAN })
 }
 
 /// Exact vertex scaling: the metric conformal to `lengths` (by vertex scaling) whose curvature
@@ -89,7 +95,10 @@ pub fn vertex_scaling_with_progress(
     spec.validate(mesh)?;
     check_triangles(mesh, lengths)?;
     let setup = Setup::new(mesh, spec);
-    newton(&VertexScaling { lengths, energy: true }, mesh, &setup, options, &mut progress)
+    match options.flips {
+        Flips::None => newton(&VertexScaling { lengths, energy: true }, mesh, &setup, options, &mut progress),
+        Flips::Delaunay => crate::delaunay::vertex_scaling_with_flips(mesh, lengths, &setup, options, &mut progress),
+    }
 }
 
 #[cfg(test)]

@@ -29,9 +29,9 @@ pub enum MetricError {
     #[error(transparent)]
     Solver(#[from] SolverError),
     /// No step along the Newton direction keeps every triangle valid: the target metric needs
-    /// a different triangulation (intrinsic Delaunay edge flips, not implemented yet).
+    /// a different triangulation (only with [`crate::Flips::None`]).
     #[error(
-        "after {iterations} iterations (max |K̂ − K| = {residual:e}) every step breaks the triangle inequality in {} faces, first {:?}; the target needs intrinsic edge flips",
+        "after {iterations} iterations (max |K̂ − K| = {residual:e}) every step breaks the triangle inequality in {} faces, first {:?}; the target needs intrinsic edge flips (Flips::Delaunay)",
         .faces.len(), .faces.first()
     )]
     DegenerateTriangles {
@@ -41,6 +41,27 @@ pub enum MetricError {
         residual: f64,
         /// Iterations done.
         iterations: usize,
+    },
+    /// The Delaunay flips did not terminate (a rounding cycle).
+    #[error("intrinsic Delaunay flips did not terminate within {flips} flips")]
+    FlipLimit {
+        /// The limit.
+        flips: usize,
+    },
+    /// The metric was found on an intrinsic triangulation but some input faces are not
+    /// triangles in it (their edges' chords break the triangle inequality), so it cannot be
+    /// carried to the input triangulation as lengths.
+    #[error(
+        "the flat cone metric (after {flips} flips, max |K̂ − K| = {residual:e}) folds {} input faces, first {:?}",
+        .faces.len(), .faces.first()
+    )]
+    InvertedInputFaces {
+        /// The input faces.
+        faces: Vec<FaceId>,
+        /// Flips made.
+        flips: usize,
+        /// The residual reached on the intrinsic triangulation.
+        residual: f64,
     },
     /// The iteration limit was reached, or the line search found no decrease.
     #[error("not converged after {iterations} iterations: max |K̂ − K| = {residual:e}")]

@@ -23,6 +23,7 @@
 
 mod assembly;
 mod cetm;
+mod delaunay;
 mod error;
 mod linear;
 mod lobachevsky;
@@ -35,10 +36,11 @@ mod spec;
 
 pub use assembly::LaplacianPattern;
 pub use cetm::{vertex_scaling, vertex_scaling_with_progress};
+pub use delaunay::IntrinsicTriangulation;
 pub use error::MetricError;
 pub use linear::linear_scaling;
 pub use metric::{ConeMetric, InvalidTriangles, IterationRecord, Method, Triangulation};
-pub use options::{LineSearch, NewtonOptions};
+pub use options::{Flips, LineSearch, NewtonOptions};
 pub use ricci::{ricci_flow, ricci_flow_with_progress};
 pub use solver::{LaplacianSolver, SolverError, SpdSolver};
 pub use spec::{Boundary, ConeSpec, SpecError};

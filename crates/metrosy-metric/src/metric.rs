@@ -1,7 +1,8 @@
 //! [`ConeMetric`]: the result of every solver.
 
+use crate::delaunay::IntrinsicTriangulation;
 use metrosy_mesh::intrinsic::{face_lengths, triangle_angles};
-use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData};
+use metrosy_mesh::{EdgeData, FaceId, HalfedgeData, HalfedgeMesh, VertexData};
 
 /// Which solver made a metric.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,11 +20,16 @@ pub enum Method {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Triangulation {
-    /// The input connectivity: `lengths` has one entry per input edge.
+    /// Solved on the input connectivity: `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` on every input edge.
     #[default]
     Input,
-    // A later `Intrinsic { .. }` variant will carry a flipped (intrinsic Delaunay) connectivity and
-    // its map back to the input faces.
+    /// Solved on an intrinsic Delaunay triangulation ([`ConeMetric::intrinsic`]) reached by
+    /// this many Ptolemy flips; [`ConeMetric::lengths`] are the input edges' lengths in that
+    /// metric (their chords), so the input triangulation carries the same flat cone metric.
+    IntrinsicDelaunay {
+        /// Flips made, counting those undone by later ones.
+        flips: usize,
+    },
 }
 
 /// One Newton iteration, as reported to progress callbacks and kept in [`ConeMetric::history`].
@@ -44,7 +50,7 @@ pub struct IterationRecord {
 /// and what was achieved.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConeMetric {
-    /// Edge lengths of the new metric (on [`ConeMetric::triangulation`]).
+    /// Edge lengths of the new metric, one per input edge.
     pub lengths: EdgeData<f64>,
     /// Conformal factor per vertex: `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` for vertex scaling, `r_i = e^{u_i} γ_i`
     /// for Ricci flow.
@@ -61,11 +67,20 @@ pub struct ConeMetric {
     pub history: Vec<IterationRecord>,
     /// The solver.
     pub method: Method,
-    /// The connectivity the lengths live on.
+    /// How the metric was solved for.
     pub triangulation: Triangulation,
+    /// The intrinsic triangulation it was solved on, when flips were allowed.
+    pub intrinsic: Option<Box<IntrinsicTriangulation>>,
     /// Faces whose new lengths break the triangle inequality (only linear scaling, which is
     /// approximate, returns such a metric; the exact solvers fail instead).
     pub invalid_faces: Vec<FaceId>,
+    /// Signed corner angles (`[h]` at `tail(h)` in `face(h)`), given when the metric was solved on
+    /// an intrinsic triangulation and some input faces fold in it ([`ConeMetric::folded_faces`]):
+    /// then the lengths alone do not carry the metric, these angles do (their sums are the cone
+    /// angles; the connection is read from them).
+    pub corner_angles: Option<HalfedgeData<f64>>,
+    /// Input faces that are not positive triangles in the metric (their chords fold).
+    pub folded_faces: Vec<FaceId>,
 }
 
 /// Faces whose lengths break the triangle inequality.

@@ -165,7 +165,10 @@ pub(crate) fn finish(
         history,
         method,
         triangulation: Triangulation::Input,
+        intrinsic: None,
         invalid_faces: state.invalid,
+        corner_angles: None,
+        folded_faces: Vec::new(),
     }
 }
 
@@ -189,11 +192,11 @@ impl Hessian {
     }
 }
 
-fn norm(r: &[f64]) -> f64 {
+pub(crate) fn norm(r: &[f64]) -> f64 {
     r.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-fn check_options(options: &NewtonOptions) -> Result<(), MetricError> {
+pub(crate) fn check_options(options: &NewtonOptions) -> Result<(), MetricError> {
     let ls = &options.line_search;
     let checks = [
         ("tolerance", options.tolerance, options.tolerance > 0.0 && options.tolerance.is_finite(), "> 0"),

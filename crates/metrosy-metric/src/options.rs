@@ -55,6 +55,21 @@ impl LineSearch {
     }
 }
 
+/// Whether vertex scaling may change the triangulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Flips {
+    /// Intrinsic Delaunay flips inside the Newton solve (Gillespie, Springborn, Crane 2021):
+    /// every Gauss–Bonnet-valid spec with cone angles > 0 converges, on any manifold mesh.
+    /// The result is carried back to the input triangulation (see [`crate::ConeMetric`]).
+    #[default]
+    Delaunay,
+    /// Keep the input triangulation (Springborn, Schröder, Pinkall 2008, as the paper uses
+    /// it): `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` on the input edges, which fails with
+    /// [`crate::MetricError::DegenerateTriangles`] when a triangle would have to degenerate.
+    None,
+}
+
 /// Options of the Newton solvers ([`crate::vertex_scaling`], [`crate::ricci_flow`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -65,11 +80,13 @@ pub struct NewtonOptions {
     pub max_iterations: usize,
     /// The line search.
     pub line_search: LineSearch,
+    /// Whether vertex scaling flips edges (Ricci flow never does).
+    pub flips: Flips,
 }
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        Self { tolerance: 1e-10, max_iterations: 100, line_search: LineSearch::default() }
+        Self { tolerance: 1e-10, max_iterations: 100, line_search: LineSearch::default(), flips: Flips::default() }
     }
 }
 
@@ -82,6 +99,11 @@ impl NewtonOptions {
     /// Sets [`NewtonOptions::max_iterations`].
     pub fn with_max_iterations(mut self, n: usize) -> Self {
         self.max_iterations = n;
+        self
+    }
+    /// Sets [`NewtonOptions::flips`].
+    pub fn with_flips(mut self, flips: Flips) -> Self {
+        self.flips = flips;
         self
     }
     /// Sets [`NewtonOptions::line_search`].

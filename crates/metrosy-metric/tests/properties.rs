@@ -3,7 +3,8 @@
 use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic, shapes};
 use metrosy_metric::{
-    Boundary, ConeMetric, ConeSpec, MetricError, NewtonOptions, SpecError, linear_scaling, ricci_flow, vertex_scaling,
+    Boundary, ConeMetric, ConeSpec, Flips, MetricError, NewtonOptions, SpecError, linear_scaling, ricci_flow,
+    vertex_scaling,
 };
 use proptest::prelude::*;
 use std::f64::consts::TAU;
@@ -101,8 +102,10 @@ proptest! {
         prop_assume!(spec.is_some());
         let spec = spec.unwrap();
         let options = NewtonOptions::default();
+        // Uniqueness holds within one triangulation: the input's, so no flips here.
+        let fixed = options.with_flips(Flips::None);
 
-        let m = vertex_scaling(&mesh, &l, &spec, &options).unwrap();
+        let m = vertex_scaling(&mesh, &l, &spec, &fixed).unwrap();
         prop_assert!(m.max_residual <= 1e-10);
         m.check_triangles(&mesh).unwrap();
         assert_gauss_bonnet(&mesh, &m);
@@ -114,6 +117,13 @@ proptest! {
         for v in mesh.vertices() {
             prop_assert!((m.u[v] + shift - u_true[v]).abs() < 1e-8, "{}: {} vs {}", v, m.u[v] + shift, u_true[v]);
         }
+
+        // With Delaunay flips (a different triangulation, so other factors) the curvature is
+        // met too, carried back onto the input triangulation.
+        let d = vertex_scaling(&mesh, &l, &spec, &options).unwrap();
+        prop_assert!(d.max_residual <= 1e-9, "flips: residual {}", d.max_residual);
+        d.check_triangles(&mesh).unwrap();
+        assert_gauss_bonnet(&mesh, &d);
 
         // Ricci flow meets the same curvature (with its own lengths).
         let r = ricci_flow(&mesh, &l, &spec, &options).unwrap();
@@ -137,7 +147,8 @@ proptest! {
         prop_assume!(spec.is_some());
         let spec = spec.unwrap();
         let linear = linear_scaling(&mesh, &l, &spec).unwrap();
-        let one = NewtonOptions::default().with_max_iterations(1);
+        // Linear scaling linearises the input triangulation's energy: no flips.
+        let one = NewtonOptions::default().with_max_iterations(1).with_flips(Flips::None);
         let first = match vertex_scaling(&mesh, &l, &spec, &one) {
             Ok(m) => m,
             Err(MetricError::NotConverged { metric, .. }) => *metric,

@@ -1,0 +1,306 @@
+//! An intrinsic triangulation of the input's vertices: its own connectivity (edges may join a
+//! vertex to itself, two edges may join the same pair), lengths in Penner coordinates, and
+//! Ptolemy flips that keep the decorated surface while changing the triangulation.
+
+use super::correspondence::{Correspondence, place_left};
+use metrosy_mesh::{EdgeData, HalfedgeMesh};
+
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// An intrinsic triangulation with the same vertices as the input mesh (Gillespie, Springborn,
+/// Crane 2021): one log-length `λ_e = 2 log ℓ_e` per edge at `u = 0`, changed by Ptolemy flips.
+///
+/// Edge `e` has halfedges `2e` and `2e + 1`; edge `e < E` starts as input edge `e` (halfedge
+/// `2e` runs like the input's `edge_halfedge(e)`), so before any flip the triangulation *is*
+/// the input. The lengths at factors `u` are `ℓ̃_ij = e^{(λ_ij + u_i + u_j)/2}`: Ptolemy's
+/// relation commutes with this scaling, so a flip made at any `u` is valid at every `u`.
+/// Input edges are tracked through the flips ([`IntrinsicTriangulation::crossings`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntrinsicTriangulation {
+    pub(crate) num_vertices: usize,
+    pub(crate) next: Vec<u32>,
+    pub(crate) tail: Vec<u32>,
+    /// Face of each halfedge, [`NONE`] on the boundary.
+    pub(crate) face: Vec<u32>,
+    /// One halfedge of each face.
+    pub(crate) face_halfedge: Vec<u32>,
+    /// `λ_e = 2 log ℓ_e` at `u = 0`.
+    pub(crate) log_length: Vec<f64>,
+    pub(crate) flips: usize,
+    pub(crate) correspondence: Correspondence,
+}
+
+#[inline]
+pub(crate) fn twin(h: u32) -> u32 {
+    h ^ 1
+}
+
+#[inline]
+pub(crate) fn edge(h: u32) -> usize {
+    (h >> 1) as usize
+}
+
+/// How a flip sets the new diagonal's length.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FlipKind {
+    /// Ptolemy's relation: the same decorated hyperbolic surface (Penner coordinates).
+    Ptolemy,
+    /// The Euclidean diagonal at `u = 0`: the same Euclidean metric.
+    Euclidean,
+}
+
+/// `log(e^x + e^y)` without overflow.
+fn log_add(x: f64, y: f64) -> f64 {
+    let (hi, lo) = if x > y { (x, y) } else { (y, x) };
+    hi + (lo - hi).exp().ln_1p()
+}
+
+impl IntrinsicTriangulation {
+    /// The input mesh as an intrinsic triangulation with the given (valid) lengths.
+    pub(crate) fn new(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Self {
+        let ne = mesh.num_edges();
+        // Input halfedge → intrinsic halfedge.
+        let mut of_input = vec![NONE; mesh.num_halfedges()];
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            of_input[h.index()] = 2 * e.0;
+            of_input[mesh.twin(h).index()] = 2 * e.0 + 1;
+        }
+        let mut next = vec![NONE; 2 * ne];
+        let mut tail = vec![NONE; 2 * ne];
+        let mut face = vec![NONE; 2 * ne];
+        for h in mesh.halfedges() {
+            let i = of_input[h.index()] as usize;
+            next[i] = of_input[mesh.next(h).index()];
+            tail[i] = mesh.tail(h).0;
+            face[i] = mesh.face(h).map_or(NONE, |f| f.0);
+        }
+        let face_halfedge = mesh.faces().map(|f| of_input[mesh.face_halfedges(f)[0].index()]).collect();
+        let log_length = mesh.edges().map(|e| 2.0 * lengths[e].ln()).collect();
+        Self {
+            num_vertices: mesh.num_vertices(),
+            next,
+            tail,
+            face,
+            face_halfedge,
+            log_length,
+            flips: 0,
+            correspondence: Correspondence::new(ne, mesh.num_faces()),
+        }
+    }
+
+    /// Number of vertices (those of the input).
+    pub fn num_vertices(&self) -> usize {
+        self.num_vertices
+    }
+    /// Number of edges (that of the input: a flip replaces an edge).
+    pub fn num_edges(&self) -> usize {
+        self.log_length.len()
+    }
+    /// Number of faces (that of the input).
+    pub fn num_faces(&self) -> usize {
+        self.face_halfedge.len()
+    }
+    /// Flips made since the input triangulation.
+    pub fn flips(&self) -> usize {
+        self.flips
+    }
+    /// The two vertices of edge `e` (tail and head of halfedge `2e`).
+    pub fn edge_vertices(&self, e: usize) -> [usize; 2] {
+        [self.tail[2 * e] as usize, self.tail[2 * e + 1] as usize]
+    }
+    /// The three halfedges of face `f`, in order.
+    pub fn face_halfedges(&self, f: usize) -> [u32; 3] {
+        let h0 = self.face_halfedge[f];
+        let h1 = self.next[h0 as usize];
+        [h0, h1, self.next[h1 as usize]]
+    }
+    /// The three vertices of face `f` (tails of its halfedges), counter-clockwise.
+    pub fn face_vertices(&self, f: usize) -> [usize; 3] {
+        self.face_halfedges(f).map(|h| self.tail[h as usize] as usize)
+    }
+    /// Whether edge `e` lies on the boundary.
+    pub fn is_boundary_edge(&self, e: usize) -> bool {
+        self.face[2 * e] == NONE || self.face[2 * e + 1] == NONE
+    }
+    /// The log-length `λ̃_e = λ_e + u_i + u_j` of edge `e` at factors `u`.
+    #[inline]
+    pub fn scaled_log_length(&self, e: usize, u: &[f64]) -> f64 {
+        let [i, j] = self.edge_vertices(e);
+        self.log_length[e] + u[i] + u[j]
+    }
+    /// The length of edge `e` at factors `u`.
+    #[inline]
+    pub fn length(&self, e: usize, u: &[f64]) -> f64 {
+        (0.5 * self.scaled_log_length(e, u)).exp()
+    }
+    /// Crossings of an input edge with an intrinsic edge (0 before any flip).
+    pub fn crossings(&self) -> usize {
+        self.correspondence.crossings()
+    }
+
+    /// Angular coordinates at factors `u`: for every halfedge with a face, the angle at its tail
+    /// from a reference halfedge leaving the same vertex, counter-clockwise (from the first
+    /// boundary edge at a boundary vertex); and each vertex's total angle. `None` when a face is
+    /// not a triangle.
+    pub(crate) fn angle_coordinates(&self, u: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        let nh = self.next.len();
+        // Angle of face(g) at tail(g).
+        let mut corner = vec![0.0; nh];
+        for f in 0..self.num_faces() {
+            let hs = self.face_halfedges(f);
+            let l = hs.map(|h| self.length(edge(h), u));
+            let opposite = metrosy_mesh::intrinsic::triangle_angles(l[0], l[1], l[2])?;
+            for i in 0..3 {
+                corner[hs[i] as usize] = opposite[(i + 1) % 3];
+            }
+        }
+        let mut start = vec![NONE; self.num_vertices];
+        for g in 0..nh as u32 {
+            let v = self.tail[g as usize] as usize;
+            if self.face[g as usize] == NONE {
+                continue;
+            }
+            if start[v] == NONE || self.face[twin(g) as usize] == NONE {
+                start[v] = g;
+            }
+        }
+        let mut theta = vec![f64::NAN; nh];
+        let mut total = vec![0.0; self.num_vertices];
+        for (v, &g0) in start.iter().enumerate() {
+            if g0 == NONE {
+                continue;
+            }
+            let (mut g, mut t) = (g0, 0.0);
+            // Counter-clockwise: the next halfedge out of v is the twin of the one coming in. At
+            // a boundary vertex the walk ends on the faceless halfedge out, at the total angle.
+            for _ in 0..nh {
+                theta[g as usize] = t;
+                if self.face[g as usize] == NONE {
+                    break;
+                }
+                t += corner[g as usize];
+                g = twin(self.next[self.next[g as usize] as usize]);
+                if g == g0 {
+                    break;
+                }
+            }
+            total[v] = t;
+        }
+        Some((theta, total))
+    }
+
+    /// Whether edge `e` can be flipped: interior, with two distinct triangles whose four other
+    /// sides are four distinct edges. (A quad glued to itself along a side, around a vertex of
+    /// degree one or two, is left alone: the correspondence is only tracked through flips of
+    /// embedded quads.)
+    pub(crate) fn flippable(&self, e: usize) -> bool {
+        let (a, b) = (2 * e as u32, 2 * e as u32 + 1);
+        if self.face[a as usize] == NONE
+            || self.face[b as usize] == NONE
+            || self.face[a as usize] == self.face[b as usize]
+        {
+            return false;
+        }
+        let n = |h: u32| self.next[h as usize];
+        let sides = [edge(n(a)), edge(n(n(a))), edge(n(b)), edge(n(n(b)))];
+        (0..4).all(|i| sides[i] != e && (i + 1..4).all(|j| sides[i] != sides[j]))
+    }
+
+    /// The Delaunay test of Gillespie–Springborn–Crane on Penner coordinates: with `γ`, `δ` the
+    /// corners opposite `e`, `(a² + b² − c²)/(ab) + (d² + f² − c²)/(df)` (= `2 cos γ + 2 cos δ`
+    /// for Euclidean triangles) must not be negative. Lengths are taken relative to `e`'s, so
+    /// nothing overflows. Returns the value (scale-free).
+    pub(crate) fn delaunay_value(&self, e: usize, u: &[f64]) -> f64 {
+        let a = 2 * e as u32;
+        let b = twin(a);
+        let c = self.scaled_log_length(e, u);
+        let rel = |h: u32| (0.5 * (self.scaled_log_length(edge(h), u) - c)).exp();
+        let side = |h: u32| {
+            let x = rel(self.next[h as usize]);
+            let y = rel(self.next[self.next[h as usize] as usize]);
+            (x * x + y * y - 1.0) / (x * y)
+        };
+        side(a) + side(b)
+    }
+
+    /// Flips interior edge `e` (which must be [`IntrinsicTriangulation::flippable`]): the new
+    /// diagonal's length by Ptolemy's relation `ℓ_rs ℓ_pq = ℓ_ps ℓ_qr + ℓ_sq ℓ_rp` (which keeps
+    /// the decorated surface), or as the Euclidean diagonal of the quad laid out at `u = 0`
+    /// (which keeps the Euclidean metric; its triangles must be valid).
+    pub(crate) fn flip(&mut self, e: usize, kind: FlipKind) {
+        let a = 2 * e as u32;
+        let b = twin(a);
+        let [a1, a2] = [self.next[a as usize], self.next[self.next[a as usize] as usize]];
+        let [b1, b2] = [self.next[b as usize], self.next[self.next[b as usize] as usize]];
+        // a: p→q, a1: q→r, a2: r→p; b: q→p, b1: p→s, b2: s→q.
+        let mut correspondence = std::mem::take(&mut self.correspondence);
+        let rewritten = correspondence.rewrite_for_flip(self, e);
+        let lam = |h: u32| self.log_length[edge(h)];
+        self.log_length[e] = match kind {
+            FlipKind::Ptolemy => {
+                let x = 0.5 * (lam(b1) + lam(a1));
+                let y = 0.5 * (lam(b2) + lam(a2));
+                2.0 * log_add(x, y) - self.log_length[e]
+            }
+            FlipKind::Euclidean => {
+                let l = |h: u32| (0.5 * lam(h)).exp();
+                let (p, q) = ([0.0, 0.0], [l(a), 0.0]);
+                let r = place_left(p, q, l(a2), l(a1));
+                let s = place_left(q, p, l(b2), l(b1));
+                ((r[0] - s[0]).powi(2) + (r[1] - s[1]).powi(2)).ln()
+            }
+        };
+        let (r, s) = (self.tail[a2 as usize], self.tail[b2 as usize]);
+        let (f1, f2) = (self.face[a as usize], self.face[b as usize]);
+        // New faces: f1 = (a: s→r, a2: r→p, b1: p→s), f2 = (b: r→s, b2: s→q, a1: q→r).
+        self.tail[a as usize] = s;
+        self.tail[b as usize] = r;
+        for (h, n, f) in [(a, a2, f1), (a2, b1, f1), (b1, a, f1), (b, b2, f2), (b2, a1, f2), (a1, b, f2)] {
+            self.next[h as usize] = n;
+            self.face[h as usize] = f;
+        }
+        self.face_halfedge[f1 as usize] = a;
+        self.face_halfedge[f2 as usize] = b;
+        self.flips += 1;
+        correspondence.apply_flip(self, e, rewritten);
+        self.correspondence = correspondence;
+    }
+
+    /// Flips until every interior edge passes the Delaunay test at `u` (up to `tolerance`), at
+    /// most `max_flips` flips. Returns the number of flips, or `None` at the limit.
+    pub(crate) fn make_delaunay(
+        &mut self,
+        u: &[f64],
+        kind: FlipKind,
+        tolerance: f64,
+        max_flips: usize,
+    ) -> Option<usize> {
+        let mut stack: Vec<usize> = (0..self.num_edges()).rev().collect();
+        let mut queued = vec![true; self.num_edges()];
+        let mut done = 0;
+        while let Some(e) = stack.pop() {
+            queued[e] = false;
+            if !self.flippable(e) || self.delaunay_value(e, u) >= -tolerance {
+                continue;
+            }
+            if done == max_flips {
+                return None;
+            }
+            self.flip(e, kind);
+            done += 1;
+            let a = 2 * e as u32;
+            let sides = [self.next[a as usize], self.next[self.next[a as usize] as usize]];
+            let b = twin(a);
+            let others = [self.next[b as usize], self.next[self.next[b as usize] as usize]];
+            for h in sides.into_iter().chain(others) {
+                let g = edge(h);
+                if !queued[g] {
+                    queued[g] = true;
+                    stack.push(g);
+                }
+            }
+        }
+        Some(done)
+    }
+}
