@@ -1,6 +1,6 @@
 //! `metrosy design`: a field with the spec's topology, its report and pictures.
 
-use crate::metric_cmd::IterationJson;
+use crate::metric_cmd::{IterationJson, TriangulationJson};
 use crate::outputs::Outputs;
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
@@ -21,7 +21,7 @@ pub(crate) struct DesignArgs {
     mesh: Option<String>,
     /// The spec: Directional `.sings` (`N count`, then `vertex k` lines: index k/N) or a JSON
     /// spec {"n", "singularities": [{"vertex", "k"}], "loops": [{"faces" | "vertices",
-    /// "turning"}], "base": {"face", "direction"}, "metric": "flat_cone" | "linear_scaling" |
+    /// "turning"}], "base": {"face", "direction"}, "metric": "flat_cone" | "ricci_flow" | "linear_scaling" |
     /// "input"}.
     #[arg(long)]
     spec: Option<PathBuf>,
@@ -63,6 +63,8 @@ struct MetricJson {
     method: String,
     max_residual: f64,
     iterations: usize,
+    #[serde(flatten)]
+    triangulation: TriangulationJson,
     history: Vec<IterationJson>,
 }
 
@@ -205,6 +207,7 @@ pub(crate) fn render_design(
             method: format!("{:?}", m.method),
             max_residual: m.max_residual,
             iterations: m.iterations,
+            triangulation: TriangulationJson::from(m),
             history: m.history.iter().map(IterationJson::from).collect(),
         }),
         timings: &d.timings,

@@ -72,11 +72,8 @@ pub(crate) fn run(args: &LoopsArgs, quiet: bool) -> Result<ExitCode, CliError> {
                     .note(&format!("flat cone metric: iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
             })
             .map_err(|e| CliError::input(format!("the flat cone metric of {} failed: {e}", path.display())))?;
-            Some(ConeView {
-                n: spec.n,
-                connection: Connection::from_lengths(&mesh, &metric.lengths)?,
-                view: MetricView::from_lengths(&mesh, &metric.lengths)?,
-            })
+            let view = MetricView::of_metric(&mesh, &metric)?;
+            Some(ConeView { n: spec.n, connection: view.connection().clone(), view })
         }
         None => None,
     };
@@ -108,7 +105,7 @@ pub(crate) fn run(args: &LoopsArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let boundary_loops = basis.boundaries().map(describe).collect::<Result<Vec<_>, _>>()?;
     let out = LoopsJson { mesh: name, n: cone.as_ref().map(|c| c.n), generators, boundary_loops };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         print_text(&out);
     }
@@ -116,15 +113,12 @@ pub(crate) fn run(args: &LoopsArgs, quiet: bool) -> Result<ExitCode, CliError> {
 }
 
 fn print_text(out: &LoopsJson) {
-    println!("mesh              {}", out.mesh);
-    println!("handle generators {}", out.generators.len());
-    println!("boundary loops    {}", out.boundary_loops.len());
+    outln!("mesh              {}", out.mesh);
+    outln!("handle generators {}", out.generators.len());
+    outln!("boundary loops    {}", out.boundary_loops.len());
     let with_cone = out.n.is_some();
     if with_cone {
-        println!(
-            "holonomies in radians; cone metric of the spec (N = {}); turning in units of 2π/N",
-            out.n.unwrap_or(0)
-        );
+        outln!("holonomies in radians; cone metric of the spec (N = {}); turning in units of 2π/N", out.n.unwrap_or(0));
     }
     for (label, list) in [("generator", &out.generators), ("boundary", &out.boundary_loops)] {
         for (i, l) in list.iter().enumerate() {
@@ -139,7 +133,7 @@ fn print_text(out: &LoopsJson) {
             if let (Some(h), Some(t)) = (l.holonomy_cone_metric, l.default_turning) {
                 print!("  cone-metric holonomy {h:>9.5}  default turning {t}");
             }
-            println!();
+            outln!();
         }
     }
 }

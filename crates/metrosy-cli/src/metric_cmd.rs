@@ -5,7 +5,7 @@ use crate::outputs::Outputs;
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
 use metrosy_metric::{
-    ConeMetric, ConeSpec, MetricError, NewtonOptions, linear_scaling, ricci_flow_with_progress,
+    ConeMetric, ConeSpec, Flips, MetricError, NewtonOptions, Triangulation, linear_scaling, ricci_flow_with_progress,
     vertex_scaling_with_progress,
 };
 use serde::Serialize;
@@ -35,6 +35,10 @@ pub(crate) struct MetricArgs {
     /// The solver.
     #[arg(long, value_enum, default_value = "cetm")]
     method: MethodArg,
+    /// Keep the input triangulation (no intrinsic Delaunay flips) in vertex scaling, as the
+    /// paper's solver does; such a solve stops where a triangle would degenerate.
+    #[arg(long)]
+    no_flips: bool,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -67,7 +71,28 @@ struct MetricJson {
     max_residual: f64,
     iterations: usize,
     invalid_faces: usize,
+    #[serde(flatten)]
+    triangulation: TriangulationJson,
     history: Vec<IterationJson>,
+}
+
+/// How a metric's triangulation changed (also used by `design`'s report).
+#[derive(Serialize)]
+pub(crate) struct TriangulationJson {
+    /// Intrinsic Delaunay flips made, `null` when solved on the input triangulation.
+    flips: Option<usize>,
+    /// Input faces whose chords fold in the metric (carried by signed corner angles).
+    folded_faces: usize,
+}
+
+impl From<&ConeMetric> for TriangulationJson {
+    fn from(m: &ConeMetric) -> Self {
+        let flips = match m.triangulation {
+            Triangulation::IntrinsicDelaunay { flips } => Some(flips),
+            _ => None,
+        };
+        Self { flips, folded_faces: m.folded_faces.len() }
+    }
 }
 
 pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> {
@@ -76,7 +101,8 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let cones = ConeSpec::from_cones(&mesh, &spec.singularities, spec.n)
         .map_err(|e| CliError::input(format!("spec {}: {e}", args.spec.display())))?;
     let lengths = mesh.edge_lengths();
-    let options = NewtonOptions::default();
+    let flips = if args.no_flips { Flips::None } else { Flips::Delaunay };
+    let options = NewtonOptions::default().with_flips(flips);
     let mut progress = Progress::new(quiet);
     let mut note = |r: &metrosy_metric::IterationRecord| {
         progress.note(&format!("iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
@@ -109,21 +135,29 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         max_residual: metric.max_residual,
         iterations: metric.iterations,
         invalid_faces: metric.invalid_faces.len(),
+        triangulation: TriangulationJson::from(&metric),
         history: metric.history.iter().map(IterationJson::from).collect(),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        println!("mesh              {}", report.mesh);
-        println!("method            {}", report.method);
-        println!("cones             {}", report.cones);
-        println!("max residual      {:.3e}", report.max_residual);
-        println!("iterations        {}", report.iterations);
-        println!("invalid triangles {}", report.invalid_faces);
+        outln!("mesh              {}", report.mesh);
+        outln!("method            {}", report.method);
+        outln!("cones             {}", report.cones);
+        outln!("max residual      {:.3e}", report.max_residual);
+        outln!("iterations        {}", report.iterations);
+        outln!("invalid triangles {}", report.invalid_faces);
+        match report.triangulation.flips {
+            Some(f) => outln!("intrinsic flips   {f} ({} input faces folded)", report.triangulation.folded_faces),
+            None => outln!("intrinsic flips   none (input triangulation)"),
+        }
         for r in &report.history {
-            println!(
+            outln!(
                 "  {:>3}  residual {:.3e}  energy {:.6e}  step {:.3}",
-                r.iteration, r.max_residual, r.energy, r.step
+                r.iteration,
+                r.max_residual,
+                r.energy,
+                r.step
             );
         }
     }

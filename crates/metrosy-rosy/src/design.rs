@@ -15,7 +15,9 @@ use crate::topology::{TopologyError, loop_turning, turning_number};
 use crate::transfer::source_form;
 use metrosy_holonomy::{BasisError, BasisOptions, DualLoop, GeneratorKind, HomologyBasis};
 use metrosy_mesh::{FaceId, GeometryError, HalfedgeData, SurfaceMesh, VertexId};
-use metrosy_metric::{ConeMetric, ConeSpec, NewtonOptions, linear_scaling, vertex_scaling_with_progress};
+use metrosy_metric::{
+    ConeMetric, ConeSpec, NewtonOptions, linear_scaling, ricci_flow_with_progress, vertex_scaling_with_progress,
+};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
@@ -25,9 +27,14 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MetricSource {
-    /// The exact flat cone metric by vertex scaling: the paper's method.
+    /// The exact flat cone metric by vertex scaling with intrinsic Delaunay flips: the paper's
+    /// method, on any manifold mesh.
     #[default]
     FlatCone,
+    /// The exact flat cone metric by inversive-distance Ricci flow (the paper's other
+    /// solver); where it fails (it cannot flip edges), vertex scaling, with the reason in
+    /// [`Design::fallback`].
+    RicciFlow,
     /// Linear scaling, its residual compensated.
     LinearScaling,
     /// The input metric, fully compensated (Crane–Desbrun–Schröder 2010 trivial connections).
@@ -306,7 +313,7 @@ pub fn design_with(
     let clock = Instant::now();
     let (metric, source, fallback) = source_metric(mesh, spec, options, &mut progress);
     let view_src = match &metric {
-        Some(m) => MetricView::from_lengths(mesh, &m.lengths)?,
+        Some(m) => MetricView::of_metric(mesh, m)?,
         None => view3.clone(),
     };
     timings.metric = clock.elapsed().as_secs_f64();
@@ -562,17 +569,34 @@ fn source_metric(
         Err(e) => return fallback(e.to_string()),
     };
     let lengths = mesh.edge_lengths();
-    let result = if spec.source == MetricSource::FlatCone {
+    let mut notes = Vec::new();
+    if spec.source == MetricSource::RicciFlow {
+        let ricci = ricci_flow_with_progress(mesh, &lengths, &cones, &options.newton, |r| {
+            progress(&format!("Ricci flow: iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
+        });
+        match ricci {
+            Ok(m) => return (Some(m), MetricSource::RicciFlow, None),
+            Err(e) => notes.push(format!("Ricci flow: {e}; vertex scaling instead")),
+        }
+    }
+    let result = if spec.source == MetricSource::LinearScaling {
+        linear_scaling(mesh, &lengths, &cones)
+    } else {
         vertex_scaling_with_progress(mesh, &lengths, &cones, &options.newton, |r| {
             progress(&format!("flat cone metric: iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
         })
-    } else {
-        linear_scaling(mesh, &lengths, &cones)
     };
+    let source = if spec.source == MetricSource::LinearScaling { spec.source } else { MetricSource::FlatCone };
     match result {
-        Ok(m) if m.invalid_faces.is_empty() => (Some(m), spec.source, None),
-        Ok(m) => fallback(format!("linear scaling leaves {} invalid triangles", m.invalid_faces.len())),
-        Err(e) => fallback(e.to_string()),
+        Ok(m) if m.invalid_faces.is_empty() => (Some(m), source, (!notes.is_empty()).then(|| notes.join("; "))),
+        Ok(m) => {
+            notes.push(format!("linear scaling leaves {} invalid triangles", m.invalid_faces.len()));
+            fallback(notes.join("; "))
+        }
+        Err(e) => {
+            notes.push(e.to_string());
+            fallback(notes.join("; "))
+        }
     }
 }
 

@@ -26,6 +26,29 @@ impl MetricView {
         let defects = intrinsic::curvatures(mesh, &corner_angles);
         Ok(Self { lengths: lengths.clone(), corner_angles, connection, defects })
     }
+    /// A metric given by its corner angles (`[h]` = angle of `face(h)` at `tail(h)`), which may be
+    /// signed: the flat cone metric of an intrinsic triangulation carried to input faces that
+    /// fold in it ([`metrosy_metric::ConeMetric::corner_angles`]). `lengths` serve the layouts
+    /// and shortest loops only.
+    pub fn from_corner_angles(
+        mesh: &HalfedgeMesh,
+        lengths: &EdgeData<f64>,
+        corner_angles: &HalfedgeData<f64>,
+    ) -> Result<Self, GeometryError> {
+        if lengths.len() != mesh.num_edges() {
+            return Err(GeometryError::LengthCount { got: lengths.len(), expected: mesh.num_edges() });
+        }
+        let connection = Connection::from_edge_angles(mesh, &intrinsic::edge_angles(mesh, corner_angles));
+        let defects = intrinsic::curvatures(mesh, corner_angles);
+        Ok(Self { lengths: lengths.clone(), corner_angles: corner_angles.clone(), connection, defects })
+    }
+    /// The view of a solver's metric: from its corner angles where it has them, else its lengths.
+    pub fn of_metric(mesh: &HalfedgeMesh, metric: &metrosy_metric::ConeMetric) -> Result<Self, GeometryError> {
+        match &metric.corner_angles {
+            Some(angles) => Self::from_corner_angles(mesh, &metric.lengths, angles),
+            None => Self::from_lengths(mesh, &metric.lengths),
+        }
+    }
     /// The metric of the 3D embedding.
     pub fn of_embedding(mesh: &SurfaceMesh) -> Result<Self, GeometryError> {
         Self::from_lengths(mesh, &mesh.edge_lengths())

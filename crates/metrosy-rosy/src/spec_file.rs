@@ -66,7 +66,7 @@ pub struct SpecFile {
     /// Base direction.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base: Option<BaseEntry>,
-    /// Metric source: `flat_cone` (default), `linear_scaling` or `input`.
+    /// Metric source: `flat_cone` (default), `ricci_flow`, `linear_scaling` or `input`.
     #[serde(default)]
     pub metric: MetricSource,
 }
