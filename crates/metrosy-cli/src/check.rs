@@ -75,7 +75,7 @@ pub(crate) fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
             comparison: comparison.as_ref(),
             exact,
         };
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         print_text(&name, &report, comparison.as_ref());
     }
@@ -87,11 +87,11 @@ pub(crate) fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
 }
 
 fn print_text(name: &str, r: &TopologyReport, c: Option<&Comparison>) {
-    println!("mesh              {name}");
-    println!("N                 {}", r.n);
-    println!("singularities     {}", r.singularities.len());
+    outln!("mesh              {name}");
+    outln!("N                 {}", r.n);
+    outln!("singularities     {}", r.singularities.len());
     for s in &r.singularities {
-        println!("  vertex {:>7}  k = {:>3}  index {}/{}", s.vertex, s.k, s.k, r.n);
+        outln!("  vertex {:>7}  k = {:>3}  index {}/{}", s.vertex, s.k, s.k, r.n);
     }
     for b in &r.components {
         let ph = match b.poincare_hopf {
@@ -99,26 +99,28 @@ fn print_text(name: &str, r: &TopologyReport, c: Option<&Comparison>) {
             Some(false) => "FAILS",
             None => "n/a (boundary)",
         };
-        println!(
+        outln!(
             "component {}       Σk = {}, N·χ = {}, Poincaré–Hopf {ph}",
             b.component,
             b.index_sum_k,
             i64::from(r.n) * b.euler_characteristic
         );
     }
-    println!(
+    outln!(
         "max |jump|        {:.4} (limit π/N = {:.4}; {} edges at the limit)",
-        r.max_jump, r.jump_limit, r.edges_at_jump_limit
+        r.max_jump,
+        r.jump_limit,
+        r.edges_at_jump_limit
     );
     if let Some(c) = c {
         if c.is_exact() {
-            println!("spec              matched exactly");
+            outln!("spec              matched exactly");
         } else {
             let fmt = |v: &[(u32, i32)]| v.iter().map(|(v, k)| format!("{v}:{k}")).collect::<Vec<_>>().join(" ");
-            println!("spec              NOT matched");
-            println!("  excess          {}", fmt(&c.excess));
-            println!("  missing         {}", fmt(&c.missing));
-            println!(
+            outln!("spec              NOT matched");
+            outln!("  excess          {}", fmt(&c.excess));
+            outln!("  missing         {}", fmt(&c.missing));
+            outln!(
                 "  wrong index     {}",
                 c.wrong.iter().map(|(v, e, f)| format!("{v}:{e}→{f}")).collect::<Vec<_>>().join(" ")
             );

@@ -148,9 +148,9 @@ pub(crate) fn run(args: &EditArgs, quiet: bool) -> Result<ExitCode, CliError> {
     files.add("report.json", json.clone());
     files.commit(&out_dir)?;
     if args.json {
-        println!("{json}");
+        outln!("{json}");
     } else if !quiet {
-        println!(
+        outln!(
             "edited {} orientation and {} length constraints in {:.1} ms; topology {}; written to {}",
             constraints.orientation.len(),
             constraints.length.len(),

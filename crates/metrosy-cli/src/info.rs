@@ -92,7 +92,7 @@ pub(crate) fn run(args: &InfoArgs) -> Result<ExitCode, CliError> {
             .collect();
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&info)?);
+        outln!("{}", serde_json::to_string_pretty(&info)?);
     } else {
         print_text(&info);
     }
@@ -104,35 +104,38 @@ fn opt<T: std::fmt::Display>(x: &Option<T>) -> String {
 }
 
 fn print_text(info: &MeshInfo) {
-    println!("mesh              {}", info.mesh);
-    println!("vertices          {}", info.vertices);
-    println!("edges             {}", opt(&info.edges));
+    outln!("mesh              {}", info.mesh);
+    outln!("vertices          {}", info.vertices);
+    outln!("edges             {}", opt(&info.edges));
     print!("faces             {}", info.faces);
     if info.polygons_triangulated > 0 {
         print!("  ({} polygons fan-triangulated)", info.polygons_triangulated);
     }
-    println!();
-    println!("components        {}", opt(&info.components));
-    println!("boundary loops    {}", opt(&info.boundary_loops));
-    println!("Euler char. χ     {}", opt(&info.euler_characteristic));
-    println!("genus             {}", opt(&info.genus));
+    outln!();
+    outln!("components        {}", opt(&info.components));
+    outln!("boundary loops    {}", opt(&info.boundary_loops));
+    outln!("Euler char. χ     {}", opt(&info.euler_characteristic));
+    outln!("genus             {}", opt(&info.genus));
     if info.per_component.len() > 1 {
         for (i, c) in info.per_component.iter().enumerate() {
-            println!(
+            outln!(
                 "  component {i}: {} faces, {} boundary loops, χ = {}, genus {}",
-                c.faces, c.boundary_loops, c.euler_characteristic, c.genus
+                c.faces,
+                c.boundary_loops,
+                c.euler_characteristic,
+                c.genus
             );
         }
     }
     if info.problems.is_empty() {
-        println!("problems          none");
+        outln!("problems          none");
     } else {
-        println!("problems          {}", info.problems.len());
+        outln!("problems          {}", info.problems.len());
         for p in &info.problems {
-            println!("  {} {}", if p.fatal { "error:  " } else { "warning:" }, p.message);
+            outln!("  {} {}", if p.fatal { "error:  " } else { "warning:" }, p.message);
         }
     }
     if !info.valid {
-        println!("not a manifold triangle mesh; `metrosy info` lists what to repair (see README: repairs)");
+        outln!("not a manifold triangle mesh; `metrosy info` lists what to repair (see README: repairs)");
     }
 }

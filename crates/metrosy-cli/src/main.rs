@@ -4,6 +4,19 @@
 //! for `info`), 2 bad input (unreadable or invalid mesh, spec or field; a spec the design
 //! rejects).
 
+/// `println!` that ends the process quietly when standard output is closed early
+/// (`metrosy info mesh.obj | head`): a reader going away is not an error of ours.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+        }
+    }};
+}
+
 mod builtin;
 mod check;
 mod demo;

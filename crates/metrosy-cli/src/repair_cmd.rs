@@ -29,7 +29,7 @@ pub(crate) fn run(args: &RepairArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let mut soup = Soup { positions: read.positions, triangles: read.triangles };
     let say = |line: String| {
         if !quiet {
-            println!("{line}");
+            outln!("{line}");
         }
     };
     if !(args.weld.is_finite() && args.weld >= 0.0) {
