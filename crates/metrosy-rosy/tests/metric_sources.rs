@@ -1,0 +1,69 @@
+//! The design's metric sources: Ricci flow where it converges, vertex scaling with flips where
+//! it cannot (the reason in the report), and the flat cone metric on a mesh whose input
+//! triangulation cannot carry it.
+
+use metrosy_mesh::{SurfaceMesh, VertexData, VertexId, shapes};
+use metrosy_rosy::{MetricSource, RosySpec, design};
+use nalgebra::Point3;
+
+/// An icosphere whose vertices are pushed around on the sphere (deterministically).
+fn jittered_sphere(level: u32, amount: f64) -> SurfaceMesh {
+    let mesh = shapes::icosphere(level);
+    let mut s: u64 = 21;
+    let mut next = move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        amount * (((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
+    };
+    let moved: Vec<Point3<f64>> = mesh
+        .vertices()
+        .map(|v| {
+            let p = mesh.position(v);
+            Point3::from((p.coords + nalgebra::Vector3::new(next(), next(), next())).normalize())
+        })
+        .collect();
+    mesh.with_positions(VertexData::from_vec(moved)).unwrap()
+}
+
+/// A cone of angle 4π (index −4/4) at vertex 0, twelve of +1/4 around it.
+fn strong(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
+    let _ = mesh;
+    [(VertexId::new(0), -4)].into_iter().chain((1..13).map(|i| (VertexId::new(i), 1))).collect()
+}
+
+#[test]
+fn ricci_flow_is_used_where_it_converges() {
+    let mesh = shapes::icosphere(2);
+    let cones: Vec<_> = (0..8).map(|i| (VertexId::new(i), 1)).collect();
+    let d = design(&mesh, &RosySpec::new(4, cones).with_source(MetricSource::RicciFlow)).unwrap();
+    assert_eq!(d.source, MetricSource::RicciFlow, "{:?}", d.fallback);
+    assert!(d.fallback.is_none());
+    assert_eq!(d.metric.as_ref().unwrap().method, metrosy_metric::Method::RicciFlow);
+    assert!(d.is_exact(), "{:?}", d.comparison);
+}
+
+#[test]
+fn ricci_flow_falls_back_to_vertex_scaling_with_the_reason() {
+    // Ricci flow cannot flip edges: on this spec its triangles degenerate, and vertex scaling
+    // with flips takes over.
+    let mesh = jittered_sphere(2, 0.15);
+    let d = design(&mesh, &RosySpec::new(4, strong(&mesh)).with_source(MetricSource::RicciFlow)).unwrap();
+    assert_eq!(d.source, MetricSource::FlatCone, "{:?}", d.fallback);
+    let reason = d.fallback.as_deref().expect("the fallback is reported");
+    assert!(reason.starts_with("Ricci flow:"), "{reason}");
+    let metric = d.metric.as_ref().unwrap();
+    assert_eq!(metric.method, metrosy_metric::Method::VertexScaling);
+    assert!(metric.max_residual <= 1e-10);
+    assert!(d.is_exact(), "{:?}", d.comparison);
+}
+
+#[test]
+fn the_flat_cone_metric_reaches_a_design_through_folded_faces() {
+    // The 4π cone's faces fold in the flat metric: the design reads them through their signed
+    // corner angles and stays on the flat cone source.
+    let mesh = jittered_sphere(2, 0.15);
+    let d = design(&mesh, &RosySpec::new(4, strong(&mesh))).unwrap();
+    assert_eq!(d.source, MetricSource::FlatCone, "{:?}", d.fallback);
+    let metric = d.metric.as_ref().unwrap();
+    assert!(!metric.folded_faces.is_empty() && metric.corner_angles.is_some());
+    assert!(d.is_exact(), "{:?}", d.comparison);
+}
