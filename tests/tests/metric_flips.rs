@@ -60,7 +60,7 @@ fn manifold_meshes(dir: &std::path::Path) -> Vec<(String, SurfaceMesh)> {
         .lines()
         .filter_map(|l| l.strip_prefix("| ")?.split(" |").next())
         .filter(|f| f.ends_with(".obj") && !f.starts_with("bad/"))
-        .map(|f| (f.to_string(), io::load(&dir.join(f)).unwrap()))
+        .map(|f| (f.to_string(), io::load(dir.join(f)).unwrap()))
         .collect();
     for name in ["teapot.obj", "stanford_bunny.obj"] {
         let soup: repair::Soup = io::read_source(dir.join("bad").join(name)).unwrap().into();
