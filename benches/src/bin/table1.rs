@@ -6,6 +6,7 @@
 
 use metrosy_benches::{median_time, meshes_dir, spread_out};
 use metrosy_mesh::{FaceId, SurfaceMesh, io, shapes};
+use metrosy_metric::Triangulation;
 use metrosy_rosy::{Design, Editor, EditorOptions, MetricView, RosySpec, design};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -105,6 +106,25 @@ fn edit_time(mesh: &SurfaceMesh, d: &Design) -> f64 {
     .0
 }
 
+/// The source of a design's metric, with the flips and folded faces of its triangulation.
+fn our_metric(d: &Design) -> String {
+    match (&d.metric, &d.fallback) {
+        (_, Some(reason)) => format!("input metric, fully compensated ({reason})"),
+        (Some(m), None) => match m.triangulation {
+            Triangulation::IntrinsicDelaunay { flips } => {
+                format!(
+                    "{:?}, {} Newton steps, {flips} flips, {} folded faces",
+                    m.method,
+                    m.iterations,
+                    m.folded_faces.len()
+                )
+            }
+            _ => format!("{:?}, {} Newton steps, input triangulation", m.method, m.iterations),
+        },
+        (None, None) => format!("{:?}", d.source),
+    }
+}
+
 fn main() {
     let Some(dir) = meshes_dir() else {
         eprintln!("shared meshes not found (set METROSY_MESHES)");
@@ -125,25 +145,6 @@ fn main() {
         let reps = if mesh.num_faces() > 50_000 { 1 } else { 3 };
         let (t, d) = timed_design(&mesh, &spec, reps);
         let edit = edit_time(&mesh, &d);
-        // The minimal spec (4|χ| cones of ±1/4), whose flat cone metric needs fewer flips, times the
-        // metric stage like for like where the paper's spec falls back.
-        let chi = mesh.euler_characteristic();
-        let count = 4 * chi.unsigned_abs() as usize;
-        let minimal: Vec<_> = (if count == 0 { Vec::new() } else { spread_out(&mesh, count) })
-            .into_iter()
-            .map(|v| (v, if chi > 0 { 1 } else { -1 }))
-            .collect();
-        let (tm, dm) = if minimal.is_empty() {
-            (t, d.clone())
-        } else {
-            timed_design(&mesh, &RosySpec::new(4, minimal.clone()), reps)
-        };
-        let minimal_metric = if dm.fallback.is_none() {
-            let ratio = row.paper_row.map_or(String::new(), |p| format!("; ratio {:.4}", tm[0] / p.3));
-            format!("{} ({} cones{ratio})", secs(tm[0]), minimal.len())
-        } else {
-            format!("fell back too ({} cones)", minimal.len())
-        };
         let ours_name = if row.subdivisions > 0 {
             format!("{} ×{} subdivided", row.file.trim_end_matches(".obj"), row.subdivisions)
         } else {
@@ -163,7 +164,7 @@ fn main() {
         };
         let _ = writeln!(
             table,
-            "| {} | {pf} | {pg} | {ps} | {ours_name} | {} | {genus} | {} | {pm} | {} | {rm} | {pc} | {} | {rc} | {pe} | {} | {re} | {} | {} | {} | {minimal_metric} |",
+            "| {} | {pf} | {pg} | {ps} | {ours_name} | {} | {genus} | {} | {pm} | {} | {rm} | {pc} | {} | {rc} | {pe} | {} | {re} | {} | {} | {} |",
             row.paper,
             mesh.num_faces(),
             row.ks.len(),
@@ -172,10 +173,7 @@ fn main() {
             secs(edit),
             secs(t[4]),
             if d.is_exact() { "yes" } else { "no" },
-            match (&d.source, &d.fallback) {
-                (_, Some(_)) => "input metric, fully compensated (CETM attempt failed: needs flips)".to_string(),
-                (source, None) => format!("{source:?}"),
-            },
+            our_metric(&d),
         );
         let _ = writeln!(
             notes,
@@ -202,13 +200,10 @@ fn main() {
          removing one orientation constraint in `metrosy_rosy::Editor` (numeric refactorization, solve, the edited \
          field and its topology check) with five constraints in place. Ratio = ours / paper's: different machines \
          17 years apart, and not the same meshes (the paper's models are not public; ours are the shared meshes, \
-         subdivided to the paper's size where they are smaller, and venus is 5× the paper's size). Where the \
-         last column says the CETM attempt failed, the flat cone metric of the prescribed cones needs intrinsic edge \
-         flips, which metrosy does not do yet: our \"Metric\" time is then the time of the failed Newton attempt, \
-         and the field comes from compensating the input metric instead (still with exactly the prescribed \
-         singularities, column \"exact\"), so that ratio does not compare like with like; the last column times instead the \
-         metric stage for 4|χ| cones of index ±1/4 spread over the mesh (the minimal spec of the benches), whose flat \
-         cone metric needs no flips on some of these meshes (where it still does, the column says so).\n"
+         subdivided to the paper's size where they are smaller, and venus is 5× the paper's size). The \
+         column \"our metric\" says how the flat cone metric was reached: vertex scaling (Newton) on an intrinsic \
+         Delaunay triangulation that many Ptolemy flips away from the input, carried back to the input faces (the \
+         paper's solver keeps the input triangulation, on which several of these cone specs have no solution).\n"
     );
     let _ = writeln!(
         md,
@@ -217,9 +212,9 @@ fn main() {
         started.elapsed().as_secs_f64()
     );
     md.push_str(
-        "| paper's model | F | g | s | our mesh | F | g | s | Metric (s), paper | ours | ratio | Comp. (s), paper | ours | ratio | Edit (s), paper | ours | ratio | our whole design (s) | exact | our metric | ours: flat cone metric (s) of 4\\|χ\\| cones of ±1/4 |\n",
+        "| paper's model | F | g | s | our mesh | F | g | s | Metric (s), paper | ours | ratio | Comp. (s), paper | ours | ratio | Edit (s), paper | ours | ratio | our whole design (s) | exact | our metric |\n",
     );
-    md.push_str(&format!("|{}\n", "---|".repeat(21)));
+    md.push_str(&format!("|{}\n", "---|".repeat(20)));
     md.push_str(&table);
     md.push_str("\nPer row:\n\n");
     md.push_str(&notes);

@@ -116,12 +116,48 @@ pub(crate) fn evaluate<S: Scheme>(scheme: &S, mesh: &HalfedgeMesh, setup: &Setup
 }
 
 impl State {
-    /// `r_i = K̂_i − K_i = Θ_i − Θ̂_i` at the free vertices (0 elsewhere): the Newton right-hand side.
     pub fn rhs(&self, setup: &Setup) -> Vec<f64> {
-        (0..self.u.len()).map(|i| if setup.free[i] { self.angle_sum[i] - setup.target_angle[i] } else { 0.0 }).collect()
+        setup.rhs(&self.angle_sum)
     }
     pub fn max_free_residual(&self, setup: &Setup) -> f64 {
-        self.rhs(setup).iter().fold(0.0, |m, r| m.max(r.abs()))
+        setup.max_free_residual(&self.angle_sum)
+    }
+}
+
+impl Setup {
+    /// `r_i = K̂_i − K_i = Θ_i − Θ̂_i` at the free vertices (0 elsewhere): the Newton right-hand side.
+    pub fn rhs(&self, angle_sum: &[f64]) -> Vec<f64> {
+        (0..angle_sum.len()).map(|i| if self.free[i] { angle_sum[i] - self.target_angle[i] } else { 0.0 }).collect()
+    }
+    pub fn max_free_residual(&self, angle_sum: &[f64]) -> f64 {
+        self.rhs(angle_sum).iter().fold(0.0, |m, r| m.max(r.abs()))
+    }
+}
+
+/// What the line search compares before and after a trial step.
+pub(crate) struct Trial {
+    pub energy: f64,
+    /// Σ of the magnitudes of the energy terms: the scale of its rounding error.
+    pub energy_scale: f64,
+    pub residual_norm: f64,
+}
+
+/// Armijo's test for step `t` along a direction of slope `∇E·δ = slope`: on the energy while
+/// its decrease is above its rounding error; below that (close to the solution), or without an
+/// energy, on the residual norm.
+pub(crate) fn sufficient_decrease(
+    ls: &crate::options::LineSearch,
+    t: f64,
+    slope: f64,
+    has_energy: bool,
+    before: &Trial,
+    after: &Trial,
+) -> bool {
+    let armijo = ls.sufficient_decrease * t * slope;
+    if has_energy && -armijo > 1e3 * f64::EPSILON * (before.energy_scale + after.energy_scale) {
+        after.energy <= before.energy + armijo
+    } else {
+        after.residual_norm <= (1.0 - ls.sufficient_decrease * t) * before.residual_norm
     }
 }
 
@@ -261,17 +297,13 @@ pub(crate) fn newton<S: Scheme>(
                 t *= ls.shrink;
                 continue;
             }
-            // The energy decides while its decrease is above its rounding error; below that
-            // (close to the solution) the residual norm takes over.
-            let armijo = ls.sufficient_decrease * t * slope;
-            let energy_reliable =
-                S::HAS_ENERGY && -armijo > 1e3 * f64::EPSILON * (state.energy_scale + trial.energy_scale);
-            let ok = if energy_reliable {
-                trial.energy <= state.energy + armijo
-            } else {
-                norm(&trial.rhs(setup)) <= (1.0 - ls.sufficient_decrease * t) * r_norm
+            let before = Trial { energy: state.energy, energy_scale: state.energy_scale, residual_norm: r_norm };
+            let after = Trial {
+                energy: trial.energy,
+                energy_scale: trial.energy_scale,
+                residual_norm: norm(&trial.rhs(setup)),
             };
-            if ok {
+            if sufficient_decrease(&ls, t, slope, S::HAS_ENERGY, &before, &after) {
                 accepted = Some(trial);
                 break;
             }

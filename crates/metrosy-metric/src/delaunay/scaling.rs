@@ -8,7 +8,7 @@ use crate::assembly::LaplacianPattern;
 use crate::cetm::face_terms;
 use crate::error::MetricError;
 use crate::metric::{ConeMetric, IterationRecord, Method, Triangulation};
-use crate::newton::{Setup, check_options, norm};
+use crate::newton::{Setup, Trial, check_options, norm, sufficient_decrease};
 use crate::options::NewtonOptions;
 use crate::solver::SpdSolver;
 use metrosy_mesh::intrinsic::{self, triangle_angles};
@@ -36,10 +36,13 @@ struct Evaluation {
 
 impl Evaluation {
     fn rhs(&self, setup: &Setup) -> Vec<f64> {
-        (0..self.u.len()).map(|i| if setup.free[i] { self.angle_sum[i] - setup.target_angle[i] } else { 0.0 }).collect()
+        setup.rhs(&self.angle_sum)
     }
     fn max_free_residual(&self, setup: &Setup) -> f64 {
-        self.rhs(setup).iter().fold(0.0, |m, r| m.max(r.abs()))
+        setup.max_free_residual(&self.angle_sum)
+    }
+    fn trial(&self, setup: &Setup) -> Trial {
+        Trial { energy: self.energy, energy_scale: self.energy_scale, residual_norm: norm(&self.rhs(setup)) }
     }
 }
 
@@ -242,25 +245,16 @@ pub(crate) fn vertex_scaling_with_flips(
         let delta = Hessian::step(&mut hessian, &tri, &state, setup)?;
         let r = state.rhs(setup);
         let slope = -r.iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
-        let r_norm = norm(&r);
+        let before = state.trial(setup);
         let mut t = 1.0;
         let mut accepted = None;
         for _ in 0..=ls.max_backtracks {
             let u: Vec<f64> = state.u.iter().zip(&delta).map(|(u, d)| u + t * d).collect();
             delaunay(&mut tri, &u)?;
             let trial = evaluate_intrinsic(&tri, setup, u);
-            if trial.invalid == 0 {
-                let armijo = ls.sufficient_decrease * t * slope;
-                let energy_reliable = -armijo > 1e3 * f64::EPSILON * (state.energy_scale + trial.energy_scale);
-                let ok = if energy_reliable {
-                    trial.energy <= state.energy + armijo
-                } else {
-                    norm(&trial.rhs(setup)) <= (1.0 - ls.sufficient_decrease * t) * r_norm
-                };
-                if ok {
-                    accepted = Some(trial);
-                    break;
-                }
+            if trial.invalid == 0 && sufficient_decrease(&ls, t, slope, true, &before, &trial.trial(setup)) {
+                accepted = Some(trial);
+                break;
             }
             t *= ls.shrink;
         }
