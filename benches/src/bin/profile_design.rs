@@ -1,0 +1,109 @@
+//! One large design, timed stage by stage, for profiling (`perf record -g`) and for the
+//! before/after tables of `docs/PROFILING.md`. A report tool, not a test.
+//!
+//! `cargo run --release -p metrosy-benches --bin profile_design -- [torus|amphora] [design|cholesky] [REPS]`
+//!
+//! - `torus`: the 1M-face torus of `bench_report`'s memory table (`torus(3, 1, 250, 500)`
+//!   subdivided once) with its two ±1/4 pairs;
+//! - `amphora`: amphora.obj subdivided three times (1.3M faces, as the last level of
+//!   `scaling`), with the minimal spec of `scaling` (4|χ| singularities spread out).
+//!
+//! `design` prints the design's own stage timings, every progress message with the seconds since
+//! the design started, and the wall time of each repetition; `cholesky` times the three parts of
+//! the baseline unit (symbolic analysis, numeric factorization, one solve) of the mesh's cotan
+//! Laplacian.
+
+use metrosy_benches::{meshes_dir, spread_out};
+use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, io, shapes};
+use metrosy_metric::{LaplacianPattern, SpdSolver};
+use metrosy_rosy::{DesignOptions, RosySpec, design_with};
+use std::time::Instant;
+
+fn torus() -> (SurfaceMesh, RosySpec) {
+    let mesh = shapes::subdivide(&shapes::torus(3.0, 1.0, 250, 500));
+    let sings = [(10, 1), (250_000, -1), (125_000, 1), (375_000, -1)].map(|(v, k)| (VertexId(v), k)).to_vec();
+    (mesh, RosySpec::new(4, sings))
+}
+
+fn amphora() -> Option<(SurfaceMesh, RosySpec)> {
+    let Some(dir) = meshes_dir() else {
+        eprintln!("shared meshes not found (set METROSY_MESHES)");
+        return None;
+    };
+    let mut mesh = io::load(dir.join("amphora.obj")).expect("amphora loads");
+    for _ in 0..3 {
+        mesh = shapes::subdivide(&mesh);
+    }
+    let chi = mesh.euler_characteristic();
+    let sign = if chi > 0 { 1 } else { -1 };
+    let sings = spread_out(&mesh, 4 * chi.unsigned_abs() as usize).into_iter().map(|v| (v, sign)).collect();
+    Some((mesh, RosySpec::new(4, sings)))
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let which = args.first().map_or("torus", String::as_str);
+    let mode = args.get(1).map_or("design", String::as_str);
+    let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let (mesh, spec) = match which {
+        "torus" => torus(),
+        "amphora" => match amphora() {
+            Some(x) => x,
+            None => std::process::exit(2),
+        },
+        other => {
+            eprintln!("unknown mesh {other:?}: torus or amphora");
+            std::process::exit(2);
+        }
+    };
+    println!("{which}: {} faces, {} vertices", mesh.num_faces(), mesh.num_vertices());
+    if mode == "cholesky" {
+        cholesky(&mesh, reps);
+        return;
+    }
+    let options = DesignOptions::default();
+    for rep in 0..reps.max(1) {
+        let start = Instant::now();
+        let d = design_with(&mesh, &spec, &options, |m| {
+            if !m.starts_with("flat cone metric: iteration") {
+                println!("  {:7.2} s  {m}", start.elapsed().as_secs_f64());
+            }
+        })
+        .expect("design");
+        let wall = start.elapsed().as_secs_f64();
+        let t = &d.timings;
+        println!(
+            "rep {rep}: wall {wall:.2} s | metric {:.2} s, basis {:.2} s, compensation {:.2} s, field {:.2} s | \
+             source {:?}, exact {}, rounds {}",
+            t.metric,
+            t.basis,
+            t.compensation,
+            t.field,
+            d.source,
+            d.is_exact(),
+            d.rounds
+        );
+    }
+}
+
+/// Symbolic analysis, numeric factorization and one solve of the cotan Laplacian (pinned at
+/// vertex 0), each timed on its own.
+fn cholesky(mesh: &SurfaceMesh, reps: usize) {
+    let angles = intrinsic::corner_angles(mesh, &mesh.edge_lengths()).expect("valid triangles");
+    let mut pattern = LaplacianPattern::new(mesh);
+    pattern.fill(&intrinsic::cotan_weights(mesh, &angles));
+    let rhs: Vec<f64> = (0..mesh.num_vertices()).map(|i| (i as f64).sin()).collect();
+    for rep in 0..reps.max(1) {
+        let t = Instant::now();
+        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[0]).expect("square pattern");
+        let symbolic = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        solver.factorize_values(pattern.values()).expect("positive definite");
+        let numeric = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let x = solver.solve(&rhs).expect("factorized");
+        let solve = t.elapsed().as_secs_f64();
+        std::hint::black_box(x);
+        println!("rep {rep}: symbolic {symbolic:.3} s, numeric {numeric:.3} s, solve {solve:.3} s");
+    }
+}
