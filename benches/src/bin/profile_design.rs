@@ -1,7 +1,7 @@
 //! One large design, timed stage by stage, for profiling (`perf record -g`) and for the
 //! before/after tables of `docs/PROFILING.md`. A report tool, not a test.
 //!
-//! `cargo run --release -p metrosy-benches --bin profile_design -- [torus|amphora] [design|cholesky] [REPS]`
+//! `cargo run --release -p metrosy-benches --bin profile_design -- [torus|amphora] [design|cholesky] [REPS] [THREADS]`
 //!
 //! - `torus`: the 1M-face torus of `bench_report`'s memory table (`torus(3, 1, 250, 500)`
 //!   subdivided once) with its two ±1/4 pairs;
@@ -11,7 +11,8 @@
 //! `design` prints the design's own stage timings, every progress message with the seconds since
 //! the design started, and the wall time of each repetition; `cholesky` times the three parts of
 //! the baseline unit (symbolic analysis, numeric factorization, one solve) of the mesh's cotan
-//! Laplacian.
+//! Laplacian, with `THREADS` threads for the numeric factorization and the solve (1, the
+//! default: sequential, as everywhere in the pipeline; 0: every core).
 
 use metrosy_benches::{meshes_dir, spread_out};
 use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, io, shapes};
@@ -45,6 +46,8 @@ fn main() {
     let which = args.first().map_or("torus", String::as_str);
     let mode = args.get(1).map_or("design", String::as_str);
     let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let threads: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let par = if threads == 1 { faer::Par::Seq } else { faer::Par::rayon(threads) };
     let (mesh, spec) = match which {
         "torus" => torus(),
         "amphora" => match amphora() {
@@ -58,7 +61,7 @@ fn main() {
     };
     println!("{which}: {} faces, {} vertices", mesh.num_faces(), mesh.num_vertices());
     if mode == "cholesky" {
-        cholesky(&mesh, reps);
+        cholesky(&mesh, reps, par);
         return;
     }
     let options = DesignOptions::default();
@@ -87,15 +90,17 @@ fn main() {
 }
 
 /// Symbolic analysis, numeric factorization and one solve of the cotan Laplacian (pinned at
-/// vertex 0), each timed on its own.
-fn cholesky(mesh: &SurfaceMesh, reps: usize) {
+/// vertex 0), each timed on its own, with parallelism `par`.
+fn cholesky(mesh: &SurfaceMesh, reps: usize, par: faer::Par) {
+    println!("parallelism {par:?}");
     let angles = intrinsic::corner_angles(mesh, &mesh.edge_lengths()).expect("valid triangles");
     let mut pattern = LaplacianPattern::new(mesh);
     pattern.fill(&intrinsic::cotan_weights(mesh, &angles));
     let rhs: Vec<f64> = (0..mesh.num_vertices()).map(|i| (i as f64).sin()).collect();
     for rep in 0..reps.max(1) {
         let t = Instant::now();
-        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[0]).expect("square pattern");
+        let mut solver =
+            SpdSolver::new(pattern.matrix().symbolic(), &[0]).expect("square pattern").with_parallelism(par);
         let symbolic = t.elapsed().as_secs_f64();
         let t = Instant::now();
         solver.factorize_values(pattern.values()).expect("positive definite");

@@ -22,19 +22,32 @@ impl LaplacianPattern {
     /// The pattern of `mesh` (every vertex has a diagonal entry, unreferenced ones included).
     pub fn new(mesh: &HalfedgeMesh) -> Self {
         let n = mesh.num_vertices();
-        let mut rows: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
+        // Counting sort into columns: one allocation for the whole pattern, not one per vertex.
+        let mut col_ptr = vec![1usize; n + 1];
+        col_ptr[0] = 0;
         for e in mesh.edges() {
             let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
-            rows[j].push(i);
-            rows[i].push(j);
+            col_ptr[i + 1] += 1;
+            col_ptr[j + 1] += 1;
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        col_ptr.push(0);
-        let mut row_idx = Vec::with_capacity(n + 2 * mesh.num_edges());
-        for col in &mut rows {
-            col.sort_unstable();
-            row_idx.extend_from_slice(col);
-            col_ptr.push(row_idx.len());
+        for i in 0..n {
+            col_ptr[i + 1] += col_ptr[i];
+        }
+        let mut row_idx = vec![0usize; col_ptr[n]];
+        let mut next: Vec<usize> = col_ptr[..n].to_vec();
+        for (i, slot) in next.iter_mut().enumerate() {
+            row_idx[*slot] = i;
+            *slot += 1;
+        }
+        for e in mesh.edges() {
+            let [i, j] = mesh.edge_vertices(e).map(|v| v.index());
+            row_idx[next[j]] = i;
+            next[j] += 1;
+            row_idx[next[i]] = j;
+            next[i] += 1;
+        }
+        for c in 0..n {
+            row_idx[col_ptr[c]..col_ptr[c + 1]].sort_unstable();
         }
         let position = |row: usize, col: usize| {
             let range = col_ptr[col]..col_ptr[col + 1];

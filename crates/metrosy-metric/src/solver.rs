@@ -7,12 +7,19 @@
 //! the reduced one, and runs the symbolic analysis (ordering, elimination tree) once;
 //! [`SpdSolver::factorize`] only copies new values into the reduced matrix and factorizes them
 //! numerically; [`SpdSolver::solve`] and friends then solve for any number of right-hand sides.
+//!
+//! The factor's storage and faer's workspace are kept between factorizations, so a Newton
+//! iteration allocates nothing of the factor's size. How many threads faer may use is the
+//! caller's choice ([`SpdSolver::with_parallelism`], which needs faer's `rayon` feature for
+//! more than one); the default is one thread: on the 2-core machine of `docs/PROFILING.md` two
+//! threads made a 1.3M-face factorization slower, not faster.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::LltError;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
+use std::sync::Arc;
 
 /// A failure of [`SpdSolver`].
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -135,8 +142,48 @@ pub struct SpdSolver {
     couplings: Vec<Coupling>,
     /// `A[free row, pinned col]` of the last factorized values, one per coupling.
     coupling_values: Vec<f64>,
-    symbolic: SymbolicLlt<usize>,
-    numeric: Option<Llt<usize, f64>>,
+    /// Shared by clones: the analysis does not change with the values.
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    /// Values of the Cholesky factor L, valid when `factorized`.
+    factor: Vec<f64>,
+    factorized: bool,
+    /// Workspace of the numeric factorization, kept between factorizations.
+    scratch: Workspace,
+    parallelism: Par,
+}
+
+/// faer's workspace and what it was sized for; a clone starts empty.
+struct Workspace {
+    buffer: MemBuffer,
+    req: StackReq,
+}
+
+impl Workspace {
+    fn empty() -> Self {
+        Self { buffer: MemBuffer::new(StackReq::EMPTY), req: StackReq::EMPTY }
+    }
+
+    /// The buffer, at least `need`, reallocated only when it is too small.
+    fn at_least(&mut self, need: StackReq) -> Result<&mut MemStack, SolverError> {
+        if need.size_bytes() > self.req.size_bytes() || need.align_bytes() > self.req.align_bytes() {
+            let req = need.or(self.req);
+            self.buffer = MemBuffer::try_new(req).map_err(|_| SolverError::Faer("out of memory".into()))?;
+            self.req = req;
+        }
+        Ok(MemStack::new(&mut self.buffer))
+    }
+}
+
+impl Clone for Workspace {
+    fn clone(&self) -> Self {
+        Self::empty()
+    }
+}
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Workspace({} bytes)", self.req.size_bytes())
+    }
 }
 
 /// The sparse Laplacian-type solver of the metric and holonomy crates; another name for [`SpdSolver`].
@@ -198,7 +245,9 @@ impl SpdSolver {
         let reduced_pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let reduced = SparseColMat::new(reduced_pattern, values);
         let symbolic =
-            SymbolicLlt::try_new(reduced.symbolic(), Side::Lower).map_err(|e| SolverError::Faer(format!("{e:?}")))?;
+            factorize_symbolic_cholesky(reduced.symbolic(), Side::Lower, Default::default(), Default::default())
+                .map_err(|e| SolverError::Faer(format!("{e:?}")))?;
+        let symbolic = Arc::new(symbolic);
         Ok(Self {
             size,
             full_col_ptr,
@@ -211,8 +260,29 @@ impl SpdSolver {
             coupling_values: vec![0.0; couplings.len()],
             couplings,
             symbolic,
-            numeric: None,
+            factor: Vec::new(),
+            factorized: false,
+            scratch: Workspace::empty(),
+            parallelism: Par::Seq,
         })
+    }
+
+    /// With this parallelism for faer's numeric factorization and solves: `Par::Seq` (the
+    /// default) for one thread; with faer's `rayon` feature, `Par::rayon(n)` for n threads of
+    /// rayon's pool (0 for every core).
+    pub fn with_parallelism(mut self, parallelism: Par) -> Self {
+        self.set_parallelism(parallelism);
+        self
+    }
+
+    /// Sets the parallelism of the next factorizations and solves.
+    pub fn set_parallelism(&mut self, parallelism: Par) {
+        self.parallelism = parallelism;
+    }
+
+    /// The parallelism of factorizations and solves.
+    pub fn parallelism(&self) -> Par {
+        self.parallelism
     }
 
     /// Size of the full system.
@@ -257,7 +327,7 @@ impl SpdSolver {
                 size: self.size,
             });
         }
-        self.numeric = None;
+        self.factorized = false;
         if let Some(pos) = values.iter().position(|v| !v.is_finite()) {
             let col = self.full_col_ptr.partition_point(|&start| start <= pos) - 1;
             return Err(SolverError::NonFiniteEntry { row: self.full_row_idx[pos], col, value: values[pos] });
@@ -269,12 +339,30 @@ impl SpdSolver {
         for (d, &s) in dst.iter_mut().zip(&self.source) {
             *d = values[s];
         }
-        match Llt::try_new_with_symbolic(self.symbolic.clone(), self.reduced.as_ref(), Side::Lower) {
-            Ok(llt) => {
-                self.numeric = Some(llt);
+        let par = self.parallelism;
+        let len = self.symbolic.len_val();
+        if self.factor.len() != len {
+            self.factor = Vec::new();
+            self.factor.try_reserve_exact(len).map_err(|_| SolverError::Faer("out of memory".into()))?;
+            self.factor.resize(len, 0.0);
+        }
+        let stack =
+            self.scratch.at_least(self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()))?;
+        let result = self.symbolic.factorize_numeric_llt(
+            &mut self.factor,
+            self.reduced.as_ref(),
+            Side::Lower,
+            Default::default(),
+            par,
+            stack,
+            Default::default(),
+        );
+        match result {
+            Ok(_) => {
+                self.factorized = true;
                 Ok(())
             }
-            Err(LltError::Numeric(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index })) => {
+            Err(LltError::NonPositivePivot { index }) => {
                 let culprit = self.free.iter().find_map(|&j| {
                     let d = (self.full_col_ptr[j]..self.full_col_ptr[j + 1])
                         .find(|&pos| self.full_row_idx[pos] == j)
@@ -287,7 +375,6 @@ impl SpdSolver {
                     diagonal: culprit.map_or(0.0, |c| c.1),
                 })
             }
-            Err(e) => Err(SolverError::Faer(format!("{e:?}"))),
         }
     }
 
@@ -314,7 +401,9 @@ impl SpdSolver {
 
     /// Solves for several right-hand sides, each with its own pinned values.
     pub fn solve_many_with_pinned(&self, rhs: &[&[f64]], values: &[&[f64]]) -> Result<Vec<Vec<f64>>, SolverError> {
-        let llt = self.numeric.as_ref().ok_or(SolverError::NotFactorized)?;
+        if !self.factorized {
+            return Err(SolverError::NotFactorized);
+        }
         if values.len() != rhs.len() {
             return Err(SolverError::VectorLength { got: values.len(), expected: rhs.len() });
         }
@@ -336,7 +425,15 @@ impl SpdSolver {
             }
         }
         if n > 0 && k > 0 {
-            llt.solve_in_place(MatMut::from_column_major_slice_mut(&mut buf, n, k));
+            let par = self.parallelism;
+            let need = self.symbolic.solve_in_place_scratch::<f64>(k, par);
+            let mut scratch = MemBuffer::try_new(need).map_err(|_| SolverError::Faer("out of memory".into()))?;
+            LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut buf, n, k),
+                par,
+                MemStack::new(&mut scratch),
+            );
         }
         Ok((0..k)
             .map(|c| {
@@ -415,6 +512,29 @@ mod tests {
         let many = solver.solve_many(&[&b, &b2]).unwrap();
         assert_eq!(many[0], solver.solve(&b).unwrap());
         assert_eq!(many[1], solver.solve(&b2).unwrap());
+    }
+
+    /// The factor's storage and workspace are reused: a refactorization with new values gives the
+    /// new solution, a clone solves as the original, and the parallelism is the caller's.
+    #[test]
+    fn refactorizations_reuse_storage_and_clones_solve() {
+        let (mesh, pattern) = laplacian();
+        let n = mesh.num_vertices();
+        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[3]).unwrap();
+        assert_eq!(solver.parallelism(), Par::Seq);
+        solver.factorize_values(pattern.values()).unwrap();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
+        let x = solver.solve(&b).unwrap();
+        let copy = solver.clone().with_parallelism(Par::Seq);
+        assert_eq!(copy.solve(&b).unwrap(), x);
+        let doubled: Vec<f64> = pattern.values().iter().map(|v| 2.0 * v).collect();
+        solver.factorize_values(&doubled).unwrap();
+        let y = solver.solve(&b).unwrap();
+        for i in 0..n {
+            assert!((2.0 * y[i] - x[i]).abs() < 1e-10 * (1.0 + x[i].abs()), "row {i}");
+        }
+        // The clone kept its own factor.
+        assert_eq!(copy.solve(&b).unwrap(), x);
     }
 
     #[test]

@@ -205,9 +205,7 @@ pub fn compensation(
     targets: &VertexData<Option<f64>>,
     loops: &[LoopConstraint<'_>],
 ) -> Result<Compensation, CompensationError> {
-    let mut problem = Problem::new(mesh, targets, loops)?;
-    let omega = problem.solve(&vec![1.0; mesh.num_edges()])?;
-    Ok(problem.finish(&omega))
+    Compensator::new(mesh).compensation(targets, loops)
 }
 
 /// How [`bounded_compensation`] pushes every `|ω_e|` under a bound.
@@ -276,7 +274,7 @@ pub fn bounded_compensation(
     loops: &[LoopConstraint<'_>],
     options: &BoundOptions,
 ) -> Result<BoundedCompensation, CompensationError> {
-    bounded(Problem::new(mesh, targets, loops)?, options)
+    Compensator::new(mesh).bounded(targets, loops, options)
 }
 
 /// [`bounded_compensation`] closest to a given form `base` instead of closest to 0: minimises
@@ -290,84 +288,353 @@ pub fn bounded_compensation_near(
     base: &HalfedgeData<f64>,
     options: &BoundOptions,
 ) -> Result<BoundedCompensation, CompensationError> {
-    bounded(Problem::new(mesh, targets, loops)?.with_base(base)?, options)
+    Compensator::new(mesh).bounded_near(targets, loops, base, options)
 }
 
-fn bounded(mut problem: Problem<'_>, options: &BoundOptions) -> Result<BoundedCompensation, CompensationError> {
-    let (mesh, targets) = (problem.mesh, problem.targets);
-    if options.n == 0 {
-        return Err(CompensationError::ZeroOrder);
-    }
-    if !(options.bound.is_finite() && options.bound > 0.0) {
-        return Err(CompensationError::BadBound { bound: options.bound });
-    }
-    // A vertex whose target exceeds what its ring can turn under π/N is forced (DESIGN §3.4a):
-    // its edges cannot all stay under the limit, so they are left alone rather than pushing
-    // the excess outwards.
-    let limit = PI / options.n as f64;
-    let mut exempt = vec![false; mesh.num_edges()];
-    for (v, t) in targets.iter() {
-        if t.is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit) {
-            for h in mesh.outgoing(v) {
-                exempt[mesh.edge(h).index()] = true;
-            }
-        }
-    }
-    let excess = |omega: &[f64]| -> f64 {
-        omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
-    };
-    let mut weights = vec![1.0; mesh.num_edges()];
-    let mut touched = vec![false; mesh.num_edges()];
-    let aim = 0.98 * options.bound;
-    let mut omega = problem.solve(&weights)?;
-    let mut history = vec![excess(&omega)];
-    let mut rounds = 0;
-    while rounds < options.max_rounds && history[rounds] > 0.0 {
-        // Stop when five rounds have not removed a hundredth of the excess.
-        if rounds >= 5 && history[rounds] > 0.99 * history[rounds - 5] {
-            break;
-        }
-        for (e, w) in omega.iter().enumerate() {
-            if !exempt[e] && w.abs() > aim {
-                weights[e] *= (aim / w.abs()).powi(2);
-                touched[e] = true;
-            }
-        }
-        omega = problem.solve(&weights)?;
-        history.push(excess(&omega));
-        rounds += 1;
-    }
-    // What the reweighting left over the bound, the exact dual-potential repair removes
-    // (crate::repair), aiming a little under τ for a margin; it cannot fail on a feasible spec.
-    let mut repaired = None;
-    if history[rounds] > 0.0 {
-        let caps: Vec<f64> = omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
-        let mut fixed = omega.clone();
-        repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps) {
-            Ok(_) => {
-                omega = fixed;
-                true
-            }
-            Err(_) => false,
-        });
-    }
-    let compensation = problem.finish(&omega);
-    Ok(BoundedCompensation {
-        within_bound: compensation.max_abs < options.bound,
-        repaired,
-        compensation,
-        rounds,
-        reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),
-        forced_edges: mesh.edges().filter(|e| exempt[e.index()]).collect(),
-    })
+/// How much work a [`Compensator`] has done: what its reuse saved is what these counts do not
+/// grow by.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CompensatorStats {
+    /// Symbolic analyses of the vertex system (one per distinct set of unknown vertices).
+    pub analyses: usize,
+    /// Numeric factorizations (one per distinct weights on an analysed system).
+    pub factorizations: usize,
+    /// Right-hand sides solved with a factorization.
+    pub solves: usize,
 }
 
-/// Validated constraints and the analysed vertex system.
+/// One vertex system of a mesh serving many compensations (DESIGN §3.4): the free functions
+/// [`compensation`], [`bounded_compensation`] and [`bounded_compensation_near`] each analyse and
+/// factorize it anew, a `Compensator` keeps what the next call can use.
+///
+/// - The symbolic analysis depends only on which vertices are unknowns (those with a target,
+///   minus one pin per component whose every vertex has one); it is redone only when that set
+///   changes, so targets of another metric on the same mesh reuse it.
+/// - The numeric factorization depends on the edge weights too; calls at the same weights (every
+///   least-norm compensation, the first round of every bounded one) reuse it.
+/// - Each loop's solve (its part that changes no vertex sum) depends on the loop and the
+///   factorization; it is kept while the factorization is, so the same loops under other targets
+///   or another base cost nothing more.
+///
+/// Right-hand sides needed together are solved together, in one pass over the factor.
+///
+/// ```
+/// use metrosy_mesh::{VertexId, shapes};
+/// use metrosy_rosy::{BoundOptions, Compensator, MetricView, compensation, vertex_targets};
+///
+/// let sphere = shapes::icosphere(3);
+/// let metric = MetricView::of_embedding(&sphere).unwrap();
+/// let mut comp = Compensator::new(&sphere);
+/// let a = vertex_targets(&sphere, &metric, 4, &[(VertexId(0), 4), (VertexId(5), 4)]).unwrap();
+/// let b = vertex_targets(&sphere, &metric, 4, &[(VertexId(1), 4), (VertexId(9), 4)]).unwrap();
+/// let wa = comp.compensation(&a, &[]).unwrap();
+/// let wb = comp.bounded(&b, &[], &BoundOptions::for_order(4)).unwrap();
+/// // The same as on their own, from one analysis and (with no reweighting) one factorization.
+/// assert_eq!(wa, compensation(&sphere, &a, &[]).unwrap());
+/// assert_eq!(wb.rounds, 0);
+/// assert_eq!((comp.stats().analyses, comp.stats().factorizations), (1, 1));
+/// ```
+pub struct Compensator<'m> {
+    mesh: &'m HalfedgeMesh,
+    /// Component of every vertex with a face (`u32::MAX` for unreferenced ones), and their count.
+    vertex_component: Vec<u32>,
+    components: usize,
+    /// The vertex Laplacian's pattern, built on first use.
+    pattern: Option<LaplacianPattern>,
+    system: Option<VertexSystem>,
+    /// Weights of the system's current numeric factorization.
+    factored: Option<Vec<f64>>,
+    /// Per loop incidence, its solve `M⁻¹ d₀ᵀ C ℓ` (per unknown) under the current factorization.
+    projections: Vec<(Incidence, Vec<f64>)>,
+    stats: CompensatorStats,
+}
+
+impl<'m> Compensator<'m> {
+    /// A compensator for `mesh`; nothing is analysed before the first call.
+    pub fn new(mesh: &'m HalfedgeMesh) -> Self {
+        let comps = mesh.components();
+        let vertex_component = mesh
+            .vertices()
+            .map(|v| mesh.vertex_faces(v).next().map_or(u32::MAX, |f| comps.face_component[f]))
+            .collect();
+        Self {
+            mesh,
+            vertex_component,
+            components: comps.components.len(),
+            pattern: None,
+            system: None,
+            factored: None,
+            projections: Vec::new(),
+            stats: CompensatorStats::default(),
+        }
+    }
+
+    /// Work done so far.
+    pub fn stats(&self) -> CompensatorStats {
+        self.stats
+    }
+
+    /// [`compensation`] with this compensator's analysis and factorization.
+    pub fn compensation(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+    ) -> Result<Compensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?;
+        let omega = self.solve(&problem, &vec![1.0; self.mesh.num_edges()])?;
+        Ok(problem.finish(&omega))
+    }
+
+    /// [`bounded_compensation`] with this compensator's analysis and factorization.
+    pub fn bounded(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?;
+        self.reweighted(problem, options)
+    }
+
+    /// [`bounded_compensation_near`] with this compensator's analysis and factorization.
+    pub fn bounded_near(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        base: &HalfedgeData<f64>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_base(base)?;
+        self.reweighted(problem, options)
+    }
+
+    /// Whether `loops` can be prescribed together with the vertex constraints of `targets`: the
+    /// error [`compensation`] would give for these loops, without solving for ω (the loops'
+    /// targets do not matter). With the factorization at unit weights already made, this costs
+    /// one solve per loop not seen before.
+    pub fn check_loops(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+    ) -> Result<(), CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?;
+        let c = vec![1.0; self.mesh.num_edges()];
+        self.prepare(targets, &c)?;
+        let found = self.loop_solves(&problem.ells, &[], &c)?.0;
+        gram(
+            self.mesh,
+            &problem.ells,
+            &found.iter().map(|&i| &self.projections[i].1).collect::<Vec<_>>(),
+            &c,
+            self.system(),
+        )
+        .map(|_| ())
+    }
+
+    fn system(&self) -> &VertexSystem {
+        self.system.as_ref().expect("prepare ran")
+    }
+
+    /// Analyses the system for the unknowns of `targets` (unless they are the analysed ones) and
+    /// factors it for weights `c` (unless it is factored for them).
+    fn prepare(&mut self, targets: &VertexData<Option<f64>>, c: &[f64]) -> Result<(), CompensationError> {
+        let (unknowns, slot) = unknowns(self.mesh, &self.vertex_component, self.components, targets)?;
+        if self.system.as_ref().is_none_or(|s| s.unknowns != unknowns) {
+            self.factored = None;
+            self.projections.clear();
+            self.system = None;
+            let solver = if unknowns.is_empty() {
+                None
+            } else {
+                let pattern = self.pattern.get_or_insert_with(|| LaplacianPattern::new(self.mesh));
+                let fixed: Vec<usize> = (0..self.mesh.num_vertices()).filter(|&v| slot[v].is_none()).collect();
+                self.stats.analyses += 1;
+                Some(
+                    SpdSolver::new(pattern.matrix().symbolic(), &fixed)
+                        .map_err(|_| CompensationError::Factorization)?,
+                )
+            };
+            self.system = Some(VertexSystem { unknowns, slot, solver });
+        }
+        if self.factored.as_deref() != Some(c) {
+            self.factored = None;
+            self.projections.clear();
+            let system = self.system.as_mut().expect("analysed above");
+            if let (Some(solver), Some(pattern)) = (&mut system.solver, &mut self.pattern) {
+                pattern.fill(&EdgeData::from_vec(c.to_vec()));
+                solver.factorize_values(pattern.values()).map_err(|_| CompensationError::Factorization)?;
+                self.stats.factorizations += 1;
+            }
+            self.factored = Some(c.to_vec());
+        }
+        Ok(())
+    }
+
+    /// The solves of every loop (indices into `projections`), computing those not kept yet in one
+    /// pass together with the extra right-hand sides `rhs` (per unknown), whose solutions are
+    /// returned too.
+    fn loop_solves(
+        &mut self,
+        ells: &[Vec<(usize, f64)>],
+        rhs: &[Vec<f64>],
+        c: &[f64],
+    ) -> Result<(Vec<usize>, Vec<Vec<f64>>), CompensationError> {
+        let mesh = self.mesh;
+        let system = self.system.as_ref().expect("prepare ran");
+        let mut found: Vec<Option<usize>> =
+            ells.iter().map(|ell| self.projections.iter().position(|(l, _)| l == ell)).collect();
+        let mut all: Vec<Vec<f64>> = rhs.to_vec();
+        let mut missing = Vec::new();
+        for (j, ell) in ells.iter().enumerate() {
+            if found[j].is_none() && !missing.iter().any(|&m: &usize| ells[m] == *ell) {
+                missing.push(j);
+                all.push(system.loop_rhs(mesh, ell, c));
+            }
+        }
+        let mut solved = system.solve_many(&all)?;
+        self.stats.solves += all.len();
+        let loop_part = solved.split_off(rhs.len());
+        for (&j, w) in missing.iter().zip(loop_part) {
+            self.projections.push((ells[j].clone(), w));
+            found[j] = Some(self.projections.len() - 1);
+        }
+        let found = ells
+            .iter()
+            .zip(found)
+            .map(|(ell, f)| f.unwrap_or_else(|| self.projections.iter().position(|(l, _)| l == ell).expect("solved")))
+            .collect();
+        Ok((found, solved))
+    }
+
+    /// ω per edge minimising `Σ (ω_e − ω⁰_e)² / c_e` under the constraints, for weights `c`
+    /// (ω⁰ the base form): the least-norm correction of ω⁰ for the constraints it misses.
+    fn solve(&mut self, problem: &Problem<'_>, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
+        let mesh = self.mesh;
+        self.prepare(problem.targets, c)?;
+        let mut base_sums = vec![0.0; mesh.num_vertices()];
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            base_sums[mesh.head(h).index()] += problem.base[e.index()];
+            base_sums[mesh.tail(h).index()] -= problem.base[e.index()];
+        }
+        let b: Vec<f64> =
+            self.system().unknowns.iter().map(|&v| problem.targets[v].unwrap_or(0.0) - base_sums[v.index()]).collect();
+        let (found, mut u) = self.loop_solves(&problem.ells, &[b], c)?;
+        let system = self.system();
+        let mut omega = system.gradient(mesh, &u.pop().expect("one right-hand side"));
+        for (o, ce) in omega.iter_mut().zip(c) {
+            *o *= ce;
+        }
+        if !problem.loops.is_empty() {
+            let ws: Vec<&Vec<f64>> = found.iter().map(|&i| &self.projections[i].1).collect();
+            let g = gram(mesh, &problem.ells, &ws, c, system)?;
+            let rhs = DVector::from_fn(problem.loops.len(), |i, _| {
+                problem.loops[i].target - dot(&problem.ells[i], &problem.base) - dot(&problem.ells[i], &omega)
+            });
+            let mu = g.solve(&rhs);
+            // Σ μ_j z_j = C (Σ μ_j ℓ_j − d₀ Σ μ_j w_j): one gradient for all loops.
+            let mut w = vec![0.0; system.unknowns.len()];
+            for (j, wj) in ws.iter().enumerate() {
+                for (a, b) in w.iter_mut().zip(wj.iter()) {
+                    *a += mu[j] * b;
+                }
+            }
+            let mut z: Vec<f64> = system.gradient(mesh, &w).iter().map(|g| -g).collect();
+            for (j, ell) in problem.ells.iter().enumerate() {
+                for &(e, s) in ell {
+                    z[e] += mu[j] * s;
+                }
+            }
+            for ((o, zi), ce) in omega.iter_mut().zip(&z).zip(c) {
+                *o += zi * ce;
+            }
+        }
+        for (o, b) in omega.iter_mut().zip(&problem.base) {
+            *o += b;
+        }
+        Ok(omega)
+    }
+
+    fn reweighted(
+        &mut self,
+        problem: Problem<'_>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let (mesh, targets) = (problem.mesh, problem.targets);
+        if options.n == 0 {
+            return Err(CompensationError::ZeroOrder);
+        }
+        if !(options.bound.is_finite() && options.bound > 0.0) {
+            return Err(CompensationError::BadBound { bound: options.bound });
+        }
+        // A vertex whose target exceeds what its ring can turn under π/N is forced (DESIGN §3.4a):
+        // its edges cannot all stay under the limit, so they are left alone rather than pushing
+        // the excess outwards.
+        let limit = PI / options.n as f64;
+        let mut exempt = vec![false; mesh.num_edges()];
+        for (v, t) in targets.iter() {
+            if t.is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit) {
+                for h in mesh.outgoing(v) {
+                    exempt[mesh.edge(h).index()] = true;
+                }
+            }
+        }
+        let excess = |omega: &[f64]| -> f64 {
+            omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
+        };
+        let mut weights = vec![1.0; mesh.num_edges()];
+        let mut touched = vec![false; mesh.num_edges()];
+        let aim = 0.98 * options.bound;
+        let mut omega = self.solve(&problem, &weights)?;
+        let mut history = vec![excess(&omega)];
+        let mut rounds = 0;
+        while rounds < options.max_rounds && history[rounds] > 0.0 {
+            // Stop when five rounds have not removed a hundredth of the excess.
+            if rounds >= 5 && history[rounds] > 0.99 * history[rounds - 5] {
+                break;
+            }
+            for (e, w) in omega.iter().enumerate() {
+                if !exempt[e] && w.abs() > aim {
+                    weights[e] *= (aim / w.abs()).powi(2);
+                    touched[e] = true;
+                }
+            }
+            omega = self.solve(&problem, &weights)?;
+            history.push(excess(&omega));
+            rounds += 1;
+        }
+        // What the reweighting left over the bound, the exact dual-potential repair removes
+        // (crate::repair), aiming a little under τ for a margin; it cannot fail on a feasible spec.
+        let mut repaired = None;
+        if history[rounds] > 0.0 {
+            let caps: Vec<f64> =
+                omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
+            let mut fixed = omega.clone();
+            repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps) {
+                Ok(_) => {
+                    omega = fixed;
+                    true
+                }
+                Err(_) => false,
+            });
+        }
+        let compensation = problem.finish(&omega);
+        Ok(BoundedCompensation {
+            within_bound: compensation.max_abs < options.bound,
+            repaired,
+            compensation,
+            rounds,
+            reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),
+            forced_edges: mesh.edges().filter(|e| exempt[e.index()]).collect(),
+        })
+    }
+}
+
+/// Validated constraints.
 struct Problem<'a> {
     mesh: &'a HalfedgeMesh,
     targets: &'a VertexData<Option<f64>>,
     loops: &'a [LoopConstraint<'a>],
-    system: VertexSystem,
     /// Sparse incidence of every loop.
     ells: Vec<Vec<(usize, f64)>>,
     /// The form ω is sought closest to, per edge (on canonical halfedges); zero by default.
@@ -399,9 +666,8 @@ impl<'a> Problem<'a> {
                 return Err(CompensationError::NonFiniteLoop { index, value: l.target });
             }
         }
-        let system = VertexSystem::new(mesh, targets)?;
         let ells = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
-        Ok(Self { mesh, targets, loops, system, ells, base: vec![0.0; mesh.num_edges()] })
+        Ok(Self { mesh, targets, loops, ells, base: vec![0.0; mesh.num_edges()] })
     }
 
     /// Seeks ω closest to `base` (antisymmetric per halfedge) instead of closest to 0.
@@ -418,50 +684,6 @@ impl<'a> Problem<'a> {
             return Err(CompensationError::NonFiniteBase { edge: EdgeId::new(e), value: self.base[e] });
         }
         Ok(self)
-    }
-
-    /// ω per edge minimising `Σ (ω_e − ω⁰_e)² / c_e` under the constraints, for weights `c`
-    /// (ω⁰ the base form): the least-norm correction of ω⁰ for the constraints it misses.
-    fn solve(&mut self, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
-        let mesh = self.mesh;
-        self.system.factor(c)?;
-        let mut base_sums = vec![0.0; mesh.num_vertices()];
-        for e in mesh.edges() {
-            let h = mesh.edge_halfedge(e);
-            base_sums[mesh.head(h).index()] += self.base[e.index()];
-            base_sums[mesh.tail(h).index()] -= self.base[e.index()];
-        }
-        let b: Vec<f64> =
-            self.system.unknowns.iter().map(|&v| self.targets[v].unwrap_or(0.0) - base_sums[v.index()]).collect();
-        let mut omega = self.system.gradient(mesh, &self.system.solve(&b)?);
-        for (o, ce) in omega.iter_mut().zip(c) {
-            *o *= ce;
-        }
-        if !self.loops.is_empty() {
-            let zs: Vec<Vec<f64>> =
-                self.ells.iter().map(|ell| self.system.project(mesh, ell, c)).collect::<Result<_, _>>()?;
-            let m = self.loops.len();
-            let g = DMatrix::from_fn(m, m, |i, j| dot(&self.ells[i], &zs[j]));
-            let g = 0.5 * (&g + g.transpose());
-            let rhs = DVector::from_fn(m, |i, _| {
-                self.loops[i].target - dot(&self.ells[i], &self.base) - dot(&self.ells[i], &omega)
-            });
-            let scale = g.diagonal().amax().max(f64::MIN_POSITIVE);
-            let chol = nalgebra::Cholesky::new(g.clone()).ok_or(CompensationError::DependentLoops)?;
-            if chol.l().diagonal().iter().any(|d| d * d < 1e-10 * scale) {
-                return Err(CompensationError::DependentLoops);
-            }
-            let mu = chol.solve(&rhs);
-            for (j, z) in zs.iter().enumerate() {
-                for (o, zi) in omega.iter_mut().zip(z) {
-                    *o += mu[j] * zi;
-                }
-            }
-        }
-        for (o, b) in omega.iter_mut().zip(&self.base) {
-            *o += b;
-        }
-        Ok(omega)
     }
 
     /// Per halfedge, with its largest value and the residuals of every constraint.
@@ -494,6 +716,9 @@ impl<'a> Problem<'a> {
     }
 }
 
+/// A loop's `(edge, ±1)` entries: `Σ_γ ω = ℓ · ω`.
+type Incidence = Vec<(usize, f64)>;
+
 /// `Σ_γ ω = ℓ · ω` per edge (signed by the edge's canonical halfedge), as sparse entries.
 fn incidence(mesh: &HalfedgeMesh, halfedges: &[HalfedgeId]) -> Vec<(usize, f64)> {
     halfedges
@@ -509,85 +734,124 @@ fn dot(sparse: &[(usize, f64)], dense: &[f64]) -> f64 {
     sparse.iter().map(|&(i, s)| s * dense[i]).sum()
 }
 
-/// The weighted graph Laplacian `d₀ᵀ C d₀` of the constrained vertices (minus one pin per fully
-/// constrained component): the metric crate's fixed-pattern Laplacian with every other vertex
-/// pinned, analysed once; new weights are a scatter and a numeric refactorization.
+/// The Gram matrix `G_ij = ℓ_i · z_j` of the loops' parts that change no vertex sum,
+/// `z_j = C (ℓ_j − d₀ w_j)`, Cholesky-factored; an error when the loops are dependent.
+fn gram(
+    mesh: &HalfedgeMesh,
+    ells: &[Vec<(usize, f64)>],
+    ws: &[&Vec<f64>],
+    c: &[f64],
+    system: &VertexSystem,
+) -> Result<nalgebra::Cholesky<f64, nalgebra::Dyn>, CompensationError> {
+    let m = ells.len();
+    // ℓ_i · C ℓ_j through a scatter of ℓ_j (loops are short; no vector of edge size per loop).
+    let mut scatter: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
+    let mut g = DMatrix::<f64>::zeros(m, m);
+    for j in 0..m {
+        scatter.clear();
+        for &(e, s) in &ells[j] {
+            *scatter.entry(e).or_insert(0.0) += s;
+        }
+        for i in 0..m {
+            g[(i, j)] = ells[i]
+                .iter()
+                .map(|&(e, s)| {
+                    let ell_j = scatter.get(&e).copied().unwrap_or(0.0);
+                    s * c[e] * (ell_j - system.edge_gradient(mesh, e, ws[j]))
+                })
+                .sum();
+        }
+    }
+    let g = 0.5 * (&g + g.transpose());
+    let scale = g.diagonal().amax().max(f64::MIN_POSITIVE);
+    let chol = nalgebra::Cholesky::new(g).ok_or(CompensationError::DependentLoops)?;
+    if chol.l().diagonal().iter().any(|d| d * d < 1e-10 * scale) {
+        return Err(CompensationError::DependentLoops);
+    }
+    Ok(chol)
+}
+
+/// The unknown vertices of `targets` (those with a target, minus one pin per component whose
+/// every vertex has one) and the slot of every vertex; checks that such a component's targets
+/// sum to 0.
+fn unknowns(
+    mesh: &HalfedgeMesh,
+    vertex_component: &[u32],
+    components: usize,
+    targets: &VertexData<Option<f64>>,
+) -> Result<(Vec<VertexId>, Vec<Option<usize>>), CompensationError> {
+    let nc = components;
+    let (mut free, mut sum, mut pin) = (vec![false; nc], vec![0.0; nc], vec![None; nc]);
+    let mut scale = vec![0.0f64; nc];
+    for v in mesh.vertices() {
+        let c = vertex_component[v.index()];
+        if c == u32::MAX {
+            continue;
+        }
+        let c = c as usize;
+        match targets[v] {
+            None => free[c] = true,
+            Some(t) => {
+                sum[c] += t;
+                scale[c] += t.abs();
+                pin[c].get_or_insert(v);
+            }
+        }
+    }
+    let mut pinned = vec![false; mesh.num_vertices()];
+    for c in 0..nc {
+        if !free[c] {
+            if sum[c].abs() > 1e-8 * (1.0 + scale[c]) {
+                return Err(CompensationError::Unbalanced { component: c, sum: sum[c] });
+            }
+            if let Some(p) = pin[c] {
+                pinned[p.index()] = true;
+            }
+        }
+    }
+    let mut slot = vec![None; mesh.num_vertices()];
+    let mut unknowns = Vec::new();
+    for (v, t) in targets.iter() {
+        if t.is_some() && !pinned[v.index()] {
+            slot[v.index()] = Some(unknowns.len());
+            unknowns.push(v);
+        }
+    }
+    Ok((unknowns, slot))
+}
+
+/// The weighted graph Laplacian `d₀ᵀ C d₀` of the unknown vertices: the metric crate's
+/// fixed-pattern Laplacian with every other vertex pinned. New weights are a scatter and a
+/// numeric refactorization ([`Compensator`]).
 struct VertexSystem {
     /// Vertex of every unknown.
     unknowns: Vec<VertexId>,
     /// Unknown of every vertex.
     slot: Vec<Option<usize>>,
-    /// The pattern and its solver; `None` when nothing is unknown.
-    system: Option<(LaplacianPattern, SpdSolver)>,
+    /// The analysed solver; `None` when nothing is unknown.
+    solver: Option<SpdSolver>,
 }
 
 impl VertexSystem {
-    fn new(mesh: &HalfedgeMesh, targets: &VertexData<Option<f64>>) -> Result<Self, CompensationError> {
-        let comps = mesh.components();
-        let nc = comps.components.len();
-        let (mut free, mut sum, mut pin) = (vec![false; nc], vec![0.0; nc], vec![None; nc]);
-        let mut scale = vec![0.0f64; nc];
-        for v in mesh.vertices() {
-            let Some(f) = mesh.vertex_faces(v).next() else { continue };
-            let c = comps.face_component[f] as usize;
-            match targets[v] {
-                None => free[c] = true,
-                Some(t) => {
-                    sum[c] += t;
-                    scale[c] += t.abs();
-                    pin[c].get_or_insert(v);
+    /// Solves the factored system for right-hand sides given per unknown, all in one pass.
+    fn solve_many(&self, rhs: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, CompensationError> {
+        let Some(solver) = &self.solver else { return Ok(rhs.iter().map(|_| Vec::new()).collect()) };
+        if rhs.is_empty() {
+            return Ok(Vec::new());
+        }
+        let full: Vec<Vec<f64>> = rhs
+            .iter()
+            .map(|b| {
+                let mut full = vec![0.0; self.slot.len()];
+                for (&v, &x) in self.unknowns.iter().zip(b) {
+                    full[v.index()] = x;
                 }
-            }
-        }
-        let mut pinned = vec![false; mesh.num_vertices()];
-        for c in 0..nc {
-            if !free[c] {
-                if sum[c].abs() > 1e-8 * (1.0 + scale[c]) {
-                    return Err(CompensationError::Unbalanced { component: c, sum: sum[c] });
-                }
-                if let Some(p) = pin[c] {
-                    pinned[p.index()] = true;
-                }
-            }
-        }
-        let mut slot = vec![None; mesh.num_vertices()];
-        let mut unknowns = Vec::new();
-        for (v, t) in targets.iter() {
-            if t.is_some() && !pinned[v.index()] {
-                slot[v.index()] = Some(unknowns.len());
-                unknowns.push(v);
-            }
-        }
-        let system = if unknowns.is_empty() {
-            None
-        } else {
-            let fixed: Vec<usize> = (0..mesh.num_vertices()).filter(|&v| slot[v].is_none()).collect();
-            let pattern = LaplacianPattern::new(mesh);
-            let solver =
-                SpdSolver::new(pattern.matrix().symbolic(), &fixed).map_err(|_| CompensationError::Factorization)?;
-            Some((pattern, solver))
-        };
-        Ok(Self { unknowns, slot, system })
-    }
-
-    /// Factors the system for weights `c`.
-    fn factor(&mut self, c: &[f64]) -> Result<(), CompensationError> {
-        if let Some((pattern, solver)) = &mut self.system {
-            pattern.fill(&EdgeData::from_vec(c.to_vec()));
-            solver.factorize_values(pattern.values()).map_err(|_| CompensationError::Factorization)?;
-        }
-        Ok(())
-    }
-
-    /// Solves the factored system for a right-hand side given per unknown.
-    fn solve(&self, b: &[f64]) -> Result<Vec<f64>, CompensationError> {
-        let Some((_, solver)) = &self.system else { return Ok(Vec::new()) };
-        let mut full = vec![0.0; self.slot.len()];
-        for (&v, &x) in self.unknowns.iter().zip(b) {
-            full[v.index()] = x;
-        }
-        let x = solver.solve(&full).map_err(|_| CompensationError::Factorization)?;
-        Ok(self.unknowns.iter().map(|v| x[v.index()]).collect())
+                full
+            })
+            .collect();
+        let refs: Vec<&[f64]> = full.iter().map(Vec::as_slice).collect();
+        let xs = solver.solve_many(&refs).map_err(|_| CompensationError::Factorization)?;
+        Ok(xs.iter().map(|x| self.unknowns.iter().map(|v| x[v.index()]).collect()).collect())
     }
 
     /// `u(head) − u(tail)` on canonical halfedges, u = 0 off the unknowns.
@@ -601,9 +865,16 @@ impl VertexSystem {
             .collect()
     }
 
-    /// `C ℓ − C d₀ M⁻¹ d₀ᵀ C ℓ`: the part of the loop's weighted incidence that changes no
-    /// vertex sum.
-    fn project(&self, mesh: &HalfedgeMesh, ell: &[(usize, f64)], c: &[f64]) -> Result<Vec<f64>, CompensationError> {
+    /// [`Self::gradient`] on one edge.
+    fn edge_gradient(&self, mesh: &HalfedgeMesh, e: usize, u: &[f64]) -> f64 {
+        let h = mesh.edge_halfedge(EdgeId::new(e));
+        let at = |v: VertexId| self.slot[v.index()].map_or(0.0, |i| u[i]);
+        at(mesh.head(h)) - at(mesh.tail(h))
+    }
+
+    /// `d₀ᵀ C ℓ` per unknown: the right-hand side of a loop's solve `w = M⁻¹ d₀ᵀ C ℓ`, whose
+    /// `z = C ℓ − C d₀ w` is the part of the loop's weighted incidence that changes no vertex sum.
+    fn loop_rhs(&self, mesh: &HalfedgeMesh, ell: &[(usize, f64)], c: &[f64]) -> Vec<f64> {
         let mut rhs = vec![0.0; self.unknowns.len()];
         for &(e, s) in ell {
             let h = mesh.edge_halfedge(EdgeId::new(e));
@@ -615,12 +886,7 @@ impl VertexSystem {
                 rhs[i] -= s * c[e];
             }
         }
-        let w = self.solve(&rhs)?;
-        let mut z: Vec<f64> = self.gradient(mesh, &w).iter().zip(c).map(|(g, ce)| -g * ce).collect();
-        for &(e, s) in ell {
-            z[e] += s * c[e];
-        }
-        Ok(z)
+        rhs
     }
 }
 

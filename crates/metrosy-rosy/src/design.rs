@@ -2,9 +2,7 @@
 //! read in the 3D frames → constrained re-solve in 3D → parallel field → topology report.
 
 use crate::clusters::{ForcedSet, ResolveLimits, resolve};
-use crate::compensation::{
-    BoundOptions, CompensationError, LoopConstraint, bounded_compensation_near, compensation, vertex_targets,
-};
+use crate::compensation::{BoundOptions, CompensationError, Compensator, LoopConstraint, vertex_targets};
 use crate::field::RosyField;
 use crate::forced::{ForcedVertex, forced_vertices};
 use crate::metric_view::MetricView;
@@ -319,10 +317,14 @@ pub fn design_with(
     let targets_src = vertex_targets(mesh, &view_src, n, &spec.singularities)?;
     let mut loops: Vec<(&'static str, DualLoop, Option<i64>)> =
         spec.turning.iter().map(|t| ("user", t.dual_loop.clone(), Some(t.turning))).collect();
-    let probe = |loops: &[(&'static str, DualLoop, Option<i64>)]| {
+    // One vertex system serves every compensation below: the source's and the 3D re-solve's
+    // targets have the same unknowns (every interior vertex), the probes and the first rounds the
+    // same unit weights, and each loop is solved for once.
+    let mut compensator = Compensator::new(mesh);
+    let mut probe = |loops: &[(&'static str, DualLoop, Option<i64>)]| {
         let c: Vec<LoopConstraint<'_>> =
             loops.iter().map(|l| LoopConstraint { halfedges: l.1.halfedges(), target: 0.0 }).collect();
-        compensation(mesh, &targets_src, &c).map(|_| ())
+        compensator.check_loops(&targets_src, &c)
     };
     if !loops.is_empty() {
         probe(&loops)?;
@@ -366,7 +368,7 @@ pub fn design_with(
             .zip(&turning_src)
             .map(|(d, &target)| LoopConstraint { halfedges: d.dual_loop.halfedges(), target })
             .collect();
-        let omega_src = compensation(mesh, &targets_src, &c)?;
+        let omega_src = compensator.compensation(&targets_src, &c)?;
         progress(&format!("compensation in the source metric: max |ω| {:.4}", omega_src.max_abs));
         let rho_src = view_src.connection().compensated(&omega_src.omega);
         source_form(mesh, &rho_src, view3.connection()).map_err(TopologyError::from)?
@@ -429,7 +431,7 @@ pub fn design_with(
         constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
     let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
     let bound = BoundOptions::for_order(n).with_bound(limit).with_max_rounds(options.max_rounds);
-    let bounded = bounded_compensation_near(mesh, &targets3, &c3, &clamped, &bound)?;
+    let bounded = compensator.bounded_near(&targets3, &c3, &clamped, &bound)?;
     if bounded.rounds > 0 {
         progress(&format!(
             "3D re-solve: {} reweighting rounds, max |ω| {:.4} (limit π/N = {:.4})",
@@ -438,6 +440,11 @@ pub fn design_with(
             PI / f64::from(n)
         ));
     }
+    let work = compensator.stats();
+    progress(&format!(
+        "compensation: {} symbolic analyses, {} factorizations, {} solves",
+        work.analyses, work.factorizations, work.solves
+    ));
     let mut omega = bounded.compensation.omega;
     let mut max_omega = bounded.compensation.max_abs;
     let mut forced = forced;

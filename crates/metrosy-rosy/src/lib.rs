@@ -57,8 +57,8 @@ mod topology;
 mod transfer;
 
 pub use compensation::{
-    BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, bounded_compensation,
-    bounded_compensation_near, compensation, least_turning, loop_target, vertex_targets,
+    BoundOptions, BoundedCompensation, Compensation, CompensationError, Compensator, CompensatorStats, LoopConstraint,
+    bounded_compensation, bounded_compensation_near, compensation, least_turning, loop_target, vertex_targets,
 };
 pub use design::{
     Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,

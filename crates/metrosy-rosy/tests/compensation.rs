@@ -283,3 +283,77 @@ fn bounded_compensation_keeps_constraints() {
         Err(CompensationError::ZeroOrder)
     ));
 }
+
+/// A [`Compensator`] reused across targets, loops, bases and weights gives what a fresh
+/// compensation gives, from one analysis while the unknowns stay, one factorization while the
+/// weights stay, and one solve per loop while the factorization stays.
+#[test]
+fn a_reused_compensator_matches_fresh_solves() {
+    use metrosy_rosy::{BoundOptions, Compensator, bounded_compensation, bounded_compensation_near};
+    let (nu, nv) = (24, 12);
+    let mesh = shapes::torus(3.0, 1.2, nu, nv);
+    let metric = MetricView::of_embedding(&mesh).unwrap();
+    let n = 4;
+    let loops = torus_loops(nu, nv);
+    let constraints = |shift: i64| -> Vec<LoopConstraint<'_>> {
+        loops
+            .iter()
+            .map(|l| {
+                let t = least_turning(&mesh, &metric, l, n).unwrap() + shift;
+                LoopConstraint { halfedges: l, target: loop_target(&mesh, &metric, l, n, t).unwrap() }
+            })
+            .collect()
+    };
+    let a = vertex_targets(&mesh, &metric, n, &[]).unwrap();
+    let b = vertex_targets(&mesh, &metric, n, &[(VertexId(3), 1), (VertexId(150), -1)]).unwrap();
+    let mut comp = Compensator::new(&mesh);
+    let close = |x: &metrosy_rosy::Compensation, y: &metrosy_rosy::Compensation| {
+        mesh.halfedges().map(|h| (x.omega[h] - y.omega[h]).abs()).fold(0.0f64, f64::max)
+    };
+    let wa = comp.compensation(&a, &constraints(0)).unwrap();
+    assert!(close(&wa, &compensation(&mesh, &a, &constraints(0)).unwrap()) < 1e-12);
+    assert_eq!(comp.stats().solves, 3, "the vertex system and both loops in one pass");
+    // Other targets and loop targets on the same loops: no new analysis, factorization or loop solve.
+    let wb = comp.compensation(&b, &constraints(1)).unwrap();
+    assert!(close(&wb, &compensation(&mesh, &b, &constraints(1)).unwrap()) < 1e-12);
+    assert!(wb.residual < 1e-9);
+    assert_eq!((comp.stats().analyses, comp.stats().factorizations, comp.stats().solves), (1, 1, 4));
+    // Near a base: the first round reuses the factorization too.
+    let opts = BoundOptions::for_order(n);
+    let near = comp.bounded_near(&b, &constraints(1), &wa.omega, &opts).unwrap();
+    let fresh = bounded_compensation_near(&mesh, &b, &constraints(1), &wa.omega, &opts).unwrap();
+    assert_eq!(near.rounds, fresh.rounds);
+    assert!(close(&near.compensation, &fresh.compensation) < 1e-12);
+    assert!(near.compensation.residual < 1e-9);
+    assert_eq!((comp.stats().analyses, comp.stats().factorizations), (1, 1));
+    // The probe of design's user loops: independent loops pass, a loop around a vertex does not.
+    comp.check_loops(&a, &constraints(0)).unwrap();
+    let around: Vec<HalfedgeId> = mesh.incoming(VertexId(5)).collect();
+    let dependent = [LoopConstraint { halfedges: &around, target: 0.0 }];
+    assert_eq!(comp.check_loops(&a, &dependent), Err(CompensationError::DependentLoops));
+    assert_eq!(comp.compensation(&a, &dependent), Err(CompensationError::DependentLoops));
+    // Fewer unknowns (a vertex without a target) need a new analysis, and still match.
+    let mut partial = a.clone();
+    partial[VertexId(40)] = None;
+    let wp = comp.compensation(&partial, &constraints(0)).unwrap();
+    assert!(close(&wp, &compensation(&mesh, &partial, &constraints(0)).unwrap()) < 1e-12);
+    assert_eq!(comp.stats().analyses, 2);
+    // Reweighting rounds refactorize on the same analysis and match fresh ones.
+    let crowded: Vec<(VertexId, i32)> =
+        std::iter::once(VertexId(0)).chain(mesh.vertex_neighbors(VertexId(0))).map(|v| (v, 1)).collect();
+    let mut sings = crowded.clone();
+    sings.extend((0..crowded.len()).map(|i| (VertexId(100 + 13 * i as u32), -1)));
+    let c = vertex_targets(&mesh, &metric, n, &sings).unwrap();
+    let tight = BoundOptions::for_order(n).with_bound(0.3).with_max_rounds(4);
+    let before = comp.stats();
+    let reused = comp.bounded(&c, &[], &tight).unwrap();
+    let fresh = bounded_compensation(&mesh, &c, &[], &tight).unwrap();
+    assert!(reused.rounds > 0, "the spec needs reweighting");
+    assert_eq!(
+        (reused.rounds, reused.within_bound, reused.repaired),
+        (fresh.rounds, fresh.within_bound, fresh.repaired)
+    );
+    assert!(close(&reused.compensation, &fresh.compensation) < 1e-12);
+    assert_eq!(comp.stats().analyses, before.analyses + 1, "all targets again: the first unknown set");
+    assert_eq!(comp.stats().factorizations, before.factorizations + 1 + reused.rounds);
+}
