@@ -29,22 +29,46 @@ impl LaplacianPattern {
     /// may repeat a pair (they share the entries) or join a vertex to itself (they add nothing):
     /// both happen in intrinsic triangulations.
     pub fn from_edges(n: usize, edges: &[[usize; 2]]) -> Self {
-        let mut rows: Vec<Vec<usize>> = (0..n).map(|i| vec![i]).collect();
-        for &[i, j] in edges {
-            if i != j {
-                rows[j].push(i);
-                rows[i].push(j);
+        // Counting sort into columns: one allocation for the whole pattern, not one per vertex.
+        let mut col_ptr = vec![1usize; n + 1];
+        col_ptr[0] = 0;
+        for &[i, j] in edges.iter().filter(|[i, j]| i != j) {
+            col_ptr[i + 1] += 1;
+            col_ptr[j + 1] += 1;
+        }
+        for i in 0..n {
+            col_ptr[i + 1] += col_ptr[i];
+        }
+        let mut row_idx = vec![0usize; col_ptr[n]];
+        let mut next: Vec<usize> = col_ptr[..n].to_vec();
+        for (i, slot) in next.iter_mut().enumerate() {
+            row_idx[*slot] = i;
+            *slot += 1;
+        }
+        for &[i, j] in edges.iter().filter(|[i, j]| i != j) {
+            row_idx[next[j]] = i;
+            next[j] += 1;
+            row_idx[next[i]] = j;
+            next[i] += 1;
+        }
+        // Sort each column and squeeze out repeated pairs in place.
+        let mut write = 0;
+        let mut start = 0;
+        for c in 0..n {
+            let end = col_ptr[c + 1];
+            row_idx[start..end].sort_unstable();
+            let first = write;
+            for k in start..end {
+                if k == start || row_idx[k] != row_idx[k - 1] {
+                    row_idx[write] = row_idx[k];
+                    write += 1;
+                }
             }
+            col_ptr[c] = first;
+            start = end;
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        col_ptr.push(0);
-        let mut row_idx = Vec::with_capacity(n + 2 * edges.len());
-        for col in &mut rows {
-            col.sort_unstable();
-            col.dedup();
-            row_idx.extend_from_slice(col);
-            col_ptr.push(row_idx.len());
-        }
+        col_ptr[n] = write;
+        row_idx.truncate(write);
         let position = |row: usize, col: usize| {
             let range = col_ptr[col]..col_ptr[col + 1];
             range.start + row_idx[range].binary_search(&row).expect("entry is in the pattern by construction")
