@@ -181,3 +181,28 @@ fn spot_low_flat_cone_and_input_sources_agree() {
     assert!(flat.is_exact() && input.is_exact());
     assert_eq!(flat.report.singularities, input.report.singularities);
 }
+
+#[test]
+fn boundary_meshes_align_exactly() {
+    // With boundary alignment the field runs along every boundary edge; its corners complete
+    // Poincaré–Hopf (Σ k + Σ m = Nχ) for the interior spec, here none and a ± pair.
+    let Some(dir) = meshes_dir() else { return };
+    for name in ["cat_head.obj", "half_torus.obj", "chipped_torus.obj"] {
+        let mesh = io::load(dir.join(name)).unwrap();
+        let pair = spread_out(&mesh, 2);
+        for n in [2u32, 4, 6] {
+            for sings in [vec![], vec![(pair[0], 1), (pair[1], -1)]] {
+                let d = design(&mesh, &RosySpec::new(n, sings.clone()).with_boundary_alignment()).unwrap();
+                let a = d.alignment.as_ref().unwrap();
+                println!(
+                    "{name} N = {n} {sings:?}: {} faces, max error {:.1e}, corners {:?}, max ω {:.3}",
+                    a.faces, a.max_error, a.corners, d.max_omega
+                );
+                assert!(d.is_exact(), "{name} N = {n} {sings:?}: {:?} {a:?}", d.comparison);
+                let k: i32 = sings.iter().map(|s| s.1).sum();
+                let m: i32 = a.corners.iter().map(|c| c.1).sum();
+                assert_eq!(i64::from(k + m), i64::from(n) * mesh.euler_characteristic());
+            }
+        }
+    }
+}

@@ -8,7 +8,8 @@ use crate::{CliError, demo, input, spec};
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_render::Image;
 use metrosy_rosy::{
-    Comparison, Design, DesignOptions, ForcedVertex, MetricSource, RosySpec, Timings, TopologyReport, design_with, io,
+    AlignmentReport, Comparison, Design, DesignOptions, ForcedVertex, MetricSource, RosySpec, Timings, TopologyReport,
+    design_with, io,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -22,9 +23,12 @@ pub(crate) struct DesignArgs {
     /// The spec: Directional `.sings` (`N count`, then `vertex k` lines: index k/N) or a JSON
     /// spec {"n", "singularities": [{"vertex", "k"}], "loops": [{"faces" | "vertices",
     /// "turning"}], "base": {"face", "direction"}, "metric": "flat_cone" | "ricci_flow" | "linear_scaling" |
-    /// "input"}.
+    /// "input", "align_boundary": true | false}.
     #[arg(long)]
     spec: Option<PathBuf>,
+    /// Align the field with the boundary (as `"align_boundary": true` in a JSON spec).
+    #[arg(long)]
+    align_boundary: bool,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj.
     #[arg(long)]
@@ -95,6 +99,8 @@ pub(crate) struct DesignReport<'a> {
     moved: Moved,
     rounds: usize,
     forced: &'a [ForcedVertex],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    alignment: Option<&'a AlignmentReport>,
     metric: Option<MetricJson>,
     timings: &'a Timings,
     streamlines: usize,
@@ -125,6 +131,9 @@ pub(crate) fn problems(d: &Design) -> Vec<String> {
     }
     for l in d.loops.iter().filter(|l| l.measured != Some(l.target)) {
         out.push(format!("a {} loop turns {:?} instead of {}", l.kind, l.measured, l.target));
+    }
+    if let Some(a) = d.alignment.as_ref().filter(|a| !a.is_aligned()) {
+        out.push(format!("the field is {:.2e} rad off the boundary on some of its {} faces", a.max_error, a.faces));
     }
     if !d.forced.is_empty() && !out.is_empty() {
         out.push(format!(
@@ -203,6 +212,7 @@ pub(crate) fn render_design(
         moved: Moved { max: d.moved.0, mean: d.moved.1 },
         rounds: d.rounds,
         forced: &d.forced,
+        alignment: d.alignment.as_ref(),
         metric: d.metric.as_ref().map(|m| MetricJson {
             method: format!("{:?}", m.method),
             max_residual: m.max_residual,
@@ -293,6 +303,8 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
             return Err(CliError::input("--spec needs a mesh: metrosy design MESH --spec SPEC --out DIR"));
         }
     };
+    let mut spec = spec;
+    spec.align_boundary |= args.align_boundary;
     let d = run_design(&mesh, &spec, quiet)?;
     let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
     r.outputs.commit(&args.out)?;

@@ -58,7 +58,8 @@ pub(crate) fn resolve(
     let mut sets = Vec::new();
     loop {
         let mut trial = omega.to_vec();
-        match repair(mesh, &mut trial, &caps) {
+        // Boundary alignment is not kept here: the design measures it afterwards.
+        match repair(mesh, &mut trial, &caps, &[]) {
             Ok(_) => {
                 omega.copy_from_slice(&trial);
                 return Some(sets);

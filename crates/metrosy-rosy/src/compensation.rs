@@ -18,7 +18,7 @@
 
 use crate::metric_view::MetricView;
 use crate::topology::{TopologyError, check_loop, loop_turning};
-use metrosy_mesh::{EdgeData, EdgeId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
+use metrosy_mesh::{EdgeData, EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use metrosy_metric::{LaplacianPattern, SpdSolver};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::{PI, TAU};
@@ -38,7 +38,8 @@ pub enum CompensationError {
         /// Vertices of the mesh.
         vertices: usize,
     },
-    /// A singularity (or a vertex target) sits on the boundary or at an unreferenced vertex.
+    /// A singularity sits on the boundary or at an unreferenced vertex (or a vertex target at a
+    /// vertex without an interior edge, whose fan has nothing to turn).
     #[error("{vertex} is not an interior vertex; it cannot carry a singularity")]
     NotInterior {
         /// The vertex.
@@ -82,6 +83,24 @@ pub enum CompensationError {
         /// What is wrong.
         source: TopologyError,
     },
+    /// An open path of [`OpenConstraints`] is not a walk across interior edges from face to face.
+    #[error("path {index}: halfedge {halfedge} at position {position} does not continue the path")]
+    Path {
+        /// Which path.
+        index: usize,
+        /// Where.
+        position: usize,
+        /// The halfedge.
+        halfedge: HalfedgeId,
+    },
+    /// A tied face is not a face of the mesh.
+    #[error("tied face {face} out of range (mesh has {faces} faces)")]
+    TiedFace {
+        /// The face.
+        face: FaceId,
+        /// Faces of the mesh.
+        faces: usize,
+    },
     /// A loop target is not finite.
     #[error("loop {index}: target {value} is not finite")]
     NonFiniteLoop {
@@ -120,6 +139,18 @@ pub struct LoopConstraint<'a> {
     pub halfedges: &'a [HalfedgeId],
     /// The required `Σ_γ ω`.
     pub target: f64,
+}
+
+/// Constraints beyond vertex and loop sums, as boundary alignment needs them: sums of ω along
+/// open dual paths (the relative rotation of two faces: `θ_B = θ_A + Σ (ρ + ω)` along the path),
+/// and faces whose relative rotation the exact repair must keep (its face potential takes one
+/// value on all of them).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OpenConstraints<'a> {
+    /// Open paths: each halfedge's opposite face is the next halfedge's face.
+    pub paths: Vec<LoopConstraint<'a>>,
+    /// Faces that keep their relative rotation.
+    pub tied_faces: Vec<FaceId>,
 }
 
 /// The least-norm compensation 1-form and how well it meets its constraints.
@@ -196,6 +227,17 @@ pub fn least_turning(
 ) -> Result<i64, TopologyError> {
     let tau = loop_turning(mesh, metric, halfedges)?;
     Ok((-tau * n.max(1) as f64 / TAU).round() as i64)
+}
+
+/// Unit weights on interior edges, 0 on boundary edges (which no dual path crosses, so ω there is
+/// 0 and a boundary vertex's target is met by its interior edges alone).
+fn unit_weights(mesh: &HalfedgeMesh) -> Vec<f64> {
+    mesh.edges().map(|e| if mesh.is_boundary_edge(e) { 0.0 } else { 1.0 }).collect()
+}
+
+/// Whether `v` has an interior edge (its fan turns something).
+fn has_interior_edge(mesh: &HalfedgeMesh, v: VertexId) -> bool {
+    mesh.outgoing(v).any(|h| !mesh.is_boundary_edge(mesh.edge(h)))
 }
 
 /// The least-norm ω with `Σ_{h into v} ω(h) = targets[v]` at every vertex with a target and
@@ -381,7 +423,7 @@ impl<'m> Compensator<'m> {
         loops: &[LoopConstraint<'_>],
     ) -> Result<Compensation, CompensationError> {
         let problem = Problem::new(self.mesh, targets, loops)?;
-        let omega = self.solve(&problem, &vec![1.0; self.mesh.num_edges()])?;
+        let omega = self.solve(&problem, &unit_weights(self.mesh))?;
         Ok(problem.finish(&omega))
     }
 
@@ -408,6 +450,31 @@ impl<'m> Compensator<'m> {
         self.reweighted(problem, options)
     }
 
+    /// [`Compensator::compensation`] with the open constraints of `open` too.
+    pub fn compensation_with(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        open: &OpenConstraints<'_>,
+    ) -> Result<Compensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?;
+        let omega = self.solve(&problem, &unit_weights(self.mesh))?;
+        Ok(problem.finish(&omega))
+    }
+
+    /// [`Compensator::bounded_near`] with the open constraints of `open` too.
+    pub fn bounded_near_with(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        open: &OpenConstraints<'_>,
+        base: &HalfedgeData<f64>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?.with_base(base)?;
+        self.reweighted(problem, options)
+    }
+
     /// Whether `loops` can be prescribed together with the vertex constraints of `targets`: the
     /// error [`compensation`] would give for these loops, without solving for ω (the loops'
     /// targets do not matter). With the factorization at unit weights already made, this costs
@@ -418,7 +485,7 @@ impl<'m> Compensator<'m> {
         loops: &[LoopConstraint<'_>],
     ) -> Result<(), CompensationError> {
         let problem = Problem::new(self.mesh, targets, loops)?;
-        let c = vec![1.0; self.mesh.num_edges()];
+        let c = unit_weights(self.mesh);
         self.prepare(targets, &c)?;
         let found = self.loop_solves(&problem.ells, &[], &c)?.0;
         gram(
@@ -525,11 +592,11 @@ impl<'m> Compensator<'m> {
         for (o, ce) in omega.iter_mut().zip(c) {
             *o *= ce;
         }
-        if !problem.loops.is_empty() {
+        if !problem.ells.is_empty() {
             let ws: Vec<&Vec<f64>> = found.iter().map(|&i| &self.projections[i].1).collect();
             let g = gram(mesh, &problem.ells, &ws, c, system)?;
-            let rhs = DVector::from_fn(problem.loops.len(), |i, _| {
-                problem.loops[i].target - dot(&problem.ells[i], &problem.base) - dot(&problem.ells[i], &omega)
+            let rhs = DVector::from_fn(problem.ells.len(), |i, _| {
+                problem.ell_targets[i] - dot(&problem.ells[i], &problem.base) - dot(&problem.ells[i], &omega)
             });
             let mu = g.solve(&rhs);
             // Σ μ_j z_j = C (Σ μ_j ℓ_j − d₀ Σ μ_j w_j): one gradient for all loops.
@@ -582,7 +649,7 @@ impl<'m> Compensator<'m> {
         let excess = |omega: &[f64]| -> f64 {
             omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
         };
-        let mut weights = vec![1.0; mesh.num_edges()];
+        let mut weights = unit_weights(mesh);
         let mut touched = vec![false; mesh.num_edges()];
         let aim = 0.98 * options.bound;
         let mut omega = self.solve(&problem, &weights)?;
@@ -610,7 +677,7 @@ impl<'m> Compensator<'m> {
             let caps: Vec<f64> =
                 omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
             let mut fixed = omega.clone();
-            repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps) {
+            repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps, &problem.tied) {
                 Ok(_) => {
                     omega = fixed;
                     true
@@ -634,9 +701,12 @@ impl<'m> Compensator<'m> {
 struct Problem<'a> {
     mesh: &'a HalfedgeMesh,
     targets: &'a VertexData<Option<f64>>,
-    loops: &'a [LoopConstraint<'a>],
-    /// Sparse incidence of every loop.
+    /// Sparse incidence of every loop, then of every open path.
     ells: Vec<Vec<(usize, f64)>>,
+    /// Their required sums.
+    ell_targets: Vec<f64>,
+    /// Faces the repair keeps at one potential.
+    tied: Vec<FaceId>,
     /// The form ω is sought closest to, per edge (on canonical halfedges); zero by default.
     base: Vec<f64>,
 }
@@ -652,7 +722,8 @@ impl<'a> Problem<'a> {
         }
         for (v, t) in targets.iter() {
             if let Some(t) = *t {
-                if !mesh.is_interior_vertex(v) {
+                // A boundary vertex's target is the sum over its fan (boundary alignment).
+                if !mesh.is_referenced(v) || !has_interior_edge(mesh, v) {
                     return Err(CompensationError::NotInterior { vertex: v });
                 }
                 if !t.is_finite() {
@@ -667,7 +738,33 @@ impl<'a> Problem<'a> {
             }
         }
         let ells = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
-        Ok(Self { mesh, targets, loops, ells, base: vec![0.0; mesh.num_edges()] })
+        let ell_targets = loops.iter().map(|l| l.target).collect();
+        Ok(Self { mesh, targets, ells, ell_targets, tied: Vec::new(), base: vec![0.0; mesh.num_edges()] })
+    }
+
+    /// Adds open paths (after the loops) and tied faces.
+    fn with_open(mut self, open: &OpenConstraints<'_>) -> Result<Self, CompensationError> {
+        let mesh = self.mesh;
+        for (index, p) in open.paths.iter().enumerate() {
+            for (position, &h) in p.halfedges.iter().enumerate() {
+                let interior =
+                    h.index() < mesh.num_halfedges() && mesh.face(h).is_some() && mesh.opposite_face(h).is_some();
+                let continues = position == 0 || mesh.opposite_face(p.halfedges[position - 1]) == mesh.face(h);
+                if !interior || !continues {
+                    return Err(CompensationError::Path { index, position, halfedge: h });
+                }
+            }
+            if !p.target.is_finite() {
+                return Err(CompensationError::NonFiniteLoop { index: self.ells.len(), value: p.target });
+            }
+            self.ells.push(incidence(mesh, p.halfedges));
+            self.ell_targets.push(p.target);
+        }
+        if let Some(&f) = open.tied_faces.iter().find(|f| f.index() >= mesh.num_faces()) {
+            return Err(CompensationError::TiedFace { face: f, faces: mesh.num_faces() });
+        }
+        self.tied = open.tied_faces.clone();
+        Ok(self)
     }
 
     /// Seeks ω closest to `base` (antisymmetric per halfedge) instead of closest to 0.
@@ -708,9 +805,9 @@ impl<'a> Problem<'a> {
                 residual = residual.max((s - t).abs());
             }
         }
-        for l in self.loops {
-            let s: f64 = l.halfedges.iter().map(|&h| per_halfedge[h]).sum();
-            residual = residual.max((s - l.target).abs());
+        for (ell, t) in self.ells.iter().zip(&self.ell_targets) {
+            let s: f64 = ell.iter().map(|&(e, sign)| sign * per_halfedge[mesh.edge_halfedge(EdgeId::new(e))]).sum();
+            residual = residual.max((s - t).abs());
         }
         Compensation { omega: per_halfedge, max_abs, max_edge, residual }
     }
@@ -790,7 +887,8 @@ fn unknowns(
         }
         let c = c as usize;
         match targets[v] {
-            None => free[c] = true,
+            // A vertex without interior edges is cut off by the zero boundary weights.
+            None => free[c] |= has_interior_edge(mesh, v),
             Some(t) => {
                 sum[c] += t;
                 scale[c] += t.abs();

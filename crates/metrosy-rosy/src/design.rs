@@ -1,6 +1,7 @@
 //! The design pipeline (DESIGN §1, §3): spec → source metric → compensation in the source →
 //! read in the 3D frames → constrained re-solve in 3D → parallel field → topology report.
 
+use crate::align::{AlignmentError, AlignmentReport, BoundaryAlignment};
 use crate::clusters::{ForcedSet, ResolveLimits, resolve};
 use crate::compensation::{BoundOptions, CompensationError, Compensator, LoopConstraint, vertex_targets};
 use crate::field::RosyField;
@@ -62,12 +63,27 @@ pub struct RosySpec {
     pub base: Option<(FaceId, Vector3<f64>)>,
     /// The metric the design starts from.
     pub source: MetricSource,
+    /// Align the field with the boundary on every face at the boundary (crate::align); the
+    /// corners it turns at are chosen to satisfy Poincaré–Hopf, `Σ k + Σ m = N χ`.
+    pub align_boundary: bool,
 }
 
 impl RosySpec {
     /// These singularities, default turning numbers, the flat cone metric.
     pub fn new(n: u32, singularities: Vec<(VertexId, i32)>) -> Self {
-        Self { n, singularities, turning: Vec::new(), base: None, source: MetricSource::FlatCone }
+        Self {
+            n,
+            singularities,
+            turning: Vec::new(),
+            base: None,
+            source: MetricSource::FlatCone,
+            align_boundary: false,
+        }
+    }
+    /// With the field aligned to the boundary.
+    pub fn with_boundary_alignment(mut self) -> Self {
+        self.align_boundary = true;
+        self
     }
     /// With this metric source.
     pub fn with_source(mut self, source: MetricSource) -> Self {
@@ -195,6 +211,8 @@ pub struct Design {
     pub moved: (f64, f64),
     /// Reweighting rounds the 3D re-solve needed.
     pub rounds: usize,
+    /// How the field follows the boundary, when alignment was asked for.
+    pub alignment: Option<AlignmentReport>,
     /// Vertices where no regular face field exists for this spec, then the group-forced vertex
     /// sets the 3D re-solve had to give index (`group` non-empty; see [`ForcedVertex`]).
     pub forced: Vec<ForcedVertex>,
@@ -209,6 +227,7 @@ impl Design {
         self.comparison.is_exact()
             && self.spread.iter().all(|s| s.measured == s.ball.k)
             && self.loops.iter().all(|l| l.measured == Some(l.target))
+            && self.alignment.as_ref().is_none_or(AlignmentReport::is_aligned)
     }
 }
 
@@ -247,6 +266,9 @@ pub enum DesignError {
     /// Propagation failed.
     #[error(transparent)]
     Propagation(#[from] PropagationError),
+    /// The boundary cannot be aligned as asked.
+    #[error(transparent)]
+    Alignment(#[from] AlignmentError),
 }
 
 /// Poincaré–Hopf per closed component: `Σ k = N χ`.
@@ -321,7 +343,15 @@ pub fn design_with(
     let basis = HomologyBasis::new(mesh, view_src.lengths(), &BasisOptions::default())?;
     timings.basis = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let targets_src = vertex_targets(mesh, &view_src, n, &spec.singularities)?;
+    let align = match spec.align_boundary {
+        true if spec.base.is_some() => return Err(AlignmentError::BaseGiven.into()),
+        true => Some(BoundaryAlignment::new(mesh, &view3, n, &spec.singularities)?),
+        false => None,
+    };
+    let mut targets_src = vertex_targets(mesh, &view_src, n, &spec.singularities)?;
+    if let Some(a) = &align {
+        a.add_targets(&view_src, &mut targets_src);
+    }
     let mut loops: Vec<(&'static str, DualLoop, Option<i64>)> =
         spec.turning.iter().map(|t| ("user", t.dual_loop.clone(), Some(t.turning))).collect();
     // One vertex system serves every compensation below: the source's and the 3D re-solve's
@@ -342,6 +372,10 @@ pub fn design_with(
             break;
         }
         let kind = if matches!(g.kind, GeneratorKind::Boundary { .. }) { "boundary" } else { "handle" };
+        // Aligned, a boundary loop's turning is its corners' (the fan targets imply it).
+        if align.is_some() && kind == "boundary" {
+            continue;
+        }
         loops.push((kind, g.dual_loop.clone(), None));
         if !spec.turning.is_empty() && probe(&loops).is_err() {
             loops.pop();
@@ -375,7 +409,8 @@ pub fn design_with(
             .zip(&turning_src)
             .map(|(d, &target)| LoopConstraint { halfedges: d.dual_loop.halfedges(), target })
             .collect();
-        let omega_src = compensator.compensation(&targets_src, &c)?;
+        let open = align.as_ref().map(|a| a.open_constraints(mesh, &view_src)).unwrap_or_default();
+        let omega_src = compensator.compensation_with(&targets_src, &c, &open)?;
         progress(&format!("compensation in the source metric: max |ω| {:.4}", omega_src.max_abs));
         let rho_src = view_src.connection().compensated(&omega_src.omega);
         source_form(mesh, &rho_src, view3.connection()).map_err(TopologyError::from)?
@@ -438,7 +473,11 @@ pub fn design_with(
         constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
     let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
     let bound = BoundOptions::for_order(n).with_bound(limit).with_max_rounds(options.max_rounds);
-    let bounded = compensator.bounded_near(&targets3, &c3, &clamped, &bound)?;
+    if let Some(a) = &align {
+        a.add_targets(&view3, &mut targets3);
+    }
+    let open3 = align.as_ref().map(|a| a.open_constraints(mesh, &view3)).unwrap_or_default();
+    let bounded = compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?;
     if bounded.rounds > 0 {
         progress(&format!(
             "3D re-solve: {} reweighting rounds, max |ω| {:.4} (limit π/N = {:.4})",
@@ -455,7 +494,11 @@ pub fn design_with(
     let mut omega = bounded.compensation.omega;
     let mut max_omega = bounded.compensation.max_abs;
     let mut forced = forced;
-    if max_omega >= limit {
+    if max_omega >= limit && align.is_some() {
+        // Moving units of index across a curve would turn the boundary faces apart; the field
+        // keeps every constraint and the report says whether matching still reads it right.
+        progress(&format!("3D re-solve: max |ω| {max_omega:.4} stays over the margin to keep the boundary aligned"));
+    } else if max_omega >= limit {
         // The heuristic and the exact repair under the bound both failed: some closed dual curve
         // cannot carry what it encloses, so units of k are moved across it (crate::clusters).
         let mut assigned = k3.clone();
@@ -510,6 +553,9 @@ pub fn design_with(
     if let Some((face, dir)) = spec.base {
         prop = prop.with_base(face, BaseDirection::Vector(dir));
     }
+    for (face, dir) in align.as_ref().map(|a| a.bases(mesh)).unwrap_or_default() {
+        prop = prop.with_base(face, BaseDirection::Vector(dir));
+    }
     let field = parallel_field(mesh, &rho, n, &prop)?.field;
     let mut report = TopologyReport::new(mesh, &field, &view3)?;
     if source != MetricSource::Input {
@@ -537,8 +583,10 @@ pub fn design_with(
     for d in &mut designed {
         d.measured = turning_number(mesh, &field, &view3, d.dual_loop.halfedges()).ok().map(|t| t.t);
     }
+    let alignment = align.as_ref().map(|a| a.measure(mesh, &view3, &field));
     timings.field = clock.elapsed().as_secs_f64();
     Ok(Design {
+        alignment,
         field,
         report,
         comparison,

@@ -38,6 +38,7 @@
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
+mod align;
 mod clusters;
 mod compensation;
 mod design;
@@ -56,9 +57,11 @@ mod streamlines;
 mod topology;
 mod transfer;
 
+pub use align::{AlignmentError, AlignmentReport};
 pub use compensation::{
     BoundOptions, BoundedCompensation, Compensation, CompensationError, Compensator, CompensatorStats, LoopConstraint,
-    bounded_compensation, bounded_compensation_near, compensation, least_turning, loop_target, vertex_targets,
+    OpenConstraints, bounded_compensation, bounded_compensation_near, compensation, least_turning, loop_target,
+    vertex_targets,
 };
 pub use design::{
     Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,

@@ -13,7 +13,7 @@
 //! enclosed demand exceeds what its crossing edges can carry under the bound, and then no ω
 //! exists.
 
-use metrosy_mesh::{HalfedgeId, HalfedgeMesh};
+use metrosy_mesh::{FaceId, HalfedgeId, HalfedgeMesh};
 use std::collections::VecDeque;
 
 /// Why no dual potential fits.
@@ -27,10 +27,23 @@ pub(crate) enum RepairFailure {
 }
 
 /// Adds a face potential to `omega` (per edge, on canonical halfedges) so that every interior
-/// edge e has `|ω_e| ≤ bound[e]`; boundary edges are left alone. Returns the number of
-/// relaxations.
-pub(crate) fn repair(mesh: &HalfedgeMesh, omega: &mut [f64], bound: &[f64]) -> Result<usize, RepairFailure> {
+/// edge e has `|ω_e| ≤ bound[e]`; boundary edges are left alone. The faces in `tied` share one
+/// potential (their relative rotation is prescribed: boundary alignment), which may make the
+/// problem infeasible. Returns the number of relaxations.
+pub(crate) fn repair(
+    mesh: &HalfedgeMesh,
+    omega: &mut [f64],
+    bound: &[f64],
+    tied: &[FaceId],
+) -> Result<usize, RepairFailure> {
     let nf = mesh.num_faces();
+    // Node of every face: tied faces are one node (the first of them).
+    let mut node: Vec<usize> = (0..nf).collect();
+    if let Some(first) = tied.first() {
+        for f in tied {
+            node[f.index()] = first.index();
+        }
+    }
     // Arcs of the constraint graph, in CSR by tail face.
     let mut degree = vec![0usize; nf + 1];
     let mut arcs: Vec<(usize, usize, f64, usize)> = Vec::new();
@@ -40,10 +53,14 @@ pub(crate) fn repair(mesh: &HalfedgeMesh, omega: &mut [f64], bound: &[f64]) -> R
         }
         let h = mesh.edge_halfedge(e);
         let (Some(a), Some(b)) = (mesh.face(h), mesh.face(mesh.twin(h))) else { continue };
+        let (a, b, w, c) = (node[a.index()], node[b.index()], omega[e.index()], bound[e.index()]);
         if a == b {
+            // Within one node nothing moves: the edge must already fit.
+            if w.abs() > c {
+                return Err(RepairFailure::Infeasible(vec![h]));
+            }
             continue;
         }
-        let (a, b, w, c) = (a.index(), b.index(), omega[e.index()], bound[e.index()]);
         arcs.push((a, b, c + w, h.index()));
         arcs.push((b, a, c - w, mesh.twin(h).index()));
     }
@@ -106,7 +123,7 @@ pub(crate) fn repair(mesh: &HalfedgeMesh, omega: &mut [f64], bound: &[f64]) -> R
         }
         let h = mesh.edge_halfedge(e);
         if let (Some(a), Some(b)) = (mesh.face(h), mesh.face(mesh.twin(h))) {
-            omega[e.index()] += dist[a.index()] - dist[b.index()];
+            omega[e.index()] += dist[node[a.index()]] - dist[node[b.index()]];
         }
     }
     Ok(relaxations)
@@ -184,7 +201,7 @@ mod tests {
                 })
                 .collect();
             let before = omega.clone();
-            repair(&mesh, &mut omega, &vec![bound; mesh.num_edges()]).unwrap();
+            repair(&mesh, &mut omega, &vec![bound; mesh.num_edges()], &[]).unwrap();
             for w in &omega {
                 prop_assert!(w.abs() <= bound + 1e-9, "{} > {}", w, bound);
             }
@@ -217,7 +234,7 @@ mod tests {
         let targets = vertex_targets(&mesh, &view, n, &sings).unwrap();
         let mut omega = per_edge(&mesh, &compensation(&mesh, &targets, &[]).unwrap().omega);
         let bound = 0.9 * std::f64::consts::PI / f64::from(n);
-        let Err(RepairFailure::Infeasible(cut)) = repair(&mesh, &mut omega, &vec![bound; mesh.num_edges()]) else {
+        let Err(RepairFailure::Infeasible(cut)) = repair(&mesh, &mut omega, &vec![bound; mesh.num_edges()], &[]) else {
             panic!("a vertex of valence {} cannot turn 5·π/2", mesh.valence(VertexId(0)));
         };
         assert!(sum(&mesh, &omega, cut.iter().copied()) < -(cut.len() as f64) * bound);

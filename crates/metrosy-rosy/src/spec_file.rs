@@ -7,7 +7,8 @@
 //!   "singularities": [{ "vertex": 12, "k": 1 }, { "vertex": 40, "k": -1 }],
 //!   "loops": [{ "faces": [3, 4, 9, 8], "turning": 0 }],
 //!   "base": { "face": 0, "direction": [1.0, 0.0, 0.0] },
-//!   "metric": "flat_cone"
+//!   "metric": "flat_cone",
+//!   "align_boundary": false
 //! }
 //! ```
 
@@ -69,6 +70,9 @@ pub struct SpecFile {
     /// Metric source: `flat_cone` (default), `ricci_flow`, `linear_scaling` or `input`.
     #[serde(default)]
     pub metric: MetricSource,
+    /// Align the field with the boundary (default false).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub align_boundary: bool,
 }
 
 /// A JSON spec that does not parse or does not fit the mesh.
@@ -127,6 +131,7 @@ impl SpecFile {
     pub fn to_spec(&self, mesh: &HalfedgeMesh) -> Result<RosySpec, SpecFileError> {
         let mut spec = RosySpec::new(self.n, self.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect())
             .with_source(self.metric);
+        spec.align_boundary = self.align_boundary;
         for (index, l) in self.loops.iter().enumerate() {
             let dual_loop = match (&l.faces, &l.vertices) {
                 (Some(faces), None) => {

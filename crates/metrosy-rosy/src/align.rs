@@ -1,0 +1,317 @@
+//! Boundary alignment: one of the field's N directions runs along the boundary on every face at
+//! the boundary.
+//!
+//! Along a boundary loop the tangent turns by the geodesic curvature `k_g(v) = π − Σθ` at each
+//! boundary vertex, and the field, transported across the fan of faces around `v`, turns by
+//! `Σ_fan (ρ + ω)`. It stays aligned from the fan's first face to its last exactly when
+//! `Σ_fan ω = 2π m_v/N − k_g(v)` for an integer `m_v`, the number of quarter (for N = 4) turns
+//! the field makes relative to the tangent there: a *corner* of the aligned field. These are
+//! vertex targets of the same form as the interior ones (`Σ ω = 2π k/N − K`), so the compensation
+//! handles them alike, and Poincaré–Hopf for aligned fields, `Σ k + Σ m = N χ` per component, is
+//! the solvability of that system; the corners are the rounded `N k_g / 2π`, corrected by whole
+//! units where they load the fans' interior edges least. A vertex whose only face is one triangle
+//! (an *ear*: no interior edge) has no fan; its face is aligned with the boundary edge before it
+//! and its turn is handed to the next boundary vertex. Several boundary loops of one component
+//! are tied together by open dual paths between reference faces (`θ_B = θ_A + Σ (ρ + ω)`), and
+//! the exact repair keeps every boundary face at one face potential.
+
+use crate::compensation::{LoopConstraint, OpenConstraints};
+use crate::field::RosyField;
+use crate::metric_view::MetricView;
+use metrosy_mesh::{FaceId, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId, intrinsic};
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::collections::VecDeque;
+use std::f64::consts::{PI, TAU};
+
+/// Why a boundary cannot be aligned.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AlignmentError {
+    /// A face with three boundary edges (a component of one triangle) has no fan to turn.
+    #[error("{face} has three boundary edges: a lone triangle cannot be aligned with all of them")]
+    LoneTriangle {
+        /// The face.
+        face: FaceId,
+    },
+    /// A base direction was given too: alignment fixes the direction at the boundary.
+    #[error("a base direction cannot be given with boundary alignment (it fixes the direction)")]
+    BaseGiven,
+}
+
+/// One corner target: a boundary vertex with an interior edge, the ears whose turn it takes
+/// over, and its corner count `m` (units of 2π/N).
+#[derive(Clone, Debug, PartialEq)]
+struct Corner {
+    vertex: VertexId,
+    ears: Vec<VertexId>,
+    m: i32,
+}
+
+/// The boundary face and halfedge (face side) a loop is aligned at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Reference {
+    component: usize,
+    face: FaceId,
+    halfedge: HalfedgeId,
+}
+
+/// An open dual path from one loop's reference face to another's, with its turn count `q`.
+#[derive(Clone, Debug, PartialEq)]
+struct Tie {
+    halfedges: Vec<HalfedgeId>,
+    from: Reference,
+    to: Reference,
+    q: i64,
+}
+
+/// How an aligned field came out.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AlignmentReport {
+    /// Boundary faces checked.
+    pub faces: usize,
+    /// Largest angle between the field (its nearest direction) and the boundary edge, radians.
+    pub max_error: f64,
+    /// The corners: boundary vertices where the field turns `m · 2π/N` relative to the tangent
+    /// (m ≠ 0 only).
+    pub corners: Vec<(u32, i32)>,
+}
+
+impl AlignmentReport {
+    /// Whether every boundary face is aligned (to 1e-6 rad).
+    pub fn is_aligned(&self) -> bool {
+        self.max_error <= 1e-6
+    }
+}
+
+/// The constraints of boundary alignment on one mesh, for one spec.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct BoundaryAlignment {
+    n: u32,
+    corners: Vec<Corner>,
+    references: Vec<Reference>,
+    ties: Vec<Tie>,
+    /// Face-side halfedges of the boundary edges the field is aligned with, one per boundary face
+    /// (an ear's face: the edge before the ear).
+    aligned: Vec<HalfedgeId>,
+}
+
+/// Angle of each halfedge in its face's frame, in `view`.
+fn edge_angles(mesh: &SurfaceMesh, view: &MetricView) -> HalfedgeData<f64> {
+    intrinsic::edge_angles(mesh, view.corner_angles())
+}
+
+fn has_interior_edge(mesh: &SurfaceMesh, v: VertexId) -> bool {
+    mesh.outgoing(v).any(|h| !mesh.is_boundary_edge(mesh.edge(h)))
+}
+
+impl BoundaryAlignment {
+    /// Corners and ties from the embedding's geometry (`view3`), for the interior singularities.
+    pub(crate) fn new(
+        mesh: &SurfaceMesh,
+        view3: &MetricView,
+        n: u32,
+        singularities: &[(VertexId, i32)],
+    ) -> Result<Self, AlignmentError> {
+        let comps = mesh.components();
+        let component = |v: VertexId| mesh.vertex_faces(v).next().map(|f| comps.face_component[f] as usize);
+        let loops = mesh.boundary_loops();
+        // Face-side halfedge of every boundary edge, per loop, in loop order.
+        let sides: Vec<Vec<HalfedgeId>> =
+            loops.iter().map(|l| l.halfedges.iter().map(|&b| mesh.twin(b)).collect()).collect();
+        let ear = |v: VertexId| !has_interior_edge(mesh, v);
+        let mut corners: Vec<Corner> = Vec::new();
+        let mut corner_of = vec![usize::MAX; mesh.num_vertices()];
+        let mut aligned = Vec::new();
+        for side in &sides {
+            for &t in side {
+                let v = mesh.tail(t);
+                if ear(v) {
+                    continue;
+                }
+                aligned.push(t);
+                corner_of[v.index()] = corners.len();
+                corners.push(Corner { vertex: v, ears: Vec::new(), m: 0 });
+            }
+        }
+        for side in &sides {
+            for &t in side {
+                let v = mesh.tail(t);
+                if !ear(v) {
+                    continue;
+                }
+                // The ear's face is aligned with the edge before it; its turn goes to the vertex
+                // after it.
+                let w = mesh.head(t);
+                let face = mesh.face(t).expect("face side of a boundary edge");
+                if ear(w) {
+                    return Err(AlignmentError::LoneTriangle { face });
+                }
+                corners[corner_of[w.index()]].ears.push(v);
+            }
+        }
+        // Corner counts: rounded, then whole units where the rounding was closest to a half,
+        // until each component's Poincaré–Hopf sum holds.
+        let k_g = view3.defects();
+        let unit = TAU / f64::from(n);
+        let exact: Vec<f64> =
+            corners.iter().map(|c| (k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>()) / unit).collect();
+        for (c, x) in corners.iter_mut().zip(&exact) {
+            c.m = x.round() as i32;
+        }
+        let mut need = vec![0i64; comps.components.len()];
+        for (ci, comp) in comps.components.iter().enumerate() {
+            need[ci] = i64::from(n) * comp.euler_characteristic;
+        }
+        for &(v, k) in singularities {
+            if let Some(c) = component(v) {
+                need[c] -= i64::from(k);
+            }
+        }
+        let mut by_component: Vec<Vec<usize>> = vec![Vec::new(); comps.components.len()];
+        for (i, c) in corners.iter().enumerate() {
+            if let Some(ci) = component(c.vertex) {
+                need[ci] -= i64::from(c.m);
+                by_component[ci].push(i);
+            }
+        }
+        // Each missing unit goes where it loads the fan's interior edges least: the turn
+        // `|m − x| · 2π/N` a corner leaves to ω is shared by its interior edges.
+        let fan_edges: Vec<f64> = corners
+            .iter()
+            .map(|c| mesh.outgoing(c.vertex).filter(|&h| !mesh.is_boundary_edge(mesh.edge(h))).count().max(1) as f64)
+            .collect();
+        for (ci, members) in by_component.iter().enumerate() {
+            let d = need[ci];
+            if d == 0 || members.is_empty() {
+                continue;
+            }
+            let step = d.signum() as i32;
+            for _ in 0..d.unsigned_abs() {
+                let load = |i: usize| (f64::from(corners[i].m + step) - exact[i]).abs() / fan_edges[i];
+                let best = members.iter().copied().min_by(|&a, &b| load(a).total_cmp(&load(b))).expect("members");
+                corners[best].m += step;
+            }
+        }
+        // One reference per loop; paths from each component's first loop to its others.
+        let mut references = Vec::new();
+        for (l, side) in loops.iter().zip(&sides) {
+            if let Some(&t) = side.iter().find(|&&t| !ear(mesh.tail(t))) {
+                references.push(Reference {
+                    component: l.component,
+                    face: mesh.face(t).expect("face side"),
+                    halfedge: t,
+                });
+            }
+        }
+        let mut ties = Vec::new();
+        for (i, r) in references.iter().enumerate() {
+            if let Some(first) = references[..i].iter().find(|q| q.component == r.component) {
+                let halfedges = dual_path(mesh, first.face, r.face);
+                ties.push(Tie { halfedges, from: *first, to: *r, q: 0 });
+            }
+        }
+        let mut this = Self { n, corners, references, ties, aligned };
+        // Each tie's turn count: the one needing the least ω in the embedding.
+        let phi = edge_angles(mesh, view3);
+        for i in 0..this.ties.len() {
+            let free = this.tie_turn(view3, &phi, i);
+            this.ties[i].q = (-free / unit).round() as i64;
+        }
+        Ok(this)
+    }
+
+    /// `α_B − α_A − Σ ρ` along tie `i` in `view`: what ω must add, up to whole units.
+    fn tie_turn(&self, view: &MetricView, phi: &HalfedgeData<f64>, i: usize) -> f64 {
+        let t = &self.ties[i];
+        let rho: f64 = t.halfedges.iter().map(|&h| view.connection().angle(h)).sum();
+        phi[t.to.halfedge] - phi[t.from.halfedge] - rho
+    }
+
+    /// Adds the corner targets in `view` to `targets` (which holds the interior ones).
+    pub(crate) fn add_targets(&self, view: &MetricView, targets: &mut VertexData<Option<f64>>) {
+        let unit = TAU / f64::from(self.n);
+        let k_g = view.defects();
+        for c in &self.corners {
+            let turn = k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>();
+            targets[c.vertex] = Some(unit * f64::from(c.m) - turn);
+        }
+    }
+
+    /// The ties' paths with their sums in `view`, and the boundary faces to keep together.
+    pub(crate) fn open_constraints(&self, mesh: &SurfaceMesh, view: &MetricView) -> OpenConstraints<'_> {
+        let unit = TAU / f64::from(self.n);
+        let phi = edge_angles(mesh, view);
+        let paths = (0..self.ties.len())
+            .map(|i| LoopConstraint {
+                halfedges: &self.ties[i].halfedges,
+                target: self.tie_turn(view, &phi, i) + unit * self.ties[i].q as f64,
+            })
+            .collect();
+        let mut tied: Vec<FaceId> = self.aligned.iter().filter_map(|&t| mesh.face(t)).collect();
+        tied.sort_unstable();
+        tied.dedup();
+        OpenConstraints { paths, tied_faces: tied }
+    }
+
+    /// Per component with a boundary: a face and the 3D direction of its boundary edge, where
+    /// propagation starts.
+    pub(crate) fn bases(&self, mesh: &SurfaceMesh) -> Vec<(FaceId, Vector3<f64>)> {
+        let mut seen = Vec::new();
+        let mut out = Vec::new();
+        for r in &self.references {
+            if seen.contains(&r.component) {
+                continue;
+            }
+            seen.push(r.component);
+            let d = mesh.position(mesh.head(r.halfedge)) - mesh.position(mesh.tail(r.halfedge));
+            out.push((r.face, d));
+        }
+        out
+    }
+
+    /// How well `field` follows the boundary, measured in the embedding.
+    pub(crate) fn measure(&self, mesh: &SurfaceMesh, view3: &MetricView, field: &RosyField) -> AlignmentReport {
+        let phi = edge_angles(mesh, view3);
+        let sector = TAU / f64::from(self.n);
+        let mut max_error = 0.0f64;
+        for &t in &self.aligned {
+            let Some(f) = mesh.face(t) else { continue };
+            let d = (field.angle(f) - phi[t]).rem_euclid(sector);
+            max_error = max_error.max(d.min(sector - d));
+        }
+        let corners = self.corners.iter().filter(|c| c.m != 0).map(|c| (c.vertex.0, c.m)).collect();
+        AlignmentReport { faces: self.aligned.len(), max_error: max_error.min(PI), corners }
+    }
+}
+
+/// A shortest dual path (fewest faces) from face `a` to face `b` across interior edges: the
+/// halfedges crossed, each in the face it leaves.
+fn dual_path(mesh: &SurfaceMesh, a: FaceId, b: FaceId) -> Vec<HalfedgeId> {
+    let mut came = vec![None::<HalfedgeId>; mesh.num_faces()];
+    let mut seen = vec![false; mesh.num_faces()];
+    let mut queue = VecDeque::from([a]);
+    seen[a.index()] = true;
+    while let Some(f) = queue.pop_front() {
+        if f == b {
+            break;
+        }
+        for h in mesh.face_halfedges(f) {
+            if let Some(g) = mesh.opposite_face(h)
+                && !seen[g.index()]
+            {
+                seen[g.index()] = true;
+                came[g.index()] = Some(h);
+                queue.push_back(g);
+            }
+        }
+    }
+    let mut path = Vec::new();
+    let mut f = b;
+    while let Some(h) = came[f.index()] {
+        path.push(h);
+        f = mesh.face(h).expect("interior halfedge");
+    }
+    path.reverse();
+    path
+}

@@ -1,0 +1,167 @@
+//! Boundary alignment: one of the N directions runs along the boundary on every boundary face,
+//! with exactly the prescribed interior singularities, and Poincaré–Hopf for aligned fields
+//! (`Σ k + Σ m = N χ`, m the corners) holds.
+
+mod common;
+
+use common::Rng;
+use metrosy_mesh::nalgebra::{Point3, Vector3};
+use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, shapes};
+use metrosy_rosy::{AlignmentError, DesignError, RosySpec, design};
+use proptest::prelude::*;
+
+/// A (k+1)×(k+1) grid over the unit square, lifted by a bump of height `h`: a disk whose
+/// boundary has four right-angle corners.
+fn square(k: usize, h: f64) -> SurfaceMesh {
+    let id = |i: usize, j: usize| (i * (k + 1) + j) as u32;
+    let mut positions = Vec::new();
+    for i in 0..=k {
+        for j in 0..=k {
+            let (x, y) = (i as f64 / k as f64, j as f64 / k as f64);
+            let z = h * (std::f64::consts::PI * x).sin() * (std::f64::consts::PI * y).sin();
+            positions.push(Point3::new(x, y, z));
+        }
+    }
+    let mut faces = Vec::new();
+    for i in 0..k {
+        for j in 0..k {
+            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    SurfaceMesh::new(positions, faces).unwrap()
+}
+
+/// A flat ring (two boundary circles), `nu` segments around and `nv` across.
+fn ring(nu: usize, nv: usize) -> SurfaceMesh {
+    let id = |i: usize, j: usize| (j * nu + i % nu) as u32;
+    let mut positions = Vec::new();
+    for j in 0..=nv {
+        let r = 1.0 + j as f64 / nv as f64;
+        for i in 0..nu {
+            let a = std::f64::consts::TAU * i as f64 / nu as f64;
+            positions.push(Point3::new(r * a.cos(), r * a.sin(), 0.0));
+        }
+    }
+    let mut faces = Vec::new();
+    for j in 0..nv {
+        for i in 0..nu {
+            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    SurfaceMesh::new(positions, faces).unwrap()
+}
+
+/// The angle between the field's nearest direction and each boundary edge of its face, largest
+/// over the boundary faces that have one boundary edge, measured from the 3D vectors.
+fn misalignment(mesh: &SurfaceMesh, field: &metrosy_rosy::RosyField) -> f64 {
+    let sector = std::f64::consts::TAU / f64::from(field.n());
+    let mut worst = 0.0f64;
+    for b in mesh.boundary_halfedges() {
+        let t = mesh.twin(b);
+        let f = mesh.face(t).unwrap();
+        if mesh.face_halfedges(f).iter().filter(|&&h| mesh.is_boundary_edge(mesh.edge(h))).count() != 1 {
+            continue;
+        }
+        let frame = mesh.face_frame(f).unwrap();
+        let (x, y) = (frame.x, frame.y);
+        let edge: Vector3<f64> = mesh.position(mesh.head(t)) - mesh.position(mesh.tail(t));
+        let alpha = edge.dot(&y).atan2(edge.dot(&x));
+        let d = (field.angle(f) - alpha).rem_euclid(sector);
+        worst = worst.max(d.min(sector - d));
+    }
+    worst
+}
+
+#[test]
+fn a_square_gets_the_grid_field_with_four_corners() {
+    let mesh = square(8, 0.0);
+    let d = design(&mesh, &RosySpec::new(4, vec![]).with_boundary_alignment()).unwrap();
+    assert!(d.is_exact(), "{:?}", d.comparison);
+    let a = d.alignment.as_ref().unwrap();
+    // 32 boundary edges; at two corners one triangle holds both edges (an ear), aligned with one.
+    assert!(a.is_aligned() && a.faces == 30, "{a:?}");
+    // The four corners turn the field a quarter each (Σ m = Nχ = 4); an ear's turn is counted at
+    // the vertex after it.
+    assert_eq!(a.corners.len(), 4, "{a:?}");
+    assert!(a.corners.iter().all(|c| c.1 == 1));
+    let near_corner = |v: u32| {
+        let (i, j) = (v / 9, v % 9);
+        (i == 0 || i == 8) && (j <= 1 || j >= 7) || (j == 0 || j == 8) && (i <= 1 || i >= 7)
+    };
+    assert!(a.corners.iter().all(|c| near_corner(c.0)), "{a:?}");
+    assert!(misalignment(&mesh, &d.field) < 1e-9);
+    // Flat with straight sides: the field is the grid's own (no ω needed).
+    assert!(d.max_omega < 1e-9, "{}", d.max_omega);
+}
+
+#[test]
+fn two_boundary_loops_are_aligned_together() {
+    let mesh = ring(24, 4);
+    for n in [1, 2, 4, 6] {
+        let d = design(&mesh, &RosySpec::new(n, vec![]).with_boundary_alignment()).unwrap();
+        assert!(d.is_exact(), "N = {n}: {:?} {:?}", d.comparison, d.alignment);
+        assert!(misalignment(&mesh, &d.field) < 1e-9, "N = {n}");
+        // χ = 0 and no singularities: the corners cancel.
+        let m: i32 = d.alignment.as_ref().unwrap().corners.iter().map(|c| c.1).sum();
+        assert_eq!(m, 0, "N = {n}");
+    }
+}
+
+#[test]
+fn without_alignment_the_boundary_is_free() {
+    let mesh = square(8, 0.3);
+    let d = design(&mesh, &RosySpec::new(4, vec![])).unwrap();
+    assert!(d.alignment.is_none());
+    assert!(misalignment(&mesh, &d.field) > 1e-3, "a free field happens to be aligned");
+}
+
+#[test]
+fn a_base_direction_and_alignment_exclude_each_other() {
+    let mesh = square(4, 0.0);
+    let spec = RosySpec::new(4, vec![]).with_boundary_alignment().with_base(FaceId(0), Vector3::x());
+    assert!(matches!(design(&mesh, &spec), Err(DesignError::Alignment(AlignmentError::BaseGiven))));
+}
+
+#[test]
+fn closed_meshes_have_nothing_to_align() {
+    let mesh = shapes::torus(3.0, 1.0, 16, 8);
+    let d = design(&mesh, &RosySpec::new(4, vec![]).with_boundary_alignment()).unwrap();
+    assert_eq!(d.alignment.as_ref().map(|a| a.faces), Some(0));
+    assert!(d.is_exact());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Random bumps and random interior singularities: the field is aligned, exact, and its
+    /// corners complete Poincaré–Hopf. (Not N = 3: a right-angle corner is a quarter of 2π/3
+    /// off either whole unit, and Σ m = 3 over four corners leaves one of them turning the whole
+    /// 90° through its two or three edges, beyond what principal matching reads.)
+    #[test]
+    fn aligned_designs_are_exact(seed in any::<u64>(), n in prop::sample::select(vec![1u32, 2, 4, 6]), pairs in 0usize..3) {
+        let mut rng = Rng(seed);
+        let mesh = square(10, rng.uniform(-0.4, 0.4));
+        let interior: Vec<VertexId> = mesh.vertices().filter(|&v| {
+            // Two rings away from the boundary, so that singularities are not crowded there.
+            let (i, j) = (v.index() / 11, v.index() % 11);
+            (2..=8).contains(&i) && (2..=8).contains(&j)
+        }).collect();
+        let mut picked: Vec<VertexId> = Vec::new();
+        while picked.len() < 2 * pairs {
+            let v = interior[(rng.next_u64() % interior.len() as u64) as usize];
+            if !picked.contains(&v) && picked.iter().all(|&p| !mesh.vertex_neighbors(p).any(|q| q == v)) {
+                picked.push(v);
+            }
+        }
+        let sings: Vec<(VertexId, i32)> = picked.iter().enumerate().map(|(i, &v)| (v, if i % 2 == 0 { 1 } else { -1 })).collect();
+        let d = design(&mesh, &RosySpec::new(n, sings.clone()).with_boundary_alignment()).unwrap();
+        prop_assert!(d.is_exact(), "{:?} {:?} max ω {}", d.comparison, d.alignment, d.max_omega);
+        prop_assert!(misalignment(&mesh, &d.field) < 1e-8);
+        let a = d.alignment.as_ref().unwrap();
+        let k: i32 = sings.iter().map(|s| s.1).sum();
+        let m: i32 = a.corners.iter().map(|c| c.1).sum();
+        prop_assert_eq!(i64::from(k + m), i64::from(n) * mesh.euler_characteristic());
+    }
+}
