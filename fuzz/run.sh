@@ -9,7 +9,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 cd "$here"
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
-targets=${*:-obj off ply sings rawfield mesh_builder}
+targets=${*:-obj off ply sings rawfield spec_json mesh_builder}
 mkdir -p logs
 for t in $targets; do
     mkdir -p "corpus/$t"
