@@ -2,7 +2,9 @@
 //! mesh's edge lengths with prescribed curvature `K̂` at chosen cones and none elsewhere.
 //!
 //! Three solvers return the same [`ConeMetric`]: [`linear_scaling`] (one solve, approximate),
-//! [`vertex_scaling`] (exact; Newton on the Springborn–Schröder–Pinkall energy) and
+//! [`vertex_scaling`] (exact; Newton on the Springborn–Schröder–Pinkall energy, by default on an
+//! intrinsic Delaunay triangulation kept by Ptolemy flips, Gillespie–Springborn–Crane 2021, and
+//! carried back to the input faces: see [`Flips`] and [`IntrinsicTriangulation`]) and
 //! [`ricci_flow`] (exact; Newton on the inversive-distance Ricci energy). Targets come from a
 //! [`ConeSpec`], validated before any solve (Gauss–Bonnet per closed component). The sparse
 //! solver underneath, [`SpdSolver`], is public for reuse.
