@@ -250,7 +250,12 @@ pub(crate) fn vertex_scaling_with_flips(
         let mut accepted = None;
         for _ in 0..=ls.max_backtracks {
             let u: Vec<f64> = state.u.iter().zip(&delta).map(|(u, d)| u + t * d).collect();
-            delaunay(&mut tri, &u)?;
+            // A step so long that lengths overflow, or whose flips hit the cap, is rejected like
+            // one that decreases too little; the next trial flips from wherever this one left.
+            if !u.iter().all(|x| x.is_finite()) || delaunay(&mut tri, &u).is_err() {
+                t *= ls.shrink;
+                continue;
+            }
             let trial = evaluate_intrinsic(&tri, setup, u);
             if trial.invalid == 0 && sufficient_decrease(&ls, t, slope, true, &before, &trial.trial(setup)) {
                 accepted = Some(trial);

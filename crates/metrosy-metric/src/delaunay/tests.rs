@@ -156,3 +156,21 @@ fn folded_input_faces_carry_the_metric_by_their_signed_angles() {
         }
     }
 }
+
+#[test]
+fn flips_at_overflowing_factors_leave_a_triangulation_that_recovers() {
+    // A rejected trial step may be absurdly long: lengths overflow and the Delaunay test reads
+    // NaN. Flipping there stops at the cap without harm, and flipping at sane factors afterwards
+    // gives a Delaunay triangulation of valid triangles again (Gillespie–Springborn–Crane).
+    let mesh = jittered_sphere(2, 0.05, 9);
+    let mut tri = IntrinsicTriangulation::new(&mesh, &mesh.edge_lengths());
+    let wild: Vec<f64> = pseudo_random(mesh.num_vertices(), 4, 3000.0);
+    let _ = tri.make_delaunay(&wild, FlipKind::Ptolemy, 1e-12, 10 * tri.num_edges());
+    let u = zeros(&mesh);
+    tri.make_delaunay(&u, FlipKind::Ptolemy, 1e-12, 1_000_000).expect("terminates at sane factors");
+    for f in 0..tri.num_faces() {
+        let l = tri.face_halfedges(f).map(|h| tri.length(super::triangulation::edge(h), &u));
+        assert!(metrosy_mesh::intrinsic::triangle_angles(l[0], l[1], l[2]).is_some(), "face {f}: {l:?}");
+    }
+    assert!(tri.log_length.iter().all(|x| x.is_finite()));
+}
