@@ -103,6 +103,51 @@ pub fn torus(major: f64, minor: f64, n_major: usize, n_minor: usize) -> SurfaceM
     assemble(positions, tris)
 }
 
+/// The unit square in the xy plane as a `k × k` grid of quads split along one diagonal (at
+/// least 1 × 1): a disk whose boundary has four right-angle corners. Vertex `(i, j)` at
+/// `(i/k, j/k, 0)` has index `i (k + 1) + j`.
+pub fn grid(k: usize) -> SurfaceMesh {
+    let k = k.max(1);
+    let id = |i: usize, j: usize| (i * (k + 1) + j) as u32;
+    let mut positions = Vec::with_capacity((k + 1) * (k + 1));
+    for i in 0..=k {
+        for j in 0..=k {
+            positions.push(Point3::new(i as f64 / k as f64, j as f64 / k as f64, 0.0));
+        }
+    }
+    let mut tris = Vec::with_capacity(2 * k * k);
+    for i in 0..k {
+        for j in 0..k {
+            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    assemble(positions, tris)
+}
+
+/// A flat ring between radii `inner < outer` about the origin of the xy plane, `n_around × n_across`
+/// quads split into triangles (at least 3 × 1): an annulus, two boundary circles.
+pub fn annulus(inner: f64, outer: f64, n_around: usize, n_across: usize) -> SurfaceMesh {
+    let (nu, nv) = (n_around.max(3), n_across.max(1));
+    let id = |i: usize, j: usize| (j * nu + i % nu) as u32;
+    let mut positions = Vec::with_capacity(nu * (nv + 1));
+    for j in 0..=nv {
+        let r = inner + (outer - inner) * j as f64 / nv as f64;
+        for i in 0..nu {
+            let a = TAU * i as f64 / nu as f64;
+            positions.push(Point3::new(r * a.cos(), r * a.sin(), 0.0));
+        }
+    }
+    let mut tris = Vec::with_capacity(2 * nu * nv);
+    for j in 0..nv {
+        for i in 0..nu {
+            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    assemble(positions, tris)
+}
+
 /// A closed surface of genus `genus` (≥ 1): the boundary of a slab with `genus` square holes in
 /// a row, `resolution` grid cells per unit, smoothed so that its corners are round. Its
 /// triangles are close to right isosceles, so every metric on it is well conditioned.

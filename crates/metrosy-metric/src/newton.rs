@@ -106,12 +106,9 @@ pub(crate) fn evaluate<S: Scheme>(scheme: &S, mesh: &HalfedgeMesh, setup: &Setup
         energy += en;
         energy_scale += en.abs();
     }
-    for (i, &t) in setup.target_angle.iter().enumerate() {
-        if !t.is_nan() {
-            energy += t * u[i];
-            energy_scale += (t * u[i]).abs();
-        }
-    }
+    let (e, scale) = setup.target_energy(&u);
+    energy += e;
+    energy_scale += scale;
     State { u, lengths, angle_sum, weights, energy, energy_scale, invalid }
 }
 
@@ -131,6 +128,17 @@ impl Setup {
     }
     pub fn max_free_residual(&self, angle_sum: &[f64]) -> f64 {
         self.rhs(angle_sum).iter().fold(0.0, |m, r| m.max(r.abs()))
+    }
+    /// The energy's linear term `Σ Θ̂_i u_i` over targeted vertices, and the sum of its magnitudes.
+    pub fn target_energy(&self, u: &[f64]) -> (f64, f64) {
+        let (mut energy, mut scale) = (0.0, 0.0);
+        for (t, x) in self.target_angle.iter().zip(u) {
+            if !t.is_nan() {
+                energy += t * x;
+                scale += (t * x).abs();
+            }
+        }
+        (energy, scale)
     }
 }
 

@@ -281,7 +281,10 @@ fn progress_sees_every_iteration() {
     assert!(m.iterations >= 2);
     assert_eq!(seen, m.history);
     assert_eq!(seen.len(), m.iterations + 1);
-    assert!(seen.windows(2).all(|w| w[1].energy < w[0].energy));
+    // The energy decreases, up to its rounding error in the last steps (where the line search
+    // tests the residual instead).
+    assert!(seen.windows(2).all(|w| w[1].energy < w[0].energy + 1e-12 * w[0].energy.abs()));
+    assert!(seen[1].energy < seen[0].energy);
     let err = vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default().with_tolerance(-1.0)).unwrap_err();
     assert!(matches!(err, MetricError::Option { name: "tolerance", .. }));
 }

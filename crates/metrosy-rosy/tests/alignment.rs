@@ -10,47 +10,19 @@ use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, shapes};
 use metrosy_rosy::{AlignmentError, DesignError, RosySpec, design};
 use proptest::prelude::*;
 
-/// A (k+1)×(k+1) grid over the unit square, lifted by a bump of height `h`: a disk whose
-/// boundary has four right-angle corners.
+/// `shapes::grid(k)` lifted by a bump of height `h`: a disk whose boundary has four right-angle
+/// corners.
 fn square(k: usize, h: f64) -> SurfaceMesh {
-    let id = |i: usize, j: usize| (i * (k + 1) + j) as u32;
-    let mut positions = Vec::new();
-    for i in 0..=k {
-        for j in 0..=k {
-            let (x, y) = (i as f64 / k as f64, j as f64 / k as f64);
-            let z = h * (std::f64::consts::PI * x).sin() * (std::f64::consts::PI * y).sin();
-            positions.push(Point3::new(x, y, z));
-        }
-    }
-    let mut faces = Vec::new();
-    for i in 0..k {
-        for j in 0..k {
-            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    SurfaceMesh::new(positions, faces).unwrap()
+    let flat = shapes::grid(k);
+    let lifted = flat
+        .positions()
+        .map(|p| Point3::new(p.x, p.y, h * (std::f64::consts::PI * p.x).sin() * (std::f64::consts::PI * p.y).sin()));
+    flat.with_positions(lifted).unwrap()
 }
 
 /// A flat ring (two boundary circles), `nu` segments around and `nv` across.
 fn ring(nu: usize, nv: usize) -> SurfaceMesh {
-    let id = |i: usize, j: usize| (j * nu + i % nu) as u32;
-    let mut positions = Vec::new();
-    for j in 0..=nv {
-        let r = 1.0 + j as f64 / nv as f64;
-        for i in 0..nu {
-            let a = std::f64::consts::TAU * i as f64 / nu as f64;
-            positions.push(Point3::new(r * a.cos(), r * a.sin(), 0.0));
-        }
-    }
-    let mut faces = Vec::new();
-    for j in 0..nv {
-        for i in 0..nu {
-            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    SurfaceMesh::new(positions, faces).unwrap()
+    shapes::annulus(1.0, 2.0, nu, nv)
 }
 
 /// The angle between the field's nearest direction and each boundary edge of its face, largest

@@ -69,12 +69,9 @@ fn evaluate_intrinsic(tri: &IntrinsicTriangulation, setup: &Setup, u: Vec<f64>) 
         energy += en;
         energy_scale += en.abs();
     }
-    for (i, &t) in setup.target_angle.iter().enumerate() {
-        if !t.is_nan() {
-            energy += t * u[i];
-            energy_scale += (t * u[i]).abs();
-        }
-    }
+    let (e, scale) = setup.target_energy(&u);
+    energy += e;
+    energy_scale += scale;
     Evaluation { u, angle_sum, weights, energy, energy_scale, invalid }
 }
 
