@@ -18,4 +18,16 @@ fn builtin_topology() {
     }
     let sub = shapes::subdivide(&t);
     assert_eq!((sub.num_faces(), sub.genus()), (4 * t.num_faces(), 1));
+    // Disks and rings: χ = 1 with one boundary loop, χ = 0 with two; flat, so all curvature
+    // sits on the boundary (four right angles; two circles turning ±2π).
+    let g = shapes::grid(6);
+    assert_eq!((g.num_faces(), g.euler_characteristic(), g.num_boundary_loops()), (72, 1, 1));
+    let a = shapes::annulus(1.0, 2.0, 24, 3);
+    assert_eq!((a.num_faces(), a.euler_characteristic(), a.num_boundary_loops()), (144, 0, 2));
+    for m in [&g, &a] {
+        assert!(m.warnings().is_empty());
+        let k = intrinsic::curvatures(m, &intrinsic::corner_angles(m, &m.edge_lengths()).unwrap());
+        assert!(intrinsic::gauss_bonnet_defect(m, &k).abs() < 1e-9);
+        assert!(m.vertices().filter(|&v| m.is_interior_vertex(v)).all(|v| k[v].abs() < 1e-12));
+    }
 }
