@@ -393,3 +393,30 @@ fn repair_writes_a_mesh_that_builds_and_refuses_what_it_cannot_fix() {
     assert!(!moebius.exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn align_boundary_reports_an_aligned_field_with_its_corners() {
+    let dir = scratch("align");
+    let spec = dir.join("none.sings");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(&spec, "4 0\n").unwrap();
+    for (mesh, corners) in [("builtin:square", 4), ("builtin:annulus", 0)] {
+        let out = dir.join(mesh.trim_start_matches("builtin:"));
+        let o = metrosy(&["design", mesh, "--spec", s(&spec), "--align-boundary", "--out", s(&out), "--quiet"]);
+        assert!(o.status.success(), "{mesh}: {}", stderr(&o));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+        let a = &report["alignment"];
+        assert!(a["max_error"].as_f64().unwrap() < 1e-9, "{mesh}: {a}");
+        let m: i64 = a["corners"].as_array().unwrap().iter().map(|c| c[1].as_i64().unwrap()).sum();
+        assert_eq!(m, corners, "{mesh}: Σ m = Nχ");
+        assert_eq!(report["exact"], true);
+    }
+    // Without the flag there is no alignment in the report.
+    let out = dir.join("free");
+    let o = metrosy(&["design", "builtin:square", "--spec", s(&spec), "--out", s(&out), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert!(report.get("alignment").is_none());
+}
