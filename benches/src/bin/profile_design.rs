@@ -2,6 +2,8 @@
 //! before/after tables of `docs/PROFILING.md`. A report tool, not a test.
 //!
 //! `cargo run --release -p metrosy-benches --bin profile_design -- [torus|amphora] [design|cholesky] [REPS] [THREADS]`
+//! or `… -- [torus|amphora] export DIR` (the mesh as `DIR/NAME.obj` and its spec as `DIR/NAME.sings`,
+//! for timing `metrosy design` on them).
 //!
 //! - `torus`: the 1M-face torus of `bench_report`'s memory table (`torus(3, 1, 250, 500)`
 //!   subdivided once) with its two ±1/4 pairs;
@@ -60,6 +62,18 @@ fn main() {
         }
     };
     println!("{which}: {} faces, {} vertices", mesh.num_faces(), mesh.num_vertices());
+    if mode == "export" {
+        let dir = std::path::PathBuf::from(args.get(2).map_or(".", String::as_str));
+        std::fs::create_dir_all(&dir).expect("export folder");
+        io::save(dir.join(format!("{which}.obj")), mesh.positions().as_slice(), &mesh.triangles())
+            .expect("OBJ written");
+        let mut sings = format!("{} {}\n", spec.n, spec.singularities.len());
+        for (v, k) in &spec.singularities {
+            sings.push_str(&format!("{} {k}\n", v.0));
+        }
+        std::fs::write(dir.join(format!("{which}.sings")), sings).expect("spec written");
+        return;
+    }
     if mode == "cholesky" {
         cholesky(&mesh, reps, par);
         return;
@@ -68,9 +82,7 @@ fn main() {
     for rep in 0..reps.max(1) {
         let start = Instant::now();
         let d = design_with(&mesh, &spec, &options, |m| {
-            if !m.starts_with("flat cone metric: iteration") {
-                println!("  {:7.2} s  {m}", start.elapsed().as_secs_f64());
-            }
+            println!("  {:7.2} s  {m}", start.elapsed().as_secs_f64());
         })
         .expect("design");
         let wall = start.elapsed().as_secs_f64();

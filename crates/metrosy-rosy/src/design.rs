@@ -441,6 +441,8 @@ pub fn design_with(
         ));
     }
     let work = compensator.stats();
+    // The factor is the largest thing alive here; nothing below solves again.
+    drop(compensator);
     progress(&format!(
         "compensation: {} symbolic analyses, {} factorizations, {} solves",
         work.analyses, work.factorizations, work.solves
