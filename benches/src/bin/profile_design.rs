@@ -121,6 +121,12 @@ fn cholesky(mesh: &SurfaceMesh, reps: usize, par: faer::Par) {
         let x = solver.solve(&rhs).expect("factorized");
         let solve = t.elapsed().as_secs_f64();
         std::hint::black_box(x);
-        println!("rep {rep}: symbolic {symbolic:.3} s, numeric {numeric:.3} s, solve {solve:.3} s");
+        // A Newton iteration's refactorization: same solver, new values.
+        let t = Instant::now();
+        solver.factorize_values(pattern.values()).expect("positive definite");
+        let again = t.elapsed().as_secs_f64();
+        println!(
+            "rep {rep}: symbolic {symbolic:.3} s, numeric {numeric:.3} s, solve {solve:.3} s, numeric again {again:.3} s"
+        );
     }
 }
