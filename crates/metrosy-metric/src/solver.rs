@@ -8,13 +8,13 @@
 //! [`SpdSolver::factorize`] only copies new values into the reduced matrix and factorizes them
 //! numerically; [`SpdSolver::solve`] and friends then solve for any number of right-hand sides.
 //!
-//! The factor's storage and faer's workspace are kept between factorizations, so a Newton
-//! iteration allocates nothing of the factor's size. How many threads faer may use is the
+//! The factor's storage is kept between factorizations, so a Newton iteration allocates nothing
+//! of the factor's size. How many threads faer may use is the
 //! caller's choice ([`SpdSolver::with_parallelism`], which needs faer's `rayon` feature for
 //! more than one); the default is one thread: on the 2-core machine of `docs/PROFILING.md` two
 //! threads made a 1.3M-face factorization slower, not faster.
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
@@ -147,43 +147,7 @@ pub struct SpdSolver {
     /// Values of the Cholesky factor L, valid when `factorized`.
     factor: Vec<f64>,
     factorized: bool,
-    /// Workspace of the numeric factorization, kept between factorizations.
-    scratch: Workspace,
     parallelism: Par,
-}
-
-/// faer's workspace and what it was sized for; a clone starts empty.
-struct Workspace {
-    buffer: MemBuffer,
-    req: StackReq,
-}
-
-impl Workspace {
-    fn empty() -> Self {
-        Self { buffer: MemBuffer::new(StackReq::EMPTY), req: StackReq::EMPTY }
-    }
-
-    /// The buffer, at least `need`, reallocated only when it is too small.
-    fn at_least(&mut self, need: StackReq) -> Result<&mut MemStack, SolverError> {
-        if need.size_bytes() > self.req.size_bytes() || need.align_bytes() > self.req.align_bytes() {
-            let req = need.or(self.req);
-            self.buffer = MemBuffer::try_new(req).map_err(|_| SolverError::Faer("out of memory".into()))?;
-            self.req = req;
-        }
-        Ok(MemStack::new(&mut self.buffer))
-    }
-}
-
-impl Clone for Workspace {
-    fn clone(&self) -> Self {
-        Self::empty()
-    }
-}
-
-impl std::fmt::Debug for Workspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Workspace({} bytes)", self.req.size_bytes())
-    }
 }
 
 /// The sparse Laplacian-type solver of the metric and holonomy crates; another name for [`SpdSolver`].
@@ -262,7 +226,6 @@ impl SpdSolver {
             symbolic,
             factor: Vec::new(),
             factorized: false,
-            scratch: Workspace::empty(),
             parallelism: Par::Seq,
         })
     }
@@ -346,8 +309,12 @@ impl SpdSolver {
             self.factor.try_reserve_exact(len).map_err(|_| SolverError::Faer("out of memory".into()))?;
             self.factor.resize(len, 0.0);
         }
-        let stack =
-            self.scratch.at_least(self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()))?;
+        // The workspace (52 MB on a 1.3M-face mesh) is not kept: it would outlive the factorization
+        // in every solver that is factorized once.
+        let mut scratch =
+            MemBuffer::try_new(self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()))
+                .map_err(|_| SolverError::Faer("out of memory".into()))?;
+        let stack = MemStack::new(&mut scratch);
         let result = self.symbolic.factorize_numeric_llt(
             &mut self.factor,
             self.reduced.as_ref(),
@@ -424,17 +391,7 @@ impl SpdSolver {
                 col[c.reduced_row] -= a * x_p[c.pinned_col];
             }
         }
-        if n > 0 && k > 0 {
-            let par = self.parallelism;
-            let need = self.symbolic.solve_in_place_scratch::<f64>(k, par);
-            let mut scratch = MemBuffer::try_new(need).map_err(|_| SolverError::Faer("out of memory".into()))?;
-            LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-                Conj::No,
-                MatMut::from_column_major_slice_mut(&mut buf, n, k),
-                par,
-                MemStack::new(&mut scratch),
-            );
-        }
+        self.solve_free_in_place(&mut buf)?;
         Ok((0..k)
             .map(|c| {
                 let mut x = vec![0.0; self.size];
@@ -447,6 +404,40 @@ impl SpdSolver {
                 x
             })
             .collect())
+    }
+
+    /// Solves `A_ff X = B` in place for right-hand sides given on the free unknowns only, in the
+    /// order of [`SpdSolver::free`], one after the other in `rhs` (column-major, `free().len()`
+    /// rows): the pinned unknowns at 0, with no vector of the full size made. This is the
+    /// allocation-light path for callers that keep their vectors on the free unknowns.
+    pub fn solve_free_in_place(&self, rhs: &mut [f64]) -> Result<(), SolverError> {
+        if !self.factorized {
+            return Err(SolverError::NotFactorized);
+        }
+        let n = self.free.len();
+        if n == 0 {
+            return if rhs.is_empty() {
+                Ok(())
+            } else {
+                Err(SolverError::VectorLength { got: rhs.len(), expected: 0 })
+            };
+        }
+        if rhs.len() % n != 0 {
+            return Err(SolverError::VectorLength { got: rhs.len(), expected: n * rhs.len().div_ceil(n) });
+        }
+        let k = rhs.len() / n;
+        if k > 0 {
+            let par = self.parallelism;
+            let need = self.symbolic.solve_in_place_scratch::<f64>(k, par);
+            let mut scratch = MemBuffer::try_new(need).map_err(|_| SolverError::Faer("out of memory".into()))?;
+            LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(rhs, n, k),
+                par,
+                MemStack::new(&mut scratch),
+            );
+        }
+        Ok(())
     }
 
     /// Reduced index of full unknown `i`, `None` when pinned or out of range.
@@ -514,8 +505,8 @@ mod tests {
         assert_eq!(many[1], solver.solve(&b2).unwrap());
     }
 
-    /// The factor's storage and workspace are reused: a refactorization with new values gives the
-    /// new solution, a clone solves as the original, and the parallelism is the caller's.
+    /// The factor's storage is reused: a refactorization with new values gives the new solution, a
+    /// clone solves as the original, and the parallelism is the caller's.
     #[test]
     fn refactorizations_reuse_storage_and_clones_solve() {
         let (mesh, pattern) = laplacian();
@@ -535,6 +526,15 @@ mod tests {
         }
         // The clone kept its own factor.
         assert_eq!(copy.solve(&b).unwrap(), x);
+        // On the free unknowns alone, two right-hand sides in one buffer: the same solutions.
+        let free = copy.free().to_vec();
+        let mut both: Vec<f64> = free.iter().map(|&i| b[i]).chain(free.iter().map(|&i| 3.0 * b[i])).collect();
+        copy.solve_free_in_place(&mut both).unwrap();
+        for (r, &i) in free.iter().enumerate() {
+            assert!((both[r] - x[i]).abs() < 1e-12 && (both[free.len() + r] - 3.0 * x[i]).abs() < 1e-11, "row {i}");
+        }
+        let mut odd = vec![0.0; free.len() + 1];
+        assert!(matches!(copy.solve_free_in_place(&mut odd), Err(SolverError::VectorLength { .. })));
     }
 
     #[test]

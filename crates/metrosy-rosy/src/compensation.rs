@@ -449,10 +449,11 @@ impl<'m> Compensator<'m> {
                 let pattern = self.pattern.get_or_insert_with(|| LaplacianPattern::new(self.mesh));
                 let fixed: Vec<usize> = (0..self.mesh.num_vertices()).filter(|&v| slot[v].is_none()).collect();
                 self.stats.analyses += 1;
-                Some(
-                    SpdSolver::new(pattern.matrix().symbolic(), &fixed)
-                        .map_err(|_| CompensationError::Factorization)?,
-                )
+                let solver = SpdSolver::new(pattern.matrix().symbolic(), &fixed)
+                    .map_err(|_| CompensationError::Factorization)?;
+                // The solver's free unknowns are ours, in the same (vertex) order.
+                debug_assert!(solver.free().iter().eq(unknowns.iter().map(|v| v.index()).collect::<Vec<_>>().iter()));
+                Some(solver)
             };
             self.system = Some(VertexSystem { unknowns, slot, solver });
         }
@@ -833,25 +834,18 @@ struct VertexSystem {
 }
 
 impl VertexSystem {
-    /// Solves the factored system for right-hand sides given per unknown, all in one pass.
+    /// Solves the factored system for right-hand sides given per unknown, all in one pass. The
+    /// unknowns are the solver's free unknowns in the same order, so nothing of the full size is
+    /// made.
     fn solve_many(&self, rhs: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, CompensationError> {
         let Some(solver) = &self.solver else { return Ok(rhs.iter().map(|_| Vec::new()).collect()) };
-        if rhs.is_empty() {
-            return Ok(Vec::new());
+        let n = self.unknowns.len();
+        let mut buf = Vec::with_capacity(n * rhs.len());
+        for b in rhs {
+            buf.extend_from_slice(b);
         }
-        let full: Vec<Vec<f64>> = rhs
-            .iter()
-            .map(|b| {
-                let mut full = vec![0.0; self.slot.len()];
-                for (&v, &x) in self.unknowns.iter().zip(b) {
-                    full[v.index()] = x;
-                }
-                full
-            })
-            .collect();
-        let refs: Vec<&[f64]> = full.iter().map(Vec::as_slice).collect();
-        let xs = solver.solve_many(&refs).map_err(|_| CompensationError::Factorization)?;
-        Ok(xs.iter().map(|x| self.unknowns.iter().map(|v| x[v.index()]).collect()).collect())
+        solver.solve_free_in_place(&mut buf).map_err(|_| CompensationError::Factorization)?;
+        Ok(buf.chunks_exact(n.max(1)).map(<[f64]>::to_vec).collect())
     }
 
     /// `u(head) − u(tail)` on canonical halfedges, u = 0 off the unknowns.
