@@ -526,6 +526,15 @@ mod tests {
         }
         // The clone kept its own factor.
         assert_eq!(copy.solve(&b).unwrap(), x);
+        // Other weights, not proportional: the reused storage gives what a fresh solver gives.
+        let angles = intrinsic::corner_angles(&mesh, &mesh.edge_lengths()).unwrap();
+        let w = intrinsic::cotan_weights(&mesh, &angles);
+        let mut other = LaplacianPattern::new(&mesh);
+        other.fill(&w.map(|c| c * (1.5 + (17.0 * c).sin())));
+        solver.factorize_values(other.values()).unwrap();
+        let mut fresh = SpdSolver::new(other.matrix().symbolic(), &[3]).unwrap();
+        fresh.factorize_values(other.values()).unwrap();
+        assert_eq!(solver.solve(&b).unwrap(), fresh.solve(&b).unwrap());
         // On the free unknowns alone, two right-hand sides in one buffer: the same solutions.
         let free = copy.free().to_vec();
         let mut both: Vec<f64> = free.iter().map(|&i| b[i]).chain(free.iter().map(|&i| 3.0 * b[i])).collect();
