@@ -14,7 +14,10 @@
 //! [`bounded_compensation`] reweights it edge by edge to push every |ω| under a bound, and
 //! where that heuristic stalls adds the exact dual potential of `crate::repair` (a system of
 //! difference constraints on the faces), which reaches the bound whenever any ω can.
-//! The lead may later move the sparse solve to the metric crate's shared solver.
+//!
+//! The sparse solve is the metric crate's [`SpdSolver`]. A [`Compensator`] keeps its analysis,
+//! its factorization and the loops' solves for the next compensation on the same mesh (the design
+//! pipeline runs the source's compensation, the 3D re-solve and the loop probes on one).
 
 use crate::metric_view::MetricView;
 use crate::topology::{TopologyError, check_loop, loop_turning};
