@@ -13,7 +13,6 @@ use crate::options::NewtonOptions;
 use crate::solver::SpdSolver;
 use metrosy_mesh::intrinsic::{self, triangle_angles};
 use metrosy_mesh::{EdgeData, HalfedgeMesh, VertexData, VertexId};
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// Delaunay test slack (relative): cocircular quads are left alone instead of flipped back and forth.
@@ -84,72 +83,37 @@ pub(crate) fn evaluate_for_tests(tri: &IntrinsicTriangulation, setup: &Setup, u:
     (e.energy, grad)
 }
 
-/// The Hessian on a pattern that holds every vertex pair the triangulation has had an edge
-/// between: flips that only bring back pairs seen before (a diagonal flipped to and fro near a
-/// cocircular quad) refill values; only a new pair costs a new symbolic analysis.
+/// The Hessian on the current connectivity, re-analysed only after flips. (A pattern holding every
+/// vertex pair seen, which would spare re-analyses, was tried: on a 1M-face torus its extra fill
+/// cost more time and memory than the analyses it saved.)
 struct Hessian {
-    /// Slot of every vertex pair `(min, max)` in `pairs`.
-    slot: HashMap<(usize, usize), usize>,
-    pairs: Vec<[usize; 2]>,
+    flips: usize,
     pattern: LaplacianPattern,
     solver: SpdSolver,
-    /// Weights per pair, refilled each step.
-    weights: Vec<f64>,
-}
-
-fn pair(tri: &IntrinsicTriangulation, e: usize) -> (usize, usize) {
-    let [i, j] = tri.edge_vertices(e);
-    (i.min(j), i.max(j))
 }
 
 impl Hessian {
-    fn analyse(pairs: &[[usize; 2]], n: usize, setup: &Setup) -> Result<(LaplacianPattern, SpdSolver), MetricError> {
-        let pattern = LaplacianPattern::from_edges(n, pairs);
-        let solver = SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?;
-        Ok((pattern, solver))
-    }
     fn new(tri: &IntrinsicTriangulation, setup: &Setup) -> Result<Self, MetricError> {
-        let (mut slot, mut pairs) = (HashMap::new(), Vec::new());
-        for e in 0..tri.num_edges() {
-            let p = pair(tri, e);
-            slot.entry(p).or_insert_with(|| {
-                pairs.push([p.0, p.1]);
-                pairs.len() - 1
-            });
-        }
-        let (pattern, solver) = Self::analyse(&pairs, tri.num_vertices(), setup)?;
-        Ok(Self { slot, pairs, pattern, solver, weights: Vec::new() })
-    }
-    /// Makes the pattern hold every current edge's pair, re-analysing if one is new.
-    fn cover(&mut self, tri: &IntrinsicTriangulation, setup: &Setup) -> Result<(), MetricError> {
-        let before = self.pairs.len();
-        for e in 0..tri.num_edges() {
-            let p = pair(tri, e);
-            if !self.slot.contains_key(&p) {
-                self.slot.insert(p, self.pairs.len());
-                self.pairs.push([p.0, p.1]);
-            }
-        }
-        if self.pairs.len() != before {
-            (self.pattern, self.solver) = Self::analyse(&self.pairs, tri.num_vertices(), setup)?;
-        }
-        Ok(())
+        let edges: Vec<[usize; 2]> = (0..tri.num_edges()).map(|e| tri.edge_vertices(e)).collect();
+        let pattern = LaplacianPattern::from_edges(tri.num_vertices(), &edges);
+        let solver = SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?;
+        Ok(Self { flips: tri.flips(), pattern, solver })
     }
     fn step(
-        &mut self,
+        this: &mut Option<Self>,
         tri: &IntrinsicTriangulation,
         state: &Evaluation,
         setup: &Setup,
     ) -> Result<Vec<f64>, MetricError> {
-        self.cover(tri, setup)?;
-        self.weights.clear();
-        self.weights.resize(self.pairs.len(), 0.0);
-        for (e, &w) in state.weights.iter().enumerate() {
-            self.weights[self.slot[&pair(tri, e)]] += w;
+        if this.as_ref().is_none_or(|h| h.flips != tri.flips()) {
+            // The old factor goes first: two factors of a large mesh need not coexist.
+            *this = None;
+            *this = Some(Self::new(tri, setup)?);
         }
-        self.pattern.fill_slice(&self.weights);
-        self.solver.factorize_values(self.pattern.values())?;
-        Ok(self.solver.solve(&state.rhs(setup))?)
+        let h = this.as_mut().expect("just built");
+        h.pattern.fill_slice(&state.weights);
+        h.solver.factorize_values(h.pattern.values())?;
+        Ok(h.solver.solve(&state.rhs(setup))?)
     }
 }
 
@@ -266,7 +230,7 @@ pub(crate) fn vertex_scaling_with_flips(
     // (Bobenko, Pinkall, Springborn 2015), which Ptolemy flips then keep.
     delaunay_with(&mut tri, &u0, FlipKind::Euclidean)?;
     let mut state = evaluate_intrinsic(&tri, setup, u0);
-    let mut hessian = Hessian::new(&tri, setup)?;
+    let mut hessian = None;
     let mut residual = state.max_free_residual(setup);
     let first = IterationRecord { iteration: 0, max_residual: residual, energy: state.energy, step: 0.0 };
     progress(&first);
@@ -279,7 +243,7 @@ pub(crate) fn vertex_scaling_with_flips(
             return Err(MetricError::NotConverged { iterations: iteration, residual, metric: Box::new(metric) });
         }
         iteration += 1;
-        let delta = hessian.step(&tri, &state, setup)?;
+        let delta = Hessian::step(&mut hessian, &tri, &state, setup)?;
         let r = state.rhs(setup);
         let slope = -r.iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
         let before = state.trial(setup);
