@@ -154,6 +154,9 @@ def main():
               "(4|χ| singularities of k = ±1). Both are read by libigl from the `.rawfield` we wrote (first two "
               "vectors of each face as PD1, PD2).")
     open(md_path, "w").write("\n".join(md) + "\n")
+    # For the goals table of BENCHMARKS.md (bench_report).
+    json.dump({"ratios": [{"mesh": l, "operation": op, "ours_over_theirs": float(a / b)} for l, op, a, b, _ in rows],
+               "agree": bool(ok)}, open(f"{out_dir}/ratios.json", "w"), indent=1)
     print("all agree" if ok else "DISAGREEMENT", file=sys.stderr)
     sys.exit(0 if ok else 1)
 

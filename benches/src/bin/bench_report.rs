@@ -126,7 +126,15 @@ fn main() {
             goals.push((format!("{group}: one edit ≤ 5 ms"), human(t), t <= 5e6));
         }
     }
-    memory(&root, &mut md);
+    if let Some((mib, secs)) = memory(&root, &mut md) {
+        goals.push((
+            "1M-face design (`metrosy design` of the 1M-face torus): ≤ 20 s and ≤ 2 GiB".into(),
+            format!("{secs:.2} s, {mib:.0} MiB"),
+            secs <= 20.0 && mib <= 2048.0,
+        ));
+    }
+    goals.extend(scaling_goal(&root));
+    goals.extend(peers_goal(&root));
     let _ = writeln!(md, "## Goals\n\n| goal | measured | met |\n|---|---|---|");
     for (goal, measured, met) in &goals {
         let _ = writeln!(md, "| {goal} | {measured} | {} |", if *met { "yes" } else { "**no**" });
@@ -136,15 +144,62 @@ fn main() {
     println!("wrote {} ({} groups)", out.display(), groups.len());
 }
 
-/// Peak resident memory of `metrosy` runs (from `/usr/bin/time -v`), when both are available.
-fn memory(root: &Path, md: &mut String) {
+/// The growth exponents of `--bin scaling`'s last run (`target/scaling/slopes.json`).
+fn scaling_goal(root: &Path) -> Option<(String, String, bool)> {
+    let text = std::fs::read_to_string(root.join("target/scaling/slopes.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let obj = v.as_object()?;
+    let stages: Vec<(&String, f64)> =
+        obj.iter().filter(|(k, _)| !k.contains("largest")).filter_map(|(k, x)| Some((k, x.as_f64()?))).collect();
+    let worst = stages.iter().copied().fold(None::<(&String, f64)>, |m, s| match m {
+        Some(m) if m.1 >= s.1 => Some(m),
+        _ => Some(s),
+    })?;
+    let over: Vec<String> = stages.iter().filter(|s| s.1 > 1.3).map(|s| format!("{} {:.2}", s.0, s.1)).collect();
+    let measured = if over.is_empty() {
+        format!("largest slope {:.2} ({}), [SCALING.md](SCALING.md)", worst.1, worst.0)
+    } else {
+        format!("over 1.3: {} ([SCALING.md](SCALING.md))", over.join(", "))
+    };
+    Some(("growth exponent ≤ 1.3 for every stage, 20k to 1.3M faces".into(), measured, over.is_empty()))
+}
+
+/// The peers' ratios of `benches/peers/run.sh`'s last run (`target/peers/ratios.json`).
+fn peers_goal(root: &Path) -> Option<(String, String, bool)> {
+    let text = std::fs::read_to_string(root.join("target/peers/ratios.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let rows = v.get("ratios")?.as_array()?;
+    let slower: Vec<String> = rows
+        .iter()
+        .filter_map(|r| {
+            let ratio = r.get("ours_over_theirs")?.as_f64()?;
+            let (mesh, op) = (r.get("mesh")?.as_str()?, r.get("operation")?.as_str()?);
+            (ratio >= 1.0).then(|| format!("{mesh} {op} {ratio:.2}×"))
+        })
+        .collect();
+    let measured = if slower.is_empty() {
+        format!("all {} faster ([PEERS.md](PEERS.md))", rows.len())
+    } else {
+        format!(
+            "{} of {} faster; slower: {} ([PEERS.md](PEERS.md))",
+            rows.len() - slower.len(),
+            rows.len(),
+            slower.join("; ")
+        )
+    };
+    Some(("every shared operation faster than the peer's".into(), measured, slower.is_empty()))
+}
+
+/// Peak resident memory of `metrosy` runs (from `/usr/bin/time -v`), when both are available; the
+/// 1M-face design's peak (MiB) and wall time (s).
+fn memory(root: &Path, md: &mut String) -> Option<(f64, f64)> {
     let bin = root.join("target/release/metrosy");
     if !bin.is_file() || !Path::new("/usr/bin/time").is_file() {
         let _ = writeln!(
             md,
             "## Peak memory\n\nnot measured: needs `/usr/bin/time` and `cargo build --release -p metrosy-cli`.\n"
         );
-        return;
+        return None;
     }
     let tmp = std::env::temp_dir().join(format!("metrosy-bench-report-{}", std::process::id()));
     let _ = std::fs::create_dir_all(&tmp);
@@ -152,7 +207,7 @@ fn memory(root: &Path, md: &mut String) {
     let big = metrosy_mesh::shapes::subdivide(&metrosy_mesh::shapes::torus(3.0, 1.0, 250, 500));
     let big_path = tmp.join("torus_1m.obj");
     if metrosy_mesh::io::save(&big_path, big.positions().as_slice(), &big.triangles()).is_err() {
-        return;
+        return None;
     }
     let peak = |args: &[&str]| -> Option<(f64, f64)> {
         let out = std::process::Command::new("/usr/bin/time").arg("-v").arg(&bin).args(args).output().ok()?;
@@ -198,11 +253,15 @@ fn memory(root: &Path, md: &mut String) {
         let venus = dir.join("venus_100k.obj").to_string_lossy().into_owned();
         runs.insert(0, ("`metrosy info` of venus_100k".into(), vec!["info".into(), venus]));
     }
+    let mut design = None;
     for (what, args) in runs {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         match peak(&args) {
             Some((mib, secs)) => {
                 let _ = writeln!(md, "| {what} | {mib:.0} MiB | {secs:.2} s |");
+                if args.contains(&"design") {
+                    design = Some((mib, secs));
+                }
             }
             None => {
                 let _ = writeln!(md, "| {what} | failed | — |");
@@ -211,4 +270,5 @@ fn memory(root: &Path, md: &mut String) {
     }
     let _ = writeln!(md);
     let _ = std::fs::remove_dir_all(&tmp);
+    design
 }

@@ -254,14 +254,20 @@ fn main() {
     md.push_str(" log-log slope |\n|---|---|---|");
     md.push_str(&"---|".repeat(faces.len() + 1));
     md.push('\n');
+    // Also as JSON, for the goals table of BENCHMARKS.md (bench_report).
+    let mut slopes = String::from("{");
     for s in 0..STAGES.len() {
         let _ = write!(md, "| {} | {} | {} |", s + 1, STAGES[s], COLOUR_NAMES[s]);
         for t in &times {
             let _ = write!(md, " {} |", human(t[s]));
         }
         let column: Vec<f64> = times.iter().map(|t| t[s]).collect();
-        let _ = writeln!(md, " {:.2} |", slope(&faces, &column));
+        let k = slope(&faces, &column);
+        let _ = writeln!(md, " {k:.2} |");
+        let _ = write!(slopes, "{}\"{}\": {k:.4}", if s == 0 { "" } else { ", " }, STAGES[s]);
     }
+    let _ = write!(slopes, ", \"largest faces\": {}, \"design seconds at largest\": {:.3}}}", faces[faces.len() - 1], times[times.len() - 1][STAGES.len() - 1]);
+    std::fs::write(scratch.join("slopes.json"), slopes + "\n").expect("slopes written");
     md.push_str("| | design's metric | |");
     for s in &sources {
         let _ = write!(md, " {s} |");
