@@ -355,8 +355,9 @@ pub fn design_with(
     let mut loops: Vec<(&'static str, DualLoop, Option<i64>)> =
         spec.turning.iter().map(|t| ("user", t.dual_loop.clone(), Some(t.turning))).collect();
     // One vertex system serves every compensation below: the source's and the 3D re-solve's
-    // targets have the same unknowns (every interior vertex), the probes and the first rounds the
-    // same unit weights, and each loop is solved for once.
+    // targets have the same unknowns (every interior vertex, and with alignment every boundary
+    // vertex with an interior edge), the probes and the first rounds the same unit weights, and
+    // each loop is solved for once.
     let mut compensator = Compensator::new(mesh);
     let mut probe = |loops: &[(&'static str, DualLoop, Option<i64>)]| {
         let c: Vec<LoopConstraint<'_>> =
