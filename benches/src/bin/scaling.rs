@@ -266,7 +266,12 @@ fn main() {
         let _ = writeln!(md, " {k:.2} |");
         let _ = write!(slopes, "{}\"{}\": {k:.4}", if s == 0 { "" } else { ", " }, STAGES[s]);
     }
-    let _ = write!(slopes, ", \"largest faces\": {}, \"design seconds at largest\": {:.3}}}", faces[faces.len() - 1], times[times.len() - 1][STAGES.len() - 1]);
+    let _ = write!(
+        slopes,
+        ", \"largest faces\": {}, \"design seconds at largest\": {:.3}}}",
+        faces[faces.len() - 1],
+        times[times.len() - 1][STAGES.len() - 1]
+    );
     std::fs::write(scratch.join("slopes.json"), slopes + "\n").expect("slopes written");
     md.push_str("| | design's metric | |");
     for s in &sources {
