@@ -91,8 +91,11 @@ property int a\nend_header\n"
     put(corpus, "sings", "small.sings", format_sings(4, &sings).as_bytes());
     put(corpus, "sings", "comments.sings", b"# header\n1 2\n3 1 # a cone\n\n4 -1\n");
 
-    // JSON specs for the icosphere(1) of the spec_json target (42 vertices, 80 faces).
-    let specs: [&[u8]; 4] = [
+    // JSON specs for the icosphere(1) (42 vertices, 80 faces) and grid(6) (49 vertices) of the
+    // spec_json target.
+    let specs: [&[u8]; 6] = [
+        br#"{"n": 4, "align_boundary": true}"#,
+        br#"{"n": 2, "singularities": [{"vertex": 17, "k": 1}, {"vertex": 31, "k": -1}], "align_boundary": true, "metric": "ricci_flow"}"#,
         br#"{"n": 4, "singularities": [{"vertex": 0, "k": 1}, {"vertex": 5, "k": 1}, {"vertex": 7, "k": 1}, {"vertex": 11, "k": 1}, {"vertex": 20, "k": 1}, {"vertex": 25, "k": 1}, {"vertex": 30, "k": 1}, {"vertex": 41, "k": 1}]}"#,
         br#"{"n": 1, "singularities": [{"vertex": 3, "k": 2}], "base": {"face": 0, "direction": [1.0, 0.0, 0.0]}, "metric": "input"}"#,
         br#"{"n": 2, "singularities": [{"vertex": 1, "k": 2}, {"vertex": 9, "k": 2}], "metric": "ricci_flow"}"#,

@@ -1,15 +1,16 @@
 #![no_main]
 //! JSON design spec reader on arbitrary text; an accepted spec serializes and reads back the
-//! same, resolves on a small sphere or fails with a typed error, and a resolved spec designs or
-//! fails with a typed error (the whole pipeline on arbitrary specs: impossible ones included).
+//! same, resolves on a small sphere and on a small square (a disk, for boundary alignment) or
+//! fails with a typed error, and a resolved spec designs or fails with a typed error (the whole
+//! pipeline on arbitrary specs: impossible ones included).
 
 use metrosy_mesh::shapes;
 use metrosy_rosy::{SpecFile, design};
 use std::sync::OnceLock;
 
-fn sphere() -> &'static metrosy_mesh::SurfaceMesh {
-    static MESH: OnceLock<metrosy_mesh::SurfaceMesh> = OnceLock::new();
-    MESH.get_or_init(|| shapes::icosphere(1))
+fn meshes() -> &'static [metrosy_mesh::SurfaceMesh; 2] {
+    static MESHES: OnceLock<[metrosy_mesh::SurfaceMesh; 2]> = OnceLock::new();
+    MESHES.get_or_init(|| [shapes::icosphere(1), shapes::grid(6)])
 }
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
@@ -30,13 +31,16 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         }
         (a, b) => assert_eq!(a.is_some(), b.is_some()),
     }
-    let mesh = sphere();
-    let Ok(spec) = file.to_spec(mesh) else { return };
-    // Keep executions fast: large orders and long lists say nothing new about the pipeline.
-    if spec.n > 12 || spec.singularities.len() > 24 || spec.singularities.iter().any(|s| s.1.unsigned_abs() > 48) {
-        return;
-    }
-    if let Ok(d) = design(mesh, &spec) {
-        assert_eq!(d.field.n(), spec.n);
+    assert_eq!(again.align_boundary, file.align_boundary);
+    for mesh in meshes() {
+        let Ok(spec) = file.to_spec(mesh) else { continue };
+        // Keep executions fast: large orders and long lists say nothing new about the pipeline.
+        if spec.n > 12 || spec.singularities.len() > 24 || spec.singularities.iter().any(|s| s.1.unsigned_abs() > 48) {
+            continue;
+        }
+        if let Ok(d) = design(mesh, &spec) {
+            assert_eq!(d.field.n(), spec.n);
+            assert_eq!(d.alignment.is_some(), spec.align_boundary);
+        }
     }
 });
