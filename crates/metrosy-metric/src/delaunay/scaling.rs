@@ -12,7 +12,7 @@ use crate::newton::{Setup, Trial, check_options, norm, sufficient_decrease};
 use crate::options::NewtonOptions;
 use crate::solver::SpdSolver;
 use metrosy_mesh::intrinsic::{self, triangle_angles};
-use metrosy_mesh::{EdgeData, HalfedgeMesh, VertexData, VertexId};
+use metrosy_mesh::{EdgeData, HalfedgeMesh, VertexData};
 use std::f64::consts::PI;
 
 /// Delaunay test slack (relative): cocircular quads are left alone instead of flipped back and forth.
@@ -174,16 +174,16 @@ fn carry_back(
         }
     }
     let sums = intrinsic::angle_sums(mesh, &corner_angles);
-    let off: Vec<VertexId> = mesh
+    let off: VertexData<bool> = mesh
         .vertices()
-        .filter(|&v| {
+        .map(|v| {
             mesh.is_referenced(v)
                 && (sums[v] - state.angle_sum[v.index()]).abs().partial_cmp(&FOLD_TOLERANCE)
                     != Some(std::cmp::Ordering::Less)
         })
         .collect();
-    if !off.is_empty() {
-        let faces = mesh.faces().filter(|&f| mesh.face_vertices(f).iter().any(|v| off.contains(v))).collect();
+    if off.as_slice().contains(&true) {
+        let faces = mesh.faces().filter(|&f| mesh.face_vertices(f).iter().any(|&v| off[v])).collect();
         return Err(MetricError::InvertedInputFaces {
             faces,
             flips: tri.flips(),
