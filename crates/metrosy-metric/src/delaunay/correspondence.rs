@@ -219,9 +219,17 @@ pub(crate) struct ChordStart {
     pub angle: f64,
 }
 
+/// The signed angle from `reference` to `v`, counter-clockwise.
+fn angle_from(reference: [f64; 2], v: [f64; 2]) -> f64 {
+    let cross = reference[0] * v[1] - reference[1] * v[0];
+    let dot = reference[0] * v[0] + reference[1] * v[1];
+    cross.atan2(dot)
+}
+
 /// The chord of a crossing path: lay out the first triangle, then each next one across the
-/// crossed edge; its length and how it leaves the start vertex.
-fn develop(tri: &IntrinsicTriangulation, u: &[f64], c: &[u32]) -> (f64, ChordStart) {
+/// crossed edge; its length and how it leaves each end (the layout seen from the far end is the
+/// same plane, so one development serves both).
+fn develop(tri: &IntrinsicTriangulation, u: &[f64], c: &[u32]) -> (f64, [ChordStart; 2]) {
     let len = |h: u32| tri.length(edge(h), u);
     let next = |h: u32| tri.next[h as usize];
     let h0 = c[0];
@@ -241,10 +249,14 @@ fn develop(tri: &IntrinsicTriangulation, u: &[f64], c: &[u32]) -> (f64, ChordSta
         }
     }
     let chord = [end[0] - start[0], end[1] - start[1]];
-    let cross = reference[0] * chord[1] - reference[1] * chord[0];
-    let dot = reference[0] * chord[0] + reference[1] * chord[1];
-    let angle = cross.atan2(dot);
-    ((chord[0] * chord[0] + chord[1] * chord[1]).sqrt(), ChordStart { wedge: next(next(h0)), angle })
+    // Seen from the end, the path starts across twin(h_k), whose tail is head(h_k) at `ph`.
+    let last = twin(c[c.len() - 1]);
+    let back = [ph[0] - end[0], ph[1] - end[1]];
+    let ends = [
+        ChordStart { wedge: next(next(h0)), angle: angle_from(reference, chord) },
+        ChordStart { wedge: next(next(last)), angle: angle_from(back, [-chord[0], -chord[1]]) },
+    ];
+    ((chord[0] * chord[0] + chord[1] * chord[1]).sqrt(), ends)
 }
 
 impl Correspondence {
@@ -268,12 +280,7 @@ impl Correspondence {
                     let none = ChordStart { wedge: NONE, angle: f64::NAN };
                     (f64::NAN, [none, none])
                 }
-                Path::Crossing(c) => {
-                    let (l, from_start) = develop(tri, u, c);
-                    let reversed: Vec<u32> = c.iter().rev().map(|&h| twin(h)).collect();
-                    let (_, from_end) = develop(tri, u, &reversed);
-                    (l, [from_start, from_end])
-                }
+                Path::Crossing(c) => develop(tri, u, c),
             })
             .collect()
     }
