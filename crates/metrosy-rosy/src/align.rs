@@ -15,14 +15,14 @@
 //! are tied together by open dual paths between reference faces (`θ_B = θ_A + Σ (ρ + ω)`), and
 //! the exact repair keeps every boundary face at one face potential.
 
-use crate::compensation::{LoopConstraint, OpenConstraints};
+use crate::compensation::{LoopConstraint, OpenConstraints, has_interior_edge};
 use crate::field::RosyField;
 use crate::metric_view::MetricView;
 use metrosy_mesh::{FaceId, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId, intrinsic};
 use nalgebra::Vector3;
 use serde::Serialize;
 use std::collections::VecDeque;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 /// Why a boundary cannot be aligned.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -99,10 +99,6 @@ pub(crate) struct BoundaryAlignment {
 /// Angle of each halfedge in its face's frame, in `view`.
 fn edge_angles(mesh: &SurfaceMesh, view: &MetricView) -> HalfedgeData<f64> {
     intrinsic::edge_angles(mesh, view.corner_angles())
-}
-
-fn has_interior_edge(mesh: &SurfaceMesh, v: VertexId) -> bool {
-    mesh.outgoing(v).any(|h| !mesh.is_boundary_edge(mesh.edge(h)))
 }
 
 impl BoundaryAlignment {
@@ -281,7 +277,7 @@ impl BoundaryAlignment {
             max_error = max_error.max(d.min(sector - d));
         }
         let corners = self.corners.iter().filter(|c| c.m != 0).map(|c| (c.vertex.0, c.m)).collect();
-        AlignmentReport { faces: self.aligned.len(), max_error: max_error.min(PI), corners }
+        AlignmentReport { faces: self.aligned.len(), max_error, corners }
     }
 }
 

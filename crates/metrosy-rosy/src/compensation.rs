@@ -239,7 +239,7 @@ fn unit_weights(mesh: &HalfedgeMesh) -> Vec<f64> {
 }
 
 /// Whether `v` has an interior edge (its fan turns something).
-fn has_interior_edge(mesh: &HalfedgeMesh, v: VertexId) -> bool {
+pub(crate) fn has_interior_edge(mesh: &HalfedgeMesh, v: VertexId) -> bool {
     mesh.outgoing(v).any(|h| !mesh.is_boundary_edge(mesh.edge(h)))
 }
 
