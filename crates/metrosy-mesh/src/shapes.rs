@@ -9,6 +9,19 @@ fn assemble(positions: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> SurfaceMes
     SurfaceMesh::new(positions, triangles).expect("built-in shapes are manifold by construction")
 }
 
+/// The quads `(i, j)`–`(i+1, j+1)` of an `ni × nj` grid of vertex ids, each split along its
+/// `(i, j)`–`(i+1, j+1)` diagonal, counter-clockwise when i and j run like x and y.
+fn split_quads(ni: usize, nj: usize, id: impl Fn(usize, usize) -> u32) -> Vec<[u32; 3]> {
+    let mut tris = Vec::with_capacity(2 * ni * nj);
+    for i in 0..ni {
+        for j in 0..nj {
+            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    tris
+}
+
 /// 1-to-4 midpoint subdivision: every face is split into four, one new vertex per edge at its
 /// midpoint (vertex `V + e` for edge `e`). Keeps the topology; used to make large benchmark
 /// meshes from small ones.
@@ -92,15 +105,7 @@ pub fn torus(major: f64, minor: f64, n_major: usize, n_minor: usize) -> SurfaceM
         }
     }
     let id = |i: usize, j: usize| ((i % nu) * nv + j % nv) as u32;
-    let mut tris = Vec::with_capacity(2 * nu * nv);
-    for i in 0..nu {
-        for j in 0..nv {
-            let q = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
-            tris.push([q[0], q[1], q[2]]);
-            tris.push([q[0], q[2], q[3]]);
-        }
-    }
-    assemble(positions, tris)
+    assemble(positions, split_quads(nu, nv, id))
 }
 
 /// The unit square in the xy plane as a `k × k` grid of quads split along one diagonal (at
@@ -115,14 +120,7 @@ pub fn grid(k: usize) -> SurfaceMesh {
             positions.push(Point3::new(i as f64 / k as f64, j as f64 / k as f64, 0.0));
         }
     }
-    let mut tris = Vec::with_capacity(2 * k * k);
-    for i in 0..k {
-        for j in 0..k {
-            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    assemble(positions, tris)
+    assemble(positions, split_quads(k, k, id))
 }
 
 /// A flat ring between radii `inner < outer` about the origin of the xy plane, `n_around × n_across`
@@ -138,14 +136,7 @@ pub fn annulus(inner: f64, outer: f64, n_around: usize, n_across: usize) -> Surf
             positions.push(Point3::new(r * a.cos(), r * a.sin(), 0.0));
         }
     }
-    let mut tris = Vec::with_capacity(2 * nu * nv);
-    for j in 0..nv {
-        for i in 0..nu {
-            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    assemble(positions, tris)
+    assemble(positions, split_quads(nu, nv, id))
 }
 
 /// A closed surface of genus `genus` (≥ 1): the boundary of a slab with `genus` square holes in
