@@ -28,6 +28,7 @@ pub mod io;
 mod laplacian;
 mod mesh;
 mod problem;
+pub mod refine;
 pub mod repair;
 pub mod shapes;
 
