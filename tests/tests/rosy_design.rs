@@ -116,7 +116,7 @@ fn boundary_meshes_get_exactly_the_prescribed_topology() {
                 d.comparison,
                 d.loops.iter().map(|l| (l.kind, l.target, l.measured)).collect::<Vec<_>>()
             );
-            let boundaries = d.loops.iter().filter(|l| l.kind == "boundary").count();
+            let boundaries = d.loops.iter().filter(|l| l.kind == metrosy_rosy::LoopKind::Boundary).count();
             assert_eq!(
                 boundaries,
                 mesh.num_boundary_loops().saturating_sub(1),

@@ -68,7 +68,8 @@ fn first_exact(
     let mut best = None;
     let mut last_error = None;
     for spec in specs {
-        match run_design(mesh, &spec, quiet) {
+        // One vertex cannot show the whole χ in 3D: the design refines around it (--refine).
+        match run_design(mesh, &spec, true, quiet) {
             Ok(d) if d.is_exact() => return Ok((spec, d, notes)),
             Ok(d) => {
                 notes.push(format!(
@@ -103,7 +104,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let mut all_exact = true;
     let mut rendered = Vec::new();
     let eight = eight_spec(&mesh);
-    let eight_design = run_design(&mesh, &eight, quiet)?;
+    let eight_design = run_design(&mesh, &eight, false, quiet)?;
     let (single, single_design, notes) = first_exact(&mesh, single_specs(&mesh), quiet)?;
     if !quiet {
         for note in &notes {
@@ -112,7 +113,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
     }
     for (label, spec, d) in [("eight", eight, eight_design), ("single", single, single_design)] {
         let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture)?;
-        all_exact &= r.exact;
+        all_exact &= r.status == metrosy_rosy::DesignStatus::Exact;
         images.push(r.image.clone());
         rendered.push((label, d, r));
     }

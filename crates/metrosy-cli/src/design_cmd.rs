@@ -8,8 +8,8 @@ use crate::{CliError, demo, input, spec};
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_render::Image;
 use metrosy_rosy::{
-    AlignmentReport, Comparison, Design, DesignOptions, ForcedVertex, MetricSource, RosySpec, Timings, TopologyReport,
-    design_with, io,
+    AlignmentReport, Comparison, Design, DesignOptions, DesignStatus, ForcedVertex, LoopKind, MetricSource,
+    RefineRound, RosySpec, Timings, TopologyReport, design_with, io,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -29,6 +29,12 @@ pub(crate) struct DesignArgs {
     /// Align the field with the boundary (as `"align_boundary": true` in a JSON spec).
     #[arg(long)]
     align_boundary: bool,
+    /// Refine the mesh where a vertex or a region cannot carry the spec, so that the field is
+    /// exact vertex by vertex (as `"refine": true` in a JSON spec). The field then lives on the
+    /// refined mesh, written as mesh.obj (the input's vertices first, with their ids), with
+    /// refinement.json giving the input face of every face.
+    #[arg(long)]
+    refine: bool,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj.
     #[arg(long)]
@@ -54,7 +60,7 @@ struct SpreadJson {
 /// A designed loop in the report.
 #[derive(Serialize)]
 struct LoopJson {
-    kind: &'static str,
+    kind: LoopKind,
     faces: Vec<u32>,
     target: i64,
     measured: Option<i64>,
@@ -86,6 +92,11 @@ pub(crate) struct DesignReport<'a> {
     faces: usize,
     n: u32,
     exact: bool,
+    /// `exact`, `spread` or `forced` (prescribed sums honoured, with reported clusters), or
+    /// `not_exact`.
+    status: DesignStatus,
+    /// Singularities beyond the prescribed ones, inside the reported clusters.
+    extra_singularities: usize,
     /// Why not exact, if not.
     problems: Vec<String>,
     prescribed: Vec<(u32, i32)>,
@@ -104,6 +115,27 @@ pub(crate) struct DesignReport<'a> {
     metric: Option<MetricJson>,
     timings: &'a Timings,
     streamlines: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    refinement: Option<RefinementJson<'a>>,
+}
+
+/// The refinement, in `report.json`: what was refined and why (the face map is in
+/// `refinement.json`).
+#[derive(Serialize)]
+struct RefinementJson<'a> {
+    input_vertices: usize,
+    input_faces: usize,
+    vertices: usize,
+    faces: usize,
+    rounds: &'a [RefineRound],
+}
+
+/// `refinement.json`: the input face of every face of the refined mesh.
+#[derive(Serialize)]
+struct FaceMapJson {
+    input_vertices: usize,
+    input_faces: usize,
+    parent_face: Vec<u32>,
 }
 
 /// Why a design is not exact, one sentence per problem.
@@ -135,7 +167,7 @@ pub(crate) fn problems(d: &Design) -> Vec<String> {
     if let Some(a) = d.alignment.as_ref().filter(|a| !a.is_aligned()) {
         out.push(format!("the field is {:.2e} rad off the boundary on some of its {} faces", a.max_error, a.faces));
     }
-    if !d.forced.is_empty() && !out.is_empty() {
+    if d.status() != DesignStatus::Exact && !d.forced.is_empty() {
         out.push(format!(
             "{} vertices cannot carry their angle defect without a singularity (forced): {}",
             d.forced.len(),
@@ -150,18 +182,20 @@ pub(crate) struct Rendered {
     pub outputs: Outputs,
     pub image: Image,
     pub report_json: String,
-    pub exact: bool,
+    pub status: DesignStatus,
     pub problems: Vec<String>,
 }
 
-/// The output files of a finished design.
+/// The output files of a finished design on `input` (the field lives on the refined mesh when
+/// the design refined).
 pub(crate) fn render_design(
     name: &str,
-    mesh: &SurfaceMesh,
+    input: &SurfaceMesh,
     spec: &RosySpec,
     d: &Design,
     args: &PictureArgs,
 ) -> Result<Rendered, CliError> {
+    let mesh = d.refinement.as_ref().map_or(input, |r| r.mesh());
     let singularities: Vec<(VertexId, i32)> =
         d.report.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect();
     let layer = FieldLayer {
@@ -173,12 +207,22 @@ pub(crate) fn render_design(
     let (image, png) = picture::png(&scene, args)?;
     let svg = picture::svg(&scene, args)?;
     let problems = problems(d);
+    let status = d.status();
     let report = DesignReport {
+        status,
+        extra_singularities: d.extra_singularities(),
+        refinement: d.refinement.as_ref().map(|r| RefinementJson {
+            input_vertices: input.num_vertices(),
+            input_faces: input.num_faces(),
+            vertices: mesh.num_vertices(),
+            faces: mesh.num_faces(),
+            rounds: &r.rounds,
+        }),
         mesh: name,
         vertices: mesh.num_vertices(),
         faces: mesh.num_faces(),
         n: spec.n,
-        exact: d.is_exact(),
+        exact: status == DesignStatus::Exact,
         problems: problems.clone(),
         prescribed: spec.singularities.iter().map(|(v, k)| (v.0, *k)).collect(),
         topology: &d.report,
@@ -233,13 +277,26 @@ pub(crate) fn render_design(
     outputs.add("field.png", png);
     outputs.add("field.svg", svg);
     outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
-    Ok(Rendered { outputs, image, report_json, exact: d.is_exact(), problems })
+    if let Some(r) = &d.refinement {
+        let mut obj = Vec::new();
+        metrosy_mesh::io::write_obj(&mut obj, mesh.positions().as_slice(), &mesh.triangles())
+            .map_err(|e| CliError::input(format!("cannot write the refined mesh: {e}")))?;
+        outputs.add("mesh.obj", obj);
+        let map = FaceMapJson {
+            input_vertices: input.num_vertices(),
+            input_faces: input.num_faces(),
+            parent_face: r.refinement.parent.iter().map(|(_, p)| p.0).collect(),
+        };
+        outputs.add("refinement.json", serde_json::to_string(&map)? + "\n");
+    }
+    Ok(Rendered { outputs, image, report_json, status, problems })
 }
 
-/// Runs the design with progress on stderr.
-pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, quiet: bool) -> Result<Design, CliError> {
+/// Runs the design with progress on stderr, refining where needed if `refine`.
+pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, refine: bool, quiet: bool) -> Result<Design, CliError> {
     let mut progress = Progress::new(quiet);
-    design_with(mesh, spec, &DesignOptions::default(), |m| progress.note(m)).map_err(|e| {
+    let options = DesignOptions::default().with_refine(refine);
+    design_with(mesh, spec, &options, |m| progress.note(m)).map_err(|e| {
         CliError::input(format!(
             "the design failed: {e} (check the spec against the mesh: vertex numbers are 0-based, and on a \
              closed surface the k of all singularities must sum to N·χ)"
@@ -249,7 +306,23 @@ pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, quiet: bool) -> Re
 
 /// Prints the summary of a finished design on stderr.
 pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: bool) {
-    if r.exact {
+    if let (Some(refined), false) = (&d.refinement, quiet) {
+        eprintln!(
+            "{label}: refined in {} rounds to {} faces (mesh.obj; refinement.json maps faces to input faces)",
+            refined.rounds.len(),
+            refined.mesh().num_faces()
+        );
+    }
+    if matches!(r.status, DesignStatus::Spread | DesignStatus::Forced) {
+        let again = if d.refinement.is_some() { "" } else { "; run with --refine to make it exact" };
+        eprintln!(
+            "{label}: not exact: {} clusters ({} extra singularities){again}. The prescribed sums hold in each \
+             cluster (report.json lists them); outputs in {}.",
+            d.spread.len(),
+            d.extra_singularities(),
+            dir.display()
+        );
+    } else if r.status == DesignStatus::Exact {
         if !quiet {
             eprintln!(
                 "{label}: exact: {} singularities, {} loops, source {:?}; written to {}",
@@ -290,27 +363,37 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let (name, mesh, spec) = match (&args.mesh, &args.spec) {
         (Some(m), Some(s)) => {
             let (name, mesh) = input::load_mesh(m)?;
-            let spec = spec::read(s, &mesh)?;
+            let spec = spec::read_with_refine(s, &mesh)?;
             (name, mesh, spec)
         }
         (Some(_), None) => return Err(CliError::input("give the spec with --spec SPEC (.sings or .json)")),
         (None, None) => {
             let mesh = demo::mesh();
             let spec = demo::eight_spec(&mesh);
-            (demo::MESH_NAME.to_string(), mesh, spec)
+            (demo::MESH_NAME.to_string(), mesh, (spec, false))
         }
         (None, Some(_)) => {
             return Err(CliError::input("--spec needs a mesh: metrosy design MESH --spec SPEC --out DIR"));
         }
     };
-    let mut spec = spec;
+    let (mut spec, refine) = spec;
     spec.align_boundary |= args.align_boundary;
-    let d = run_design(&mesh, &spec, quiet)?;
+    let d = run_design(&mesh, &spec, refine || args.refine, quiet)?;
     let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
     r.outputs.commit(&args.out)?;
     if args.json {
         print!("{}", r.report_json);
     }
     summary("design", &d, &r, &args.out, quiet);
-    Ok(if r.exact { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(exit_code(r.status))
+}
+
+/// The exit code of a design: 0 exact, 3 prescribed sums honoured with reported clusters
+/// (spread or forced), 1 any other topology.
+pub(crate) fn exit_code(status: DesignStatus) -> ExitCode {
+    match status {
+        DesignStatus::Exact => ExitCode::SUCCESS,
+        DesignStatus::Spread | DesignStatus::Forced => ExitCode::from(3),
+        DesignStatus::NotExact => ExitCode::from(1),
+    }
 }

@@ -12,6 +12,11 @@ fn is_json(path: &Path, text: &str) -> bool {
 
 /// Reads the spec at `path` for `mesh`.
 pub(crate) fn read(path: &Path, mesh: &SurfaceMesh) -> Result<RosySpec, CliError> {
+    read_with_refine(path, mesh).map(|(spec, _)| spec)
+}
+
+/// Reads the spec at `path` for `mesh`, with whether it asks for refinement (`"refine": true`).
+pub(crate) fn read_with_refine(path: &Path, mesh: &SurfaceMesh) -> Result<(RosySpec, bool), CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("cannot read spec {}: {e}", path.display())))?;
     let bad = |e: &dyn std::fmt::Display| {
@@ -23,10 +28,10 @@ pub(crate) fn read(path: &Path, mesh: &SurfaceMesh) -> Result<RosySpec, CliError
     };
     if is_json(path, &text) {
         let file = SpecFile::parse(&text).map_err(|e| bad(&e))?;
-        file.to_spec(mesh).map_err(|e| bad(&e))
+        Ok((file.to_spec(mesh).map_err(|e| bad(&e))?, file.refine))
     } else {
         let sings = io::parse_sings(&text, Some(mesh.num_vertices())).map_err(|e| bad(&e))?;
-        Ok(RosySpec::new(sings.n, sings.singularities))
+        Ok((RosySpec::new(sings.n, sings.singularities), false))
     }
 }
 

@@ -85,10 +85,7 @@ impl Refinement {
 /// The edges opposite `v` in its faces (its link). Splitting them raises `v`'s valence by one
 /// per face.
 pub fn link_edges(mesh: &SurfaceMesh, v: VertexId) -> Vec<EdgeId> {
-    mesh.outgoing(v)
-        .filter(|&h| mesh.face(h).is_some())
-        .map(|h| mesh.edge(mesh.next(h)))
-        .collect()
+    mesh.outgoing(v).filter(|&h| mesh.face(h).is_some()).map(|h| mesh.edge(mesh.next(h))).collect()
 }
 
 /// Splits every edge of `edges` (a set: repeats count once) at its midpoint and re-triangulates
@@ -149,7 +146,11 @@ fn pieces(v: [u32; 3], m: [Option<u32>; 3], dist: impl Fn(u32, u32) -> f64) -> V
             let (p, q) = (m[(i + 1) % 3].expect("split"), m[(i + 2) % 3].expect("split"));
             // Corner c is cut off; the quadrilateral (a, b, p, q) by its shorter diagonal.
             let corner = [q, p, c];
-            if dist(a, p) <= dist(b, q) { vec![[a, b, p], corner, [a, p, q]] } else { vec![[a, b, q], corner, [b, p, q]] }
+            if dist(a, p) <= dist(b, q) {
+                vec![[a, b, p], corner, [a, p, q]]
+            } else {
+                vec![[a, b, q], corner, [b, p, q]]
+            }
         }
         _ => {
             let (a, b, c) = (v[0], v[1], v[2]);
@@ -174,8 +175,7 @@ mod tests {
         assert_eq!(r.mesh.num_vertices(), torus.num_vertices() + edges.len());
         assert_eq!(r.mesh.euler_characteristic(), torus.euler_characteristic());
         let k0 = intrinsic::curvatures(&torus, &intrinsic::corner_angles(&torus, &torus.edge_lengths()).unwrap());
-        let k1 =
-            intrinsic::curvatures(&r.mesh, &intrinsic::corner_angles(&r.mesh, &r.mesh.edge_lengths()).unwrap());
+        let k1 = intrinsic::curvatures(&r.mesh, &intrinsic::corner_angles(&r.mesh, &r.mesh.edge_lengths()).unwrap());
         for v in r.mesh.vertices() {
             let want = if v.index() < torus.num_vertices() { k0[v] } else { 0.0 };
             assert!((k1[v] - want).abs() < 1e-9, "{v}: {} vs {want}", k1[v]);

@@ -37,19 +37,33 @@ pub struct ForcedVertex {
     pub fix: String,
 }
 
-/// The fix to suggest for a forced vertex (or a forced group) of total defect `defect`.
-pub(crate) fn fix_text(vertex: u32, group: &[u32], defect: f64, n: u32) -> String {
-    let natural = (f64::from(n) * defect / std::f64::consts::TAU).round();
-    if group.len() > 1 {
-        format!(
-            "the region of {} vertices around vertex {vertex} encloses more turning than its boundary edges can carry: \
-             put singularities summing to k = {natural} (index {natural}/{n}) there, or remesh it finer",
-            group.len()
-        )
-    } else {
-        format!(
-            "put a singularity of k = {natural} (index {natural}/{n}) at vertex {vertex}, or remesh its neighbourhood"
-        )
+/// The whole-number range of k that `count` jumps of at most π/N can show around a vertex (or a
+/// region) of total angle defect `defect`: `|2πk/N − K| < count · π/N`.
+pub(crate) fn carried_range(defect: f64, count: usize, n: u32) -> (i64, i64) {
+    let centre = f64::from(n) * defect / std::f64::consts::TAU;
+    let half = count as f64 / 2.0;
+    ((centre - half).floor() as i64 + 1, (centre + half).ceil() as i64 - 1)
+}
+
+/// The fix to suggest for a forced vertex (`group` empty) or region: what would help, with the
+/// option that refines and the k its ring (or boundary) could carry.
+pub(crate) fn fix_text(vertex: u32, group: &[u32], defect: f64, k: i32, crossing: usize, n: u32) -> String {
+    let (lo, hi) = carried_range(defect, crossing, n);
+    let range = if lo == hi { format!("k = {lo}") } else { format!("k from {lo} to {hi}") };
+    let refine = "run with --refine (DesignOptions::with_refine) to refine the mesh there";
+    match (group.len(), k) {
+        (0 | 1, 0) => format!(
+            "vertex {vertex} cannot be regular here (its {crossing} edges turn less than its angle defect): {refine}, \
+             or put a singularity of {range} at it (index k/{n})"
+        ),
+        (0 | 1, _) => format!(
+            "vertex {vertex} cannot carry k = {k} (index {k}/{n}): its {crossing} edges can show {range}; {refine}, \
+             prescribe {range} there, or move the singularity to a vertex of higher valence"
+        ),
+        (m, _) => format!(
+            "the region of {m} vertices around vertex {vertex} encloses more turning than the {crossing} edges \
+             around it can carry: {refine}, or make the singularities inside sum to {range}"
+        ),
     }
 }
 
@@ -80,7 +94,7 @@ pub fn forced_vertices(
                 demand: t.abs(),
                 capacity,
                 group: Vec::new(),
-                fix: fix_text(v.0, &[], metric.defects()[v], n),
+                fix: fix_text(v.0, &[], metric.defects()[v], k[v], valence, n),
             });
         }
     }

@@ -64,8 +64,8 @@ pub use compensation::{
     vertex_targets,
 };
 pub use design::{
-    Design, DesignError, DesignOptions, DesignedLoop, MetricSource, RosySpec, Spread, Timings, TurningConstraint,
-    design, design_with,
+    Design, DesignError, DesignOptions, DesignRefinement, DesignStatus, DesignedLoop, LoopKind, MetricSource,
+    RefineReason, RefineRound, RosySpec, Spread, Timings, TurningConstraint, design, design_with,
 };
 pub use editor::{ConstraintChange, DualWeights, EditResult, Editor, EditorError, EditorOptions, EditorStats};
 pub use field::{FieldError, RosyField, VertexDirection};

@@ -73,6 +73,10 @@ pub struct SpecFile {
     /// Align the field with the boundary (default false).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub align_boundary: bool,
+    /// Refine the mesh where it cannot carry the spec (default false; see
+    /// [`DesignOptions::refine`](crate::DesignOptions::refine)).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub refine: bool,
 }
 
 /// A JSON spec that does not parse or does not fit the mesh.

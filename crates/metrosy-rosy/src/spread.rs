@@ -39,6 +39,7 @@ fn range(defect: f64, valence: usize, n: f64, load: f64) -> (i64, i64) {
 /// `N K/2π`; `None` when the ranges cannot sum to `k`.
 fn distribute(
     members: &[VertexId],
+    ring: &[usize],
     k: i64,
     defects: &VertexData<f64>,
     valence: impl Fn(VertexId) -> usize,
@@ -56,15 +57,16 @@ fn distribute(
     let natural: Vec<f64> = members.iter().map(|&v| n * defects[v] / TAU).collect();
     let mut ks: Vec<i64> = natural.iter().zip(&ranges).map(|(x, r)| (x.round() as i64).clamp(r.0, r.1)).collect();
     let mut sum: i64 = ks.iter().sum();
-    // One unit at a time to the vertex that ends up least far from its natural index, relative
-    // to its reach: the heaviest loads stay spread out.
+    // One unit at a time to the innermost ring that can take it (the centre first, so that it
+    // carries all its own ring can), within a ring to the vertex that ends up least far from its
+    // natural index relative to its reach, so that a ring's load stays even.
     while sum != k {
         let step = (k - sum).signum();
         let best = (0..members.len()).filter(|&i| (ranges[i].0..=ranges[i].1).contains(&(ks[i] + step))).min_by(
             |&a, &b| {
                 let cost =
                     |i: usize| ((ks[i] + step) as f64 - natural[i]).abs() / (ranges[i].1 - ranges[i].0 + 1) as f64;
-                cost(a).total_cmp(&cost(b)).then(a.cmp(&b))
+                ring[a].cmp(&ring[b]).then(cost(a).total_cmp(&cost(b))).then(a.cmp(&b))
             },
         )?;
         ks[best] += step;
@@ -99,6 +101,7 @@ pub(crate) fn spread(
     let mut inside = vec![false; mesh.num_vertices()];
     inside[v.index()] = true;
     let mut members = vec![v];
+    let mut ring = vec![0usize];
     let mut frontier = vec![v];
     for rings in 1..=max_rings {
         let mut next = Vec::new();
@@ -107,6 +110,7 @@ pub(crate) fn spread(
                 if !inside[w.index()] && !taken[w.index()] && mesh.is_interior_vertex(w) {
                     inside[w.index()] = true;
                     members.push(w);
+                    ring.push(rings);
                     next.push(w);
                 }
             }
@@ -122,7 +126,8 @@ pub(crate) fn spread(
         if demand >= load * leaving as f64 * std::f64::consts::PI / f64::from(n) {
             continue;
         }
-        if let Some(distribution) = distribute(&members, i64::from(k), defects, |u| mesh.valence(u), f64::from(n), load)
+        if let Some(distribution) =
+            distribute(&members, &ring, i64::from(k), defects, |u| mesh.valence(u), f64::from(n), load)
         {
             return Some(SpreadBall { vertex: v, k, rings, distribution });
         }
@@ -140,5 +145,8 @@ pub(crate) fn spread_exact(
     n: u32,
     load: f64,
 ) -> Option<Vec<(VertexId, i32)>> {
-    distribute(members, i64::from(k), defects, |u| mesh.valence(u), f64::from(n), load)
+    // The members come in ring order from the ball they were taken from; their rings are lost, so
+    // the one at the front (the ball's centre) goes first and the others after it alike.
+    let ring: Vec<usize> = (0..members.len()).map(|i| usize::from(i > 0)).collect();
+    distribute(members, &ring, i64::from(k), defects, |u| mesh.valence(u), f64::from(n), load)
 }
