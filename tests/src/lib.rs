@@ -1,5 +1,6 @@
 //! Shared helpers of the integration tests: where the shared meshes are, and loading them.
 
+pub mod count;
 mod index;
 
 pub use index::{IndexRow, first_number, number_before, read_index};

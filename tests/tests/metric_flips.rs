@@ -6,7 +6,7 @@
 use metrosy_mesh::repair;
 use metrosy_mesh::{SurfaceMesh, VertexId, io};
 use metrosy_metric::{ConeSpec, NewtonOptions, Triangulation, vertex_scaling};
-use metrosy_rosy::{MetricSource, RosySpec, design};
+use metrosy_rosy::{DesignOptions, MetricSource, RosySpec, design_with};
 use metrosy_tests::meshes_dir;
 
 /// A SplitMix64 stream: reproducible "random" specs.
@@ -97,7 +97,10 @@ fn every_manifold_mesh_gets_its_exact_cone_metric_and_an_exact_design() {
                 metric.triangulation,
                 metric.folded_faces.len()
             );
-            let d = design(mesh, &RosySpec::new(n, sings.clone())).unwrap();
+            // Refined where a vertex or region of the embedding cannot carry the spec, the design
+            // is exact vertex by vertex, on the flat cone source.
+            let options = DesignOptions::default().with_refine(true);
+            let d = design_with(mesh, &RosySpec::new(n, sings.clone()), &options, |_| {}).unwrap();
             assert_eq!(d.source, MetricSource::FlatCone, "{name} N = {n}: {:?}", d.fallback);
             assert!(d.is_exact(), "{name} N = {n}: {:?}", d.comparison);
         }

@@ -3,7 +3,7 @@
 //! measured independently in the embedding, is exactly the prescribed one.
 
 use metrosy_mesh::{SurfaceMesh, VertexId, io};
-use metrosy_rosy::{MetricSource, MetricView, RosySpec, design, io as rosy_io, vertex_targets};
+use metrosy_rosy::{DesignStatus, MetricSource, MetricView, RosySpec, design, io as rosy_io, vertex_targets};
 use metrosy_tests::meshes_dir;
 
 fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
@@ -55,7 +55,7 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
         "botijo.obj",
         "venus_100k.obj",
     ];
-    let (mut designs, mut grouped) = (0, 0);
+    let (mut designs, mut grouped, mut exact) = (0, 0, 0);
     for name in meshes {
         let mesh = io::load(dir.join(name)).expect("shared mesh loads");
         for n in [1u32, 2, 3, 4, 6] {
@@ -65,8 +65,23 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
                 }
                 let d = design(&mesh, &RosySpec::new(n, sings.clone()))
                     .unwrap_or_else(|e| panic!("{name} N={n} {kind}: {e}"));
+                // Without refinement a spec that no vertex or region can carry is spread (or
+                // carries clusters at forced places) and says so; every prescribed sum holds.
+                let status = d.status();
+                assert_ne!(status, DesignStatus::NotExact, "{name} N={n} {kind}");
+                if status == DesignStatus::Exact {
+                    exact += 1;
+                    let vectors = d.field.vectors(&mesh).unwrap();
+                    let mut counted = metrosy_tests::count::singularities(&mesh, &vectors, n);
+                    let mut want: Vec<_> = sings.iter().copied().filter(|s| s.1 != 0).collect();
+                    counted.sort_unstable();
+                    want.sort_unstable();
+                    assert_eq!(counted, want, "{name} N={n} {kind}: exact by the report, not by the count");
+                } else {
+                    assert!(!d.spread.is_empty(), "{name} N={n} {kind}: not exact without a reported cluster");
+                }
                 assert!(
-                    d.is_exact(),
+                    d.spread.iter().all(|s| s.measured == s.ball.k),
                     "{name} N={n} {kind}: {:?}, spread {:?}, max |ω| {} (π/N {})",
                     d.comparison,
                     d.spread.iter().map(|s| (s.ball.k, s.measured)).collect::<Vec<_>>(),
@@ -97,6 +112,7 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
         }
     }
     assert!(designs > 100, "only {designs} designs ran");
+    assert!(exact * 3 > designs * 2, "only {exact} of {designs} designs are exact without refinement");
     // bimba N = 6, fertility's single singularity and others need group-forced sets.
     assert!(grouped > 0, "no design needed a group-forced set");
 }
@@ -156,7 +172,8 @@ fn venus_forced_vertices_are_reported_and_carry_zero_sum_clusters() {
         let ball = d.spread.iter().find(|s| s.ball.vertex.0 == f.vertex).expect("forced vertex spread");
         assert_eq!((ball.ball.k, ball.measured), (0, 0));
     }
-    assert!(d.is_exact(), "{:?}", d.comparison);
+    // Not exact, and said so: the clusters are the only difference.
+    assert_eq!(d.status(), DesignStatus::Forced, "{:?}", d.comparison);
 }
 
 #[test]

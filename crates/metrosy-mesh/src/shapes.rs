@@ -123,6 +123,41 @@ pub fn grid(k: usize) -> SurfaceMesh {
     assemble(positions, split_quads(k, k, id))
 }
 
+/// A square plate with `holes × holes` square holes, gently waved (`z = 0.04 sin 2πx sin 2πy`)
+/// so that its vertices have curvature: the unit square as a grid of `resolution · (2·holes + 1)`
+/// cells per side, split along one diagonal, each hole `resolution` cells wide with `resolution`
+/// cells between holes and around them. Many boundary loops, as scans and CAD meshes have
+/// (`holes ≥ 1`, `resolution ≥ 1`; χ = 1 − holes²).
+pub fn perforated_plane(holes: usize, resolution: usize) -> SurfaceMesh {
+    let (h, r) = (holes.max(1), resolution.max(1));
+    let k = r * (2 * h + 1);
+    let in_hole = |c: usize| c >= r && (c - r) % (2 * r) < r && (c - r) / (2 * r) < h;
+    let mut used = vec![u32::MAX; (k + 1) * (k + 1)];
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for i in 0..k {
+        for j in 0..k {
+            if in_hole(i) && in_hole(j) {
+                continue;
+            }
+            let mut id = |a: usize, b: usize| {
+                let slot = &mut used[a * (k + 1) + b];
+                if *slot == u32::MAX {
+                    *slot = positions.len() as u32;
+                    let (x, y) = (a as f64 / k as f64, b as f64 / k as f64);
+                    let z = 0.04 * (TAU * x).sin() * (TAU * y).sin();
+                    positions.push(Point3::new(x, y, z));
+                }
+                *slot
+            };
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    assemble(positions, triangles)
+}
+
 /// A flat ring between radii `inner < outer` about the origin of the xy plane, `n_around × n_across`
 /// quads split into triangles (at least 3 × 1): an annulus, two boundary circles.
 pub fn annulus(inner: f64, outer: f64, n_around: usize, n_across: usize) -> SurfaceMesh {

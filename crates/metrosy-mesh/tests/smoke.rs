@@ -30,4 +30,10 @@ fn builtin_topology() {
         assert!(intrinsic::gauss_bonnet_defect(m, &k).abs() < 1e-9);
         assert!(m.vertices().filter(|&v| m.is_interior_vertex(v)).all(|v| k[v].abs() < 1e-12));
     }
+    // A plate with 5 × 5 holes: 26 boundary loops, χ = 1 − 25, cells counted by hand:
+    // (2·5 + 1)² · 2² cells less 25 holes of 2² cells, two triangles each.
+    let p = shapes::perforated_plane(5, 2);
+    assert_eq!((p.num_boundary_loops(), p.euler_characteristic()), (26, -24));
+    assert_eq!(p.num_faces(), 2 * (22 * 22 - 25 * 4));
+    assert!(p.warnings().is_empty());
 }

@@ -3,7 +3,7 @@
 //! triangulation cannot carry it.
 
 use metrosy_mesh::{SurfaceMesh, VertexData, VertexId, shapes};
-use metrosy_rosy::{MetricSource, RosySpec, design};
+use metrosy_rosy::{DesignOptions, DesignStatus, MetricSource, RosySpec, design, design_with};
 use nalgebra::Point3;
 
 /// An icosphere whose vertices are pushed around on the sphere (deterministically).
@@ -53,7 +53,9 @@ fn ricci_flow_falls_back_to_vertex_scaling_with_the_reason() {
     let metric = d.metric.as_ref().unwrap();
     assert_eq!(metric.method, metrosy_metric::Method::VertexScaling);
     assert!(metric.max_residual <= 1e-10);
-    assert!(d.is_exact(), "{:?}", d.comparison);
+    // k = −4 at a vertex of valence 5 is more than its ring can show in 3D: spread (with the
+    // clusters its neighbourhood forces), and said so.
+    assert!(matches!(d.status(), DesignStatus::Spread | DesignStatus::Forced), "{:?}", d.comparison);
 }
 
 #[test]
@@ -65,5 +67,11 @@ fn the_flat_cone_metric_reaches_a_design_through_folded_faces() {
     assert_eq!(d.source, MetricSource::FlatCone, "{:?}", d.fallback);
     let metric = d.metric.as_ref().unwrap();
     assert!(!metric.folded_faces.is_empty() && metric.corner_angles.is_some());
-    assert!(d.is_exact(), "{:?}", d.comparison);
+    assert!(matches!(d.status(), DesignStatus::Spread | DesignStatus::Forced), "{:?}", d.comparison);
+    // Refined around the cone, the same spec is exact, still through folded faces.
+    let r = design_with(&mesh, &RosySpec::new(4, strong(&mesh)), &DesignOptions::default().with_refine(true), |_| {})
+        .unwrap();
+    assert!(r.is_exact(), "{:?}", r.comparison);
+    assert_eq!(r.source, MetricSource::FlatCone, "{:?}", r.fallback);
+    assert!(r.refinement.is_some());
 }
