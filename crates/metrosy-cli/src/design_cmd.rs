@@ -345,8 +345,9 @@ pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: 
     if !quiet {
         const SHOWN: usize = 4;
         for f in d.forced.iter().take(SHOWN) {
+            let what = if f.k == 0 && f.group.is_empty() { "a zero-sum cluster there" } else { "spread there" };
             eprintln!(
-                "{label}: note: forced at vertex {} (turning {:.3} > {:.3} its edges can carry; a zero-sum cluster there): {}",
+                "{label}: note: forced at vertex {} (turning {:.3} ≥ {:.3} its edges can carry; {what}): {}",
                 f.vertex, f.demand, f.capacity, f.fix
             );
         }

@@ -175,7 +175,13 @@ impl Design {
         if !c.duplicates.is_empty() || outside.into_iter().any(|v| !in_ball.contains(&v)) {
             return DesignStatus::NotExact;
         }
-        if self.forced.is_empty() { DesignStatus::Spread } else { DesignStatus::Forced }
+        // Forced: a regular vertex, or a region, that cannot be regular; a prescribed singularity
+        // too large for its vertex alone is spread.
+        if self.forced.iter().any(|f| f.k == 0 || !f.group.is_empty()) {
+            DesignStatus::Forced
+        } else {
+            DesignStatus::Spread
+        }
     }
 
     /// Exactly the prescribed singularities, vertex by vertex, and turning numbers (and, when
