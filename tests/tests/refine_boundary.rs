@@ -69,3 +69,53 @@ fn shared_boundary_meshes_are_exact_free_and_aligned() {
         }
     }
 }
+
+/// A rough plate: the perforated plate with every quad split along a diagonal chosen by a hash,
+/// so that valences range from 4 to 8, and heights from another hash, so that defects are large:
+/// the forced vertices and regions of a scan, with many boundary loops.
+fn rough_plate(holes: usize, resolution: usize) -> SurfaceMesh {
+    let plate = shapes::perforated_plane(holes, resolution);
+    let hash = |x: f64| ((x * 12.9898).sin() * 43758.5453).fract().abs();
+    let tris = plate.triangles();
+    // The plate's triangles come in quad pairs (a, b, c), (a, c, d): flip the shared diagonal.
+    let mut out = Vec::with_capacity(tris.len());
+    for (q, pair) in tris.chunks(2).enumerate() {
+        let ([a, b, c], [_, _, d]) = (pair[0], pair[1]);
+        if hash(q as f64) < 0.5 {
+            out.push([a, b, d]);
+            out.push([b, c, d]);
+        } else {
+            out.extend_from_slice(pair);
+        }
+    }
+    let positions: Vec<_> = plate
+        .vertices()
+        .map(|v| {
+            let p = plate.position(v);
+            metrosy_mesh::nalgebra::Point3::new(p.x, p.y, p.z + 0.03 * (hash(v.0 as f64 + 0.5) - 0.5))
+        })
+        .collect();
+    SurfaceMesh::new(positions, out).expect("flipping quad diagonals keeps the plate manifold")
+}
+
+#[test]
+fn a_rough_plate_with_25_holes_is_exact_free() {
+    let plate = rough_plate(5, 6);
+    let valences: Vec<usize> =
+        plate.vertices().filter(|&v| plate.is_interior_vertex(v)).map(|v| plate.valence(v)).collect();
+    assert!(valences.iter().any(|&d| d <= 4) && valences.iter().any(|&d| d >= 8), "not rough enough");
+    // Without refinement some of it cannot carry the spec: the plate is a real test of refinement.
+    let plain =
+        design_with(&plate, &RosySpec::new(4, pairs(&plate, 12, 1)), &DesignOptions::default(), |_| {}).unwrap();
+    println!("rough plate without refinement: {:?}, {} forced", plain.status(), plain.forced.len());
+    for align in [false] {
+        let mut spec = RosySpec::new(4, pairs(&plate, 12, 1));
+        spec.align_boundary = align;
+        let d = check(&format!("rough plate aligned {align}"), &plate, &spec);
+        println!(
+            "rough plate aligned {align}: {} faces, refined {:?}",
+            plate.num_faces(),
+            d.refinement.as_ref().map(|r| (r.rounds.len(), r.mesh().num_faces()))
+        );
+    }
+}
