@@ -6,6 +6,7 @@ use crate::forced::ForcedVertex;
 use crate::metric_view::MetricView;
 use crate::spread::SpreadBall;
 use metrosy_mesh::{SurfaceMesh, VertexId};
+use petgraph::unionfind::UnionFind;
 
 /// Folds the vertices the forced sets moved k between into clusters: each move joins its two
 /// ends, a move touching a spread ball joins that ball. Every cluster keeps the prescribed total.
@@ -17,58 +18,49 @@ pub(crate) fn merge_clusters(
     sets: &[ForcedSet],
 ) {
     let nv = mesh.num_vertices();
-    let mut parent: Vec<usize> = (0..nv).collect();
-    fn find(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
-    let union = |parent: &mut Vec<usize>, a: usize, b: usize| {
-        let (ra, rb) = (find(parent, a), find(parent, b));
-        if ra != rb {
-            parent[ra.max(rb)] = ra.min(rb);
-        }
-    };
+    let mut sets_of = UnionFind::<usize>::new(nv);
     let mut member = vec![false; nv];
     for ball in balls.iter() {
         let first = ball.distribution[0].0.index();
         for &(u, _) in &ball.distribution {
             member[u.index()] = true;
-            union(&mut parent, first, u.index());
+            sets_of.union(first, u.index());
         }
     }
-    let mut centre = vec![None; nv];
     for set in sets {
         for &(a, b, _) in &set.moves {
             member[a.index()] = true;
             member[b.index()] = true;
-            union(&mut parent, a.index(), b.index());
+            sets_of.union(a.index(), b.index());
         }
     }
+    // The centre of a cluster: its ball's vertex, else the first vertex a unit was moved from.
+    let mut centre = vec![None; nv];
     for set in sets {
         for &(a, _, _) in &set.moves {
-            let r = find(&mut parent, a.index());
-            centre[r].get_or_insert(a);
+            centre[sets_of.find(a.index())].get_or_insert(a);
         }
     }
-    for ball in balls.iter() {
-        let r = find(&mut parent, ball.distribution[0].0.index());
+    let mut ball_of_root = std::collections::HashMap::new();
+    for (i, ball) in balls.iter().enumerate() {
+        let r = sets_of.find(ball.distribution[0].0.index());
         centre[r] = Some(ball.vertex);
+        ball_of_root.entry(r).or_insert_with(Vec::new).push(i);
     }
-    // Clusters in vertex order of their roots, each with its members in vertex order.
-    let mut groups: std::collections::BTreeMap<usize, Vec<VertexId>> = std::collections::BTreeMap::new();
+    // Clusters in the order of their first vertex, each with its members in vertex order.
+    let mut groups: std::collections::BTreeMap<usize, (usize, Vec<VertexId>)> = std::collections::BTreeMap::new();
+    let mut first_of_root = std::collections::HashMap::new();
     for (v, &m) in member.iter().enumerate() {
         if m {
-            let r = find(&mut parent, v);
-            groups.entry(r).or_default().push(VertexId::new(v));
+            let r = sets_of.find(v);
+            let first = *first_of_root.entry(r).or_insert(v);
+            groups.entry(first).or_insert_with(|| (r, Vec::new())).1.push(VertexId::new(v));
         }
     }
     let old: Vec<SpreadBall> = std::mem::take(balls);
-    for (root, members) in groups {
+    for (root, members) in groups.into_values() {
         let vertex = centre[root].unwrap_or(members[0]);
-        let rings = old.iter().filter(|b| members.contains(&b.distribution[0].0)).map(|b| b.rings).max().unwrap_or(0);
+        let rings = ball_of_root.get(&root).into_iter().flatten().map(|&i| old[i].rings).max().unwrap_or(0);
         balls.push(SpreadBall {
             vertex,
             k: members.iter().map(|&u| prescribed[u]).sum(),
