@@ -374,7 +374,7 @@ fn sings_with_bad_numbers() {
     let e = sings_err("4.5 1\n0 1\n", None);
     assert_eq!((e.line, e.kind), (1, FormatErrorKind::BadNumber { token: "4.5".into(), expected: "an integer" }));
     let e = sings_err("4 1\n-1 1\n", None);
-    assert_eq!(e.kind, FormatErrorKind::BadNumber { token: "-1".into(), expected: "an integer" });
+    assert_eq!(e.kind, FormatErrorKind::NegativeVertex { vertex: -1 });
     let e = sings_err("0 0\n", None);
     assert_eq!(e.kind, FormatErrorKind::ZeroOrder);
 }

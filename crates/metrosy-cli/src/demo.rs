@@ -15,7 +15,8 @@ pub(crate) const MESH_NAME: &str = "builtin:genus2";
 /// Arguments of `metrosy demo`.
 #[derive(clap::Args)]
 pub(crate) struct DemoArgs {
-    /// Output folder (created): eight/, single/ (each as `metrosy design` writes) and demo.png.
+    /// Output folder (created): eight/, single/ (each as `metrosy design` writes, and replaced
+    /// as it replaces an earlier design) and demo.png; anything else in it is left alone.
     #[arg(long)]
     out: PathBuf,
     #[command(flatten)]
@@ -102,6 +103,9 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let mut images = Vec::new();
     let mut all_exact = true;
     let mut rendered = Vec::new();
+    for label in ["eight", "single"] {
+        crate::outputs::DESIGN_FOLDER.check(&args.out.join(label))?;
+    }
     let eight = eight_spec(&mesh);
     let eight_design = run_design(&mesh, &eight, quiet)?;
     let (single, single_design, notes) = first_exact(&mesh, single_specs(&mesh), quiet)?;
@@ -119,7 +123,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
     // Written only once both designs are done.
     for (label, d, r) in &rendered {
         let dir = args.out.join(label);
-        r.outputs.commit(&dir)?;
+        r.outputs.replace(&dir, &crate::outputs::DESIGN_FOLDER)?;
         summary(&format!("demo {label}"), d, r, &dir, quiet);
     }
     let overview = picture::stack(&images);

@@ -1,7 +1,7 @@
 //! `metrosy design`: a field with the spec's topology, its report and pictures.
 
 use crate::metric_cmd::{IterationJson, TriangulationJson};
-use crate::outputs::Outputs;
+use crate::outputs::{self, Outputs};
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
@@ -30,7 +30,9 @@ pub(crate) struct DesignArgs {
     #[arg(long)]
     align_boundary: bool,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
-    /// field.svg, streamlines.obj.
+    /// field.svg, streamlines.obj. A folder of an earlier design is replaced whole (its
+    /// `edited/` too), once the new design has succeeded; a folder holding anything else is
+    /// refused before the design starts.
     #[arg(long)]
     out: PathBuf,
     /// Print the report JSON to stdout.
@@ -239,12 +241,8 @@ pub(crate) fn render_design(
 /// Runs the design with progress on stderr.
 pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, quiet: bool) -> Result<Design, CliError> {
     let mut progress = Progress::new(quiet);
-    design_with(mesh, spec, &DesignOptions::default(), |m| progress.note(m)).map_err(|e| {
-        CliError::input(format!(
-            "the design failed: {e} (check the spec against the mesh: vertex numbers are 0-based, and on a \
-             closed surface the k of all singularities must sum to N·χ)"
-        ))
-    })
+    design_with(mesh, spec, &DesignOptions::default(), |m| progress.note(m))
+        .map_err(|e| CliError::input(format!("the design failed: {e}{}", spec::design_hint(mesh, &e))))
 }
 
 /// Prints the summary of a finished design on stderr.
@@ -305,9 +303,11 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     };
     let mut spec = spec;
     spec.align_boundary |= args.align_boundary;
+    // Refused before the design rather than after it.
+    outputs::DESIGN_FOLDER.check(&args.out)?;
     let d = run_design(&mesh, &spec, quiet)?;
     let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
-    r.outputs.commit(&args.out)?;
+    r.outputs.replace(&args.out, &outputs::DESIGN_FOLDER)?;
     if args.json {
         print!("{}", r.report_json);
     }

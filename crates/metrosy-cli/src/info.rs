@@ -136,6 +136,10 @@ fn print_text(info: &MeshInfo) {
         }
     }
     if !info.valid {
-        outln!("not a manifold triangle mesh; `metrosy info` lists what to repair (see README: repairs)");
+        outln!(
+            "not a manifold, consistently oriented triangle mesh; `metrosy repair {} --out FIXED.obj` applies the \
+             explicit repairs and writes the result to a new file",
+            info.mesh
+        );
     }
 }

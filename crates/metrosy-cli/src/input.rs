@@ -36,7 +36,8 @@ pub(crate) fn read(spec: &str) -> Result<Soup, CliError> {
         });
     }
     let MeshSource { positions, triangles, polygons_triangulated, .. } =
-        io::read_source(spec).map_err(|e| CliError::input(format!("cannot read mesh {spec}: {e}")))?;
+        // The error names the file already.
+        io::read_source(spec).map_err(|e| CliError::input(format!("cannot read mesh {e}")))?;
     Ok(Soup { name: spec.to_string(), positions, triangles, polygons_triangulated })
 }
 
@@ -63,9 +64,9 @@ pub(crate) fn load_mesh(spec: &str) -> Result<(String, SurfaceMesh), CliError> {
             message.push_str(&format!("; and {} more", fatal.len() - LISTED_PROBLEMS));
         }
         message.push_str(
-            ". Repair the mesh (weld duplicate vertices, remove degenerate and duplicate faces and non-manifold \
-             parts, orient consistently; metrosy_mesh::repair has each step) and try again; `metrosy info MESH` \
-             lists every problem.",
+            ". `metrosy repair MESH --out FIXED.obj` welds duplicate vertices, removes degenerate and duplicate \
+             faces, splits pinch vertices and orients consistently (`--largest` keeps the largest component; \
+             vertex and face numbers change); `metrosy info MESH` lists every problem.",
         );
         return Err(CliError::input(message));
     }

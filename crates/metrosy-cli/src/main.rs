@@ -19,6 +19,7 @@ macro_rules! outln {
 
 mod builtin;
 mod check;
+mod completions;
 mod demo;
 mod design_cmd;
 mod edit;
@@ -44,7 +45,7 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// No progress output on stderr.
+    /// No progress or summary lines (errors and warnings still print).
     #[arg(long, global = true)]
     quiet: bool,
 }
@@ -53,7 +54,7 @@ struct Cli {
 enum Command {
     /// Print the topology of a mesh (V, E, F, components, boundary loops, χ, genus) and every
     /// validation problem. MESH is an OBJ, OFF or PLY file, or `builtin:NAME`
-    /// (genus2 … genus5, torus, sphere); without it, a built-in genus-2 surface.
+    /// (genus2 … genus5, torus, sphere, square, annulus); without it, a built-in genus-2 surface.
     Info(info::InfoArgs),
     /// Design a field with the singularities (and turning numbers) of a spec; writes the field,
     /// its singularities, a report and pictures into a folder.
@@ -77,6 +78,11 @@ enum Command {
     /// orient, drop unreferenced vertices, optionally keep the largest component) and write the
     /// repaired mesh to a new file.
     Repair(repair_cmd::RepairArgs),
+    /// Print the completion script for a shell (bash, zsh, fish, elvish, powershell), e.g.
+    /// `metrosy completions bash > ~/.local/share/bash-completion/completions/metrosy`,
+    /// `metrosy completions zsh > ~/.zfunc/_metrosy` (with ~/.zfunc on $fpath), or
+    /// `metrosy completions fish > ~/.config/fish/completions/metrosy.fish`.
+    Completions(completions::CompletionsArgs),
 }
 
 /// An error for the user: one paragraph, no backtrace, and the exit code it ends with.
@@ -112,10 +118,11 @@ fn main() -> ExitCode {
         Command::Loops(args) => loops::run(&args, quiet),
         Command::Metric(args) => metric_cmd::run(&args, quiet),
         Command::Check(args) => check::run(&args),
-        Command::Render(args) => render_cmd::run(&args),
+        Command::Render(args) => render_cmd::run(&args, quiet),
         Command::Sample(args) => sample::run(&args),
         Command::Edit(args) => edit::run(&args, quiet),
         Command::Repair(args) => repair_cmd::run(&args, quiet),
+        Command::Completions(args) => completions::run(&args),
     };
     match result {
         Ok(code) => code,

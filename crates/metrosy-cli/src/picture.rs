@@ -15,8 +15,9 @@ const CROSS_FACE_LIMIT: usize = 3000;
 /// Picture settings shared by the commands that draw.
 #[derive(clap::Args, Clone, Debug)]
 pub(crate) struct PictureArgs {
-    /// Picture size in pixels, WIDTHxHEIGHT (closed meshes are drawn from the front and back).
-    #[arg(long, default_value = "1600x800", value_parser = parse_size)]
+    /// Picture size in pixels, WIDTHxHEIGHT, each side from 16 to 4096 (closed meshes are drawn
+    /// from the front and back).
+    #[arg(long, value_name = "WxH", default_value = "1600x800", value_parser = parse_size)]
     pub size: (u32, u32),
     /// Streamline spacing as a fraction of the bounding box diagonal.
     #[arg(long, default_value_t = 0.02)]
@@ -48,15 +49,17 @@ fn parse_direction(s: &str) -> Result<[f64; 3], String> {
     }
 }
 
+/// Smallest picture side: below it the views leave no room to draw.
+const MIN_SIDE: u32 = 16;
 /// Largest picture side: the supersampled frame of a larger one takes gigabytes.
 const MAX_SIDE: u32 = 4096;
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("'{s}' is not a size like 1600x800");
+    let bad = || format!("'{s}' is not a size WIDTHxHEIGHT like 1600x800 (each side {MIN_SIDE} to {MAX_SIDE} pixels)");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
-    if !(16..=MAX_SIDE).contains(&w) || !(16..=MAX_SIDE).contains(&h) {
-        return Err(format!("{w}x{h}: each side must be 16 … {MAX_SIDE} pixels"));
+    if !(MIN_SIDE..=MAX_SIDE).contains(&w) || !(MIN_SIDE..=MAX_SIDE).contains(&h) {
+        return Err(format!("{w}x{h}: each side must be {MIN_SIDE} to {MAX_SIDE} pixels"));
     }
     Ok((w, h))
 }
@@ -264,6 +267,22 @@ mod tests {
         assert!(parse_size("8192x8192").is_err() && parse_size("8x100").is_err());
         assert_eq!(parse_direction("0,0,-1"), Ok([0.0, 0.0, -1.0]));
         assert!(parse_direction("0,0,0").is_err() && parse_direction("1,2").is_err());
+    }
+
+    #[test]
+    fn the_help_gives_the_size_range_and_default() {
+        use clap::{CommandFactory, Parser};
+        #[derive(Parser)]
+        struct Probe {
+            #[command(flatten)]
+            picture: PictureArgs,
+        }
+        let help = Probe::command().render_help().to_string();
+        let range = format!("each side from {MIN_SIDE} to {MAX_SIDE}");
+        assert!(help.contains(&range) && help.contains("[default: 1600x800]"), "{help}");
+        assert_eq!(parse_size(&format!("{MIN_SIDE}x{MAX_SIDE}")), Ok((MIN_SIDE, MAX_SIDE)));
+        let e = parse_size(&format!("{}x100", MIN_SIDE - 1)).unwrap_err();
+        assert!(e.contains(&format!("{MIN_SIDE} to {MAX_SIDE}")), "{e}");
     }
 
     #[test]

@@ -20,7 +20,7 @@ pub(crate) struct RenderArgs {
     picture: PictureArgs,
 }
 
-pub(crate) fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
+pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let (_, mesh) = input::load_mesh(&args.mesh)?;
     let field = args.field.as_ref().map(|p| check::read_field(p, &mesh)).transpose()?;
     let layer = match &field {
@@ -36,8 +36,15 @@ pub(crate) fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
     };
     let (scene, _) = picture::scene(&mesh, layer.as_ref(), &args.picture)?;
     let is_svg = args.out.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    let bytes =
-        if is_svg { picture::svg(&scene, &args.picture)?.into_bytes() } else { picture::png(&scene, &args.picture)?.1 };
+    let (bytes, kind, (width, height)) = if is_svg {
+        (picture::svg(&scene, &args.picture)?.into_bytes(), "SVG", args.picture.size)
+    } else {
+        let (image, bytes) = picture::png(&scene, &args.picture)?;
+        (bytes, "PNG", (image.width, image.height))
+    };
     outputs::write_atomic(&args.out, &bytes)?;
+    if !quiet {
+        outln!("wrote {} ({width}x{height} {kind}, {})", args.out.display(), outputs::file_size(bytes.len()));
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,8 +1,8 @@
 //! Reading a design spec: Directional's `.sings` or the JSON spec.
 
 use crate::CliError;
-use metrosy_mesh::SurfaceMesh;
-use metrosy_rosy::{RosySpec, SpecFile, io};
+use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_rosy::{CompensationError, DesignError, RosySpec, SpecFile, io};
 use std::path::Path;
 
 /// Whether `path` holds a JSON spec (by extension, or a first non-blank character `{`).
@@ -21,12 +21,51 @@ pub(crate) fn read(path: &Path, mesh: &SurfaceMesh) -> Result<RosySpec, CliError
             path.display()
         ))
     };
-    if is_json(path, &text) {
+    let spec = if is_json(path, &text) {
         let file = SpecFile::parse(&text).map_err(|e| bad(&e))?;
-        file.to_spec(mesh).map_err(|e| bad(&e))
+        file.to_spec(mesh).map_err(|e| bad(&e))?
     } else {
         let sings = io::parse_sings(&text, Some(mesh.num_vertices())).map_err(|e| bad(&e))?;
-        Ok(RosySpec::new(sings.n, sings.singularities))
+        RosySpec::new(sings.n, sings.singularities)
+    };
+    for &(v, k) in &spec.singularities {
+        if let Some(why) = not_interior(mesh, v) {
+            return Err(CliError::input(format!(
+                "spec {}: the singularity at vertex {} (k = {k}) {why}; singularities must be interior vertices \
+                 (the field turns around a vertex's full ring of faces)",
+                path.display(),
+                v.0
+            )));
+        }
+    }
+    Ok(spec)
+}
+
+/// Why `v` cannot carry a singularity, if it cannot: on the boundary, or in no face.
+fn not_interior(mesh: &SurfaceMesh, v: VertexId) -> Option<&'static str> {
+    if v.index() >= mesh.num_vertices() || mesh.is_interior_vertex(v) {
+        None
+    } else if mesh.is_boundary_vertex(v) {
+        Some("is on the boundary")
+    } else {
+        Some("is in no face (an unreferenced vertex)")
+    }
+}
+
+/// What to do about a failed design, for the error message: the hint that fits the error.
+pub(crate) fn design_hint(mesh: &SurfaceMesh, e: &DesignError) -> String {
+    match e {
+        DesignError::PoincareHopf { .. } => {
+            " (on a closed surface the k of all singularities must sum to N·χ: see `metrosy info MESH` for χ)".into()
+        }
+        DesignError::Compensation(CompensationError::NotInterior { vertex }) => match not_interior(mesh, *vertex) {
+            Some(why) => format!(" (vertex {} {why}: singularities must be interior vertices)", vertex.0),
+            None => " (singularities must be interior vertices)".into(),
+        },
+        DesignError::Compensation(CompensationError::VertexOutOfRange { .. }) => {
+            " (vertex numbers are 0-based, below the mesh's vertex count)".into()
+        }
+        _ => String::new(),
     }
 }
 

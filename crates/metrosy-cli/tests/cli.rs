@@ -15,11 +15,32 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// A fresh, empty scratch folder for one test.
-fn scratch(name: &str) -> PathBuf {
+/// A scratch folder for one test: absent at the start (not created), removed with everything
+/// in it when dropped — also when the test fails — so that no run leaves folders behind.
+struct Scratch(PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+fn scratch(name: &str) -> Scratch {
     let dir = std::env::temp_dir().join(format!("metrosy-cli-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    Scratch(dir)
 }
 
 fn s(p: &Path) -> &str {
@@ -97,7 +118,6 @@ fn bimba_corners_design_is_exact_and_writes_every_file() {
         s(&out.join("singularities.sings")),
     ]);
     assert!(c.status.success(), "{}", stderr(&c));
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -111,7 +131,6 @@ fn bumpy_reference_spec_designs_exactly() {
     let o = metrosy(&["--quiet", "design", s(&mesh), "--spec", s(&spec), "--out", s(&out), "--size", "300x150"]);
     assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
     assert_design_files(&out);
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -151,7 +170,6 @@ fn check_against_a_wrong_spec_exits_1() {
     std::fs::write(&spec, "4 2\n1 1\n2 1\n").unwrap();
     let o = metrosy(&["check", s(&mesh), s(&field), s(&spec)]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -173,6 +191,12 @@ fn every_bad_mesh_is_refused_with_code_2_and_a_message_but_warnings_only_warn() 
             }
             assert_eq!(o.status.code(), Some(2), "{}: {err}", path.display());
             assert!(err.starts_with("error: ") && err.contains(s(&path)), "{}: {err}", path.display());
+            assert_eq!(err.matches(s(&path)).count(), 1, "the path once: {err}");
+            if err.contains("is not a manifold") {
+                // The fix is the command, not the library module behind it.
+                assert!(err.contains("`metrosy repair MESH --out FIXED.obj`"), "{err}");
+                assert!(!err.contains("metrosy_mesh"), "{err}");
+            }
             assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
             assert_eq!(err.trim_end().lines().count(), 1, "one paragraph: {err}");
         }
@@ -186,23 +210,27 @@ fn every_bad_mesh_is_refused_with_code_2_and_a_message_but_warnings_only_warn() 
 fn a_failing_design_leaves_no_files() {
     let Some(meshes) = meshes_dir() else { return };
     let dir = scratch("failing");
+    let spec_dir = scratch("failing-spec");
+    std::fs::create_dir_all(&spec_dir).unwrap();
     // Σ k = 2 on a sphere-like mesh, where Poincaré–Hopf needs N χ = 8.
-    let spec = std::env::temp_dir().join(format!("metrosy-cli-test-{}-ph.sings", std::process::id()));
+    let spec = spec_dir.join("ph.sings");
     std::fs::write(&spec, "4 2\n0 1\n5 1\n").unwrap();
     let o = metrosy(&["design", s(&meshes.join("bimba_1k.obj")), "--spec", s(&spec), "--out", s(&dir)]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("Poincaré–Hopf") && !err.contains("panicked"), "{err}");
     assert!(!dir.exists() || std::fs::read_dir(&dir).unwrap().next().is_none(), "partial files in {}", dir.display());
-    // A folder that exists keeps exactly what it had.
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("keep.txt"), "x").unwrap();
+    // The folder of an earlier design keeps exactly what it had.
+    std::fs::create_dir_all(dir.join("edited")).unwrap();
+    std::fs::write(dir.join("report.json"), "earlier").unwrap();
+    std::fs::write(dir.join("edited/field.png"), "earlier").unwrap();
     let o = metrosy(&["design", s(&meshes.join("bimba_1k.obj")), "--spec", s(&spec), "--out", s(&dir)]);
     assert_eq!(o.status.code(), Some(2));
-    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(names, vec![std::ffi::OsString::from("keep.txt")]);
-    let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::remove_file(&spec);
+    assert!(stderr(&o).contains("Poincaré–Hopf"), "{}", stderr(&o));
+    let names: BTreeSet<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, ["edited", "report.json"].into_iter().map(std::ffi::OsString::from).collect());
+    assert_eq!(std::fs::read_to_string(dir.join("report.json")).unwrap(), "earlier");
+    assert_eq!(std::fs::read_to_string(dir.join("edited/field.png")).unwrap(), "earlier");
 }
 
 #[test]
@@ -215,6 +243,7 @@ fn bad_specs_and_fields_are_input_errors() {
         ("broken.json", "{\n  \"n\": 4,\n  \"singularities\": [ { \"vertex\": 1 \"k\": 1 } ]\n}\n", "line 3"),
         ("range.sings", "4 1\n999999 8\n", "line 2"),
         ("unknown-field.json", "{ \"n\": 4, \"singularities\": [ { \"vertex\": 3, \"k\": 1 } ], \"oops\": 1 }", "oops"),
+        ("negative.sings", "4 1\n-3 1\n", "line 2: vertex -3 is negative"),
     ];
     for (name, text, needle) in cases {
         let spec = dir.join(name);
@@ -232,7 +261,6 @@ fn bad_specs_and_fields_are_input_errors() {
     assert!(!stderr(&o).contains("panicked"));
     let o = metrosy(&["info", "builtin:nothing"]);
     assert_eq!(o.status.code(), Some(2));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -255,7 +283,6 @@ fn demo_writes_both_designs_and_the_overview() {
     assert_eq!(r["prescribed"].as_array().unwrap().len(), 1);
     let png = std::fs::read(out.join("demo.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -289,7 +316,6 @@ fn loops_with_a_spec_add_cone_metric_holonomy() {
         assert!(l["holonomy_cone_metric"].as_f64().unwrap().is_finite());
         assert!(l["default_turning"].is_i64());
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -317,7 +343,6 @@ fn metric_writes_factor_lengths_and_a_readable_ply() {
     assert_eq!(u.lines().count(), input.num_vertices() + 1);
     let l = std::fs::read_to_string(out.join("edge_lengths.csv")).unwrap();
     assert_eq!(l.lines().count(), input.num_edges() + 1);
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -330,7 +355,6 @@ fn render_writes_png_and_svg() {
     let o = metrosy(&["render", "builtin:torus", "--out", s(&out.join("t.svg"))]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(std::fs::read_to_string(out.join("t.svg")).unwrap().contains("<svg"));
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -368,7 +392,22 @@ fn edit_meets_its_constraints_and_keeps_the_topology() {
     let o = metrosy(&["--quiet", "edit", s(&design), "--constraints", s(&constraints)]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"));
-    let _ = std::fs::remove_dir_all(&out);
+    // A new design into the folder replaces it whole: the earlier edit's `edited/` goes.
+    assert!(design.join("edited/field.rawfield").exists());
+    let o = metrosy(&["--quiet", "design", "--out", s(&design), "--size", "400x200"]);
+    assert!(o.status.success(), "redesign: {}", stderr(&o));
+    assert_design_files(&design);
+    let names: BTreeSet<String> =
+        std::fs::read_dir(&design).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, DESIGN_FILES.iter().map(|f| f.to_string()).collect(), "only this run's outputs");
+    // A file the design did not write is refused before designing, and kept.
+    std::fs::write(design.join("notes.txt"), "mine").unwrap();
+    let before = std::fs::read(design.join("field.rawfield")).unwrap();
+    let o = metrosy(&["--quiet", "design", "--out", s(&design), "--size", "400x200"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("notes.txt") && stderr(&o).contains("--out"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(design.join("field.rawfield")).unwrap(), before);
+    assert!(design.join("notes.txt").exists());
 }
 
 #[test]
@@ -391,7 +430,6 @@ fn repair_writes_a_mesh_that_builds_and_refuses_what_it_cannot_fix() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("non-orientable"), "{}", stderr(&o));
     assert!(!moebius.exists());
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -419,4 +457,94 @@ fn align_boundary_reports_an_aligned_field_with_its_corners() {
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert!(report.get("alignment").is_none());
+}
+
+#[test]
+fn a_singularity_on_the_boundary_is_named_as_such() {
+    let dir = scratch("boundary-spec");
+    std::fs::create_dir_all(&dir).unwrap();
+    // builtin:square is a 24×24 grid: its vertex 0 is a corner; its middle one is interior.
+    let corner = dir.join("corner.sings");
+    std::fs::write(&corner, "4 1\n0 1\n").unwrap();
+    let o = metrosy(&["design", "builtin:square", "--spec", s(&corner), "--out", s(&dir.join("out"))]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("vertex 0 (k = 1) is on the boundary") && err.contains("interior vertices"), "{err}");
+    assert!(!err.contains("N·χ"), "no hint about closed surfaces: {err}");
+    assert!(!dir.join("out").exists());
+}
+
+#[test]
+fn a_missing_mesh_is_named_once() {
+    let dir = scratch("missing-mesh");
+    let path = dir.join("no-such-mesh.obj");
+    let o = metrosy(&["info", s(&path)]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.matches("no-such-mesh.obj").count(), 1, "{err}");
+}
+
+#[test]
+fn render_says_what_it_wrote() {
+    let out = scratch("render-says");
+    std::fs::create_dir_all(&out).unwrap();
+    let png = out.join("t.png");
+    let o = metrosy(&["render", "builtin:torus", "--out", s(&png), "--size", "200x100"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let said = String::from_utf8_lossy(&o.stdout);
+    let len = std::fs::metadata(&png).unwrap().len();
+    assert!(said.contains(s(&png)) && said.contains("200x100 PNG"), "{said}");
+    assert!(
+        said.contains(&format!("{:.1} KiB", len as f64 / 1024.0)) || said.contains(&format!("{len} bytes")),
+        "{said}"
+    );
+    let o = metrosy(&["--quiet", "render", "builtin:torus", "--out", s(&png), "--size", "200x100"]);
+    assert!(o.status.success() && o.stdout.is_empty(), "--quiet: {}", String::from_utf8_lossy(&o.stdout));
+}
+
+#[test]
+fn the_size_option_states_and_checks_its_range() {
+    let o = metrosy(&["render", "--help"]);
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(help.contains("each side from 16 to 4096") && help.contains("[default: 1600x800]"), "{help}");
+    let dir = scratch("size");
+    let png = dir.join("never-written.png");
+    for bad in ["8x8", "5000x100", "100", "axb"] {
+        let o = metrosy(&["render", "builtin:torus", "--out", s(&png), "--size", bad]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("16 to 4096"), "{bad}: {err}");
+        assert!(!png.exists());
+    }
+}
+
+#[test]
+fn completions_cover_every_subcommand() {
+    let o = metrosy(&["completions", "bash"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let script = String::from_utf8_lossy(&o.stdout);
+    assert!(script.contains("complete") && script.contains("metrosy"), "{script}");
+    let words: BTreeSet<&str> = script.split(|c: char| !(c.is_ascii_alphanumeric() || c == '-')).collect();
+    for sub in
+        ["info", "design", "demo", "loops", "metric", "check", "sample", "render", "edit", "repair", "completions"]
+    {
+        assert!(words.contains(sub), "no {sub} in the bash script");
+    }
+    assert!(words.contains("--spec") && words.contains("--align-boundary"), "design's options");
+    for shell in ["zsh", "fish", "elvish", "powershell"] {
+        let o = metrosy(&["completions", shell]);
+        assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("design"), "{shell}");
+    }
+    assert_eq!(metrosy(&["completions", "tcsh"]).status.code(), Some(2));
+}
+
+#[test]
+fn scratch_folders_are_removed_when_dropped() {
+    let path = {
+        let dir = scratch("guard");
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        std::fs::write(dir.join("sub/file"), "x").unwrap();
+        dir.to_path_buf()
+    };
+    assert!(!path.exists(), "{} left behind", path.display());
 }

@@ -63,6 +63,12 @@ pub enum FormatErrorKind {
         /// Vertices of the mesh.
         vertices: usize,
     },
+    /// A vertex id is negative (ids are 0-based).
+    #[error("vertex {vertex} is negative: vertex ids are 0-based, from 0 to the mesh's vertex count − 1")]
+    NegativeVertex {
+        /// The id as written.
+        vertex: i64,
+    },
     /// The same vertex is listed twice.
     #[error("vertex {vertex} is listed twice")]
     DuplicateVertex {
@@ -163,6 +169,15 @@ fn integer<T: std::str::FromStr>(line: usize, token: &str) -> Result<T, FormatEr
     token.parse().map_err(|_| at(line, FormatErrorKind::BadNumber { token: token.into(), expected: "an integer" }))
 }
 
+/// A vertex id: a non-negative integer; a negative one is named as such, not as a non-integer.
+fn vertex_id(line: usize, token: &str) -> Result<u64, FormatError> {
+    match (token.parse::<u64>(), token.parse::<i64>()) {
+        (Ok(v), _) => Ok(v),
+        (Err(_), Ok(v)) if v < 0 => Err(at(line, FormatErrorKind::NegativeVertex { vertex: v })),
+        _ => Err(at(line, FormatErrorKind::BadNumber { token: token.into(), expected: "an integer" })),
+    }
+}
+
 fn number(line: usize, token: &str) -> Result<f64, FormatError> {
     let x: f64 = token
         .parse()
@@ -209,7 +224,7 @@ pub fn parse_sings(text: &str, num_vertices: Option<usize>) -> Result<Sings, For
         if t.len() != 2 {
             return Err(at(line, FormatErrorKind::ValueCount { expected: 2, found: t.len() }));
         }
-        let v: u64 = integer(line, t[0])?;
+        let v = vertex_id(line, t[0])?;
         let k: i32 = integer(line, t[1])?;
         let limit = num_vertices.unwrap_or(u32::MAX as usize - 1);
         if v >= limit as u64 {
