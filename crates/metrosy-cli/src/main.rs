@@ -78,7 +78,9 @@ enum Command {
     /// orient, drop unreferenced vertices, optionally keep the largest component) and write the
     /// repaired mesh to a new file.
     Repair(repair_cmd::RepairArgs),
-    /// Print the completion script for a shell (bash, zsh, fish, elvish, powershell), e.g.
+    /// Print the completion script for a shell: bash, zsh, fish, elvish or powershell.
+    ///
+    /// Install it where the shell looks, e.g.
     /// `metrosy completions bash > ~/.local/share/bash-completion/completions/metrosy`,
     /// `metrosy completions zsh > ~/.zfunc/_metrosy` (with ~/.zfunc on $fpath), or
     /// `metrosy completions fish > ~/.config/fish/completions/metrosy.fish`.

@@ -30,8 +30,8 @@ fn sings_round_trip_and_errors() {
     assert!(matches!(kind("0 0\n", None).kind, K::ZeroOrder));
     assert!(matches!(kind("4 1 2\n", None).kind, K::ValueCount { expected: 2, found: 3 }));
     let e = kind("4 1\n-3 1\n", None);
-    assert_eq!((e.line, e.kind), (2, K::NegativeVertex { vertex: -3 }));
     assert!(e.to_string().contains("line 2: vertex -3 is negative"), "{e}");
+    assert_eq!((e.line, e.kind), (2, K::NegativeVertex { vertex: -3 }));
     // A lying header allocates nothing: the count is checked against the entries present.
     assert!(matches!(kind("4 18446744073709551615\n1 1\n", None).kind, K::WrongCount { found: 1, .. }));
 
