@@ -21,7 +21,8 @@ pub(crate) struct EditArgs {
     /// `{"orientation": [{"face": 12, "direction": [1, 0, 0]}], "length": [{"face": 40, "length": 2.0}]}`.
     #[arg(long)]
     constraints: PathBuf,
-    /// The mesh (OBJ, OFF, PLY or builtin:NAME); default: the one named in DIR/report.json.
+    /// The mesh (OBJ, OFF, PLY or builtin:NAME); default: DIR/mesh.obj when the design refined,
+    /// else the one named in DIR/report.json.
     #[arg(long)]
     mesh: Option<String>,
     /// Where to write the edited field; default DIR/edited.
@@ -80,6 +81,11 @@ struct EditReport<'a> {
 fn mesh_of(args: &EditArgs) -> Result<String, CliError> {
     if let Some(m) = &args.mesh {
         return Ok(m.clone());
+    }
+    // A refined design's field lives on the refined mesh it wrote beside it.
+    let refined = args.dir.join("mesh.obj");
+    if refined.is_file() {
+        return Ok(refined.to_string_lossy().into_owned());
     }
     let path = args.dir.join("report.json");
     let text = std::fs::read_to_string(&path).map_err(|e| {
