@@ -1,0 +1,416 @@
+//! [`Compensator`]: one analysed vertex system serving many compensations, with the least-norm
+//! solve and the reweighted, repaired bounded solve.
+
+use super::system::{Incidence, Problem, VertexSystem, dot, gram, unknowns};
+use super::{
+    BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, OpenConstraints, unit_weights,
+};
+use metrosy_mesh::{EdgeData, HalfedgeData, HalfedgeMesh, VertexData};
+use metrosy_metric::{LaplacianPattern, SpdSolver};
+use nalgebra::DVector;
+use std::f64::consts::PI;
+
+/// How much work a [`Compensator`] has done: what its reuse saved is what these counts do not
+/// grow by.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CompensatorStats {
+    /// Symbolic analyses of the vertex system (one per distinct set of unknown vertices).
+    pub analyses: usize,
+    /// Numeric factorizations (one per distinct weights on an analysed system).
+    pub factorizations: usize,
+    /// Right-hand sides solved with a factorization.
+    pub solves: usize,
+}
+
+/// One vertex system of a mesh serving many compensations (DESIGN §3.4): the free functions
+/// [`compensation`], [`bounded_compensation`] and [`bounded_compensation_near`] each analyse and
+/// factorize it anew, a `Compensator` keeps what the next call can use.
+///
+/// - The symbolic analysis depends only on which vertices are unknowns (those with a target,
+///   minus one pin per component whose every vertex has one); it is redone only when that set
+///   changes, so targets of another metric on the same mesh reuse it.
+/// - The numeric factorization depends on the edge weights too; calls at the same weights (every
+///   least-norm compensation, the first round of every bounded one) reuse it.
+/// - Each loop's solve (its part that changes no vertex sum) depends on the loop and the
+///   factorization; it is kept while the factorization is, so the same loops under other targets
+///   or another base cost nothing more.
+///
+/// Right-hand sides needed together are solved together, in one pass over the factor.
+///
+/// ```
+/// use metrosy_mesh::{VertexId, shapes};
+/// use metrosy_rosy::{BoundOptions, Compensator, MetricView, compensation, vertex_targets};
+///
+/// let sphere = shapes::icosphere(3);
+/// let metric = MetricView::of_embedding(&sphere).unwrap();
+/// let mut comp = Compensator::new(&sphere);
+/// let a = vertex_targets(&sphere, &metric, 4, &[(VertexId(0), 4), (VertexId(5), 4)]).unwrap();
+/// let b = vertex_targets(&sphere, &metric, 4, &[(VertexId(1), 4), (VertexId(9), 4)]).unwrap();
+/// let wa = comp.compensation(&a, &[]).unwrap();
+/// let wb = comp.bounded(&b, &[], &BoundOptions::for_order(4)).unwrap();
+/// // The same as on their own, from one analysis and (with no reweighting) one factorization.
+/// assert_eq!(wa, compensation(&sphere, &a, &[]).unwrap());
+/// assert_eq!(wb.rounds, 0);
+/// assert_eq!((comp.stats().analyses, comp.stats().factorizations), (1, 1));
+/// ```
+pub struct Compensator<'m> {
+    mesh: &'m HalfedgeMesh,
+    /// Component of every vertex with a face (`u32::MAX` for unreferenced ones), and their count.
+    vertex_component: Vec<u32>,
+    components: usize,
+    /// The vertex Laplacian's pattern, built on first use.
+    pattern: Option<LaplacianPattern>,
+    system: Option<VertexSystem>,
+    /// Weights of the system's current numeric factorization.
+    factored: Option<Vec<f64>>,
+    /// Per loop incidence, its solve `M⁻¹ d₀ᵀ C ℓ` (per unknown) under the current factorization.
+    projections: Vec<(Incidence, Vec<f64>)>,
+    stats: CompensatorStats,
+}
+
+impl<'m> Compensator<'m> {
+    /// A compensator for `mesh`; nothing is analysed before the first call.
+    pub fn new(mesh: &'m HalfedgeMesh) -> Self {
+        let comps = mesh.components();
+        let vertex_component = mesh
+            .vertices()
+            .map(|v| mesh.vertex_faces(v).next().map_or(u32::MAX, |f| comps.face_component[f]))
+            .collect();
+        Self {
+            mesh,
+            vertex_component,
+            components: comps.components.len(),
+            pattern: None,
+            system: None,
+            factored: None,
+            projections: Vec::new(),
+            stats: CompensatorStats::default(),
+        }
+    }
+
+    /// Work done so far.
+    pub fn stats(&self) -> CompensatorStats {
+        self.stats
+    }
+
+    /// [`compensation`] with this compensator's analysis and factorization.
+    pub fn compensation(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+    ) -> Result<Compensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?;
+        let omega = self.solve(&problem, &unit_weights(self.mesh))?;
+        Ok(problem.finish(&omega))
+    }
+
+    /// [`bounded_compensation`] with this compensator's analysis and factorization.
+    pub fn bounded(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?;
+        self.reweighted(problem, options)
+    }
+
+    /// [`bounded_compensation_near`] with this compensator's analysis and factorization.
+    pub fn bounded_near(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        base: &HalfedgeData<f64>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_base(base)?;
+        self.reweighted(problem, options)
+    }
+
+    /// [`Compensator::compensation`] with the open constraints of `open` too.
+    pub fn compensation_with(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        open: &OpenConstraints<'_>,
+    ) -> Result<Compensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?;
+        let omega = self.solve(&problem, &unit_weights(self.mesh))?;
+        Ok(problem.finish(&omega))
+    }
+
+    /// [`Compensator::bounded_near`] with the open constraints of `open` too.
+    pub fn bounded_near_with(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        open: &OpenConstraints<'_>,
+        base: &HalfedgeData<f64>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?.with_base(base)?;
+        self.reweighted(problem, options)
+    }
+
+    /// Whether `loops` can be prescribed together with the vertex constraints of `targets`: the
+    /// error [`compensation`] would give for these loops, without solving for ω (the loops'
+    /// targets do not matter). With the factorization at unit weights already made, this costs
+    /// one solve per loop not seen before.
+    pub fn check_loops(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+    ) -> Result<(), CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?;
+        let c = unit_weights(self.mesh);
+        self.prepare(targets, &c)?;
+        let found = self.loop_solves(&problem.ells, &[], &c)?.0;
+        gram(
+            self.mesh,
+            &problem.ells,
+            &found.iter().map(|&i| &self.projections[i].1).collect::<Vec<_>>(),
+            &c,
+            self.system(),
+        )
+        .map(|_| ())
+    }
+
+    fn system(&self) -> &VertexSystem {
+        self.system.as_ref().expect("prepare ran")
+    }
+
+    /// Analyses the system for the unknowns of `targets` (unless they are the analysed ones) and
+    /// factors it for weights `c` (unless it is factored for them).
+    fn prepare(&mut self, targets: &VertexData<Option<f64>>, c: &[f64]) -> Result<(), CompensationError> {
+        let (unknowns, slot) = unknowns(self.mesh, &self.vertex_component, self.components, targets)?;
+        if self.system.as_ref().is_none_or(|s| s.unknowns != unknowns) {
+            self.factored = None;
+            self.projections.clear();
+            self.system = None;
+            let solver = if unknowns.is_empty() {
+                None
+            } else {
+                let pattern = self.pattern.get_or_insert_with(|| LaplacianPattern::new(self.mesh));
+                let fixed: Vec<usize> = (0..self.mesh.num_vertices()).filter(|&v| slot[v].is_none()).collect();
+                self.stats.analyses += 1;
+                let solver = SpdSolver::new(pattern.matrix().symbolic(), &fixed)
+                    .map_err(|_| CompensationError::Factorization)?;
+                // The solver's free unknowns are ours, in the same (vertex) order.
+                debug_assert!(solver.free().iter().eq(unknowns.iter().map(|v| v.index()).collect::<Vec<_>>().iter()));
+                Some(solver)
+            };
+            self.system = Some(VertexSystem { unknowns, slot, solver });
+        }
+        if self.factored.as_deref() != Some(c) {
+            self.factored = None;
+            self.projections.clear();
+            let system = self.system.as_mut().expect("analysed above");
+            if let (Some(solver), Some(pattern)) = (&mut system.solver, &mut self.pattern) {
+                pattern.fill(&EdgeData::from_vec(c.to_vec()));
+                solver.factorize_values(pattern.values()).map_err(|_| CompensationError::Factorization)?;
+                self.stats.factorizations += 1;
+            }
+            self.factored = Some(c.to_vec());
+        }
+        Ok(())
+    }
+
+    /// The solves of every loop (indices into `projections`), computing those not kept yet in one
+    /// pass together with the extra right-hand sides `rhs` (per unknown), whose solutions are
+    /// returned too.
+    fn loop_solves(
+        &mut self,
+        ells: &[Vec<(usize, f64)>],
+        rhs: &[Vec<f64>],
+        c: &[f64],
+    ) -> Result<(Vec<usize>, Vec<Vec<f64>>), CompensationError> {
+        let mesh = self.mesh;
+        let system = self.system.as_ref().expect("prepare ran");
+        let mut found: Vec<Option<usize>> =
+            ells.iter().map(|ell| self.projections.iter().position(|(l, _)| l == ell)).collect();
+        let mut all: Vec<Vec<f64>> = rhs.to_vec();
+        let mut missing = Vec::new();
+        for (j, ell) in ells.iter().enumerate() {
+            if found[j].is_none() && !missing.iter().any(|&m: &usize| ells[m] == *ell) {
+                missing.push(j);
+                all.push(system.loop_rhs(mesh, ell, c));
+            }
+        }
+        let mut solved = system.solve_many(&all)?;
+        self.stats.solves += all.len();
+        let loop_part = solved.split_off(rhs.len());
+        for (&j, w) in missing.iter().zip(loop_part) {
+            self.projections.push((ells[j].clone(), w));
+            found[j] = Some(self.projections.len() - 1);
+        }
+        let found = ells
+            .iter()
+            .zip(found)
+            .map(|(ell, f)| f.unwrap_or_else(|| self.projections.iter().position(|(l, _)| l == ell).expect("solved")))
+            .collect();
+        Ok((found, solved))
+    }
+
+    /// ω per edge minimising `Σ (ω_e − ω⁰_e)² / c_e` under the constraints, for weights `c`
+    /// (ω⁰ the base form): the least-norm correction of ω⁰ for the constraints it misses.
+    fn solve(&mut self, problem: &Problem<'_>, c: &[f64]) -> Result<Vec<f64>, CompensationError> {
+        let mesh = self.mesh;
+        self.prepare(problem.targets, c)?;
+        let mut base_sums = vec![0.0; mesh.num_vertices()];
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            base_sums[mesh.head(h).index()] += problem.base[e.index()];
+            base_sums[mesh.tail(h).index()] -= problem.base[e.index()];
+        }
+        let b: Vec<f64> =
+            self.system().unknowns.iter().map(|&v| problem.targets[v].unwrap_or(0.0) - base_sums[v.index()]).collect();
+        let (found, mut u) = self.loop_solves(&problem.ells, &[b], c)?;
+        let system = self.system();
+        let mut omega = system.gradient(mesh, &u.pop().expect("one right-hand side"));
+        for (o, ce) in omega.iter_mut().zip(c) {
+            *o *= ce;
+        }
+        if !problem.ells.is_empty() {
+            let ws: Vec<&Vec<f64>> = found.iter().map(|&i| &self.projections[i].1).collect();
+            let g = gram(mesh, &problem.ells, &ws, c, system)?;
+            let rhs = DVector::from_fn(problem.ells.len(), |i, _| {
+                problem.ell_targets[i] - dot(&problem.ells[i], &problem.base) - dot(&problem.ells[i], &omega)
+            });
+            let mu = g.solve(&rhs);
+            // Σ μ_j z_j = C (Σ μ_j ℓ_j − d₀ Σ μ_j w_j): one gradient for all loops.
+            let mut w = vec![0.0; system.unknowns.len()];
+            for (j, wj) in ws.iter().enumerate() {
+                for (a, b) in w.iter_mut().zip(wj.iter()) {
+                    *a += mu[j] * b;
+                }
+            }
+            let mut z: Vec<f64> = system.gradient(mesh, &w).iter().map(|g| -g).collect();
+            for (j, ell) in problem.ells.iter().enumerate() {
+                for &(e, s) in ell {
+                    z[e] += mu[j] * s;
+                }
+            }
+            for ((o, zi), ce) in omega.iter_mut().zip(&z).zip(c) {
+                *o += zi * ce;
+            }
+        }
+        for (o, b) in omega.iter_mut().zip(&problem.base) {
+            *o += b;
+        }
+        Ok(omega)
+    }
+
+    fn reweighted(
+        &mut self,
+        problem: Problem<'_>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let (mesh, targets) = (problem.mesh, problem.targets);
+        if options.n == 0 {
+            return Err(CompensationError::ZeroOrder);
+        }
+        if !(options.bound.is_finite() && options.bound > 0.0) {
+            return Err(CompensationError::BadBound { bound: options.bound });
+        }
+        // A vertex whose target exceeds what its ring can turn under π/N is forced (DESIGN §3.4a):
+        // its edges cannot all stay under the limit, so they are left alone rather than pushing
+        // the excess outwards.
+        let limit = PI / options.n as f64;
+        let mut exempt = vec![false; mesh.num_edges()];
+        for (v, t) in targets.iter() {
+            if t.is_some_and(|t| t.abs() >= mesh.valence(v) as f64 * limit) {
+                for h in mesh.outgoing(v) {
+                    exempt[mesh.edge(h).index()] = true;
+                }
+            }
+        }
+        let excess = |omega: &[f64]| -> f64 {
+            omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
+        };
+        let mut weights = unit_weights(mesh);
+        let mut touched = vec![false; mesh.num_edges()];
+        let aim = 0.98 * options.bound;
+        let mut omega = self.solve(&problem, &weights)?;
+        let mut history = vec![excess(&omega)];
+        let mut rounds = 0;
+        while rounds < options.max_rounds && history[rounds] > 0.0 {
+            // Stop when five rounds have not removed a hundredth of the excess.
+            if rounds >= 5 && history[rounds] > 0.99 * history[rounds - 5] {
+                break;
+            }
+            for (e, w) in omega.iter().enumerate() {
+                if !exempt[e] && w.abs() > aim {
+                    weights[e] *= (aim / w.abs()).powi(2);
+                    touched[e] = true;
+                }
+            }
+            omega = self.solve(&problem, &weights)?;
+            history.push(excess(&omega));
+            rounds += 1;
+        }
+        // What the reweighting left over the bound, the exact dual-potential repair removes
+        // (crate::repair), aiming a little under τ for a margin; it cannot fail on a feasible spec.
+        let mut repaired = None;
+        if history[rounds] > 0.0 {
+            let caps: Vec<f64> =
+                omega.iter().zip(&exempt).map(|(w, &x)| if x { w.abs().max(aim) } else { aim }).collect();
+            let mut fixed = omega.clone();
+            repaired = Some(match crate::repair::repair(mesh, &mut fixed, &caps, &problem.tied) {
+                Ok(_) => {
+                    omega = fixed;
+                    true
+                }
+                Err(_) => false,
+            });
+        }
+        let compensation = problem.finish(&omega);
+        Ok(BoundedCompensation {
+            within_bound: compensation.max_abs < options.bound,
+            repaired,
+            compensation,
+            rounds,
+            reweighted: mesh.edges().filter(|e| touched[e.index()]).collect(),
+            forced_edges: mesh.edges().filter(|e| exempt[e.index()]).collect(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::compensation::{BoundOptions, bounded_compensation, bounded_compensation_near, vertex_targets};
+    use crate::metric_view::MetricView;
+    use metrosy_mesh::{HalfedgeId, VertexData, VertexId, shapes};
+
+    /// Without reweighting rounds the exact repair alone brings ω under the bound, keeping every
+    /// constraint; an impossible bound is reported, not hidden.
+    #[test]
+    pub(super) fn the_repair_reaches_the_bound_without_reweighting() {
+        let mesh = shapes::icosphere(2);
+        // A form that fits the bound, its vertex sums as targets, and a base far from it by a
+        // large face potential (which keeps the sums).
+        let fit: Vec<f64> = mesh.edges().map(|e| 0.3 * (0.7 * e.index() as f64).sin()).collect();
+        let mut base = mesh.halfedge_data(0.0);
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let p = |h: HalfedgeId| 2.0 * (1.3 * mesh.face(h).unwrap().index() as f64).sin();
+            base[h] = fit[e.index()] + p(h) - p(mesh.twin(h));
+            base[mesh.twin(h)] = -base[h];
+        }
+        let targets: VertexData<Option<f64>> =
+            mesh.vertices().map(|v| Some(mesh.incoming(v).map(|h| base[h]).sum::<f64>())).collect();
+        let opts = BoundOptions::for_order(4).with_bound(0.31 / 0.98).with_max_rounds(0);
+        let b = bounded_compensation_near(&mesh, &targets, &[], &base, &opts).unwrap();
+        assert_eq!((b.rounds, b.repaired, b.within_bound), (0, Some(true), true), "{}", b.compensation.max_abs);
+        assert!(b.compensation.residual < 1e-9, "{}", b.compensation.residual);
+        // Six +1/4 crowded into one ring cannot all be read under 0.05.
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let v0 = VertexId(0);
+        let mut sings: Vec<_> = std::iter::once(v0).chain(mesh.vertex_neighbors(v0)).map(|v| (v, 1)).collect();
+        sings.push((VertexId(40), 2));
+        let targets = vertex_targets(&mesh, &view, 4, &sings).unwrap();
+        let tight = BoundOptions::for_order(4).with_bound(0.05).with_max_rounds(0);
+        let b = bounded_compensation(&mesh, &targets, &[], &tight).unwrap();
+        assert_eq!((b.repaired, b.within_bound), (Some(false), false));
+        assert!(b.compensation.residual < 1e-9);
+    }
+}
