@@ -20,6 +20,7 @@
 //! ```
 
 mod error;
+mod fan;
 pub mod obj;
 pub mod off;
 pub mod ply;

@@ -9,6 +9,7 @@
 use super::Format;
 use super::MeshSource;
 use super::error::{ParseError, ParseErrorKind};
+use super::fan::Fan;
 use super::text::{float, integer, lines, lossy, tokens};
 use nalgebra::Point3;
 
@@ -47,22 +48,14 @@ pub fn parse(bytes: &[u8]) -> Result<MeshSource, ParseError> {
                     }
                     Ok(resolved as u32)
                 };
-                let mut count = 0u64;
-                let (mut first, mut prev) = (0, 0);
+                let mut fan = Fan::new();
                 for token in t {
-                    let v = corner(token)?;
-                    match count {
-                        0 => first = v,
-                        1 => {}
-                        _ => triangles.push([first, prev, v]),
-                    }
-                    prev = v;
-                    count += 1;
+                    fan.push(corner(token)?, &mut triangles);
                 }
-                if count < 3 {
-                    return Err(ParseError::at(line, ParseErrorKind::TooFewCorners { corners: count }));
+                if fan.corners() < 3 {
+                    return Err(ParseError::at(line, ParseErrorKind::TooFewCorners { corners: fan.corners() }));
                 }
-                polygons += usize::from(count > 3);
+                polygons += usize::from(fan.corners() > 3);
             }
             _ => {}
         }

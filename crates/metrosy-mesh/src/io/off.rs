@@ -3,6 +3,7 @@
 //! polygons are fan-triangulated.
 
 use super::error::{ParseError, ParseErrorKind};
+use super::fan::Fan;
 use super::text::{float, int_field, lines, lossy, tokens};
 use super::{Format, MeshSource};
 use nalgebra::Point3;
@@ -82,19 +83,13 @@ pub fn parse(bytes: &[u8]) -> Result<MeshSource, ParseError> {
         if k < 3 {
             return Err(ParseError::at(line, ParseErrorKind::TooFewCorners { corners: k.max(0) as u64 }));
         }
-        let (mut first, mut prev) = (0, 0);
-        for i in 0..k {
+        let mut fan = Fan::new();
+        for _ in 0..k {
             let index = int_field(t.next(), "face vertex index", line)?;
             if index < 0 || index as u64 >= nv {
                 return Err(ParseError::at(line, ParseErrorKind::IndexOutOfRange { index, count: nv as usize }));
             }
-            let v = index as u32;
-            match i {
-                0 => first = v,
-                1 => {}
-                _ => triangles.push([first, prev, v]),
-            }
-            prev = v;
+            fan.push(index as u32, &mut triangles);
         }
         polygons += usize::from(k > 3);
     }

@@ -6,6 +6,7 @@
 //! against the size of the data before anything is allocated from them.
 
 use super::error::{ParseError, ParseErrorKind};
+use super::fan::Fan;
 use super::text::{lossy, tokens};
 use super::{Format, MeshSource};
 use nalgebra::Point3;
@@ -324,8 +325,8 @@ pub fn parse(bytes: &[u8]) -> Result<MeshSource, ParseError> {
                                 kind: ParseErrorKind::TooFewCorners { corners: k },
                             });
                         }
-                        let (mut first, mut prev) = (0, 0);
-                        for i in 0..k {
+                        let mut fan = Fan::new();
+                        for _ in 0..k {
                             let x = values.read(*item).map_err(|err| fail(&values, err))?;
                             if r != 4 {
                                 continue;
@@ -339,13 +340,7 @@ pub fn parse(bytes: &[u8]) -> Result<MeshSource, ParseError> {
                                     },
                                 });
                             }
-                            let v = x as u32;
-                            match i {
-                                0 => first = v,
-                                1 => {}
-                                _ => triangles.push([first, prev, v]),
-                            }
-                            prev = v;
+                            fan.push(x as u32, &mut triangles);
                         }
                         polygons += usize::from(r == 4 && k > 3);
                     }
