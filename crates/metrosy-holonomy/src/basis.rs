@@ -6,6 +6,7 @@ use crate::develop::CutGraph;
 use crate::dual_loop::{DualLoop, LoopError, midpoint_length};
 use crate::primal_tree::shortest_path_tree;
 use metrosy_mesh::{EdgeData, EdgeId, FaceId, HalfedgeId, HalfedgeMesh, VertexId};
+use petgraph::unionfind::UnionFind;
 use std::collections::VecDeque;
 
 /// Options of [`HomologyBasis::new`].
@@ -336,13 +337,13 @@ fn dual_tree(
         })
         .collect();
     candidates.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-    let mut sets = UnionFind::new(mesh.num_faces());
+    let mut sets = UnionFind::<u32>::new(mesh.num_faces());
     let mut in_tree = mesh.edge_data(false);
     for (_, e) in candidates {
         let h = mesh.edge_halfedge(e);
         let f = mesh.face(h).expect("face halfedge").index();
         let g = mesh.opposite_face(h).expect("interior").index();
-        if sets.union(f, g) {
+        if sets.union(f as u32, g as u32) {
             in_tree[e] = true;
         }
     }
@@ -399,31 +400,4 @@ fn boundary_generators(
         });
     }
     Ok(out)
-}
-
-struct UnionFind {
-    parent: Vec<u32>,
-}
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        Self { parent: (0..n as u32).collect() }
-    }
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.parent[x] as usize != x {
-            let p = self.parent[x] as usize;
-            self.parent[x] = self.parent[p];
-            x = p;
-        }
-        x
-    }
-    /// Joins the sets of `a` and `b`; `false` if they were one already.
-    fn union(&mut self, a: usize, b: usize) -> bool {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra == rb {
-            return false;
-        }
-        self.parent[ra.max(rb)] = ra.min(rb) as u32;
-        true
-    }
 }

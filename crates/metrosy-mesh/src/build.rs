@@ -4,29 +4,7 @@ use crate::halfedge::{HalfedgeMesh, INVALID};
 use crate::ids::{FaceId, VertexId};
 use crate::problem::{Problem, ValidationReport};
 use nalgebra::Point3;
-
-/// Disjoint sets with path halving; small and local to validation.
-pub(crate) struct UnionFind(Vec<u32>);
-
-impl UnionFind {
-    pub(crate) fn new(n: usize) -> Self {
-        Self((0..n as u32).collect())
-    }
-    pub(crate) fn find(&mut self, mut x: u32) -> u32 {
-        while self.0[x as usize] != x {
-            let p = self.0[self.0[x as usize] as usize];
-            self.0[x as usize] = p;
-            x = p;
-        }
-        x
-    }
-    pub(crate) fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.0[ra.max(rb) as usize] = ra.min(rb);
-        }
-    }
-}
+use petgraph::unionfind::UnionFind;
 
 /// The face halfedges `3f + i` grouped by undirected edge.
 pub(crate) struct EdgeGroups {
@@ -96,7 +74,7 @@ pub(crate) fn group_edges(n_vertices: usize, tris: &[[u32; 3]], good: &[bool]) -
 /// Across a manifold edge (group of two halfedges), the corners `3f + i` at each end point belong
 /// to the same fan. Fans do not continue across non-manifold edges, so that their end points are
 /// reported too.
-pub(crate) fn join_fans(tris: &[[u32; 3]], group: &[u32], fans: &mut UnionFind) {
+pub(crate) fn join_fans(tris: &[[u32; 3]], group: &[u32], fans: &mut UnionFind<u32>) {
     let [x, y] = *group else { return };
     let (a, b) = corner(tris, x);
     let corner_at = |h: u32, v: u32| {
@@ -281,7 +259,7 @@ pub(crate) fn analyse(
             continue;
         }
         let v = tris[(c / 3) as usize][(c % 3) as usize] as usize;
-        let r = fans.find(c);
+        let r = fans.find_mut(c);
         if first_root[v] == INVALID {
             first_root[v] = r;
         } else if first_root[v] != r {

@@ -1,10 +1,11 @@
 //! [`SurfaceMesh`]: connectivity plus vertex positions, and its topology.
 
-use crate::build::{UnionFind, analyse};
+use crate::build::analyse;
 use crate::halfedge::HalfedgeMesh;
 use crate::ids::{FaceData, HalfedgeId, VertexData, VertexId};
 use crate::problem::{MeshError, Problem};
 use nalgebra::Point3;
+use petgraph::unionfind::UnionFind;
 use std::ops::Deref;
 
 /// An oriented manifold triangle mesh (possibly with boundary and several components) embedded
@@ -164,7 +165,7 @@ impl HalfedgeMesh {
         self.boundary_loops().len()
     }
     fn face_components(&self) -> (Vec<u32>, usize) {
-        let mut uf = UnionFind::new(self.num_faces());
+        let mut uf = UnionFind::<u32>::new(self.num_faces());
         for h in 0..3 * self.num_faces() {
             let t = self.twin[h] as usize;
             if t < 3 * self.num_faces() {
@@ -175,7 +176,7 @@ impl HalfedgeMesh {
         let mut roots = vec![u32::MAX; self.num_faces()];
         let mut n = 0u32;
         for (f, l) in label.iter_mut().enumerate() {
-            let r = uf.find(f as u32) as usize;
+            let r = uf.find_mut(f as u32) as usize;
             if roots[r] == u32::MAX {
                 roots[r] = n;
                 n += 1;

@@ -19,12 +19,13 @@
 //! assert_eq!(mesh.num_boundary_loops(), 1);
 //! ```
 
-use crate::build::{EdgeGroups, Orientation, UnionFind, embedded_area, group_edges, join_fans, propagate_orientation};
+use crate::build::{EdgeGroups, Orientation, embedded_area, group_edges, join_fans, propagate_orientation};
 use crate::ids::{FaceId, VertexId};
 use crate::io::MeshSource;
 use crate::mesh::SurfaceMesh;
 use crate::problem::MeshError;
 use nalgebra::Point3;
+use petgraph::unionfind::UnionFind;
 use std::collections::HashMap;
 
 /// A triangle soup: positions and triangles, not yet validated.
@@ -239,7 +240,7 @@ pub fn keep_largest_component(soup: &Soup) -> (Soup, ComponentReport) {
     let n = soup.positions.len();
     let nf = soup.triangles.len();
     // Faces and vertices in one union-find: face f is node n + f.
-    let mut uf = UnionFind::new(n + nf);
+    let mut uf = UnionFind::<u32>::new(n + nf);
     for (f, t) in soup.triangles.iter().enumerate() {
         for &i in t {
             if (i as usize) < n {
@@ -249,7 +250,7 @@ pub fn keep_largest_component(soup: &Soup) -> (Soup, ComponentReport) {
     }
     let mut size: HashMap<u32, usize> = HashMap::new();
     let mut first_of: HashMap<u32, usize> = HashMap::new();
-    let roots: Vec<u32> = (0..nf).map(|f| uf.find((n + f) as u32)).collect();
+    let roots: Vec<u32> = (0..nf).map(|f| uf.find_mut((n + f) as u32)).collect();
     for (f, &r) in roots.iter().enumerate() {
         *size.entry(r).or_default() += 1;
         first_of.entry(r).or_insert(f);
@@ -449,7 +450,7 @@ pub fn split_pinched_vertices(soup: &Soup) -> (Soup, PinchReport) {
     let tris = &soup.triangles;
     let good: Vec<bool> = tris.iter().map(|t| soup.in_range(t)).collect();
     let groups = group_edges(nv, tris, &good);
-    let mut fans = UnionFind::new(3 * tris.len());
+    let mut fans = UnionFind::<u32>::new(3 * tris.len());
     for g in groups.groups() {
         join_fans(tris, g, &mut fans);
     }
@@ -463,7 +464,7 @@ pub fn split_pinched_vertices(soup: &Soup) -> (Soup, PinchReport) {
             continue;
         }
         let v = tris[f][i];
-        let root = fans.find(c);
+        let root = fans.find_mut(c);
         if first_root[v as usize] == u32::MAX {
             first_root[v as usize] = root;
         } else if first_root[v as usize] != root {
