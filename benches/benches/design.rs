@@ -3,7 +3,7 @@
 //! spends 0.27 s on compensation) and venus_100k: design end to end, the compensation alone.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::{cholesky_unit, shared_mesh, spread_out};
+use metrosy_benches::{cholesky_unit, load_shared_mesh, spread_out};
 use metrosy_mesh::SurfaceMesh;
 use metrosy_rosy::{BoundOptions, MetricView, RosySpec, bounded_compensation, design, vertex_targets};
 use std::hint::black_box;
@@ -36,7 +36,7 @@ fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {
 
 fn benches(c: &mut Criterion) {
     for name in ["amphora.obj", "venus_100k.obj"] {
-        if let Some(mesh) = shared_mesh(name) {
+        if let Some(mesh) = load_shared_mesh(name) {
             bench_mesh(c, name, &mesh);
         }
     }

@@ -4,7 +4,7 @@
 //! a numeric refactorization and a solve. Goal: an edit within 5 ms on 20k faces.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::shared_mesh;
+use metrosy_benches::load_shared_mesh;
 use metrosy_mesh::{FaceId, SurfaceMesh, shapes};
 use metrosy_rosy::{Editor, EditorOptions, MetricView, PropagationOptions, parallel_field};
 use std::hint::black_box;
@@ -60,7 +60,7 @@ fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {
 fn benches(c: &mut Criterion) {
     let genus2 = shapes::subdivide(&shapes::genus_surface(2, 8));
     bench_mesh(c, "genus2", &genus2);
-    if let Some(mesh) = shared_mesh("amphora.obj") {
+    if let Some(mesh) = load_shared_mesh("amphora.obj") {
         bench_mesh(c, "amphora", &mesh);
     }
 }

@@ -3,7 +3,7 @@
 //! or `../shared/meshes` beside the workspace).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::{cholesky_unit, shared_mesh};
+use metrosy_benches::{cholesky_unit, load_shared_mesh};
 use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, develop, holonomy};
 use metrosy_mesh::{SurfaceMesh, shapes};
 use std::hint::black_box;
@@ -40,7 +40,7 @@ fn benches(c: &mut Criterion) {
     let genus2 = shapes::subdivide(&shapes::subdivide(&shapes::genus_surface(2, 8)));
     bench_mesh(c, "genus2", &genus2);
     for name in ["venus_100k.obj", "botijo.obj"] {
-        if let Some(mesh) = shared_mesh(name) {
+        if let Some(mesh) = load_shared_mesh(name) {
             bench_mesh(c, name, &mesh);
         }
     }

@@ -2,7 +2,7 @@
 //! parse alone of the same file.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::meshes_dir;
+use metrosy_benches::mesh_file;
 use metrosy_mesh::{io, shapes};
 use std::hint::black_box;
 use std::path::Path;
@@ -23,9 +23,8 @@ fn bench_file(c: &mut Criterion, name: &str, path: &Path) {
 }
 
 fn loading(c: &mut Criterion) {
-    match meshes_dir() {
-        Some(dir) => bench_file(c, "venus_100k", &dir.join("venus_100k.obj")),
-        None => eprintln!("skipping venus_100k: shared meshes not found (set METROSY_MESHES)"),
+    if let Some(path) = mesh_file("venus_100k.obj") {
+        bench_file(c, "venus_100k", &path);
     }
     // 2 · 250 · 500 quads' triangles, subdivided once: 1M faces.
     let big = shapes::subdivide(&shapes::torus(3.0, 1.0, 250, 500));

@@ -3,8 +3,8 @@
 //! beside the workspace) or, when they are absent, on a built-in genus-2 surface.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use metrosy_benches::{cholesky_unit, shared_mesh, smooth_factor_target};
-use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, shapes};
+use metrosy_benches::{cholesky_unit, load_shared_mesh, smooth_factor_target};
+use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, sampling, shapes};
 use metrosy_metric::{ConeSpec, NewtonOptions, linear_scaling, ricci_flow, vertex_scaling};
 
 /// `count` cones of index `k/4`, spread by farthest-point sampling over the vertices whose
@@ -15,16 +15,8 @@ fn cones(mesh: &SurfaceMesh, count: usize, k: i32) -> ConeSpec {
         .vertices()
         .filter(|&v| mesh.vertex_faces(v).flat_map(|f| mesh.face_halfedges(f)).all(|h| angles[h] < 1.5))
         .collect();
-    let p = mesh.positions();
-    let mut dist: Vec<f64> = acute.iter().map(|&v| (p[v] - p[acute[0]]).norm()).collect();
-    let mut chosen = vec![(acute[0], k)];
-    while chosen.len() < count {
-        let far = (0..dist.len()).max_by(|&a, &b| dist[a].total_cmp(&dist[b])).unwrap();
-        chosen.push((acute[far], k));
-        for (d, &w) in dist.iter_mut().zip(&acute) {
-            *d = d.min((p[w] - p[acute[far]]).norm());
-        }
-    }
+    let spread = sampling::farthest_points(mesh, &acute, acute[0], count).expect("enough acute vertices");
+    let chosen: Vec<_> = spread.into_iter().map(|v| (v, k)).collect();
     ConeSpec::from_cones(mesh, &chosen, 4).unwrap()
 }
 
@@ -53,7 +45,7 @@ fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh, spec: &ConeSpec
 }
 
 fn metric(c: &mut Criterion) {
-    match shared_mesh("amphora.obj") {
+    match load_shared_mesh("amphora.obj") {
         // Genus 2: eight cones of index −1/4 sum to 2πχ = −4π.
         Some(mesh) => bench_mesh(c, "amphora", &mesh, &cones(&mesh, 8, -1)),
         None => {
@@ -61,7 +53,7 @@ fn metric(c: &mut Criterion) {
             bench_mesh(c, "genus_surface(2, 4)", &mesh, &cones(&mesh, 8, -1));
         }
     }
-    if let Some(mesh) = shared_mesh("venus_100k.obj") {
+    if let Some(mesh) = load_shared_mesh("venus_100k.obj") {
         // Flattening venus_100k to cones is blocked by its caps (corner angles near 170°) until
         // intrinsic flips exist; time instead the recovery of a smooth conformal factor, a full
         // Newton solve at the same size.

@@ -2,26 +2,12 @@
 //! one sparse Cholesky factorization and solve of a mesh's cotan Laplacian — that every stage's
 //! time is compared with.
 
-use metrosy_mesh::{EdgeData, SurfaceMesh, intrinsic, io};
+use metrosy_mesh::{EdgeData, SurfaceMesh, intrinsic};
 use metrosy_metric::{LaplacianPattern, SpdSolver};
-use std::path::PathBuf;
 
-/// The shared meshes (`METROSY_MESHES`, or `../shared/meshes` beside the workspace), if present.
-pub fn meshes_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("METROSY_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes"));
-    dir.join("INDEX.md").is_file().then_some(dir)
-}
-
-/// A shared mesh by file name, or `None` (with a note) when the folder or file is absent.
-pub fn shared_mesh(name: &str) -> Option<SurfaceMesh> {
-    let Some(dir) = meshes_dir() else {
-        eprintln!("skipping {name}: shared meshes not found (set METROSY_MESHES)");
-        return None;
-    };
-    io::load(dir.join(name)).map_err(|e| eprintln!("skipping {name}: {e}")).ok()
-}
+/// Where the shared meshes are and how a shared mesh is loaded: the tests' own helpers (a note
+/// on stderr when absent, a failure under `CI=true`).
+pub use metrosy_tests::{load_shared_mesh, mesh_file, meshes_dir};
 
 /// The baseline unit on `lengths`: returns a closure that analyses, factorizes and solves the
 /// cotan Laplacian (pinned at vertex 0) once per call.
@@ -50,19 +36,13 @@ pub fn median_time<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     (times[times.len() / 2], out)
 }
 
-/// `count` interior vertices spread by farthest-point sampling (deterministic).
+/// `count` interior vertices spread by farthest-point sampling in space, from the 8th
+/// ([`metrosy_mesh::sampling::farthest_points`]).
 pub fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<metrosy_mesh::VertexId> {
     let interior: Vec<_> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let mut chosen = vec![interior[7 % interior.len()]];
-    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
-    while chosen.len() < count {
-        let (i, _) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("vertices");
-        chosen.push(interior[i]);
-        for (j, &w) in interior.iter().enumerate() {
-            dist[j] = dist[j].min((mesh.position(w) - mesh.position(interior[i])).norm());
-        }
-    }
-    chosen
+    let start = interior[7 % interior.len()];
+    metrosy_mesh::sampling::farthest_points(mesh, &interior, start, count)
+        .unwrap_or_else(|e| panic!("spreading {count} singularities: {e}"))
 }
 
 /// The curvature of `e^{(u_i+u_j)/2} ℓ_ij` for a smooth `u` of amplitude 0.5 over the mesh: a

@@ -8,7 +8,7 @@ use metrosy_mesh::repair::{self, RepairError, Soup};
 use metrosy_mesh::{FaceData, FaceId, MeshError, Problem, SurfaceMesh, VertexId, intrinsic, shapes};
 use metrosy_rosy::RosyField;
 use metrosy_rosy::io::{FormatError, FormatErrorKind, RawfieldOptions, format_rawfield, parse_rawfield, parse_sings};
-use metrosy_tests::meshes_dir;
+use metrosy_tests::{mesh_file, meshes_dir};
 use std::f64::consts::PI;
 
 fn parse_err(bytes: &[u8], format: Format) -> ParseError {
@@ -47,7 +47,7 @@ fn tetra() -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
 // ---- the shared bad meshes -------------------------------------------------------------
 
 fn shared_error(name: &str) -> Option<MeshError> {
-    let path = meshes_dir()?.join("bad").join(name);
+    let path = mesh_file(&format!("bad/{name}"))?;
     let e = io::load(&path).expect_err("a bad shared mesh must not load");
     assert!(e.to_string().contains(name), "the error names the file: {e}");
     Some(e.mesh_error().unwrap_or_else(|| panic!("{name}: expected a mesh error, got {e}")).clone())
@@ -102,8 +102,7 @@ fn crank_has_duplicate_faces_and_non_manifold_edges() {
 /// which `drop_unreferenced` removes.
 #[test]
 fn stanford_bunny_loads_with_unreferenced_vertices() {
-    let Some(dir) = meshes_dir() else { return };
-    let path = dir.join("bad/stanford_bunny.obj");
+    let Some(path) = mesh_file("bad/stanford_bunny.obj") else { return };
     let mesh = io::load(&path).expect("the bunny is a valid mesh with boundary");
     let unused = match mesh.warnings() {
         [Problem::UnreferencedVertices { vertices }] => vertices.len(),

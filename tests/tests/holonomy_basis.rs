@@ -7,36 +7,18 @@
 mod common;
 
 use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, develop, develop_disk, holonomy, reduce_angle};
-use metrosy_mesh::{SurfaceMesh, VertexId};
-use std::path::Path;
-
-/// A shared mesh through the library's own reader.
-fn read_obj(path: &Path) -> SurfaceMesh {
-    metrosy_mesh::io::load(path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// `(file, boundary loops, genus)` of every good mesh in `INDEX.md`.
-fn index(dir: &Path) -> Vec<(String, usize, i64)> {
-    let text = std::fs::read_to_string(dir.join("INDEX.md")).unwrap();
-    text.lines()
-        .filter_map(|l| {
-            let cols: Vec<&str> = l.split('|').map(str::trim).collect();
-            let file = cols.get(1)?;
-            if !file.ends_with(".obj") || file.starts_with("bad/") {
-                return None;
-            }
-            Some((file.to_string(), cols[6].parse().ok()?, cols[8].parse().ok()?))
-        })
-        .collect()
-}
+use metrosy_mesh::VertexId;
+use metrosy_tests::{load_mesh, read_index};
 
 #[test]
 fn basis_of_every_shared_mesh() {
     let Some(dir) = metrosy_tests::meshes_dir() else { return };
-    let meshes = index(&dir);
+    let meshes: Vec<_> =
+        read_index(&dir).into_iter().filter(|r| r.file.ends_with(".obj") && !r.file.starts_with("bad/")).collect();
     assert!(meshes.len() >= 10, "INDEX.md lists {} good meshes", meshes.len());
-    for (file, b, genus) in meshes {
-        let mesh = read_obj(&dir.join(&file));
+    for row in meshes {
+        let (file, b, genus) = (&row.file, row.boundary_loops, row.genus.expect("a good mesh has a genus"));
+        let mesh = load_mesh(&dir.join(file));
         let lengths = mesh.edge_lengths();
         // A few cones: interior vertices spread over the mesh.
         let cones: Vec<VertexId> =

@@ -3,9 +3,9 @@
 //! pure translation.
 
 use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, develop, holonomy};
-use metrosy_mesh::{SurfaceMesh, VertexId, io};
+use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling};
-use metrosy_tests::{meshes_dir, spread_out};
+use metrosy_tests::{load_shared_mesh, spread_out};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Distance of `x` from the nearest multiple of `step`.
@@ -22,8 +22,7 @@ fn flat(mesh: &SurfaceMesh, cones: &[(VertexId, i32)]) -> metrosy_metric::ConeMe
 
 #[test]
 fn spot_low_with_eight_quarter_cones_has_rotations_in_quarter_turns() {
-    let Some(dir) = meshes_dir() else { return };
-    let mesh = io::load(dir.join("spot_low.obj")).unwrap();
+    let Some(mesh) = load_shared_mesh("spot_low.obj") else { return };
     let cones: Vec<_> = spread_out(&mesh, 8, 7).into_iter().map(|v| (v, 1)).collect();
     let metric = flat(&mesh, &cones);
     let basis =
@@ -41,8 +40,7 @@ fn spot_low_with_eight_quarter_cones_has_rotations_in_quarter_turns() {
 
 #[test]
 fn rocker_arm_flat_torus_has_pure_translations() {
-    let Some(dir) = meshes_dir() else { return };
-    let mesh = io::load(dir.join("rocker_arm_1250.obj")).unwrap();
+    let Some(mesh) = load_shared_mesh("rocker_arm_1250.obj") else { return };
     let metric = flat(&mesh, &[]);
     let basis = HomologyBasis::new(&mesh, &metric.lengths, &BasisOptions::default()).unwrap();
     assert_eq!(basis.handles().count(), 2);

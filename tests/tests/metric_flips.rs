@@ -3,27 +3,10 @@
 //! the shared folder and on the repaired teapot and Stanford bunny, to 1e-10 on the input
 //! triangulation; the designs built on those metrics use them (no fallback) and are exact.
 
-use metrosy_mesh::repair;
-use metrosy_mesh::{SurfaceMesh, VertexId, io};
+use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_metric::{ConeSpec, NewtonOptions, Triangulation, vertex_scaling};
 use metrosy_rosy::{MetricSource, RosySpec, design};
-use metrosy_tests::meshes_dir;
-
-/// A SplitMix64 stream: reproducible "random" specs.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+use metrosy_tests::{Rng, load_shared_mesh, meshes_dir, read_index, repaired_shared_mesh};
 
 /// A random valid spec: on a closed mesh Σk = χN, made of |χ|N singularities of the sign of χ
 /// at random interior vertices plus random ± pairs (and, for χ < 0, sometimes all of it at one
@@ -54,30 +37,23 @@ fn random_spec(mesh: &SurfaceMesh, n: u32, rng: &mut Rng) -> Vec<(VertexId, i32)
     spec
 }
 
-fn manifold_meshes(dir: &std::path::Path) -> Vec<(String, SurfaceMesh)> {
-    let index = std::fs::read_to_string(dir.join("INDEX.md")).unwrap();
-    let mut out: Vec<(String, SurfaceMesh)> = index
-        .lines()
-        .filter_map(|l| l.strip_prefix("| ")?.split(" |").next())
-        .filter(|f| f.ends_with(".obj") && !f.starts_with("bad/"))
-        .map(|f| (f.to_string(), io::load(dir.join(f)).unwrap()))
-        .collect();
-    for name in ["teapot.obj", "stanford_bunny.obj"] {
-        let soup: repair::Soup = io::read_source(dir.join("bad").join(name)).unwrap().into();
-        let (soup, _) = repair::weld(&soup, 0.0);
-        let (soup, _) = repair::split_pinched_vertices(&soup);
-        let (soup, _) = repair::drop_unreferenced(&soup);
-        out.push((format!("bad/{name} (repaired)"), soup.build().unwrap()));
+/// Every good mesh of `INDEX.md` in its order, then the repaired teapot and Stanford bunny.
+fn manifold_meshes(dir: &std::path::Path) -> Option<Vec<(String, SurfaceMesh)>> {
+    let mut out = Vec::new();
+    for row in read_index(dir).into_iter().filter(|r| r.file.ends_with(".obj") && !r.file.starts_with("bad/")) {
+        out.push((row.file.clone(), load_shared_mesh(&row.file)?));
     }
-    out
+    for name in ["teapot.obj", "stanford_bunny.obj"] {
+        out.push((format!("bad/{name} (repaired)"), repaired_shared_mesh(name)?));
+    }
+    Some(out)
 }
 
 #[test]
 fn every_manifold_mesh_gets_its_exact_cone_metric_and_an_exact_design() {
-    let Some(dir) = meshes_dir() else { return };
-    let meshes = manifold_meshes(&dir);
+    let Some(meshes) = meshes_dir().and_then(|dir| manifold_meshes(&dir)) else { return };
     assert!(meshes.len() >= 15, "{} meshes", meshes.len());
-    let mut rng = Rng(2026);
+    let mut rng = Rng::new(2026);
     let mut flipped = 0;
     for (name, mesh) in &meshes {
         for n in [4, 6] {

@@ -10,13 +10,8 @@ use metrosy_rosy::{
     BoundOptions, MetricView, PropagationOptions, TopologyReport, bounded_compensation, compensation, forced_vertices,
     parallel_field, vertex_indices, vertex_targets,
 };
+use metrosy_tests::{load_shared_mesh, shared_file, shared_file_if_present};
 use std::f64::consts::PI;
-use std::path::Path;
-
-/// A shared mesh through the library's own reader.
-fn read_obj(path: &Path) -> SurfaceMesh {
-    metrosy_mesh::io::load(path).unwrap_or_else(|e| panic!("{e}"))
-}
 
 /// The vertices nearest the 8 corners of the bounding box, each with index +1/4.
 fn corner_spec(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
@@ -45,13 +40,22 @@ struct Outcome {
     forced: usize,
 }
 
-fn run(name: &str) -> Option<Outcome> {
-    let dir = metrosy_tests::meshes_dir()?;
-    let mesh = read_obj(&dir.join(format!("{name}.obj")));
-    let spec = match metrosy_tests::shared_file(&format!("specs/{name}_corners.sings")) {
+/// The shared mesh `{name}.obj` and its corner spec: the shared `specs/{name}_corners.sings`
+/// where there is one (bimba_1k, venus_100k), else [`corner_spec`] (said on stderr).
+fn mesh_and_spec(name: &str) -> Option<(SurfaceMesh, Vec<(VertexId, i32)>)> {
+    let mesh = load_shared_mesh(&format!("{name}.obj"))?;
+    let spec = match shared_file_if_present(&format!("specs/{name}_corners.sings")) {
         Some(p) => read_sings(&p, Some(&mesh)).unwrap().singularities,
-        None => corner_spec(&mesh),
+        None => {
+            eprintln!("{name}: no shared corner spec, the vertices nearest the bounding-box corners instead");
+            corner_spec(&mesh)
+        }
     };
+    Some((mesh, spec))
+}
+
+fn run(name: &str) -> Option<Outcome> {
+    let (mesh, spec) = mesh_and_spec(name)?;
     assert_eq!(spec.len(), 8);
     let n = 4;
     let limit = PI / n as f64;
@@ -113,9 +117,8 @@ fn venus_has_three_forced_vertices() {
 /// with the same constraints, and then the field has exactly the 8 singularities.
 #[test]
 fn bimba_bounded_compensation_is_exact() {
-    let Some(dir) = metrosy_tests::meshes_dir() else { return };
-    let Some(spec_path) = metrosy_tests::shared_file("specs/bimba_1k_corners.sings") else { return };
-    let mesh = read_obj(&dir.join("bimba_1k.obj"));
+    let Some(mesh) = load_shared_mesh("bimba_1k.obj") else { return };
+    let Some(spec_path) = shared_file("specs/bimba_1k_corners.sings") else { return };
     let spec = read_sings(&spec_path, Some(&mesh)).unwrap().singularities;
     let n = 4;
     let metric = MetricView::of_embedding(&mesh).unwrap();
@@ -140,12 +143,7 @@ struct Bounded {
 }
 
 fn bounded(name: &str) -> Option<Bounded> {
-    let dir = metrosy_tests::meshes_dir()?;
-    let mesh = read_obj(&dir.join(format!("{name}.obj")));
-    let spec = match metrosy_tests::shared_file(&format!("specs/{name}_corners.sings")) {
-        Some(p) => read_sings(&p, Some(&mesh)).unwrap().singularities,
-        None => corner_spec(&mesh),
-    };
+    let (mesh, spec) = mesh_and_spec(name)?;
     let n = 4;
     let metric = MetricView::of_embedding(&mesh).unwrap();
     let targets = vertex_targets(&mesh, &metric, n, &spec).unwrap();

@@ -2,9 +2,9 @@
 //! Poincaré–Hopf-valid specs of several kinds and symmetry orders give fields whose topology,
 //! measured independently in the embedding, is exactly the prescribed one.
 
-use metrosy_mesh::{SurfaceMesh, VertexId, io};
+use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_rosy::{MetricSource, MetricView, RosySpec, design, io as rosy_io, vertex_targets};
-use metrosy_tests::meshes_dir;
+use metrosy_tests::{load_shared_mesh, shared_file};
 
 fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
     metrosy_tests::spread_out(mesh, count, 7)
@@ -41,7 +41,6 @@ fn runs(mesh: &str, n: u32, kind: &str) -> bool {
 
 #[test]
 fn closed_meshes_get_exactly_the_prescribed_topology() {
-    let Some(dir) = meshes_dir() else { return };
     let meshes = [
         "bob_small.obj",
         "spot_low.obj",
@@ -57,7 +56,7 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
     ];
     let (mut designs, mut grouped) = (0, 0);
     for name in meshes {
-        let mesh = io::load(dir.join(name)).expect("shared mesh loads");
+        let Some(mesh) = load_shared_mesh(name) else { return };
         for n in [1u32, 2, 3, 4, 6] {
             for (kind, sings) in specs(&mesh, n) {
                 if !runs(name, n, kind) {
@@ -103,9 +102,8 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
 
 #[test]
 fn boundary_meshes_get_exactly_the_prescribed_topology() {
-    let Some(dir) = meshes_dir() else { return };
     for name in ["cat_head.obj", "half_torus.obj", "chipped_torus.obj"] {
-        let mesh = io::load(dir.join(name)).expect("shared mesh loads");
+        let Some(mesh) = load_shared_mesh(name) else { return };
         for n in [1u32, 2, 4] {
             let pts = spread_out(&mesh, 4);
             let sings = vec![(pts[1], 1), (pts[2], -1), (pts[3], 1)];
@@ -128,9 +126,11 @@ fn boundary_meshes_get_exactly_the_prescribed_topology() {
 
 #[test]
 fn bimba_corner_spec_is_exact_where_least_norm_is_not() {
-    let Some(dir) = meshes_dir() else { return };
-    let mesh = io::load(dir.join("bimba_1k.obj")).unwrap();
-    let sings = rosy_io::read_sings(&dir.join("../specs/bimba_1k_corners.sings"), Some(&mesh)).unwrap();
+    let (Some(mesh), Some(spec_path)) = (load_shared_mesh("bimba_1k.obj"), shared_file("specs/bimba_1k_corners.sings"))
+    else {
+        return;
+    };
+    let sings = rosy_io::read_sings(&spec_path, Some(&mesh)).unwrap();
     // The plain least-norm compensation leaves excess singularities here (DESIGN §3.4a) …
     let view = MetricView::of_embedding(&mesh).unwrap();
     let targets = vertex_targets(&mesh, &view, sings.n, &sings.singularities).unwrap();
@@ -144,9 +144,12 @@ fn bimba_corner_spec_is_exact_where_least_norm_is_not() {
 
 #[test]
 fn venus_forced_vertices_are_reported_and_carry_zero_sum_clusters() {
-    let Some(dir) = meshes_dir() else { return };
-    let mesh = io::load(dir.join("venus_100k.obj")).unwrap();
-    let sings = rosy_io::read_sings(&dir.join("../specs/venus_100k_corners.sings"), Some(&mesh)).unwrap();
+    let (Some(mesh), Some(spec_path)) =
+        (load_shared_mesh("venus_100k.obj"), shared_file("specs/venus_100k_corners.sings"))
+    else {
+        return;
+    };
+    let sings = rosy_io::read_sings(&spec_path, Some(&mesh)).unwrap();
     let spec = RosySpec::new(sings.n, sings.singularities.clone()).with_source(MetricSource::Input);
     let d = design(&mesh, &spec).unwrap();
     assert_eq!(d.forced.len(), 3, "three forced valence-3 vertices: {:?}", d.forced);
@@ -161,8 +164,7 @@ fn venus_forced_vertices_are_reported_and_carry_zero_sum_clusters() {
 
 #[test]
 fn spot_low_flat_cone_and_input_sources_agree() {
-    let Some(dir) = meshes_dir() else { return };
-    let mesh = io::load(dir.join("spot_low.obj")).unwrap();
+    let Some(mesh) = load_shared_mesh("spot_low.obj") else { return };
     let sings: Vec<_> = spread_out(&mesh, 8).into_iter().map(|v| (v, 1)).collect();
     let flat = design(&mesh, &RosySpec::new(4, sings.clone())).unwrap();
     assert_eq!(flat.source, MetricSource::FlatCone, "{:?}", flat.fallback);
@@ -186,9 +188,8 @@ fn spot_low_flat_cone_and_input_sources_agree() {
 fn boundary_meshes_align_exactly() {
     // With boundary alignment the field runs along every boundary edge; its corners complete
     // Poincaré–Hopf (Σ k + Σ m = Nχ) for the interior spec, here none and a ± pair.
-    let Some(dir) = meshes_dir() else { return };
     for name in ["cat_head.obj", "half_torus.obj", "chipped_torus.obj"] {
-        let mesh = io::load(dir.join(name)).unwrap();
+        let Some(mesh) = load_shared_mesh(name) else { return };
         let pair = spread_out(&mesh, 2);
         for n in [2u32, 4, 6] {
             for sings in [vec![], vec![(pair[0], 1), (pair[1], -1)]] {

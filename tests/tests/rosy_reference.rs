@@ -1,22 +1,16 @@
 //! Index computation and Directional formats against Directional's own tutorial fields.
 
 use metrosy_holonomy::Connection;
-use metrosy_mesh::SurfaceMesh;
 use metrosy_mesh::nalgebra::Vector3;
 use metrosy_rosy::io::{RawfieldOptions, format_rawfield, parse_rawfield, read_rawfield, read_sings};
 use metrosy_rosy::{MetricView, TopologyReport, jumps};
+use metrosy_tests::{load_mesh, shared_file};
 use std::f64::consts::TAU;
-use std::path::Path;
-
-/// A shared mesh through the library's own reader.
-fn read_obj(path: &Path) -> SurfaceMesh {
-    metrosy_mesh::io::load(path).unwrap_or_else(|e| panic!("{e}"))
-}
 
 fn check(name: &str, expected_count: usize, expected_chi: i64) {
-    let Some(obj) = metrosy_tests::shared_file(&format!("reference/directional/{name}.obj")) else { return };
+    let Some(obj) = shared_file(&format!("reference/directional/{name}.obj")) else { return };
     let dir = obj.parent().unwrap().to_path_buf();
-    let mesh = read_obj(&obj);
+    let mesh = load_mesh(&obj);
     assert_eq!(mesh.euler_characteristic(), expected_chi);
     let field = read_rawfield(&dir.join(format!("{name}.rawfield")), &mesh, &RawfieldOptions::default()).unwrap();
     let sings = read_sings(&dir.join(format!("{name}.sings")), Some(&mesh)).unwrap();

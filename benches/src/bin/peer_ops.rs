@@ -100,10 +100,8 @@ fn main() {
         eprintln!("usage: peer_ops OUT_DIR REPS MESH.obj...");
         std::process::exit(2);
     };
-    let Some(dir) = meshes_dir() else {
-        eprintln!("shared meshes not found (set METROSY_MESHES)");
-        std::process::exit(2);
-    };
+    // meshes_dir has said why when it is absent.
+    let Some(dir) = meshes_dir() else { std::process::exit(2) };
     let out = Path::new(out);
     std::fs::create_dir_all(out).expect("output folder");
     let meshes: Vec<Value> = args[2..].iter().map(|name| mesh_ops(&dir, out, name, reps)).collect();

@@ -16,7 +16,7 @@
 //! Laplacian, with `THREADS` threads for the numeric factorization and the solve (1, the
 //! default: sequential, as everywhere in the pipeline; 0: every core).
 
-use metrosy_benches::{meshes_dir, spread_out};
+use metrosy_benches::{load_shared_mesh, spread_out};
 use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, io, shapes};
 use metrosy_metric::{LaplacianPattern, SpdSolver};
 use metrosy_rosy::{DesignOptions, RosySpec, design_with};
@@ -29,11 +29,7 @@ fn torus() -> (SurfaceMesh, RosySpec) {
 }
 
 fn amphora() -> Option<(SurfaceMesh, RosySpec)> {
-    let Some(dir) = meshes_dir() else {
-        eprintln!("shared meshes not found (set METROSY_MESHES)");
-        return None;
-    };
-    let mut mesh = io::load(dir.join("amphora.obj")).expect("amphora loads");
+    let mut mesh = load_shared_mesh("amphora.obj")?;
     for _ in 0..3 {
         mesh = shapes::subdivide(&mesh);
     }

@@ -204,10 +204,8 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let name = args.first().map_or("amphora.obj", String::as_str);
     let levels: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(4);
-    let Some(dir) = meshes_dir() else {
-        eprintln!("shared meshes not found (set METROSY_MESHES)");
-        std::process::exit(2);
-    };
+    // meshes_dir has said why when it is absent.
+    let Some(dir) = meshes_dir() else { std::process::exit(2) };
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let scratch = root.join("target/scaling");
     std::fs::create_dir_all(&scratch).expect("scratch folder");

@@ -126,10 +126,8 @@ fn our_metric(d: &Design) -> String {
 }
 
 fn main() {
-    let Some(dir) = meshes_dir() else {
-        eprintln!("shared meshes not found (set METROSY_MESHES)");
-        std::process::exit(2);
-    };
+    // meshes_dir has said why when it is absent.
+    let Some(dir) = meshes_dir() else { std::process::exit(2) };
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let started = Instant::now();
     let mut table = String::new();

@@ -37,7 +37,9 @@ pub(crate) fn eight_spec(mesh: &SurfaceMesh) -> RosySpec {
     let n = 4;
     let count = total_k(mesh, n).unsigned_abs() as usize;
     let k = total_k(mesh, n).signum();
-    RosySpec::new(n, sampling::farthest_points(mesh, count).into_iter().map(|v| (v, k)).collect())
+    // The demo mesh is built in, with hundreds of interior vertices: eight always exist.
+    let sings = sampling::farthest_points(mesh, count).expect("the built-in demo mesh has eight interior vertices");
+    RosySpec::new(n, sings.into_iter().map(|v| (v, k)).collect())
 }
 
 /// The vertex of the single singularity: the one of largest valence (it can carry the most

@@ -2,6 +2,7 @@
 //! edges, deterministic), for trying a mesh without choosing vertices by hand.
 
 use crate::{CliError, input, sampling};
+use metrosy_mesh::sampling::SamplingError;
 use metrosy_rosy::io::format_sings;
 use std::process::ExitCode;
 
@@ -41,13 +42,12 @@ pub(crate) fn run(args: &SampleArgs) -> Result<ExitCode, CliError> {
             )));
         }
     };
-    let vertices = sampling::farthest_points(&mesh, count);
-    if vertices.len() < count {
-        return Err(CliError::input(format!(
-            "the mesh has only {} distinct interior vertices to sample",
-            vertices.len()
-        )));
-    }
+    let vertices = sampling::farthest_points(&mesh, count).map_err(|e| match e {
+        SamplingError::TooFew { available, .. } => {
+            CliError::input(format!("the mesh has only {available} distinct interior vertices to sample"))
+        }
+        e => CliError::input(e.to_string()),
+    })?;
     let sings: Vec<_> = vertices.into_iter().map(|v| (v, k)).collect();
     print!("{}", format_sings(args.n, &sings));
     Ok(ExitCode::SUCCESS)

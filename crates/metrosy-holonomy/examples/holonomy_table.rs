@@ -8,29 +8,24 @@
 //! the sign of χ); without MESH, a built-in genus-2 surface.
 
 use metrosy_holonomy::{BasisOptions, Connection, GeneratorKind, HomologyBasis, develop, holonomy, reduce_angle};
+use metrosy_mesh::sampling::{self, SamplingError};
 use metrosy_mesh::{SurfaceMesh, VertexId, io, shapes};
 use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling};
 use std::f64::consts::PI;
 
 /// `count` interior vertices by farthest-point sampling (deterministic), among those whose
 /// triangles are all acute at them, so that the flat cone metric needs no edge flips.
-fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {
+fn spread_out(mesh: &SurfaceMesh, count: usize) -> Result<Vec<VertexId>, SamplingError> {
     let angles = metrosy_mesh::intrinsic::corner_angles(mesh, &mesh.edge_lengths()).expect("valid triangles");
     let interior: Vec<VertexId> = mesh
         .vertices()
         .filter(|&v| mesh.is_interior_vertex(v))
         .filter(|&v| mesh.vertex_faces(v).flat_map(|f| mesh.face_halfedges(f)).all(|h| angles[h] < 1.5))
         .collect();
-    let mut chosen = vec![interior[7 % interior.len()]];
-    let mut dist: Vec<f64> = interior.iter().map(|&v| (mesh.position(v) - mesh.position(chosen[0])).norm()).collect();
-    while chosen.len() < count {
-        let Some((i, _)) = dist.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)) else { break };
-        chosen.push(interior[i]);
-        for (j, &w) in interior.iter().enumerate() {
-            dist[j] = dist[j].min((mesh.position(w) - mesh.position(interior[i])).norm());
-        }
-    }
-    chosen
+    let Some(&start) = interior.get(7 % interior.len().max(1)) else {
+        return Err(SamplingError::TooFew { requested: count, available: 0 });
+    };
+    sampling::farthest_points(mesh, &interior, start, count)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -45,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let lengths = mesh.edge_lengths();
     let rho = Connection::from_lengths(&mesh, &lengths)?;
     let basis = HomologyBasis::new(&mesh, &lengths, &BasisOptions::default())?;
-    let cones: Vec<_> = spread_out(&mesh, count).into_iter().map(|v| (v, k)).collect();
+    let cones: Vec<_> = spread_out(&mesh, count)?.into_iter().map(|v| (v, k)).collect();
     let flat = vertex_scaling(&mesh, &lengths, &ConeSpec::from_cones(&mesh, &cones, 4)?, &NewtonOptions::default());
     println!("{name}: {} vertices, {} faces, χ = {chi}", mesh.num_vertices(), mesh.num_faces());
     let flat_rho = match &flat {

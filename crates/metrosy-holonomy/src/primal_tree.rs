@@ -1,8 +1,8 @@
 //! The shortest-path primal spanning tree of tree-cotree, with every boundary loop contracted to
 //! a point (as if each hole were capped by a cone over a virtual vertex).
 
+use metrosy_mesh::dijkstra::HeapEntry;
 use metrosy_mesh::{EdgeData, HalfedgeMesh, VertexData, VertexId};
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// A spanning forest of the referenced vertices (one tree per component).
@@ -11,21 +11,6 @@ pub(crate) struct PrimalTree {
     pub in_tree: EdgeData<bool>,
     /// Distance from the root of the vertex's component along the tree.
     pub distance: VertexData<f64>,
-}
-
-#[derive(PartialEq)]
-struct Entry(f64, u32);
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Entry {
-    // Smallest distance first; ties by vertex for determinism.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then_with(|| other.1.cmp(&self.1))
-    }
 }
 
 /// Dijkstra from `roots` (the first unsettled one of each component is used), weights
@@ -53,9 +38,8 @@ pub(crate) fn shortest_path_tree(
             continue;
         }
         distance[root] = 0.0;
-        heap.push(Entry(0.0, root.0));
-        while let Some(Entry(d, v)) = heap.pop() {
-            let v = VertexId(v);
+        heap.push(HeapEntry { distance: 0.0, vertex: root });
+        while let Some(HeapEntry { distance: d, vertex: v }) = heap.pop() {
             if settled[v.index()] || d > distance[v] {
                 continue;
             }
@@ -89,7 +73,7 @@ pub(crate) fn shortest_path_tree(
                     if !settled[w.index()] && nd < distance[w] {
                         distance[w] = nd;
                         via[w.index()] = mesh.edge(h).0;
-                        heap.push(Entry(nd, w.0));
+                        heap.push(HeapEntry { distance: nd, vertex: w });
                     }
                 }
             }

@@ -20,6 +20,7 @@
 //! vertices and faces is that of the input.
 
 mod build;
+pub mod dijkstra;
 mod embedding;
 mod halfedge;
 mod ids;
@@ -29,6 +30,7 @@ mod laplacian;
 mod mesh;
 mod problem;
 pub mod repair;
+pub mod sampling;
 pub mod shapes;
 
 pub use build::validate;

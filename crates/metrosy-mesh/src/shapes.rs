@@ -110,17 +110,32 @@ pub fn torus(major: f64, minor: f64, n_major: usize, n_minor: usize) -> SurfaceM
 
 /// The unit square in the xy plane as a `k × k` grid of quads split along one diagonal (at
 /// least 1 × 1): a disk whose boundary has four right-angle corners. Vertex `(i, j)` at
-/// `(i/k, j/k, 0)` has index `i (k + 1) + j`.
+/// `(i/k, j/k, 0)` has index `i (k + 1) + j`. The same as [`rectangle`]`(k, k)`.
 pub fn grid(k: usize) -> SurfaceMesh {
-    let k = k.max(1);
-    let id = |i: usize, j: usize| (i * (k + 1) + j) as u32;
-    let mut positions = Vec::with_capacity((k + 1) * (k + 1));
-    for i in 0..=k {
-        for j in 0..=k {
-            positions.push(Point3::new(i as f64 / k as f64, j as f64 / k as f64, 0.0));
+    rectangle(k, k)
+}
+
+/// The unit square in the xy plane as an `nx × ny` grid of quads (at least 1 × 1) split along
+/// one diagonal, like [`grid`]: vertex `(i, j)` at `(i/nx, j/ny, 0)` has index `i (ny + 1) + j`.
+/// Lifted by [`SurfaceMesh::with_positions`], it gives any height field over the square.
+///
+/// ```
+/// let strip = metrosy_mesh::shapes::rectangle(3, 1);
+/// assert_eq!((strip.num_vertices(), strip.num_faces()), (8, 6));
+/// assert_eq!((strip.euler_characteristic(), strip.num_boundary_loops()), (1, 1));
+/// let p = strip.position(metrosy_mesh::VertexId(2 * 2 + 1)); // (i, j) = (2, 1)
+/// assert_eq!([p.x, p.y, p.z], [2.0 / 3.0, 1.0, 0.0]);
+/// ```
+pub fn rectangle(nx: usize, ny: usize) -> SurfaceMesh {
+    let (nx, ny) = (nx.max(1), ny.max(1));
+    let id = |i: usize, j: usize| (i * (ny + 1) + j) as u32;
+    let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
+    for i in 0..=nx {
+        for j in 0..=ny {
+            positions.push(Point3::new(i as f64 / nx as f64, j as f64 / ny as f64, 0.0));
         }
     }
-    assemble(positions, split_quads(k, k, id))
+    assemble(positions, split_quads(nx, ny, id))
 }
 
 /// A flat ring between radii `inner < outer` about the origin of the xy plane, `n_around × n_across`

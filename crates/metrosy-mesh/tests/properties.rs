@@ -4,37 +4,10 @@
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::repair::{self, Soup};
 use metrosy_mesh::{EdgeData, HalfedgeId, Problem, SurfaceMesh, cotan_laplacian, intrinsic, shapes, validate};
+use metrosy_testkit::Rng;
 use proptest::prelude::*;
 use std::collections::HashMap;
 use std::f64::consts::TAU;
-
-/// A small deterministic generator, seeded by proptest, for jitter and permutations.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        // splitmix64
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [-1, 1).
-    fn signed(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn permutation(&mut self, n: usize) -> Vec<u32> {
-        let mut p: Vec<u32> = (0..n as u32).collect();
-        for i in (1..n).rev() {
-            p.swap(i, self.below(i + 1));
-        }
-        p
-    }
-}
 
 #[derive(Clone, Debug)]
 enum Shape {
@@ -63,7 +36,7 @@ fn base(shape: &Shape) -> SurfaceMesh {
 /// removed (a hole), with vertices relabelled, faces reordered and corners rotated.
 fn random_mesh(shape: &Shape, seed: u64, hole: bool) -> (SurfaceMesh, SurfaceMesh) {
     let mesh = base(shape);
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let h = mesh.edge_lengths().as_slice().iter().copied().fold(f64::INFINITY, f64::min);
     let jitter = |p: &Point3<f64>, rng: &mut Rng| p + 0.1 * h * Vector3::new(rng.signed(), rng.signed(), rng.signed());
     let positions: Vec<Point3<f64>> = mesh.positions().as_slice().iter().map(|p| jitter(p, &mut rng)).collect();
@@ -75,13 +48,13 @@ fn random_mesh(shape: &Shape, seed: u64, hole: bool) -> (SurfaceMesh, SurfaceMes
     let relabel = rng.permutation(positions.len());
     let mut new_positions = positions.clone();
     for (old, &new) in relabel.iter().enumerate() {
-        new_positions[new as usize] = positions[old];
+        new_positions[new] = positions[old];
     }
     let order = rng.permutation(tris.len());
     let new_tris: Vec<[u32; 3]> = order
         .iter()
         .map(|&f| {
-            let t = tris[f as usize].map(|v| relabel[v as usize]);
+            let t = tris[f].map(|v| relabel[v as usize] as u32);
             let r = rng.below(3);
             [t[r], t[(r + 1) % 3], t[(r + 2) % 3]]
         })
@@ -164,7 +137,7 @@ proptest! {
         let (_, m) = random_mesh(&shape, seed, hole);
         let tol = 1e-9;
         prop_assert!(gauss_bonnet(&m, &m.edge_lengths()).abs() < tol);
-        let mut rng = Rng(seed ^ 0x5eed);
+        let mut rng = Rng::new(seed ^ 0x5eed);
         let u: Vec<f64> = (0..m.num_vertices()).map(|_| scale * rng.signed()).collect();
         let lengths: EdgeData<f64> = m
             .edges()
@@ -210,7 +183,7 @@ proptest! {
     #[test]
     fn orienting_undoes_random_flips(shape in shape(), seed in any::<u64>()) {
         let (_, m) = random_mesh(&shape, seed, false);
-        let mut rng = Rng(seed ^ 0xf1_1b);
+        let mut rng = Rng::new(seed ^ 0xf1_1b);
         let mut soup = Soup::from(&m);
         let flipped: Vec<bool> = (0..soup.triangles.len()).map(|_| rng.below(4) == 0).collect();
         for (t, &f) in soup.triangles.iter_mut().zip(&flipped) {

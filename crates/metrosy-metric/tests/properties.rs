@@ -11,22 +11,9 @@ use std::f64::consts::TAU;
 
 /// A bumpy square grid: a disk with a boundary.
 fn disk(n: usize) -> SurfaceMesh {
-    let mut p = Vec::new();
-    for i in 0..=n {
-        for j in 0..=n {
-            let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
-            p.push(Point3::new(x, y, 0.2 * (3.0 * x).sin() * (2.0 * y).cos()));
-        }
-    }
-    let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
-    let mut t = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    SurfaceMesh::new(p, t).unwrap()
+    let flat = shapes::grid(n);
+    let lifted = flat.positions().map(|p| Point3::new(p.x, p.y, 0.2 * (3.0 * p.x).sin() * (2.0 * p.y).cos()));
+    flat.with_positions(lifted).unwrap()
 }
 
 fn shape(which: usize) -> SurfaceMesh {

@@ -113,7 +113,7 @@ proptest! {
     /// 90° through its two or three edges, beyond what principal matching reads.)
     #[test]
     fn aligned_designs_are_exact(seed in any::<u64>(), n in prop::sample::select(vec![1u32, 2, 4, 6]), pairs in 0usize..3) {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let mesh = square(10, rng.uniform(-0.4, 0.4));
         let interior: Vec<VertexId> = mesh.vertices().filter(|&v| {
             // Two rings away from the boundary, so that singularities are not crowded there.

@@ -140,7 +140,7 @@ proptest::proptest! {
     /// fine mesh), and the compensated parallel field has exactly the spec's singularities.
     #[test]
     fn random_specs_on_a_sphere(seed in proptest::prelude::any::<u64>(), dipoles in 0usize..3) {
-        let mut rng = common::Rng(seed);
+        let mut rng = common::Rng::new(seed);
         let mesh = common::jitter(&shapes::icosphere(3), 0.15, &mut rng);
         let metric = MetricView::of_embedding(&mesh).unwrap();
         let n = 4;

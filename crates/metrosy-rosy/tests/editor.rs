@@ -107,22 +107,12 @@ fn rotated_direction(mesh: &SurfaceMesh, field: &RosyField, face: FaceId, by: f6
 /// A `k × k` grid of the square `[0, 3]²` lifted to the graph of `z = 0.3 sin x cos y`: a
 /// curved disk with boundary.
 fn wavy_grid(k: usize) -> SurfaceMesh {
-    let id = |i: usize, j: usize| (i * (k + 1) + j) as u32;
-    let mut p = Vec::new();
-    for i in 0..=k {
-        for j in 0..=k {
-            let (x, y) = (3.0 * i as f64 / k as f64, 3.0 * j as f64 / k as f64);
-            p.push(Point3::new(x, y, 0.3 * x.sin() * y.cos()));
-        }
-    }
-    let mut t = Vec::new();
-    for i in 0..k {
-        for j in 0..k {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    SurfaceMesh::new(p, t).unwrap()
+    let flat = shapes::grid(k);
+    let lifted = flat.positions().map(|p| {
+        let (x, y) = (3.0 * p.x, 3.0 * p.y);
+        Point3::new(x, y, 0.3 * x.sin() * y.cos())
+    });
+    flat.with_positions(lifted).unwrap()
 }
 
 /// The projection of the x axis into every face.
@@ -153,7 +143,7 @@ proptest! {
     ) {
         let mesh = shape(kind);
         let metric = MetricView::of_embedding(&mesh).unwrap();
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let base = parallel(&mesh, &metric, n, rng.uniform(-3.0, 3.0));
         let mut ed = editor(&mesh, &metric, &base);
         let faces = distinct_faces(&mesh, count, &mut rng);
@@ -195,7 +185,7 @@ proptest! {
         let metric = MetricView::of_embedding(&mesh).unwrap();
         let base = parallels_field(&mesh, n);
         let mut ed = editor(&mesh, &metric, &base);
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let limit = 0.3 * PI / n as f64;
         for f in distinct_faces(&mesh, count, &mut rng) {
             ed.set_orientation(f, rotated_direction(&mesh, &base, f, rng.uniform(-limit, limit))).unwrap();
@@ -222,7 +212,7 @@ proptest! {
         let metric = MetricView::of_embedding(&mesh).unwrap();
         let base = x_field(&mesh, n);
         let mut ed = editor(&mesh, &metric, &base);
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let limit = 0.3 * PI / n as f64;
         let faces = distinct_faces(&mesh, count, &mut rng);
         let mut desired = Vec::new();

@@ -33,9 +33,9 @@ fn field_validation_names_the_face() {
 
 #[test]
 fn vectors_are_counter_clockwise_tangent_and_unit() {
-    let mesh = jitter(&shape(2), 0.2, &mut Rng(3));
+    let mesh = jitter(&shape(2), 0.2, &mut Rng::new(3));
     for n in [1u32, 3, 4] {
-        let field = random_field(&mesh, n, &mut Rng(4));
+        let field = random_field(&mesh, n, &mut Rng::new(4));
         let v = field.vectors(&mesh).unwrap();
         assert_eq!(v.len(), n as usize * mesh.num_faces());
         for f in mesh.faces() {
@@ -155,13 +155,13 @@ fn one_base_per_component() {
 /// unless some jump around v lies within the change of ρ of the limit π/N.
 #[test]
 fn indices_in_two_metrics() {
-    let mesh = jitter(&shape(0), 0.2, &mut Rng(11));
+    let mesh = jitter(&shape(0), 0.2, &mut Rng::new(11));
     let m3 = MetricView::of_embedding(&mesh).unwrap();
     let u = mesh.positions().map(|p| 0.3 * (2.0 * p.x).sin() + 0.2 * p.z);
     let lengths = metrosy_mesh::intrinsic::scale_conformally(&mesh, m3.lengths(), u.as_slice()).unwrap();
     let src = MetricView::from_lengths(&mesh, &lengths).unwrap();
     let n = 4;
-    let field = random_field(&mesh, n, &mut Rng(12));
+    let field = random_field(&mesh, n, &mut Rng::new(12));
     let report = TopologyReport::new(&mesh, &field, &src).unwrap().with_comparison(&mesh, &field, &src, &m3).unwrap();
     let diffs = report.differences.clone().unwrap();
     let delta = jumps(&mesh, &field, src.connection()).unwrap();
@@ -211,7 +211,7 @@ fn compare_lists_excess_missing_wrong() {
 /// ρ₃ + red_1(ρ_src − ρ₃) along the same tree, face by face up to whole turns.
 #[test]
 fn source_form_reproduces_the_source_field() {
-    let mesh = jitter(&shape(2), 0.2, &mut Rng(21));
+    let mesh = jitter(&shape(2), 0.2, &mut Rng::new(21));
     let m3 = MetricView::of_embedding(&mesh).unwrap();
     let u = mesh.positions().map(|p| 0.4 * p.x.sin() + 0.1 * p.y);
     let lengths = metrosy_mesh::intrinsic::scale_conformally(&mesh, m3.lengths(), u.as_slice()).unwrap();

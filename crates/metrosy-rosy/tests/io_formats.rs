@@ -46,10 +46,10 @@ fn sings_round_trip_and_errors() {
 
 #[test]
 fn rawfield_round_trip_in_any_vector_order() {
-    let mesh = jitter(&shape(1), 0.2, &mut Rng(1));
+    let mesh = jitter(&shape(1), 0.2, &mut Rng::new(1));
     let metric = MetricView::of_embedding(&mesh).unwrap();
     for n in [1u32, 2, 3, 4, 6] {
-        let field = random_field(&mesh, n, &mut Rng(n as u64));
+        let field = random_field(&mesh, n, &mut Rng::new(n as u64));
         let text = format_rawfield(&field, &mesh).unwrap();
         let back = parse_rawfield(&text, &mesh, &RawfieldOptions::default()).unwrap();
         for f in mesh.faces() {
@@ -58,7 +58,7 @@ fn rawfield_round_trip_in_any_vector_order() {
             assert!(red_n(back.angle(f) - field.angle(f), 1).abs() < 1e-9);
         }
         // Shuffle the N vectors of every face: the same set, the same field.
-        let mut rng = Rng(99);
+        let mut rng = Rng::new(99);
         let mut shuffled = String::new();
         for (i, line) in text.lines().enumerate() {
             if i == 0 {
@@ -82,7 +82,7 @@ fn rawfield_round_trip_in_any_vector_order() {
         assert_eq!(r0.singularities, r1.singularities);
     }
     // Magnitudes survive.
-    let field = random_field(&mesh, 4, &mut Rng(5));
+    let field = random_field(&mesh, 4, &mut Rng::new(5));
     let mags = mesh.faces().map(|f| 0.5 + f.0 as f64 * 0.01).collect();
     let field = field.with_magnitudes(mags).unwrap();
     let back = parse_rawfield(&format_rawfield(&field, &mesh).unwrap(), &mesh, &RawfieldOptions::default()).unwrap();

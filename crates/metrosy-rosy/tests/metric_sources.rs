@@ -4,16 +4,14 @@
 
 use metrosy_mesh::{SurfaceMesh, VertexData, VertexId, shapes};
 use metrosy_rosy::{MetricSource, RosySpec, design};
+use metrosy_testkit::Rng;
 use nalgebra::Point3;
 
 /// An icosphere whose vertices are pushed around on the sphere (deterministically).
 fn jittered_sphere(level: u32, amount: f64) -> SurfaceMesh {
     let mesh = shapes::icosphere(level);
-    let mut s: u64 = 21;
-    let mut next = move || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        amount * (((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0)
-    };
+    let mut rng = Rng::new(21);
+    let mut next = move || amount * rng.signed();
     let moved: Vec<Point3<f64>> = mesh
         .vertices()
         .map(|v| {

@@ -4,77 +4,26 @@
 use metrosy_holonomy::DualLoop;
 use metrosy_mesh::nalgebra::{self, Point3, Vector2};
 use metrosy_mesh::{EdgeData, EdgeId, FaceId, HalfedgeMesh, SurfaceMesh, VertexData, VertexId, shapes};
+pub use metrosy_testkit::Rng;
 use std::collections::VecDeque;
 
-/// SplitMix64: a tiny deterministic generator driven by a proptest seed.
-pub struct Rng(u64);
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Self(seed ^ 0x9E37_79B9_7F4A_7C15)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [−1, 1).
-    pub fn signed(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-    pub fn permutation(&mut self, n: usize) -> Vec<usize> {
-        let mut p: Vec<usize> = (0..n).collect();
-        for i in (1..n).rev() {
-            p.swap(i, self.below(i + 1));
-        }
-        p
-    }
-}
-
-/// A planar grid `n × m` of unit squares, lifted by a smooth bump: a disk (one boundary loop).
+/// A planar grid `n × m` over the unit square, lifted by a smooth bump: a disk (one boundary loop).
 pub fn bumpy_disk(n: usize, m: usize) -> SurfaceMesh {
-    let id = |i: usize, j: usize| (i * (m + 1) + j) as u32;
-    let mut p = Vec::new();
-    for i in 0..=n {
-        for j in 0..=m {
-            let (x, y) = (i as f64 / n as f64, j as f64 / m as f64);
-            p.push(Point3::new(x, y, 0.3 * (3.0 * x).sin() * (2.0 * y).cos()));
-        }
-    }
-    let mut t = Vec::new();
-    for i in 0..n {
-        for j in 0..m {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    SurfaceMesh::new(p, t).unwrap()
+    let flat = shapes::rectangle(n, m);
+    let lifted = flat.positions().map(|p| Point3::new(p.x, p.y, 0.3 * (3.0 * p.x).sin() * (2.0 * p.y).cos()));
+    flat.with_positions(lifted).unwrap()
 }
 
-/// An open cylinder (two boundary loops), `n` around and `m` along.
+/// An open cylinder (two boundary loops), `n` around and `m` along: the flat annulus
+/// `1 ≤ r ≤ 3` rolled up, radius `r` becoming height `z = r − 1` on a flaring tube.
 pub fn cylinder(n: usize, m: usize) -> SurfaceMesh {
-    let id = |i: usize, j: usize| ((i % n) * (m + 1) + j) as u32;
-    let mut p = Vec::new();
-    for i in 0..n {
-        let a = std::f64::consts::TAU * i as f64 / n as f64;
-        for j in 0..=m {
-            let z = j as f64 / m as f64 * 2.0;
-            let r = 1.0 + 0.2 * z * z;
-            p.push(Point3::new(r * a.cos(), r * a.sin(), z));
-        }
-    }
-    let mut t = Vec::new();
-    for i in 0..n {
-        for j in 0..m {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    SurfaceMesh::new(p, t).unwrap()
+    let ring = shapes::annulus(1.0, 3.0, n, m);
+    let rolled = ring.positions().map(|p| {
+        let (z, a) = (p.coords.xy().norm() - 1.0, p.y.atan2(p.x));
+        let r = 1.0 + 0.2 * z * z;
+        Point3::new(r * a.cos(), r * a.sin(), z)
+    });
+    ring.with_positions(rolled).unwrap()
 }
 
 /// A genus-1 surface with one hole: a torus with a few faces removed around one vertex.

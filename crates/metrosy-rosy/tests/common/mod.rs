@@ -4,23 +4,7 @@
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceData, SurfaceMesh, shapes};
 use metrosy_rosy::RosyField;
-
-/// A small deterministic generator (SplitMix64), so that a proptest seed gives a whole field.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+pub use metrosy_testkit::Rng;
 
 /// One of the built-in closed shapes: 0 icosphere, 1 torus, 2 genus-2 surface.
 pub fn shape(kind: u8) -> SurfaceMesh {
