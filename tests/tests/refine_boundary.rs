@@ -4,9 +4,9 @@
 //! independently of the design's report — and aligned fields are within 1e-9 rad of every
 //! boundary edge.
 
-use metrosy_mesh::{SurfaceMesh, VertexId, io, shapes};
+use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
 use metrosy_rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with};
-use metrosy_tests::{count, meshes_dir, spread_out};
+use metrosy_tests::{count, load_shared_mesh, spread_out};
 
 /// `count` interior vertices well apart, with signs alternating (Σ k = 0 for even counts).
 fn pairs(mesh: &SurfaceMesh, count: usize, start: usize) -> Vec<(VertexId, i32)> {
@@ -57,9 +57,8 @@ fn a_plate_with_25_holes_is_exact_free_and_aligned() {
 
 #[test]
 fn shared_boundary_meshes_are_exact_free_and_aligned() {
-    let Some(dir) = meshes_dir() else { return };
     for name in ["cat_head.obj", "half_torus.obj", "chipped_torus.obj"] {
-        let mesh = io::load(dir.join(name)).expect("shared mesh loads");
+        let Some(mesh) = load_shared_mesh(name) else { return };
         for n in [2u32, 4, 6] {
             for align in [false, true] {
                 let mut spec = RosySpec::new(n, pairs(&mesh, 4, 5));

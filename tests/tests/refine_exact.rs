@@ -4,9 +4,9 @@
 //! of the design's report, are the prescribed ones vertex by vertex — and refinement keeps every
 //! input vertex's id and position and puts every face inside its input face.
 
-use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, io};
+use metrosy_mesh::{FaceId, SurfaceMesh, VertexId};
 use metrosy_rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io as rosy_io};
-use metrosy_tests::{count, meshes_dir, shared_file, spread_out};
+use metrosy_tests::{count, load_shared_mesh, shared_file, spread_out};
 
 /// The mesh a design's field lives on.
 fn field_mesh<'a>(input: &'a SurfaceMesh, d: &'a Design) -> &'a SurfaceMesh {
@@ -69,10 +69,9 @@ const CLOSED: [&str; 11] = [
 
 #[test]
 fn one_singularity_carrying_chi_is_exact_with_refinement() {
-    let Some(dir) = meshes_dir() else { return };
     let mut refined = 0;
     for name in CLOSED {
-        let mesh = io::load(dir.join(name)).expect("shared mesh loads");
+        let Some(mesh) = load_shared_mesh(name) else { return };
         let v = spread_out(&mesh, 1, 7)[0];
         for n in [2u32, 3, 4, 6] {
             let k = (mesh.euler_characteristic() * i64::from(n)) as i32;
@@ -91,7 +90,6 @@ fn one_singularity_carrying_chi_is_exact_with_refinement() {
 
 #[test]
 fn shared_specs_and_venus_forced_vertices_are_exact_with_refinement() {
-    let Some(dir) = meshes_dir() else { return };
     let cases = [
         ("bimba_1k.obj", "specs/bimba_1k_corners.sings"),
         ("venus_100k.obj", "specs/venus_100k_corners.sings"),
@@ -100,8 +98,7 @@ fn shared_specs_and_venus_forced_vertices_are_exact_with_refinement() {
         ("amphora.obj", "peers/amphora.sings"),
     ];
     for (name, spec_file) in cases {
-        let path = shared_file(spec_file).unwrap_or_else(|| panic!("shared file {spec_file} is missing"));
-        let mesh = io::load(dir.join(name)).expect("shared mesh loads");
+        let (Some(path), Some(mesh)) = (shared_file(spec_file), load_shared_mesh(name)) else { return };
         let sings = rosy_io::read_sings(&path, Some(&mesh)).expect("shared spec reads");
         let spec = RosySpec::new(sings.n, sings.singularities.clone());
         let d = design_refined(&mesh, &spec);
@@ -109,8 +106,10 @@ fn shared_specs_and_venus_forced_vertices_are_exact_with_refinement() {
     }
     // Venus' corner spec has three valence-3 vertices whose angle defect no ring of three jumps
     // can turn: the design refines there.
-    let mesh = io::load(dir.join("venus_100k.obj")).unwrap();
-    let path = shared_file("specs/venus_100k_corners.sings").expect("venus spec");
+    let (Some(mesh), Some(path)) = (load_shared_mesh("venus_100k.obj"), shared_file("specs/venus_100k_corners.sings"))
+    else {
+        return;
+    };
     let sings = rosy_io::read_sings(&path, Some(&mesh)).unwrap();
     let spec = RosySpec::new(sings.n, sings.singularities);
     let plain = design_with(&mesh, &spec, &DesignOptions::default(), |_| {}).unwrap();

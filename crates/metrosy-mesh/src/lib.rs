@@ -20,6 +20,7 @@
 //! vertices and faces is that of the input.
 
 mod build;
+pub mod dijkstra;
 mod embedding;
 mod halfedge;
 mod ids;
@@ -30,6 +31,7 @@ mod mesh;
 mod problem;
 pub mod refine;
 pub mod repair;
+pub mod sampling;
 pub mod shapes;
 
 pub use build::validate;
