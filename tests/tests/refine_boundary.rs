@@ -107,14 +107,11 @@ fn a_rough_plate_with_25_holes_is_exact_free() {
     let plain =
         design_with(&plate, &RosySpec::new(4, pairs(&plate, 12, 1)), &DesignOptions::default(), |_| {}).unwrap();
     println!("rough plate without refinement: {:?}, {} forced", plain.status(), plain.forced.len());
-    for align in [false] {
-        let mut spec = RosySpec::new(4, pairs(&plate, 12, 1));
-        spec.align_boundary = align;
-        let d = check(&format!("rough plate aligned {align}"), &plate, &spec);
-        println!(
-            "rough plate aligned {align}: {} faces, refined {:?}",
-            plate.num_faces(),
-            d.refinement.as_ref().map(|r| (r.rounds.len(), r.mesh().num_faces()))
-        );
-    }
+    let spec = RosySpec::new(4, pairs(&plate, 12, 1));
+    let d = check("rough plate", &plate, &spec);
+    println!(
+        "rough plate: {} faces, refined {:?}",
+        plate.num_faces(),
+        d.refinement.as_ref().map(|r| (r.rounds.len(), r.mesh().num_faces()))
+    );
 }

@@ -264,3 +264,9 @@ impl Iterator for Outgoing<'_> {
         Some(h)
     }
 }
+
+impl std::fmt::Debug for Outgoing<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Outgoing").field("start", &self.start).field("current", &self.current).finish_non_exhaustive()
+    }
+}

@@ -281,6 +281,17 @@ pub struct Editor {
 /// Tolerance on `|red_N(θ'_g − θ'_f − ρ) − (δ + ψ_g − ψ_f)|`: a misread jump is off by ≈ 2π/N.
 const READING_TOLERANCE: f64 = 1e-9;
 
+impl std::fmt::Debug for Editor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Editor")
+            .field("n", &self.field.n())
+            .field("faces", &self.frames.len())
+            .field("components", &self.num_components)
+            .field("stats", &self.stats())
+            .finish_non_exhaustive()
+    }
+}
+
 impl Editor {
     /// An editor of `field` on `mesh`, whose topology is measured with `connection` (usually the
     /// embedding's, [`Connection::of_embedding`]). Builds the face Laplacian and analyses its

@@ -68,6 +68,18 @@ pub struct Compensator<'m> {
     stats: CompensatorStats,
 }
 
+impl std::fmt::Debug for Compensator<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Compensator")
+            .field("vertices", &self.mesh.num_vertices())
+            .field("unknowns", &self.system.as_ref().map(|s| s.unknowns.len()))
+            .field("factored", &self.factored.is_some())
+            .field("loops_solved", &self.projections.len())
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<'m> Compensator<'m> {
     /// A compensator for `mesh`; nothing is analysed before the first call.
     pub fn new(mesh: &'m HalfedgeMesh) -> Self {
