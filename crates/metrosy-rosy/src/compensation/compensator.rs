@@ -23,7 +23,7 @@ pub struct CompensatorStats {
 }
 
 /// One vertex system of a mesh serving many compensations (DESIGN §3.4): the free functions
-/// [`compensation`], [`bounded_compensation`] and [`bounded_compensation_near`] each analyse and
+/// [`compensation`](super::compensation), [`bounded_compensation`](super::bounded_compensation) and [`bounded_compensation_near`](super::bounded_compensation_near) each analyse and
 /// factorize it anew, a `Compensator` keeps what the next call can use.
 ///
 /// - The symbolic analysis depends only on which vertices are unknowns (those with a target,
@@ -105,7 +105,7 @@ impl<'m> Compensator<'m> {
         self.stats
     }
 
-    /// [`compensation`] with this compensator's analysis and factorization.
+    /// [`compensation`](super::compensation) with this compensator's analysis and factorization.
     pub fn compensation(
         &mut self,
         targets: &VertexData<Option<f64>>,
@@ -116,7 +116,7 @@ impl<'m> Compensator<'m> {
         Ok(problem.finish(&omega))
     }
 
-    /// [`bounded_compensation`] with this compensator's analysis and factorization.
+    /// [`bounded_compensation`](super::bounded_compensation) with this compensator's analysis and factorization.
     pub fn bounded(
         &mut self,
         targets: &VertexData<Option<f64>>,
@@ -127,7 +127,7 @@ impl<'m> Compensator<'m> {
         self.reweighted(problem, options)
     }
 
-    /// [`bounded_compensation_near`] with this compensator's analysis and factorization.
+    /// [`bounded_compensation_near`](super::bounded_compensation_near) with this compensator's analysis and factorization.
     pub fn bounded_near(
         &mut self,
         targets: &VertexData<Option<f64>>,
@@ -165,7 +165,7 @@ impl<'m> Compensator<'m> {
     }
 
     /// Whether `loops` can be prescribed together with the vertex constraints of `targets`: the
-    /// error [`compensation`] would give for these loops, without solving for ω (the loops'
+    /// error [`compensation`](super::compensation) would give for these loops, without solving for ω (the loops'
     /// targets do not matter). With the factorization at unit weights already made, this costs
     /// one solve per loop not seen before.
     pub fn check_loops(

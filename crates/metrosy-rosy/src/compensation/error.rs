@@ -63,7 +63,7 @@ pub enum CompensationError {
         /// What is wrong.
         source: TopologyError,
     },
-    /// An open path of [`OpenConstraints`] is not a walk across interior edges from face to face.
+    /// An open path of [`OpenConstraints`](super::OpenConstraints) is not a walk across interior edges from face to face.
     #[error("path {index}: halfedge {halfedge} at position {position} does not continue the path")]
     Path {
         /// Which path.
