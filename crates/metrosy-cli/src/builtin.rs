@@ -1,6 +1,6 @@
 //! The meshes the command line knows by name (`builtin:NAME`).
 
-use metrosy_mesh::{SurfaceMesh, shapes};
+use metrosy::mesh::{SurfaceMesh, shapes};
 
 /// Names accepted after `builtin:`.
 pub(crate) const NAMES: &[&str] = &["genus2", "genus3", "genus4", "genus5", "torus", "sphere", "square", "annulus"];

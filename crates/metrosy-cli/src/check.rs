@@ -1,9 +1,9 @@
 //! `metrosy check`: the topology of any field, optionally against a spec.
 
 use crate::{CliError, input, spec};
-use metrosy_mesh::SurfaceMesh;
-use metrosy_rosy::io::{self, RawfieldOptions};
-use metrosy_rosy::{Comparison, MetricView, RosyField, TopologyReport};
+use metrosy::mesh::SurfaceMesh;
+use metrosy::rosy::io::{self, RawfieldOptions};
+use metrosy::rosy::{Comparison, MetricView, RosyField, TopologyReport};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

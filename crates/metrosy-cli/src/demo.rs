@@ -4,8 +4,8 @@
 use crate::design_cmd::{problems, render_design, run_design, summary};
 use crate::picture::{self, PictureArgs};
 use crate::{CliError, builtin, sampling};
-use metrosy_mesh::{SurfaceMesh, VertexId};
-use metrosy_rosy::{Design, RosySpec};
+use metrosy::mesh::{SurfaceMesh, VertexId};
+use metrosy::rosy::{Design, RosySpec};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -25,7 +25,7 @@ pub(crate) struct DemoArgs {
 
 /// The demo mesh.
 pub(crate) fn mesh() -> SurfaceMesh {
-    builtin::mesh("genus2").unwrap_or_else(|| metrosy_mesh::shapes::genus_surface(2, 3))
+    builtin::mesh("genus2").unwrap_or_else(|| metrosy::mesh::shapes::genus_surface(2, 3))
 }
 
 /// Σ k = N χ on the mesh (closed), for N = 4.
@@ -119,7 +119,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
     }
     for (label, spec, d) in [("eight", eight, eight_design), ("single", single, single_design)] {
         let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture)?;
-        all_exact &= r.status == metrosy_rosy::DesignStatus::Exact;
+        all_exact &= r.status == metrosy::rosy::DesignStatus::Exact;
         images.push(r.image.clone());
         rendered.push((label, d, r));
     }

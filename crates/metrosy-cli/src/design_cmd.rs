@@ -5,12 +5,12 @@ use crate::outputs::{self, Outputs};
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
-use metrosy_mesh::{SurfaceMesh, VertexId};
-use metrosy_render::Image;
-use metrosy_rosy::{
+use metrosy::mesh::{SurfaceMesh, VertexId};
+use metrosy::rosy::{
     AlignmentReport, Comparison, Design, DesignOptions, DesignStatus, ForcedVertex, LoopKind, MetricSource,
     RefineRound, RosySpec, Timings, TopologyReport, design_with, io,
 };
+use metrosy_render::Image;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -281,7 +281,7 @@ pub(crate) fn render_design(
     outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
     if let Some(r) = &d.refinement {
         let mut obj = Vec::new();
-        metrosy_mesh::io::write_obj(&mut obj, mesh.positions().as_slice(), &mesh.triangles())
+        metrosy::mesh::io::write_obj(&mut obj, mesh.positions().as_slice(), &mesh.triangles())
             .map_err(|e| CliError::input(format!("cannot write the refined mesh: {e}")))?;
         outputs.add("mesh.obj", obj);
         let map = FaceMapJson {

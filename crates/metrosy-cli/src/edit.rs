@@ -3,10 +3,10 @@
 
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::{CliError, check, input, outputs::Outputs};
-use metrosy_mesh::nalgebra::Vector3;
-use metrosy_mesh::{FaceId, VertexId};
-use metrosy_rosy::io::format_rawfield;
-use metrosy_rosy::{Editor, EditorOptions, MetricView, TopologyReport};
+use metrosy::mesh::nalgebra::Vector3;
+use metrosy::mesh::{FaceId, VertexId};
+use metrosy::rosy::io::format_rawfield;
+use metrosy::rosy::{Editor, EditorOptions, MetricView, TopologyReport};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::process::ExitCode;

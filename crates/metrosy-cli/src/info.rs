@@ -2,7 +2,7 @@
 
 use crate::CliError;
 use crate::input;
-use metrosy_mesh::{SurfaceMesh, validate};
+use metrosy::mesh::{SurfaceMesh, validate};
 use serde::Serialize;
 use std::process::ExitCode;
 

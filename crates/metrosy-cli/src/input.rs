@@ -3,9 +3,9 @@
 
 use crate::CliError;
 use crate::builtin;
-use metrosy_mesh::io::{self, MeshSource};
-use metrosy_mesh::nalgebra::Point3;
-use metrosy_mesh::{SurfaceMesh, validate};
+use metrosy::mesh::io::{self, MeshSource};
+use metrosy::mesh::nalgebra::Point3;
+use metrosy::mesh::{SurfaceMesh, validate};
 
 /// A mesh as read, before validation.
 pub(crate) struct Soup {

@@ -3,9 +3,9 @@
 
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
-use metrosy_holonomy::{BasisOptions, Connection, Generator, GeneratorKind, HomologyBasis, holonomy, reduce_angle};
-use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling_with_progress};
-use metrosy_rosy::{MetricView, loop_turning};
+use metrosy::holonomy::{BasisOptions, Connection, Generator, GeneratorKind, HomologyBasis, holonomy, reduce_angle};
+use metrosy::metric::{ConeSpec, NewtonOptions, vertex_scaling_with_progress};
+use metrosy::rosy::{MetricView, loop_turning};
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::path::PathBuf;

@@ -4,7 +4,7 @@
 use crate::outputs::Outputs;
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
-use metrosy_metric::{
+use metrosy::metric::{
     ConeMetric, ConeSpec, Flips, MetricError, NewtonOptions, Triangulation, linear_scaling, ricci_flow_with_progress,
     vertex_scaling_with_progress,
 };
@@ -56,8 +56,8 @@ pub(crate) struct IterationJson {
     step: f64,
 }
 
-impl From<&metrosy_metric::IterationRecord> for IterationJson {
-    fn from(r: &metrosy_metric::IterationRecord) -> Self {
+impl From<&metrosy::metric::IterationRecord> for IterationJson {
+    fn from(r: &metrosy::metric::IterationRecord) -> Self {
         Self { iteration: r.iteration, max_residual: r.max_residual, energy: r.energy, step: r.step }
     }
 }
@@ -104,7 +104,7 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let flips = if args.no_flips { Flips::None } else { Flips::Delaunay };
     let options = NewtonOptions::default().with_flips(flips);
     let mut progress = Progress::new(quiet);
-    let mut note = |r: &metrosy_metric::IterationRecord| {
+    let mut note = |r: &metrosy::metric::IterationRecord| {
         progress.note(&format!("iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
     };
     let result = match args.method {
@@ -185,7 +185,7 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
 }
 
 /// ASCII PLY with a per-vertex `u` property.
-fn ply_with_u(mesh: &metrosy_mesh::SurfaceMesh, metric: &ConeMetric) -> String {
+fn ply_with_u(mesh: &metrosy::mesh::SurfaceMesh, metric: &ConeMetric) -> String {
     let mut s = format!(
         "ply\nformat ascii 1.0\ncomment metrosy conformal factor u\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nproperty double u\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
         mesh.num_vertices(),

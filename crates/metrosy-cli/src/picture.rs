@@ -3,11 +3,11 @@
 //! midpoints.
 
 use crate::CliError;
-use metrosy_holonomy::DualLoop;
-use metrosy_mesh::nalgebra::{Point3, Vector3};
-use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy::holonomy::DualLoop;
+use metrosy::mesh::nalgebra::{Point3, Vector3};
+use metrosy::mesh::{SurfaceMesh, VertexId};
+use metrosy::rosy::{RosyField, Streamline, StreamlineOptions, trace_streamlines};
 use metrosy_render::{Image, Marker, Polyline, RenderOptions, Rgba, Scene, View, Views, render, render_svg};
-use metrosy_rosy::{RosyField, Streamline, StreamlineOptions, trace_streamlines};
 
 /// Meshes with fewer faces than this also get a small cross per face.
 const CROSS_FACE_LIMIT: usize = 3000;
@@ -258,7 +258,7 @@ pub(crate) fn streamlines_obj(lines: &[Streamline]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use metrosy_mesh::shapes;
+    use metrosy::mesh::shapes;
 
     #[test]
     fn sizes_and_directions_parse_or_explain() {

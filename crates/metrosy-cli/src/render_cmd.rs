@@ -2,7 +2,7 @@
 
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::{CliError, check, input, outputs};
-use metrosy_mesh::VertexId;
+use metrosy::mesh::VertexId;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -1,10 +1,10 @@
-//! `metrosy repair`: the explicit repairs of `metrosy_mesh::repair`, each reporting what it
+//! `metrosy repair`: the explicit repairs of `metrosy::mesh::repair`, each reporting what it
 //! changed, and the repaired mesh written to a new file (vertex and face numbers change).
 
 use crate::{CliError, input, outputs};
-use metrosy_mesh::io::{write_obj, write_off, write_ply};
-use metrosy_mesh::repair::{self, Soup};
-use metrosy_mesh::validate;
+use metrosy::mesh::io::{write_obj, write_off, write_ply};
+use metrosy::mesh::repair::{self, Soup};
+use metrosy::mesh::validate;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -92,7 +92,7 @@ pub(crate) fn run(args: &RepairArgs, quiet: bool) -> Result<ExitCode, CliError> 
         "obj" => write_obj(&mut bytes, &soup.positions, &soup.triangles),
         "off" => write_off(&mut bytes, &soup.positions, &soup.triangles),
         "ply" => {
-            write_ply(&mut bytes, &soup.positions, &soup.triangles, metrosy_mesh::io::PlyEncoding::BinaryLittleEndian)
+            write_ply(&mut bytes, &soup.positions, &soup.triangles, metrosy::mesh::io::PlyEncoding::BinaryLittleEndian)
         }
         _ => {
             return Err(CliError::input(format!(

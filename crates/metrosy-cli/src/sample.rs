@@ -2,8 +2,8 @@
 //! edges, deterministic), for trying a mesh without choosing vertices by hand.
 
 use crate::{CliError, input, sampling};
-use metrosy_mesh::sampling::SamplingError;
-use metrosy_rosy::io::format_sings;
+use metrosy::mesh::sampling::SamplingError;
+use metrosy::rosy::io::format_sings;
 use std::process::ExitCode;
 
 /// Arguments of `metrosy sample`.

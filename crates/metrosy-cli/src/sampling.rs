@@ -1,9 +1,9 @@
 //! Farthest-point sampling of interior vertices along edge paths
-//! ([`metrosy_mesh::sampling::farthest_points_along_edges`]): well spread, deterministic seeds
+//! ([`metrosy::mesh::sampling::farthest_points_along_edges`]): well spread, deterministic seeds
 //! for `metrosy sample` and the built-in demo spec.
 
-use metrosy_mesh::sampling::{SamplingError, farthest_points_along_edges};
-use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy::mesh::sampling::{SamplingError, farthest_points_along_edges};
+use metrosy::mesh::{SurfaceMesh, VertexId};
 
 /// `count` interior vertices, each the farthest (along edges, with the embedding's lengths) from
 /// those before; the first is the one farthest from the lowest-numbered interior vertex.

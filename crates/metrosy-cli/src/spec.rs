@@ -1,8 +1,8 @@
 //! Reading a design spec: Directional's `.sings` or the JSON spec.
 
 use crate::CliError;
-use metrosy_mesh::{SurfaceMesh, VertexId};
-use metrosy_rosy::{CompensationError, DesignError, RosySpec, SpecFile, io};
+use metrosy::mesh::{SurfaceMesh, VertexId};
+use metrosy::rosy::{CompensationError, DesignError, RosySpec, SpecFile, io};
 use std::path::Path;
 
 /// Whether `path` holds a JSON spec (by extension, or a first non-blank character `{`).

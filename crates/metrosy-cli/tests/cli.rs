@@ -195,7 +195,7 @@ fn every_bad_mesh_is_refused_with_code_2_and_a_message_but_warnings_only_warn() 
             if err.contains("is not a manifold") {
                 // The fix is the command, not the library module behind it.
                 assert!(err.contains("`metrosy repair MESH --out FIXED.obj`"), "{err}");
-                assert!(!err.contains("metrosy_mesh"), "{err}");
+                assert!(!err.contains("metrosy::mesh"), "{err}");
             }
             assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
             assert_eq!(err.trim_end().lines().count(), 1, "one paragraph: {err}");
@@ -336,8 +336,8 @@ fn metric_writes_factor_lengths_and_a_readable_ply() {
             assert!(!v["history"].as_array().unwrap().is_empty());
         }
     }
-    let ply = metrosy_mesh::io::load(out.join("mesh_u.ply")).expect("mesh_u.ply reads back");
-    let input = metrosy_mesh::io::load(&mesh).unwrap();
+    let ply = metrosy::mesh::io::load(out.join("mesh_u.ply")).expect("mesh_u.ply reads back");
+    let input = metrosy::mesh::io::load(&mesh).unwrap();
     assert_eq!((ply.num_vertices(), ply.num_faces()), (input.num_vertices(), input.num_faces()));
     let u = std::fs::read_to_string(out.join("conformal_factor.csv")).unwrap();
     assert_eq!(u.lines().count(), input.num_vertices() + 1);

@@ -29,7 +29,7 @@ fn a_spread_design_exits_3_and_says_how_to_make_it_exact() {
     // One singularity carrying the whole χ = −2 of the built-in genus-2 surface as a cross field:
     // k = −8 at a vertex of valence 6, whose ring can show |k| ≤ 2.
     let spec = scratch.0.join("single.json");
-    let mesh = metrosy_mesh::shapes::genus_surface(2, 3);
+    let mesh = metrosy::mesh::shapes::genus_surface(2, 3);
     let v = mesh.vertices().find(|&v| mesh.valence(v) == 6).unwrap();
     std::fs::write(&spec, format!(r#"{{"n": 4, "singularities": [{{"vertex": {}, "k": -8}}]}}"#, v.0)).unwrap();
     let out = scratch.0.join("out");
@@ -56,7 +56,7 @@ fn a_spread_design_exits_3_and_says_how_to_make_it_exact() {
     assert_eq!(report["status"], "exact");
     let sings = std::fs::read_to_string(refined.join("singularities.sings")).unwrap();
     assert_eq!(sings.lines().nth(1).map(str::trim), Some(format!("{} -8", v.0).as_str()), "{sings}");
-    let faces = metrosy_mesh::io::load(refined.join("mesh.obj")).unwrap().num_faces();
+    let faces = metrosy::mesh::io::load(refined.join("mesh.obj")).unwrap().num_faces();
     let map: Value = serde_json::from_str(&std::fs::read_to_string(refined.join("refinement.json")).unwrap()).unwrap();
     assert_eq!(map["parent_face"].as_array().unwrap().len(), faces);
     assert!(faces > mesh.num_faces());
