@@ -7,7 +7,7 @@ use metrosy_rosy::{DesignOptions, MetricSource, RosySpec, design_with, io as ros
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let mesh = io::load(&args[1])?;
-    let sings = rosy_io::read_sings(args[2].as_ref(), Some(&mesh))?;
+    let sings = rosy_io::read_sings(&args[2], Some(&mesh))?;
     let source = match args.get(3).map(String::as_str) {
         Some("input") => MetricSource::Input,
         Some("linear_scaling") => MetricSource::LinearScaling,
@@ -16,10 +16,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let spec = RosySpec::new(sings.n, sings.singularities.clone()).with_source(source);
     let d = design_with(&mesh, &spec, &DesignOptions::default(), |m| eprintln!("  {m}"))?;
     println!(
-        "source {:?} (fallback: {:?}), exact {}, max|ω| {:.4} (π/N {:.4}), moved max {:.4} mean {:.2e}, rounds {}, forced {}",
+        "source {:?} (fallback: {:?}), status {:?}, max|ω| {:.4} (π/N {:.4}), moved max {:.4} mean {:.2e}, rounds {}, forced {}",
         d.source,
         d.fallback,
-        d.is_exact(),
+        d.status(),
         d.max_omega,
         std::f64::consts::PI / f64::from(sings.n),
         d.moved.0,

@@ -208,6 +208,14 @@ pub struct Sings {
     pub singularities: Vec<(VertexId, i32)>,
 }
 
+impl From<Sings> for crate::RosySpec {
+    /// The spec of a `.sings` file: its N and singularities, default turning numbers, the flat
+    /// cone metric.
+    fn from(s: Sings) -> Self {
+        crate::RosySpec::new(s.n, s.singularities)
+    }
+}
+
 /// Parses `.sings` text; with `num_vertices`, vertices must be below it.
 pub fn parse_sings(text: &str, num_vertices: Option<usize>) -> Result<Sings, FormatError> {
     let mut it = lines(text);
@@ -251,14 +259,16 @@ pub fn format_sings(n: u32, singularities: &[(VertexId, i32)]) -> String {
 }
 
 /// Reads a `.sings` file; with a mesh, vertices must be in range.
-pub fn read_sings(path: &Path, mesh: Option<&SurfaceMesh>) -> Result<Sings, FileError> {
+pub fn read_sings(path: impl AsRef<Path>, mesh: Option<&SurfaceMesh>) -> Result<Sings, FileError> {
+    let path = path.as_ref();
     let err = |kind: FileErrorKind| FileError { path: path.to_path_buf(), kind };
     let text = std::fs::read_to_string(path).map_err(|e| err(e.into()))?;
     parse_sings(&text, mesh.map(|m| m.num_vertices())).map_err(|e| err(e.into()))
 }
 
 /// Writes a `.sings` file.
-pub fn write_sings(path: &Path, n: u32, singularities: &[(VertexId, i32)]) -> Result<(), FileError> {
+pub fn write_sings(path: impl AsRef<Path>, n: u32, singularities: &[(VertexId, i32)]) -> Result<(), FileError> {
+    let path = path.as_ref();
     std::fs::write(path, format_sings(n, singularities))
         .map_err(|e| FileError { path: path.to_path_buf(), kind: e.into() })
 }
@@ -421,14 +431,20 @@ pub fn format_rawfield(field: &RosyField, mesh: &SurfaceMesh) -> Result<String, 
 }
 
 /// Reads a `.rawfield` file on `mesh`.
-pub fn read_rawfield(path: &Path, mesh: &SurfaceMesh, options: &RawfieldOptions) -> Result<RosyField, FileError> {
+pub fn read_rawfield(
+    path: impl AsRef<Path>,
+    mesh: &SurfaceMesh,
+    options: &RawfieldOptions,
+) -> Result<RosyField, FileError> {
+    let path = path.as_ref();
     let err = |kind: FileErrorKind| FileError { path: path.to_path_buf(), kind };
     let text = std::fs::read_to_string(path).map_err(|e| err(e.into()))?;
     parse_rawfield(&text, mesh, options).map_err(|e| err(e.into()))
 }
 
 /// Writes a `.rawfield` file.
-pub fn write_rawfield(path: &Path, field: &RosyField, mesh: &SurfaceMesh) -> Result<(), FileError> {
+pub fn write_rawfield(path: impl AsRef<Path>, field: &RosyField, mesh: &SurfaceMesh) -> Result<(), FileError> {
+    let path = path.as_ref();
     let err = |kind: FileErrorKind| FileError { path: path.to_path_buf(), kind };
     let text = format_rawfield(field, mesh).map_err(|e| err(e.into()))?;
     std::fs::write(path, text).map_err(|e| err(e.into()))

@@ -34,5 +34,6 @@ pub use metrosy_metric as metric;
 pub use metrosy_rosy as rosy;
 
 pub use metrosy_rosy::{
-    Design, DesignError, DesignOptions, MetricSource, RosyField, RosySpec, TopologyReport, design, design_with,
+    Design, DesignError, DesignOptions, DesignRefinement, DesignStatus, MetricSource, RosyField, RosySpec,
+    TopologyReport, design, design_with,
 };
