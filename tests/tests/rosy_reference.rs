@@ -12,8 +12,8 @@ fn check(name: &str, expected_count: usize, expected_chi: i64) {
     let dir = obj.parent().unwrap().to_path_buf();
     let mesh = load_mesh(&obj);
     assert_eq!(mesh.euler_characteristic(), expected_chi);
-    let field = read_rawfield(&dir.join(format!("{name}.rawfield")), &mesh, &RawfieldOptions::default()).unwrap();
-    let sings = read_sings(&dir.join(format!("{name}.sings")), Some(&mesh)).unwrap();
+    let field = read_rawfield(dir.join(format!("{name}.rawfield")), &mesh, &RawfieldOptions::default()).unwrap();
+    let sings = read_sings(dir.join(format!("{name}.sings")), Some(&mesh)).unwrap();
     assert_eq!(sings.singularities.len(), expected_count);
     assert_eq!(sings.n, field.n());
 

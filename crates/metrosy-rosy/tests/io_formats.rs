@@ -40,7 +40,7 @@ fn sings_round_trip_and_errors() {
     let path = dir.join("a.sings");
     write_sings(&path, 4, &s).unwrap();
     assert_eq!(read_sings(&path, None).unwrap().singularities, s);
-    let missing = read_sings(&dir.join("none.sings"), None).unwrap_err();
+    let missing = read_sings(dir.join("none.sings"), None).unwrap_err();
     assert!(matches!(missing.kind, FileErrorKind::Io(_)));
     assert!(missing.to_string().contains("none.sings"));
     std::fs::remove_dir_all(&dir).ok();
@@ -93,8 +93,8 @@ fn rawfield_round_trip_in_any_vector_order() {
     }
     let dir = std::env::temp_dir().join(format!("metrosy-rosy-raw-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    write_rawfield(&dir.join("f.rawfield"), &field, &mesh).unwrap();
-    let read = read_rawfield(&dir.join("f.rawfield"), &mesh, &RawfieldOptions::default()).unwrap();
+    write_rawfield(dir.join("f.rawfield"), &field, &mesh).unwrap();
+    let read = read_rawfield(dir.join("f.rawfield"), &mesh, &RawfieldOptions::default()).unwrap();
     assert_eq!(read.n(), 4);
     std::fs::remove_dir_all(&dir).ok();
 }
