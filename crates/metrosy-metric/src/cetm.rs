@@ -13,42 +13,56 @@
 //! The line search tests Armijo's condition on `E` while the predicted decrease is above the
 //! rounding error of `E` (a sum over all faces); closer to the solution, where energy
 //! differences drown in rounding, it tests sufficient decrease of the residual norm instead.
-//! Every trial step keeps all triangles valid; when the triangle inequality keeps cutting the
-//! step short (the minimiser lies where some triangle degenerates), the solver stops with
-//! [`MetricError::DegenerateTriangles`] naming the blocking faces: such targets need intrinsic
-//! Delaunay edge flips, which are not implemented yet.
+//! Without flips ([`Flips::None`]) every trial step keeps all triangles of the input valid; when
+//! the triangle inequality keeps cutting the step short (the minimiser lies where some triangle
+//! degenerates), the solver stops with [`MetricError::DegenerateTriangles`] naming the blocking
+//! faces. With flips ([`Flips::Delaunay`], the default) the triangulation is kept Delaunay for
+//! the decorated surface at every trial `u` (Gillespie, Springborn, Crane 2021): Bobenko, Pinkall
+//! and Springborn show the energy is then convex and C² on all of `ℝⁿ`, so Newton with a line
+//! search converges for every Gauss–Bonnet-valid target; the metric is carried back to the
+//! input triangulation ([`crate::IntrinsicTriangulation`]).
 
+use crate::delaunay::{FlipKind, IntrinsicTriangulation, carry_back};
 use crate::error::MetricError;
+use crate::finish::on_input;
 use crate::lobachevsky::lobachevsky;
 use crate::metric::{ConeMetric, IterationRecord, Method};
-use crate::newton::{Scheme, Setup, newton};
+use crate::newton::{Run, Solve, newton};
 use crate::options::{Flips, NewtonOptions};
+use crate::scheme::Model;
+use crate::setup::Setup;
 use crate::spec::ConeSpec;
 use metrosy_mesh::intrinsic::{check_triangles, triangle_area};
 use metrosy_mesh::{EdgeData, HalfedgeMesh};
 use std::f64::consts::FRAC_PI_2;
 
-/// The vertex-scaling scheme on input lengths `ℓ`.
-pub(crate) struct VertexScaling<'a> {
-    pub lengths: &'a EdgeData<f64>,
+/// Delaunay test slack (relative): cocircular quads are left alone instead of flipped back and forth.
+pub(crate) const DELAUNAY_TOLERANCE: f64 = 1e-12;
+
+/// The vertex-scaling scheme: `ℓ̃_ij = e^{(λ_ij + u_i + u_j)/2}` on the triangulation's
+/// coordinates `λ = 2 log ℓ`, Ptolemy flips.
+pub(crate) struct VertexScaling {
     /// Whether to compute the energy (its Lobachevsky terms dominate a face pass; linear
     /// scaling does not need them).
     pub energy: bool,
 }
 
-impl Scheme for VertexScaling<'_> {
-    const METHOD: Method = Method::VertexScaling;
-    const HAS_ENERGY: bool = true;
-
-    fn lengths(&self, mesh: &HalfedgeMesh, u: &[f64], out: &mut EdgeData<f64>) {
-        for e in mesh.edges() {
-            let [i, j] = mesh.edge_vertices(e);
-            out[e] = (0.5 * (u[i.index()] + u[j.index()])).exp() * self.lengths[e];
-        }
+impl Model for VertexScaling {
+    fn has_energy(&self) -> bool {
+        self.energy
     }
 
-    fn face(&self, _: [usize; 3], _: [f64; 3], l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64) {
-        face_terms(l, l.map(|x| 2.0 * x.ln()), opposite, self.energy)
+    fn edge(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> (f64, f64) {
+        let log_l = tri.scaled_log_length(e, u);
+        ((0.5 * log_l).exp(), log_l)
+    }
+
+    fn face(&self, _: [usize; 3], _: [f64; 3], l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64) {
+        face_terms(l, log_l, opposite, self.energy)
+    }
+
+    fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64> {
+        (tri.delaunay_value(e, u) < -DELAUNAY_TOLERANCE).then(|| tri.flipped_coordinate(e, FlipKind::Ptolemy))
     }
 }
 
@@ -72,9 +86,13 @@ pub(crate) fn face_terms(l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3], with_
 /// Exact vertex scaling: the metric conformal to `lengths` (by vertex scaling) whose curvature
 /// is the spec's, to `options.tolerance`.
 ///
-/// Fails with [`MetricError::DegenerateTriangles`] when the line search finds no step that keeps
-/// every triangle valid (the target needs intrinsic edge flips), and with
-/// [`MetricError::NotConverged`] (carrying the last metric) at the iteration limit.
+/// A solve whose residual stalls within its round-off bound is converged
+/// ([`crate::Convergence::RoundOff`]); one that stalls or reaches the iteration limit above it
+/// returns its metric flagged [`crate::Convergence::Stalled`] when `max |K̂ − K| ≤`
+/// [`crate::STALL_ACCEPTANCE`], and fails with [`MetricError::NotConverged`] (carrying the last
+/// metric) otherwise. Without flips it fails with [`MetricError::DegenerateTriangles`] when the
+/// line search finds no step that keeps every triangle valid (the target needs intrinsic edge
+/// flips).
 pub fn vertex_scaling(
     mesh: &HalfedgeMesh,
     lengths: &EdgeData<f64>,
@@ -95,25 +113,39 @@ pub fn vertex_scaling_with_progress(
     spec.validate(mesh)?;
     check_triangles(mesh, lengths)?;
     let setup = Setup::new(mesh, spec);
-    match options.flips {
-        Flips::None => newton(&VertexScaling { lengths, energy: true }, mesh, &setup, options, &mut progress),
-        Flips::Delaunay => crate::delaunay::vertex_scaling_with_flips(mesh, lengths, &setup, options, &mut progress),
+    let mut tri = IntrinsicTriangulation::new(mesh, lengths);
+    let flips = options.flips == Flips::Delaunay;
+    if flips {
+        // Start from the input metric's own intrinsic Delaunay triangulation (Euclidean flips keep
+        // the metric); only there do its lengths define the decorated surface of the input
+        // (Bobenko, Pinkall, Springborn 2015), which Ptolemy flips then keep.
+        let cap = 100 * tri.num_edges() + 1000;
+        let zeros = vec![0.0; mesh.num_vertices()];
+        tri.make_delaunay(&zeros, FlipKind::Euclidean, DELAUNAY_TOLERANCE, cap)
+            .ok_or(MetricError::FlipLimit { flips: cap })?;
     }
+    let solve = Solve { tri, model: VertexScaling { energy: true }, flips };
+    let Run { solve, state, iterations, history, stop, round_off } = newton(solve, &setup, options, &mut progress)?;
+    let metric = if flips {
+        carry_back(mesh, &setup, solve.tri, state, Method::VertexScaling)?
+    } else {
+        on_input(mesh, &setup, state, Method::VertexScaling)
+    };
+    Run::<VertexScaling>::conclude(stop, iterations, history, round_off, metric)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::newton::evaluate;
     use crate::newton::tests::{closed_setup, hessian_error, pseudo_random};
+    use crate::scheme::evaluate;
     use metrosy_mesh::shapes;
 
     #[test]
     fn hessian_is_the_cotan_laplacian_of_the_current_metric() {
         let mesh = shapes::icosphere(2);
-        let lengths = mesh.edge_lengths();
         let (_, setup) = closed_setup(&mesh);
-        let scheme = VertexScaling { lengths: &lengths, energy: true };
+        let scheme = VertexScaling { energy: true };
         let n = mesh.num_vertices();
         let u = pseudo_random(n, 1, 0.2);
         let dir = pseudo_random(n, 2, 1.0);
@@ -124,19 +156,19 @@ mod tests {
     #[test]
     fn energy_gradient_is_the_angle_sum_error() {
         let mesh = shapes::icosphere(1);
-        let lengths = mesh.edge_lengths();
+        let tri = IntrinsicTriangulation::new(&mesh, &mesh.edge_lengths());
         let (_, setup) = closed_setup(&mesh);
-        let scheme = VertexScaling { lengths: &lengths, energy: true };
+        let scheme = VertexScaling { energy: true };
         let n = mesh.num_vertices();
         let u = pseudo_random(n, 3, 0.3);
         let dir = pseudo_random(n, 4, 1.0);
         let h = 1e-5;
         let e = |s: f64| {
             let v: Vec<f64> = u.iter().zip(&dir).map(|(a, b)| a + s * b).collect();
-            evaluate(&scheme, &mesh, &setup, v).energy
+            evaluate(&scheme, &tri, &setup, v).energy
         };
         let fd = (e(h) - e(-h)) / (2.0 * h);
-        let state = evaluate(&scheme, &mesh, &setup, u.clone());
+        let state = evaluate(&scheme, &tri, &setup, u.clone());
         // ∂E/∂u_i = Θ̂_i − Θ_i at every vertex with a target (all of them on a closed mesh).
         let exact: f64 = (0..n).map(|i| (setup.target_angle[i] - state.angle_sum[i]) * dir[i]).sum();
         assert!((fd - exact).abs() < 1e-6 * (1.0 + exact.abs()), "fd {fd} exact {exact}");

@@ -63,7 +63,21 @@ pub enum MetricError {
         /// The residual reached on the intrinsic triangulation.
         residual: f64,
     },
-    /// The iteration limit was reached, or the line search found no decrease.
+    /// Ricci flow on weighted Delaunay triangulations did not reach the target. The
+    /// inversive-distance flow has no convexity guarantee here that vertex scaling has
+    /// (Bobenko–Pinkall–Springborn), so use [`crate::vertex_scaling`] with its default
+    /// [`crate::Flips::Delaunay`] instead: it converges for every Gauss–Bonnet-valid spec.
+    #[error(
+        "Ricci flow did not reach the target: {cause}; use vertex scaling with Delaunay flips instead, which converges for every valid spec"
+    )]
+    RicciFlow {
+        /// What stopped it: [`MetricError::NotConverged`] (carrying the last metric),
+        /// [`MetricError::Solver`] (a Hessian that lost definiteness), [`MetricError::FlipLimit`],
+        /// or [`MetricError::InvertedInputFaces`].
+        cause: Box<MetricError>,
+    },
+    /// The iteration limit was reached, or the line search found no decrease, with the residual
+    /// above both its round-off bound and [`crate::STALL_ACCEPTANCE`].
     #[error("not converged after {iterations} iterations: max |K̂ − K| = {residual:e}")]
     NotConverged {
         /// Iterations done.

@@ -12,7 +12,8 @@ pub enum Method {
     LinearScaling,
     /// Newton on the vertex-scaling energy (Springborn, Schröder, Pinkall 2008).
     VertexScaling,
-    /// Newton on the inversive-distance Ricci energy (Chow–Luo 2003; Yang et al. 2009).
+    /// Newton on the inversive-distance Ricci energy (Chow–Luo 2003; Yang et al. 2009), by
+    /// default on weighted Delaunay triangulations (Bobenko–Lutz 2023).
     RicciFlow,
 }
 
@@ -23,14 +24,43 @@ pub enum Triangulation {
     /// Solved on the input connectivity: `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` on every input edge.
     #[default]
     Input,
-    /// Solved on an intrinsic Delaunay triangulation ([`ConeMetric::intrinsic`]) reached by
-    /// this many Ptolemy flips; [`ConeMetric::lengths`] are the input edges' lengths in that
+    /// Solved on an intrinsic Delaunay triangulation ([`ConeMetric::intrinsic`]; weighted
+    /// Delaunay for Ricci flow) reached by this many flips; [`ConeMetric::lengths`] are the input edges' lengths in that
     /// metric (their chords), so the input triangulation carries the same flat cone metric.
     IntrinsicDelaunay {
         /// Flips made, counting those undone by later ones.
         flips: usize,
     },
 }
+
+/// How a solve ended (in [`ConeMetric::convergence`]).
+///
+/// A caller that needs the metric to meet the tolerance it asked for checks
+/// [`ConeMetric::max_residual`] itself; every variant but [`Convergence::NotConverged`] is a
+/// metric a solver returns as `Ok`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Convergence {
+    /// `max |K̂ − K| ≤ tolerance` at the free vertices.
+    #[default]
+    Tolerance,
+    /// The residual stopped decreasing within its round-off bound ([`ConeMetric::round_off`]):
+    /// the metric is as exact as `f64` evaluation allows, though above the tolerance.
+    RoundOff,
+    /// The residual stopped decreasing above its round-off bound but at most
+    /// [`STALL_ACCEPTANCE`] (`max_residual`, on every targeted vertex): returned, and flagged
+    /// here, because no exact solver returns [`crate::MetricError::NotConverged`] for a metric
+    /// that good.
+    Stalled,
+    /// One linear solve ([`crate::linear_scaling`]): approximate by construction.
+    SingleStep,
+    /// The metric carried by [`crate::MetricError::NotConverged`].
+    NotConverged,
+}
+
+/// A solve that stops above its tolerance still returns its metric (as
+/// [`Convergence::Stalled`]) when `max |K̂ − K|` is at most this.
+pub const STALL_ACCEPTANCE: f64 = 1e-8;
 
 /// One Newton iteration, as reported to progress callbacks and kept in [`ConeMetric::history`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,6 +74,8 @@ pub struct IterationRecord {
     pub energy: f64,
     /// The step length accepted by the line search (1 = full Newton step).
     pub step: f64,
+    /// The round-off bound of `max |K̂ − K|` at this iterate (see [`ConeMetric::round_off`]).
+    pub round_off: f64,
 }
 
 /// A discrete metric conformal to the input: per-vertex factors `u`, the lengths they give,
@@ -63,13 +95,21 @@ pub struct ConeMetric {
     pub max_residual: f64,
     /// Newton iterations taken (1 for linear scaling).
     pub iterations: usize,
+    /// How the solve ended: the tolerance met, or stalled at round-off (see [`Convergence`]).
+    pub convergence: Convergence,
+    /// First-order bound on the rounding error of the residual at the final factors, over every
+    /// vertex with a target (`f64` evaluation of the angle sums; it grows with the cotangents of
+    /// small angles, the size of `u`, the valence, and, at a gauge vertex, like `sqrt(V)`; the
+    /// crate docs derive it). A residual below it is round-off, not an unfinished solve.
+    pub round_off: f64,
     /// One record per iteration.
     pub history: Vec<IterationRecord>,
     /// The solver.
     pub method: Method,
     /// How the metric was solved for.
     pub triangulation: Triangulation,
-    /// The intrinsic triangulation it was solved on, when flips were allowed.
+    /// The intrinsic triangulation it was solved on, when flips were allowed (for Ricci flow its
+    /// log-lengths are the metric's own: read them at `u = 0`).
     pub intrinsic: Option<Box<IntrinsicTriangulation>>,
     /// Faces whose new lengths break the triangle inequality (only linear scaling, which is
     /// approximate, returns such a metric; the exact solvers fail instead).

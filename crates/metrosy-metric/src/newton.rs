@@ -1,239 +1,137 @@
-//! The Newton driver shared by vertex scaling and Ricci flow: unknowns and gauge, one pass over
-//! the faces per evaluation, a fixed-pattern Hessian with one symbolic factorization, and a
-//! line search that keeps every triangle valid.
+//! The one damped-Newton driver of the exact solvers (vertex scaling with and without flips,
+//! Ricci flow with and without flips): setup, history and progress, the Hessian with its
+//! symbolic analysis redone only after flips, the line search, and when to stop — the tolerance
+//! met, or the residual stalled at round-off ([`crate::scheme`] derives the bound).
+//!
+//! The schemes differ only in their [`Model`]: how `u` gives lengths, what each face adds to the
+//! Hessian and the energy, and which edges to flip before an evaluation.
 
 use crate::assembly::LaplacianPattern;
+use crate::delaunay::IntrinsicTriangulation;
 use crate::error::MetricError;
-use crate::metric::{ConeMetric, IterationRecord, Method, Triangulation};
-use crate::options::NewtonOptions;
+use crate::metric::{ConeMetric, Convergence, IterationRecord, STALL_ACCEPTANCE};
+use crate::options::{LineSearch, NewtonOptions};
+use crate::scheme::{Model, RoundOff, State, evaluate};
+use crate::setup::Setup;
 use crate::solver::SpdSolver;
-use crate::spec::ConeSpec;
-use metrosy_mesh::intrinsic::triangle_angles;
-use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData, VertexId};
-use std::f64::consts::{PI, TAU};
+use metrosy_mesh::FaceId;
 
-/// Which vertices carry unknowns and what they aim at.
-#[derive(Clone, Debug)]
-pub(crate) struct Setup {
-    /// Target angle sum `Θ̂`, `NaN` at vertices without a target (fixed boundary, unreferenced).
-    pub target_angle: Vec<f64>,
-    /// Vertices with `u` held at 0: fixed boundary, unreferenced, and one gauge vertex per
-    /// component whose scale is otherwise free.
-    pub pinned: Vec<usize>,
-    /// Whether `u_v` is an unknown.
-    pub free: Vec<bool>,
+/// A scheme on its triangulation: the model, and whether it flips before each evaluation.
+pub(crate) struct Solve<M> {
+    pub tri: IntrinsicTriangulation,
+    pub model: M,
+    pub flips: bool,
 }
 
-impl Setup {
-    pub fn new(mesh: &HalfedgeMesh, spec: &ConeSpec) -> Self {
-        let n = mesh.num_vertices();
-        let target_angle: Vec<f64> = mesh.vertices().map(|v| spec.target_angle(mesh, v).unwrap_or(f64::NAN)).collect();
-        let comps = mesh.components();
-        let nc = comps.components.len();
-        let component = |v: VertexId| mesh.vertex_faces(v).next().map(|f| comps.face_component[f] as usize);
-        // A component needs a gauge vertex unless some of its vertices is held by the boundary.
-        let mut held = vec![false; nc];
-        let mut gauge = vec![usize::MAX; nc];
-        for v in mesh.vertices() {
-            if let Some(c) = component(v) {
-                if target_angle[v.index()].is_nan() {
-                    held[c] = true;
-                } else if gauge[c] == usize::MAX {
-                    gauge[c] = v.index();
-                }
-            }
+impl<M: Model> Solve<M> {
+    /// Flips the triangulation to the scheme's Delaunay one at `u` (nothing without flips).
+    pub fn prepare(&mut self, u: &[f64]) -> Result<(), MetricError> {
+        if !self.flips {
+            return Ok(());
         }
-        let mut free: Vec<bool> = target_angle.iter().map(|t| !t.is_nan()).collect();
-        for c in 0..nc {
-            if !held[c] && gauge[c] != usize::MAX {
-                free[gauge[c]] = false;
-            }
-        }
-        let pinned = (0..n).filter(|&i| !free[i]).collect();
-        Self { target_angle, pinned, free }
+        // Each flip strictly lowers a bounded quantity in exact arithmetic; the cap only guards
+        // against rounding cycles.
+        let cap = 100 * self.tri.num_edges() + 1000;
+        let model = &self.model;
+        self.tri
+            .flip_while(cap, |tri, e| model.flip(tri, e, u))
+            .map(|_| ())
+            .ok_or(MetricError::FlipLimit { flips: cap })
+    }
+    pub fn evaluate(&self, setup: &Setup, u: Vec<f64>) -> State {
+        evaluate(&self.model, &self.tri, setup, u)
     }
 }
 
-/// A conformal scheme: how `u` changes lengths, and what each face contributes.
-pub(crate) trait Scheme {
-    const METHOD: Method;
-    /// Whether [`Scheme::face`] returns a convex energy's face terms.
-    const HAS_ENERGY: bool;
-    /// Lengths at `u`.
-    fn lengths(&self, mesh: &HalfedgeMesh, u: &[f64], out: &mut EdgeData<f64>);
-    /// For a valid face with corners `v`, factors `u`, lengths `l` (by halfedge) and angles
-    /// `opposite` (opposite each halfedge): the Hessian weight contributed to the edge of each
-    /// halfedge, and the face's energy term.
-    fn face(&self, v: [usize; 3], u: [f64; 3], l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64);
+/// Why the iteration stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Stop {
+    /// `max |K̂ − K| ≤ tolerance` at the free vertices.
+    Tolerance,
+    /// Within the round-off bound and no longer decreasing.
+    RoundOff,
+    /// The line search found no acceptable step, above the round-off bound.
+    NoDecrease,
+    /// `max_iterations` steps, above the round-off bound.
+    IterationLimit,
 }
 
-/// Everything one pass over the faces gives at one `u`.
-#[derive(Clone, Debug)]
-pub(crate) struct State {
-    pub u: Vec<f64>,
-    pub lengths: EdgeData<f64>,
-    pub angle_sum: Vec<f64>,
-    pub weights: EdgeData<f64>,
-    pub energy: f64,
-    /// Σ of the magnitudes of the energy terms: the scale of its rounding error.
-    pub energy_scale: f64,
-    pub invalid: Vec<FaceId>,
+/// A finished iteration: the last accepted state on its triangulation.
+pub(crate) struct Run<M> {
+    pub solve: Solve<M>,
+    pub state: State,
+    pub iterations: usize,
+    pub history: Vec<IterationRecord>,
+    pub stop: Stop,
+    pub round_off: RoundOff,
 }
 
-pub(crate) fn evaluate<S: Scheme>(scheme: &S, mesh: &HalfedgeMesh, setup: &Setup, u: Vec<f64>) -> State {
-    let mut lengths = mesh.edge_data(0.0);
-    scheme.lengths(mesh, &u, &mut lengths);
-    let mut angle_sum = vec![0.0; mesh.num_vertices()];
-    let mut weights = mesh.edge_data(0.0);
-    let mut invalid = Vec::new();
-    let (mut energy, mut energy_scale) = (0.0, 0.0);
-    for f in mesh.faces() {
-        let e = mesh.face_edges(f);
-        let l = e.map(|e| lengths[e]);
-        let Some(opposite) = triangle_angles(l[0], l[1], l[2]) else {
-            invalid.push(f);
-            continue;
+impl<M> Run<M> {
+    /// The solver's result from the metric built at the last state: the run's bookkeeping, and
+    /// [`MetricError::NotConverged`] unless it converged or stalled at `≤ STALL_ACCEPTANCE`.
+    pub fn conclude(
+        stop: Stop,
+        iterations: usize,
+        history: Vec<IterationRecord>,
+        round_off: RoundOff,
+        mut metric: ConeMetric,
+    ) -> Result<ConeMetric, MetricError> {
+        let residual = history.last().map_or(f64::INFINITY, |r| r.max_residual);
+        metric.iterations = iterations;
+        metric.history = history;
+        metric.round_off = round_off.all;
+        metric.convergence = match stop {
+            Stop::Tolerance => Convergence::Tolerance,
+            Stop::RoundOff => Convergence::RoundOff,
+            _ if metric.max_residual <= STALL_ACCEPTANCE => Convergence::Stalled,
+            _ => {
+                metric.convergence = Convergence::NotConverged;
+                return Err(MetricError::NotConverged { iterations, residual, metric: Box::new(metric) });
+            }
         };
-        let v = mesh.face_vertices(f).map(|v| v.index());
-        // The corner at v[i] is opposite halfedge i + 1.
-        for i in 0..3 {
-            angle_sum[v[i]] += opposite[(i + 1) % 3];
-        }
-        let (w, en) = scheme.face(v, v.map(|i| u[i]), l, opposite);
-        for i in 0..3 {
-            weights[e[i]] += w[i];
-        }
-        energy += en;
-        energy_scale += en.abs();
-    }
-    let (e, scale) = setup.target_energy(&u);
-    energy += e;
-    energy_scale += scale;
-    State { u, lengths, angle_sum, weights, energy, energy_scale, invalid }
-}
-
-impl State {
-    pub fn rhs(&self, setup: &Setup) -> Vec<f64> {
-        setup.rhs(&self.angle_sum)
-    }
-    pub fn max_free_residual(&self, setup: &Setup) -> f64 {
-        setup.max_free_residual(&self.angle_sum)
+        Ok(metric)
     }
 }
 
-impl Setup {
-    /// `r_i = K̂_i − K_i = Θ_i − Θ̂_i` at the free vertices (0 elsewhere): the Newton right-hand side.
-    pub fn rhs(&self, angle_sum: &[f64]) -> Vec<f64> {
-        (0..angle_sum.len()).map(|i| if self.free[i] { angle_sum[i] - self.target_angle[i] } else { 0.0 }).collect()
-    }
-    pub fn max_free_residual(&self, angle_sum: &[f64]) -> f64 {
-        self.rhs(angle_sum).iter().fold(0.0, |m, r| m.max(r.abs()))
-    }
-    /// The energy's linear term `Σ Θ̂_i u_i` over targeted vertices, and the sum of its magnitudes.
-    pub fn target_energy(&self, u: &[f64]) -> (f64, f64) {
-        let (mut energy, mut scale) = (0.0, 0.0);
-        for (t, x) in self.target_angle.iter().zip(u) {
-            if !t.is_nan() {
-                energy += t * x;
-                scale += (t * x).abs();
-            }
-        }
-        (energy, scale)
-    }
-}
-
-/// What the line search compares before and after a trial step.
-pub(crate) struct Trial {
-    pub energy: f64,
-    /// Σ of the magnitudes of the energy terms: the scale of its rounding error.
-    pub energy_scale: f64,
-    pub residual_norm: f64,
-}
-
-/// Armijo's test for step `t` along a direction of slope `∇E·δ = slope`: on the energy while
-/// its decrease is above its rounding error; below that (close to the solution), or without an
-/// energy, on the residual norm.
-pub(crate) fn sufficient_decrease(
-    ls: &crate::options::LineSearch,
-    t: f64,
-    slope: f64,
-    has_energy: bool,
-    before: &Trial,
-    after: &Trial,
-) -> bool {
-    let armijo = ls.sufficient_decrease * t * slope;
-    if has_energy && -armijo > 1e3 * f64::EPSILON * (before.energy_scale + after.energy_scale) {
-        after.energy <= before.energy + armijo
-    } else {
-        after.residual_norm <= (1.0 - ls.sufficient_decrease * t) * before.residual_norm
-    }
-}
-
-/// The metric at `state`: curvature, residual over every targeted vertex.
-pub(crate) fn finish(
-    mesh: &HalfedgeMesh,
-    setup: &Setup,
-    state: State,
-    iterations: usize,
-    history: Vec<IterationRecord>,
-    method: Method,
-) -> ConeMetric {
-    let mut curvature = mesh.vertex_data(0.0);
-    for v in mesh.vertices() {
-        if mesh.is_referenced(v) {
-            let total = if mesh.is_boundary_vertex(v) { PI } else { TAU };
-            curvature[v] = total - state.angle_sum[v.index()];
-        }
-    }
-    for &f in &state.invalid {
-        for v in mesh.face_vertices(f) {
-            curvature[v] = f64::NAN;
-        }
-    }
-    let max_residual = if state.invalid.is_empty() {
-        setup
-            .target_angle
-            .iter()
-            .zip(&state.angle_sum)
-            .filter(|(t, _)| !t.is_nan())
-            .fold(0.0, |m: f64, (t, s)| m.max((t - s).abs()))
-    } else {
-        f64::INFINITY
-    };
-    ConeMetric {
-        lengths: state.lengths,
-        u: VertexData::from_vec(state.u),
-        curvature,
-        max_residual,
-        iterations,
-        history,
-        method,
-        triangulation: Triangulation::Input,
-        intrinsic: None,
-        invalid_faces: state.invalid,
-        corner_angles: None,
-        folded_faces: Vec::new(),
-    }
-}
-
-/// The fixed-pattern Hessian and its solver, built once per mesh and spec.
-pub(crate) struct Hessian {
+/// The Hessian on the current connectivity, re-analysed only after flips. (A pattern holding every
+/// vertex pair seen, which would spare re-analyses, was tried: on a 1M-face torus its extra fill
+/// cost more time and memory than the analyses it saved.)
+struct Hessian {
+    flips: usize,
     pattern: LaplacianPattern,
     solver: SpdSolver,
 }
 
 impl Hessian {
-    pub fn new(mesh: &HalfedgeMesh, setup: &Setup) -> Result<Self, MetricError> {
-        let pattern = LaplacianPattern::new(mesh);
+    fn new(tri: &IntrinsicTriangulation, setup: &Setup) -> Result<Self, MetricError> {
+        let edges: Vec<[usize; 2]> = (0..tri.num_edges()).map(|e| tri.edge_vertices(e)).collect();
+        let pattern = LaplacianPattern::from_edges(tri.num_vertices(), &edges);
         let solver = SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?;
-        Ok(Self { pattern, solver })
+        Ok(Self { flips: tri.flips(), pattern, solver })
     }
+
     /// The Newton step `δ` with `H(u) δ = K̂ − K(u)`, `δ = 0` at pinned vertices.
-    pub fn step(&mut self, state: &State, setup: &Setup) -> Result<Vec<f64>, MetricError> {
-        self.pattern.fill(&state.weights);
-        self.solver.factorize_values(self.pattern.values())?;
-        Ok(self.solver.solve(&state.rhs(setup))?)
+    fn step(
+        this: &mut Option<Self>,
+        tri: &IntrinsicTriangulation,
+        state: &State,
+        setup: &Setup,
+    ) -> Result<Vec<f64>, MetricError> {
+        if this.as_ref().is_none_or(|h| h.flips != tri.flips()) {
+            // The old factor goes first: two factors of a large mesh need not coexist.
+            *this = None;
+            *this = Some(Self::new(tri, setup)?);
+        }
+        let h = this.as_mut().expect("just built");
+        h.pattern.fill_slice(&state.weights);
+        h.solver.factorize_values(h.pattern.values())?;
+        Ok(h.solver.solve(&state.rhs(setup))?)
     }
+}
+
+/// The Newton step of one state, without a line search (linear scaling).
+pub(crate) fn newton_step<M: Model>(solve: &Solve<M>, state: &State, setup: &Setup) -> Result<Vec<f64>, MetricError> {
+    Hessian::step(&mut None, &solve.tri, state, setup)
 }
 
 pub(crate) fn norm(r: &[f64]) -> f64 {
@@ -260,90 +158,147 @@ pub(crate) fn check_options(options: &NewtonOptions) -> Result<(), MetricError> 
     Ok(())
 }
 
-/// Damped Newton from `u = 0` until `max |K̂ − K| ≤ tolerance` at the free vertices.
-pub(crate) fn newton<S: Scheme>(
-    scheme: &S,
-    mesh: &HalfedgeMesh,
+/// Armijo's test for step `t` along a direction of slope `∇E·δ = slope`: on the energy while
+/// its decrease is above its rounding error; below that (close to the solution), or without an
+/// energy, on the residual norm `‖r(u + tδ)‖ ≤ (1 − c t) ‖r(u)‖` (the Newton direction decreases
+/// `‖r‖²` at rate `−2‖r‖²`, so this holds for small `t` whenever the Jacobian is non-singular).
+fn sufficient_decrease(
+    ls: &LineSearch,
+    t: f64,
+    slope: f64,
+    has_energy: bool,
+    before: &State,
+    after: &State,
+    setup: &Setup,
+) -> bool {
+    let armijo = ls.sufficient_decrease * t * slope;
+    if has_energy && -armijo > 1e3 * f64::EPSILON * (before.energy_scale + after.energy_scale) {
+        after.energy <= before.energy + armijo
+    } else {
+        norm(&after.rhs(setup)) <= (1.0 - ls.sufficient_decrease * t) * norm(&before.rhs(setup))
+    }
+}
+
+/// Damped Newton from `u = 0` until `max |K̂ − K| ≤ tolerance` at the free vertices, or until
+/// the residual stalls within its round-off bound.
+///
+/// Within the bound a step is tried at full length only, and a step that does not halve the
+/// residual ends the solve: below its own evaluation error the residual only moves by noise, and
+/// backtracking there would spend up to `max_backtracks` evaluations finding nothing.
+pub(crate) fn newton<M: Model>(
+    mut solve: Solve<M>,
     setup: &Setup,
     options: &NewtonOptions,
     progress: &mut dyn FnMut(&IterationRecord),
-) -> Result<ConeMetric, MetricError> {
+) -> Result<Run<M>, MetricError> {
     check_options(options)?;
     let ls = options.line_search;
-    let mut hessian = Hessian::new(mesh, setup)?;
-    let mut state = evaluate(scheme, mesh, setup, vec![0.0; mesh.num_vertices()]);
-    let energy_of = |s: &State| if S::HAS_ENERGY { s.energy } else { f64::NAN };
+    let u0 = vec![0.0; solve.tri.num_vertices()];
+    solve.prepare(&u0)?;
+    let mut state = solve.evaluate(setup, u0);
+    let mut hessian = None;
+    let has_energy = solve.model.has_energy();
+    let energy_of = |s: &State| if has_energy { s.energy } else { f64::NAN };
     let mut residual = state.max_free_residual(setup);
-    let first = IterationRecord { iteration: 0, max_residual: residual, energy: energy_of(&state), step: 0.0 };
+    let mut bound = state.round_off(setup);
+    let first = IterationRecord {
+        iteration: 0,
+        max_residual: residual,
+        energy: energy_of(&state),
+        step: 0.0,
+        round_off: bound.all,
+    };
     progress(&first);
     let mut history = vec![first];
     let mut iteration = 0;
     let mut blocked = 0;
-    while residual > options.tolerance {
-        if iteration == options.max_iterations {
-            let metric = finish(mesh, setup, state, iteration, history, S::METHOD);
-            return Err(MetricError::NotConverged { iterations: iteration, residual, metric: Box::new(metric) });
+    // Flips made when `state` was evaluated.
+    let mut state_flips = solve.tri.flips();
+    let stop = loop {
+        if residual <= options.tolerance {
+            break Stop::Tolerance;
         }
-        iteration += 1;
-        let delta = hessian.step(&state, setup)?;
-        let r = state.rhs(setup);
+        let within = residual <= bound.free;
+        if iteration == options.max_iterations {
+            break if within { Stop::RoundOff } else { Stop::IterationLimit };
+        }
+        let delta = Hessian::step(&mut hessian, &solve.tri, &state, setup)?;
         // ∇E·δ = −(K̂ − K)·δ = −δᵀHδ.
-        let slope = -r.iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
-        let r_norm = norm(&r);
+        let slope = -state.rhs(setup).iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
         let mut t = 1.0;
         let mut accepted = None;
         // Faces invalid at the shortest step the triangle inequality rejected, and whether the
         // last rejection was theirs.
         let mut blocking = Vec::new();
         let mut last_invalid = false;
-        for _ in 0..=ls.max_backtracks {
+        for _ in 0..=if within { 0 } else { ls.max_backtracks } {
             let u: Vec<f64> = state.u.iter().zip(&delta).map(|(u, d)| u + t * d).collect();
-            let trial = evaluate(scheme, mesh, setup, u);
+            // A step so long that lengths overflow, or whose flips hit the cap, is rejected like
+            // one that decreases too little; the next trial flips from wherever this one left.
+            if !u.iter().all(|x| x.is_finite()) || solve.prepare(&u).is_err() {
+                t *= ls.shrink;
+                continue;
+            }
+            let trial = solve.evaluate(setup, u);
             if !trial.invalid.is_empty() {
                 last_invalid = true;
                 blocking = trial.invalid;
                 t *= ls.shrink;
                 continue;
             }
-            let before = Trial { energy: state.energy, energy_scale: state.energy_scale, residual_norm: r_norm };
-            let after = Trial {
-                energy: trial.energy,
-                energy_scale: trial.energy_scale,
-                residual_norm: norm(&trial.rhs(setup)),
-            };
-            if sufficient_decrease(&ls, t, slope, S::HAS_ENERGY, &before, &after) {
+            if sufficient_decrease(&ls, t, slope, has_energy, &state, &trial, setup) {
                 accepted = Some(trial);
                 break;
             }
             last_invalid = false;
             t *= ls.shrink;
         }
+        let faces = || blocking.iter().map(|&f| FaceId::new(f)).collect::<Vec<_>>();
         let Some(next) = accepted else {
-            if last_invalid {
-                return Err(MetricError::DegenerateTriangles { faces: blocking, residual, iterations: iteration - 1 });
+            if !within && last_invalid && !solve.flips {
+                return Err(MetricError::DegenerateTriangles { faces: faces(), residual, iterations: iteration });
             }
-            let metric = finish(mesh, setup, state, iteration - 1, history, S::METHOD);
-            return Err(MetricError::NotConverged { iterations: iteration - 1, residual, metric: Box::new(metric) });
+            if solve.tri.flips() != state_flips {
+                // Rejected trials flipped the triangulation: back to a Delaunay one at the state's
+                // factors (the same metric, up to ties), and the state evaluated on it.
+                solve.prepare(&state.u)?;
+                state = solve.evaluate(setup, state.u);
+            }
+            break if within { Stop::RoundOff } else { Stop::NoDecrease };
         };
+        iteration += 1;
         blocked = if !blocking.is_empty() && t < ls.blocked_step { blocked + 1 } else { 0 };
-        if blocked >= ls.blocked_iterations.max(1) {
+        if blocked >= ls.blocked_iterations.max(1) && !solve.flips {
             let residual = next.max_free_residual(setup);
-            return Err(MetricError::DegenerateTriangles { faces: blocking, residual, iterations: iteration });
+            return Err(MetricError::DegenerateTriangles { faces: faces(), residual, iterations: iteration });
         }
+        let previous = residual;
         state = next;
+        state_flips = solve.tri.flips();
         residual = state.max_free_residual(setup);
-        let record = IterationRecord { iteration, max_residual: residual, energy: energy_of(&state), step: t };
+        bound = state.round_off(setup);
+        let record = IterationRecord {
+            iteration,
+            max_residual: residual,
+            energy: energy_of(&state),
+            step: t,
+            round_off: bound.all,
+        };
         progress(&record);
         history.push(record);
-    }
-    Ok(finish(mesh, setup, state, iteration, history, S::METHOD))
+        if within && residual > options.tolerance && residual > 0.5 * previous {
+            break Stop::RoundOff;
+        }
+    };
+    Ok(Run { solve, state, iterations: iteration, history, stop, round_off: bound })
 }
 
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::assembly::LaplacianPattern;
-    use crate::spec::Boundary;
+    use crate::metric::Convergence;
+    use crate::options::Flips;
+    use crate::spec::{Boundary, ConeSpec};
     use metrosy_mesh::{SurfaceMesh, intrinsic, shapes};
 
     /// A closed mesh with its own curvature as the (valid) target.
@@ -355,18 +310,31 @@ pub(crate) mod tests {
         (spec, setup)
     }
 
-    /// Central differences of `K(u)` along `dir` against `H(u) dir`; returns the max error
-    /// relative to the size of `H dir`.
-    pub fn hessian_error<S: Scheme>(scheme: &S, mesh: &SurfaceMesh, setup: &Setup, u: &[f64], dir: &[f64]) -> f64 {
+    /// Central differences of `K(u)` along `dir` against `H(u) dir` on the input triangulation;
+    /// returns the max error relative to the size of `H dir`.
+    pub fn hessian_error<M: Model>(model: &M, mesh: &SurfaceMesh, setup: &Setup, u: &[f64], dir: &[f64]) -> f64 {
+        let tri = IntrinsicTriangulation::new(mesh, &mesh.edge_lengths());
+        hessian_error_on(model, &tri, setup, u, dir)
+    }
+
+    /// [`hessian_error`] on a given triangulation (whose coordinates are the model's).
+    pub fn hessian_error_on<M: Model>(
+        model: &M,
+        tri: &IntrinsicTriangulation,
+        setup: &Setup,
+        u: &[f64],
+        dir: &[f64],
+    ) -> f64 {
         let h = 1e-6;
         let at = |s: f64| {
             let v: Vec<f64> = u.iter().zip(dir).map(|(a, b)| a + s * b).collect();
-            evaluate(scheme, mesh, setup, v)
+            evaluate(model, tri, setup, v)
         };
         let (plus, minus, mid) = (at(h), at(-h), at(0.0));
         assert!(mid.invalid.is_empty() && plus.invalid.is_empty() && minus.invalid.is_empty());
-        let mut pattern = LaplacianPattern::new(mesh);
-        pattern.fill(&mid.weights);
+        let edges: Vec<[usize; 2]> = (0..tri.num_edges()).map(|e| tri.edge_vertices(e)).collect();
+        let mut pattern = LaplacianPattern::from_edges(tri.num_vertices(), &edges);
+        pattern.fill_slice(&mid.weights);
         let hd = pattern.apply(dir);
         let scale = hd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let mut err = 0.0f64;
@@ -388,10 +356,92 @@ pub(crate) mod tests {
             .collect()
     }
 
+    /// The strong spec of the delaunay tests (a 4π cone among twelve of π/2) on a jittered
+    /// sphere: several Newton steps, flips, a gauge vertex.
+    fn hard_case() -> (SurfaceMesh, ConeSpec) {
+        let mesh = crate::delaunay::tests::jittered_sphere(2, 0.05, 21);
+        let cones: Vec<_> = [(metrosy_mesh::VertexId::new(0), -4)]
+            .into_iter()
+            .chain((1..13).map(|i| (metrosy_mesh::VertexId::new(i), 1)))
+            .collect();
+        let spec = ConeSpec::from_cones(&mesh, &cones, 4).unwrap();
+        (mesh, spec)
+    }
+
+    type Solver = fn(&metrosy_mesh::HalfedgeMesh, &metrosy_mesh::EdgeData<f64>, &ConeSpec, &NewtonOptions) -> Result<ConeMetric, MetricError>;
+
+    fn solvers() -> [(&'static str, Solver, Flips); 3] {
+        [
+            ("vertex scaling", crate::vertex_scaling, Flips::Delaunay),
+            ("vertex scaling without flips", crate::vertex_scaling, Flips::None),
+            ("Ricci flow", crate::ricci_flow, Flips::Delaunay),
+        ]
+    }
+
     #[test]
-    fn gauge_is_one_vertex_per_closed_component() {
-        let mesh = shapes::torus(3.0, 1.0, 12, 8);
-        let (_, setup) = closed_setup(&mesh);
-        assert_eq!(setup.pinned, vec![0]);
+    fn a_tolerance_below_round_off_converges_at_round_off() {
+        let (mesh, spec) = hard_case();
+        let smooth = shapes::icosphere(3);
+        let cones: Vec<_> = (0..12).map(|i| (metrosy_mesh::VertexId::new(i), 1)).collect();
+        let icosahedral = ConeSpec::from_cones(&smooth, &cones, 6).unwrap();
+        for (name, solve, flips) in solvers() {
+            // Without flips the strong spec degenerates; the icosahedral one does not.
+            let (mesh, spec) = if flips == Flips::None { (&smooth, &icosahedral) } else { (&mesh, &spec) };
+            let options = NewtonOptions::default().with_tolerance(1e-16).with_flips(flips);
+            let metric = solve(mesh, &mesh.edge_lengths(), spec, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(metric.convergence, Convergence::RoundOff, "{name}");
+            assert!(metric.round_off > 1e-16 && metric.round_off < 1e-11, "{name}: bound {:e}", metric.round_off);
+            assert!(metric.max_residual <= 1e-8, "{name}: {:e}", metric.max_residual);
+            // The driver stopped within the bound at the free vertices, at most two steps after
+            // reaching it (one that does not halve the residual ends the solve).
+            let last = metric.history.last().unwrap();
+            assert!(last.max_residual <= last.round_off && last.max_residual > 1e-16, "{name}: {last:?}");
+            let reached = metric.history.iter().position(|r| r.max_residual <= r.round_off).unwrap();
+            assert!(metric.history.len() - reached <= 3, "{name}: {:?}", metric.history);
+            // The default tolerance is met by the same solve, at fewer or as many steps.
+            let normal = solve(mesh, &mesh.edge_lengths(), spec, &options.with_tolerance(1e-10)).unwrap();
+            assert_eq!(normal.convergence, Convergence::Tolerance, "{name}");
+            assert!(normal.iterations <= metric.iterations, "{name}");
+        }
+    }
+
+    #[test]
+    fn an_unfinished_solve_is_stalled_below_the_acceptance_and_an_error_above() {
+        let (mesh, spec) = hard_case();
+        let mut stalled_somewhere = false;
+        for (name, solve, flips) in solvers().into_iter().filter(|s| s.2 == Flips::Delaunay) {
+            let options = NewtonOptions::default().with_flips(flips);
+            let full = solve(&mesh, &mesh.edge_lengths(), &spec, &options).unwrap();
+            assert_eq!(full.convergence, Convergence::Tolerance, "{name}");
+            // Cut the solve after every iteration: above the acceptance it is an error carrying
+            // the last metric, below it the metric comes back flagged.
+            let (mut stalled, mut failed) = (0, 0);
+            for cut in 0..full.iterations {
+                let limited = options.with_max_iterations(cut);
+                match solve(&mesh, &mesh.edge_lengths(), &spec, &limited) {
+                    Ok(m) => {
+                        assert_eq!(m.convergence, Convergence::Stalled, "{name} cut at {cut}");
+                        assert!(m.max_residual <= STALL_ACCEPTANCE && m.max_residual > 1e-10, "{name}: {:e}", m.max_residual);
+                        stalled += 1;
+                    }
+                    Err(e) => {
+                        let cause = match e {
+                            MetricError::RicciFlow { cause } => *cause,
+                            e => e,
+                        };
+                        let MetricError::NotConverged { iterations, metric, .. } = cause else {
+                            panic!("{name} cut at {cut}: {cause}")
+                        };
+                        assert_eq!(iterations, cut);
+                        assert!(metric.max_residual > STALL_ACCEPTANCE, "{name}: {:e}", metric.max_residual);
+                        assert_eq!(metric.convergence, Convergence::NotConverged);
+                        failed += 1;
+                    }
+                }
+            }
+            assert!(failed > 0, "{name}: {failed} failed, {stalled} stalled ({:?})", full.history);
+            stalled_somewhere |= stalled > 0;
+        }
+        assert!(stalled_somewhere, "no cut stopped between 1e-10 and the acceptance");
     }
 }

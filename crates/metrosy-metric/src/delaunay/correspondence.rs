@@ -229,8 +229,8 @@ fn angle_from(reference: [f64; 2], v: [f64; 2]) -> f64 {
 /// The chord of a crossing path: lay out the first triangle, then each next one across the
 /// crossed edge; its length and how it leaves each end (the layout seen from the far end is the
 /// same plane, so one development serves both).
-fn develop(tri: &IntrinsicTriangulation, u: &[f64], c: &[u32]) -> (f64, [ChordStart; 2]) {
-    let len = |h: u32| tri.length(edge(h), u);
+fn develop(tri: &IntrinsicTriangulation, lengths: &[f64], c: &[u32]) -> (f64, [ChordStart; 2]) {
+    let len = |h: u32| lengths[edge(h)];
     let next = |h: u32| tri.next[h as usize];
     let h0 = c[0];
     let (mut pt, mut ph) = ([0.0, 0.0], [len(h0), 0.0]);
@@ -260,27 +260,28 @@ fn develop(tri: &IntrinsicTriangulation, u: &[f64], c: &[u32]) -> (f64, [ChordSt
 }
 
 impl Correspondence {
-    /// The chord of every input edge.
+    /// The chord of every input edge at vertex-scaling factors `u`.
     #[cfg(test)]
     pub fn chords(&self, tri: &IntrinsicTriangulation, u: &[f64]) -> Vec<f64> {
-        self.chord_ends(tri, u).into_iter().map(|c| c.0).collect()
+        let lengths: Vec<f64> = (0..tri.num_edges()).map(|e| tri.length(e, u)).collect();
+        self.chord_ends(tri, &lengths).into_iter().map(|c| c.0).collect()
     }
 
-    /// Per input edge: its chord's length, and how the chord leaves each end (the edge's first
-    /// vertex, then its second).
-    pub fn chord_ends(&self, tri: &IntrinsicTriangulation, u: &[f64]) -> Vec<(f64, [ChordStart; 2])> {
+    /// Per input edge, for the given intrinsic edge lengths: its chord's length, and how the
+    /// chord leaves each end (the edge's first vertex, then its second).
+    pub fn chord_ends(&self, tri: &IntrinsicTriangulation, lengths: &[f64]) -> Vec<(f64, [ChordStart; 2])> {
         self.paths
             .iter()
             .map(|p| match p {
                 Path::Along(h) => {
-                    let l = tri.length(edge(*h), u);
+                    let l = lengths[edge(*h)];
                     (l, [ChordStart { wedge: *h, angle: 0.0 }, ChordStart { wedge: twin(*h), angle: 0.0 }])
                 }
                 Path::Crossing(c) if c.is_empty() => {
                     let none = ChordStart { wedge: NONE, angle: f64::NAN };
                     (f64::NAN, [none, none])
                 }
-                Path::Crossing(c) => develop(tri, u, c),
+                Path::Crossing(c) => develop(tri, lengths, c),
             })
             .collect()
     }

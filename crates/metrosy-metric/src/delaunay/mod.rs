@@ -1,12 +1,13 @@
-//! Intrinsic Delaunay triangulations for vertex scaling: Ptolemy flips, the correspondence with
-//! the input edges, and the Newton solve that flips as it goes.
+//! Intrinsic triangulations: flips (Ptolemy for vertex scaling, hyperideal for Ricci flow), the
+//! correspondence with the input edges, and carrying a metric found on one back to the input.
 
+mod carry;
 mod correspondence;
-mod scaling;
 mod triangulation;
 
-pub(crate) use scaling::vertex_scaling_with_flips;
+pub(crate) use carry::carry_back;
 pub use triangulation::IntrinsicTriangulation;
+pub(crate) use triangulation::{FlipKind, edge};
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -59,7 +59,7 @@ fn flipping_twice_restores_lengths_and_connectivity() {
                 v
             };
             assert_eq!(sorted(tri.edge_vertices(e)), sorted(before.edge_vertices(e)));
-            let (a, b) = (tri.log_length[e], before.log_length[e]);
+            let (a, b) = (tri.coordinate[e], before.coordinate[e]);
             assert!((a - b).abs() < 1e-12, "{kind:?} edge {e}: {a} vs {b}");
         }
         let u = zeros(&mesh);
@@ -78,7 +78,7 @@ fn energy_gradient_holds_across_flips() {
     let angles = metrosy_mesh::intrinsic::corner_angles(&mesh, &lengths).unwrap();
     let k = metrosy_mesh::intrinsic::curvatures(&mesh, &angles);
     let spec = ConeSpec::new(&mesh, k, crate::Boundary::FixedLengths).unwrap();
-    let setup = crate::newton::Setup::new(&mesh, &spec);
+    let setup = crate::setup::Setup::new(&mesh, &spec);
     let dir = pseudo_random(n, 5, 1.0);
     let mut tri = IntrinsicTriangulation::new(&mesh, &lengths);
     let mut flips_seen = 0;
@@ -87,7 +87,14 @@ fn energy_gradient_holds_across_flips() {
         let at = |tri: &mut IntrinsicTriangulation, t: f64| {
             let u: Vec<f64> = dir.iter().map(|d| t * d).collect();
             tri.make_delaunay(&u, FlipKind::Ptolemy, 1e-12, 1_000_000).unwrap();
-            super::scaling::evaluate_for_tests(tri, &setup, u)
+            let e = crate::scheme::evaluate(&crate::cetm::VertexScaling { energy: true }, tri, &setup, u);
+            let grad: Vec<f64> = e
+                .angle_sum
+                .iter()
+                .zip(&setup.target_angle)
+                .map(|(s, t)| if t.is_nan() { 0.0 } else { t - s })
+                .collect();
+            (e.energy, grad)
         };
         let before = tri.flips();
         let h = 1e-6;
@@ -172,5 +179,5 @@ fn flips_at_overflowing_factors_leave_a_triangulation_that_recovers() {
         let l = tri.face_halfedges(f).map(|h| tri.length(super::triangulation::edge(h), &u));
         assert!(metrosy_mesh::intrinsic::triangle_angles(l[0], l[1], l[2]).is_some(), "face {f}: {l:?}");
     }
-    assert!(tri.log_length.iter().all(|x| x.is_finite()));
+    assert!(tri.coordinate.iter().all(|x| x.is_finite()));
 }

@@ -1,6 +1,7 @@
 //! An intrinsic triangulation of the input's vertices: its own connectivity (edges may join a
-//! vertex to itself, two edges may join the same pair), lengths in Penner coordinates, and
-//! Ptolemy flips that keep the decorated surface while changing the triangulation.
+//! vertex to itself, two edges may join the same pair), one coordinate per edge from which a
+//! scheme reads its length (Penner coordinates for vertex scaling, inversive distances for Ricci
+//! flow), and flips that keep the scheme's decorated surface while changing the triangulation.
 
 use super::correspondence::{Correspondence, place_left};
 use metrosy_mesh::{EdgeData, HalfedgeMesh};
@@ -9,6 +10,10 @@ pub(crate) const NONE: u32 = u32::MAX;
 
 /// An intrinsic triangulation with the same vertices as the input mesh (Gillespie, Springborn,
 /// Crane 2021): one log-length `λ_e = 2 log ℓ_e` per edge at `u = 0`, changed by Ptolemy flips.
+///
+/// In a metric made by Ricci flow ([`crate::ricci_flow`]) the log-lengths are those of the
+/// metric itself: read its lengths at `u = 0`, not at [`crate::ConeMetric::u`] (which are the
+/// circle radii's factors there).
 ///
 /// Edge `e` has halfedges `2e` and `2e + 1`; edge `e < E` starts as input edge `e` (halfedge
 /// `2e` runs like the input's `edge_halfedge(e)`), so before any flip the triangulation *is*
@@ -24,8 +29,9 @@ pub struct IntrinsicTriangulation {
     pub(crate) face: Vec<u32>,
     /// One halfedge of each face.
     pub(crate) face_halfedge: Vec<u32>,
-    /// `λ_e = 2 log ℓ_e` at `u = 0`.
-    pub(crate) log_length: Vec<f64>,
+    /// The scheme's coordinate of each edge: `λ_e = 2 log ℓ_e` at `u = 0` for vertex scaling
+    /// (what the public length methods read), the inversive distance `I_e` for Ricci flow.
+    pub(crate) coordinate: Vec<f64>,
     pub(crate) flips: usize,
     pub(crate) correspondence: Correspondence,
 }
@@ -76,14 +82,14 @@ impl IntrinsicTriangulation {
             face[i] = mesh.face(h).map_or(NONE, |f| f.0);
         }
         let face_halfedge = mesh.faces().map(|f| of_input[mesh.face_halfedges(f)[0].index()]).collect();
-        let log_length = mesh.edges().map(|e| 2.0 * lengths[e].ln()).collect();
+        let coordinate = mesh.edges().map(|e| 2.0 * lengths[e].ln()).collect();
         Self {
             num_vertices: mesh.num_vertices(),
             next,
             tail,
             face,
             face_halfedge,
-            log_length,
+            coordinate,
             flips: 0,
             correspondence: Correspondence::new(ne, mesh.num_faces()),
         }
@@ -95,7 +101,7 @@ impl IntrinsicTriangulation {
     }
     /// Number of edges (that of the input: a flip replaces an edge).
     pub fn num_edges(&self) -> usize {
-        self.log_length.len()
+        self.coordinate.len()
     }
     /// Number of faces (that of the input).
     pub fn num_faces(&self) -> usize {
@@ -127,7 +133,7 @@ impl IntrinsicTriangulation {
     #[inline]
     pub fn scaled_log_length(&self, e: usize, u: &[f64]) -> f64 {
         let [i, j] = self.edge_vertices(e);
-        self.log_length[e] + u[i] + u[j]
+        self.coordinate[e] + u[i] + u[j]
     }
     /// The length of edge `e` at factors `u`.
     #[inline]
@@ -139,17 +145,17 @@ impl IntrinsicTriangulation {
         self.correspondence.crossings()
     }
 
-    /// Angular coordinates at factors `u`: for every halfedge with a face, the angle at its tail
-    /// from a reference halfedge leaving the same vertex, counter-clockwise (from the first
-    /// boundary edge at a boundary vertex); and each vertex's total angle. `None` when a face is
-    /// not a triangle.
-    pub(crate) fn angle_coordinates(&self, u: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+    /// Angular coordinates for the given edge lengths: for every halfedge with a face, the angle
+    /// at its tail from a reference halfedge leaving the same vertex, counter-clockwise (from the
+    /// first boundary edge at a boundary vertex); and each vertex's total angle. `None` when a
+    /// face is not a triangle.
+    pub(crate) fn angle_coordinates(&self, lengths: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         let nh = self.next.len();
         // Angle of face(g) at tail(g).
         let mut corner = vec![0.0; nh];
         for f in 0..self.num_faces() {
             let hs = self.face_halfedges(f);
-            let l = hs.map(|h| self.length(edge(h), u));
+            let l = hs.map(|h| lengths[edge(h)]);
             let opposite = metrosy_mesh::intrinsic::triangle_angles(l[0], l[1], l[2])?;
             for i in 0..3 {
                 corner[hs[i] as usize] = opposite[(i + 1) % 3];
@@ -224,24 +230,25 @@ impl IntrinsicTriangulation {
         side(a) + side(b)
     }
 
-    /// Flips interior edge `e` (which must be [`IntrinsicTriangulation::flippable`]): the new
-    /// diagonal's length by Ptolemy's relation `ℓ_rs ℓ_pq = ℓ_ps ℓ_qr + ℓ_sq ℓ_rp` (which keeps
-    /// the decorated surface), or as the Euclidean diagonal of the quad laid out at `u = 0`
-    /// (which keeps the Euclidean metric; its triangles must be valid).
+    /// Flips interior edge `e` (which must be [`IntrinsicTriangulation::flippable`]) for vertex
+    /// scaling: the new diagonal's length by Ptolemy's relation `ℓ_rs ℓ_pq = ℓ_ps ℓ_qr + ℓ_sq ℓ_rp`
+    /// (which keeps the decorated surface), or as the Euclidean diagonal of the quad laid out at
+    /// `u = 0` (which keeps the Euclidean metric; its triangles must be valid).
+    #[cfg(test)]
     pub(crate) fn flip(&mut self, e: usize, kind: FlipKind) {
-        let a = 2 * e as u32;
-        let b = twin(a);
-        let [a1, a2] = [self.next[a as usize], self.next[self.next[a as usize] as usize]];
-        let [b1, b2] = [self.next[b as usize], self.next[self.next[b as usize] as usize]];
+        self.flip_to(e, self.flipped_coordinate(e, kind));
+    }
+
+    /// The coordinate [`IntrinsicTriangulation::flip`] gives the new diagonal of `e`.
+    pub(crate) fn flipped_coordinate(&self, e: usize, kind: FlipKind) -> f64 {
+        let [a, a1, a2, _, b1, b2] = self.quad(e);
         // a: p→q, a1: q→r, a2: r→p; b: q→p, b1: p→s, b2: s→q.
-        let mut correspondence = std::mem::take(&mut self.correspondence);
-        let rewritten = correspondence.rewrite_for_flip(self, e);
-        let lam = |h: u32| self.log_length[edge(h)];
-        self.log_length[e] = match kind {
+        let lam = |h: u32| self.coordinate[edge(h)];
+        match kind {
             FlipKind::Ptolemy => {
                 let x = 0.5 * (lam(b1) + lam(a1));
                 let y = 0.5 * (lam(b2) + lam(a2));
-                2.0 * log_add(x, y) - self.log_length[e]
+                2.0 * log_add(x, y) - self.coordinate[e]
             }
             FlipKind::Euclidean => {
                 let l = |h: u32| (0.5 * lam(h)).exp();
@@ -250,7 +257,26 @@ impl IntrinsicTriangulation {
                 let s = place_left(q, p, l(b2), l(b1));
                 ((r[0] - s[0]).powi(2) + (r[1] - s[1]).powi(2)).ln()
             }
-        };
+        }
+    }
+
+    /// The halfedges of the quad of interior edge `e`: `[a, a1, a2, b, b1, b2]` with `a: p→q`,
+    /// `a1: q→r`, `a2: r→p`, `b: q→p`, `b1: p→s`, `b2: s→q` (the new diagonal of a flip joins `r`
+    /// and `s`).
+    pub(crate) fn quad(&self, e: usize) -> [u32; 6] {
+        let a = 2 * e as u32;
+        let b = twin(a);
+        let n = |h: u32| self.next[h as usize];
+        [a, n(a), n(n(a)), b, n(b), n(n(b))]
+    }
+
+    /// Flips interior edge `e` (which must be [`IntrinsicTriangulation::flippable`]), giving the
+    /// new diagonal the coordinate `coordinate`; the correspondence with the input follows.
+    pub(crate) fn flip_to(&mut self, e: usize, coordinate: f64) {
+        let [a, a1, a2, b, b1, b2] = self.quad(e);
+        let mut correspondence = std::mem::take(&mut self.correspondence);
+        let rewritten = correspondence.rewrite_for_flip(self, e);
+        self.coordinate[e] = coordinate;
         let (r, s) = (self.tail[a2 as usize], self.tail[b2 as usize]);
         let (f1, f2) = (self.face[a as usize], self.face[b as usize]);
         // New faces: f1 = (a: s→r, a2: r→p, b1: p→s), f2 = (b: r→s, b2: s→q, a1: q→r).
@@ -276,24 +302,35 @@ impl IntrinsicTriangulation {
         tolerance: f64,
         max_flips: usize,
     ) -> Option<usize> {
+        self.flip_while(max_flips, |tri, e| {
+            (tri.delaunay_value(e, u) < -tolerance).then(|| tri.flipped_coordinate(e, kind))
+        })
+    }
+
+    /// Flips every flippable edge for which `test` gives the new diagonal's coordinate, and then
+    /// the edges around it, until no test asks for a flip (at most `max_flips` flips; `None` at
+    /// the limit).
+    pub(crate) fn flip_while(
+        &mut self,
+        max_flips: usize,
+        mut test: impl FnMut(&Self, usize) -> Option<f64>,
+    ) -> Option<usize> {
         let mut stack: Vec<usize> = (0..self.num_edges()).rev().collect();
         let mut queued = vec![true; self.num_edges()];
         let mut done = 0;
         while let Some(e) = stack.pop() {
             queued[e] = false;
-            if !self.flippable(e) || self.delaunay_value(e, u) >= -tolerance {
+            if !self.flippable(e) {
                 continue;
             }
+            let Some(coordinate) = test(self, e) else { continue };
             if done == max_flips {
                 return None;
             }
-            self.flip(e, kind);
+            self.flip_to(e, coordinate);
             done += 1;
-            let a = 2 * e as u32;
-            let sides = [self.next[a as usize], self.next[self.next[a as usize] as usize]];
-            let b = twin(a);
-            let others = [self.next[b as usize], self.next[self.next[b as usize] as usize]];
-            for h in sides.into_iter().chain(others) {
+            let [_, a1, a2, _, b1, b2] = self.quad(e);
+            for h in [a1, a2, b1, b2] {
                 let g = edge(h);
                 if !queued[g] {
                     queued[g] = true;

@@ -1,0 +1,166 @@
+//! A discrete conformal scheme on an intrinsic triangulation, as the Newton driver sees it: how
+//! the factors `u` give edge lengths ([`Model`]), what one pass over the faces gives at one `u`
+//! ([`State`]), and how far rounding alone can move the residual there ([`RoundOff`]).
+//!
+//! # The round-off bound
+//!
+//! The residual `r_i = Θ_i(u) − Θ̂_i` is evaluated in floating point (unit round-off `ε`). To
+//! first order, the computed value differs from the exact one at the same `u` by at most
+//! `b_i = ε · (Σ_c s_c + (d_i + 3) Θ_i + Θ̂_i)`, where the sum runs over the `d_i` corners `c` at
+//! vertex `i`:
+//!
+//! - each length is computed with relative error `δ_e ε`, `δ_e = 4 + |λ̃_e| + 2(|u_i| + |u_j|)`
+//!   (`λ̃_e = 2 log ℓ_e`: the sum `λ_e + u_i + u_j` and the exponential for vertex scaling, the
+//!   radii `e^{u} γ` and the square root for Ricci flow; the rounding of `u` itself, which
+//!   stands for the exact solution's, is the `|u|` part; the subtractions `a + b − c` inside
+//!   the angle formula count as one more relative error of each length);
+//! - a corner `α` opposite side `a`, between sides `b` and `c` (opposite angles `β`, `γ`), moves
+//!   by `∂α/∂ log a = cot β + cot γ`, `∂α/∂ log b = −cot γ`, `∂α/∂ log c = −cot β`, so
+//!   `s_c = |cot β + cot γ| δ_a + |cot γ| δ_b + |cot β| δ_c` (large next to needles: the bound
+//!   follows the mesh's quality);
+//! - the angle formula's own rounding (`2 ε α`), the sum of the `d_i` corners (`d_i ε Θ_i`) and
+//!   the subtraction of the target (`ε (Θ_i + Θ̂_i)`).
+//!
+//! Newton cannot drive a residual reliably below its own evaluation error, so a solve whose
+//! free residual is `≤ max_i b_i` and no longer decreases has converged as far as `f64` allows
+//! ([`crate::Convergence::RoundOff`]). A gauge vertex is pinned, not solved for: its residual is
+//! minus the sum of the free residuals of its component (each up to `b_i`, of either sign) plus
+//! the spec's own Gauss–Bonnet defect, so its bound is `b_g + sqrt(Σ_i b_i²) + defect` — the
+//! square root is the random-walk growth of a sum of independent errors (`≈ sqrt(V) · b`), not
+//! the worst case `Σ_i b_i`.
+
+use crate::delaunay::IntrinsicTriangulation;
+use crate::delaunay::edge;
+use crate::setup::Setup;
+use metrosy_mesh::intrinsic::triangle_angles;
+
+/// How a scheme's factors act on an intrinsic triangulation's edges.
+pub(crate) trait Model {
+    /// Whether [`Model::face`] returns the terms of a convex energy (then the line search tests
+    /// Armijo's condition on it).
+    fn has_energy(&self) -> bool;
+    /// Length `ℓ_e` and log-length `2 log ℓ_e` of edge `e` at `u` (`NaN` when there is none).
+    fn edge(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> (f64, f64);
+    /// For a valid face with corners `v`, factors `u`, lengths `l` and log-lengths `log_l` (by
+    /// halfedge) and angles `opposite` (opposite each halfedge): the Hessian weight contributed
+    /// to the edge of each halfedge, and the face's energy term.
+    fn face(&self, v: [usize; 3], u: [f64; 3], l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64);
+    /// When interior edge `e` is not Delaunay for the scheme at `u`: the coordinate its flip
+    /// gives the new diagonal.
+    fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64>;
+}
+
+/// Everything one pass over the faces gives at one `u`.
+#[derive(Clone, Debug)]
+pub(crate) struct State {
+    pub u: Vec<f64>,
+    /// Per intrinsic edge.
+    pub lengths: Vec<f64>,
+    pub angle_sum: Vec<f64>,
+    /// Hessian weight per intrinsic edge.
+    pub weights: Vec<f64>,
+    pub energy: f64,
+    /// Σ of the magnitudes of the energy terms: the scale of its rounding error.
+    pub energy_scale: f64,
+    /// Intrinsic faces that are not triangles.
+    pub invalid: Vec<usize>,
+    /// Per vertex, the first-order bound `b_i` on the rounding error of its residual (module
+    /// docs); 0 at vertices without a target.
+    pub noise: Vec<f64>,
+}
+
+/// The round-off bound at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RoundOff {
+    /// `max b_i` over the free vertices: what the driver's stall test compares with.
+    pub free: f64,
+    /// Over every vertex with a target, gauge vertices included (module docs).
+    pub all: f64,
+}
+
+/// One pass over the faces of `tri` at `u`.
+pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup: &Setup, u: Vec<f64>) -> State {
+    let (ne, nv) = (tri.num_edges(), tri.num_vertices());
+    let mut lengths = vec![0.0; ne];
+    let mut log_lengths = vec![0.0; ne];
+    // Relative rounding of each length, in units of ε.
+    let mut delta = vec![0.0; ne];
+    for e in 0..ne {
+        let (l, log_l) = model.edge(tri, e, &u);
+        let [i, j] = tri.edge_vertices(e);
+        lengths[e] = l;
+        log_lengths[e] = log_l;
+        delta[e] = 4.0 + log_l.abs() + 2.0 * (u[i].abs() + u[j].abs());
+    }
+    let mut angle_sum = vec![0.0; nv];
+    let mut weights = vec![0.0; ne];
+    let mut sensitivity = vec![0.0; nv];
+    let mut corners = vec![0u32; nv];
+    let mut invalid = Vec::new();
+    let (mut energy, mut energy_scale) = (0.0, 0.0);
+    for f in 0..tri.num_faces() {
+        let e = tri.face_halfedges(f).map(edge);
+        let l = e.map(|e| lengths[e]);
+        let Some(opposite) = triangle_angles(l[0], l[1], l[2]) else {
+            invalid.push(f);
+            continue;
+        };
+        let v = tri.face_vertices(f);
+        let cot = opposite.map(|a| 1.0 / a.tan());
+        for i in 0..3 {
+            // The corner at v[i] is opposite halfedge m = i + 1, between halfedges i and i + 2.
+            let (m, k) = ((i + 1) % 3, (i + 2) % 3);
+            angle_sum[v[i]] += opposite[m];
+            corners[v[i]] += 1;
+            sensitivity[v[i]] +=
+                (cot[i] + cot[k]).abs() * delta[e[m]] + cot[k].abs() * delta[e[i]] + cot[i].abs() * delta[e[k]];
+        }
+        let (w, en) = model.face(v, v.map(|i| u[i]), l, e.map(|e| log_lengths[e]), opposite);
+        for i in 0..3 {
+            weights[e[i]] += w[i];
+        }
+        energy += en;
+        energy_scale += en.abs();
+    }
+    let (e, scale) = setup.target_energy(&u);
+    energy += e;
+    energy_scale += scale;
+    let noise = (0..nv)
+        .map(|i| {
+            let target = setup.target_angle[i];
+            if target.is_nan() {
+                return 0.0;
+            }
+            let theta = angle_sum[i];
+            f64::EPSILON * (sensitivity[i] + (f64::from(corners[i]) + 3.0) * theta + target.abs())
+        })
+        .collect();
+    State { u, lengths, angle_sum, weights, energy, energy_scale, invalid, noise }
+}
+
+impl State {
+    pub fn rhs(&self, setup: &Setup) -> Vec<f64> {
+        setup.rhs(&self.angle_sum)
+    }
+    pub fn max_free_residual(&self, setup: &Setup) -> f64 {
+        setup.max_free_residual(&self.angle_sum)
+    }
+    /// The round-off bound here (module docs).
+    pub fn round_off(&self, setup: &Setup) -> RoundOff {
+        let free = (0..self.noise.len()).filter(|&i| setup.free[i]).fold(0.0, |m: f64, i| m.max(self.noise[i]));
+        let mut all = free;
+        if !setup.gauges.is_empty() {
+            let mut squares = vec![0.0; setup.gauges.iter().map(|g| g.component as usize + 1).max().unwrap_or(0)];
+            for (i, &b) in self.noise.iter().enumerate() {
+                let c = setup.component[i] as usize;
+                if setup.free[i] && c < squares.len() {
+                    squares[c] += b * b;
+                }
+            }
+            for g in &setup.gauges {
+                all = all.max(self.noise[g.vertex] + squares[g.component as usize].sqrt() + g.defect);
+            }
+        }
+        RoundOff { free, all }
+    }
+}
