@@ -368,7 +368,12 @@ pub(crate) mod tests {
         (mesh, spec)
     }
 
-    type Solver = fn(&metrosy_mesh::HalfedgeMesh, &metrosy_mesh::EdgeData<f64>, &ConeSpec, &NewtonOptions) -> Result<ConeMetric, MetricError>;
+    type Solver = fn(
+        &metrosy_mesh::HalfedgeMesh,
+        &metrosy_mesh::EdgeData<f64>,
+        &ConeSpec,
+        &NewtonOptions,
+    ) -> Result<ConeMetric, MetricError>;
 
     fn solvers() -> [(&'static str, Solver, Flips); 3] {
         [
@@ -421,7 +426,11 @@ pub(crate) mod tests {
                 match solve(&mesh, &mesh.edge_lengths(), &spec, &limited) {
                     Ok(m) => {
                         assert_eq!(m.convergence, Convergence::Stalled, "{name} cut at {cut}");
-                        assert!(m.max_residual <= STALL_ACCEPTANCE && m.max_residual > 1e-10, "{name}: {:e}", m.max_residual);
+                        assert!(
+                            m.max_residual <= STALL_ACCEPTANCE && m.max_residual > 1e-10,
+                            "{name}: {:e}",
+                            m.max_residual
+                        );
                         stalled += 1;
                     }
                     Err(e) => {

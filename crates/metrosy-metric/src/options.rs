@@ -55,18 +55,22 @@ impl LineSearch {
     }
 }
 
-/// Whether vertex scaling may change the triangulation.
+/// Whether an exact solver may change the triangulation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Flips {
     /// Intrinsic Delaunay flips inside the Newton solve (Gillespie, Springborn, Crane 2021):
     /// every Gauss–Bonnet-valid spec with cone angles > 0 converges, on any manifold mesh.
-    /// The result is carried back to the input triangulation (see [`crate::ConeMetric`]).
+    /// For Ricci flow, weighted Delaunay flips that keep the decorated surface (Bobenko, Lutz
+    /// 2023), which converged on every shared mesh and spec tried (their uniformization theorem
+    /// assumes circles that never intersect, which is not checked). The result is carried back
+    /// to the input triangulation (see [`crate::ConeMetric`]).
     #[default]
     Delaunay,
     /// Keep the input triangulation (Springborn, Schröder, Pinkall 2008, as the paper uses
-    /// it): `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` on the input edges, which fails with
-    /// [`crate::MetricError::DegenerateTriangles`] when a triangle would have to degenerate.
+    /// it): `ℓ̃_ij = e^{(u_i+u_j)/2} ℓ_ij` (or the circle packing's lengths) on the input edges,
+    /// which fails with [`crate::MetricError::DegenerateTriangles`] when a triangle would have to
+    /// degenerate.
     None,
 }
 
@@ -74,13 +78,17 @@ pub enum Flips {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct NewtonOptions {
-    /// Stop when `max |K̂ − K| ≤ tolerance` over the free vertices.
+    /// Stop when `max |K̂ − K| ≤ tolerance` over the free vertices (or earlier, when the residual
+    /// stalls within its round-off bound: see the crate docs).
     pub tolerance: f64,
-    /// Newton steps before giving up with [`crate::MetricError::NotConverged`].
+    /// Newton steps before stopping: with the metric flagged [`crate::Convergence::Stalled`] when
+    /// its residual is at most [`crate::STALL_ACCEPTANCE`], else with
+    /// [`crate::MetricError::NotConverged`].
     pub max_iterations: usize,
     /// The line search.
     pub line_search: LineSearch,
-    /// Whether vertex scaling flips edges (Ricci flow never does).
+    /// Whether the solver flips edges: intrinsic Delaunay flips for vertex scaling, weighted
+    /// Delaunay flips for Ricci flow.
     pub flips: Flips,
 }
 

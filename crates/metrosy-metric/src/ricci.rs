@@ -25,10 +25,12 @@
 //! end's nearest vertex, three radii, so every `I > 1`) and weighted Delaunay (the power-centre
 //! weights `w ≥ 0`) by Euclidean flips at `u = 0`, which fixes the decorated surface; before
 //! every evaluation it is made weighted Delaunay at the trial factors by flips that keep that
-//! surface ([`crate::inversive::flipped_inversive_distance`]), an edge of a triangle that breaks
-//! the triangle inequality counting as not weighted Delaunay when it is the long side. The
-//! weights are then non-negative and the Hessian positive definite; the metric is carried back
-//! to the input triangulation as for vertex scaling.
+//! surface ([`crate::inversive::flipped_inversive_distance`]); the weighted Delaunay test is
+//! written in a closed form that stays defined where a triangle breaks the triangle inequality
+//! (`InversiveDistance::delaunay_value`: a test that needed valid triangles, flipping the long
+//! side of the others, cycled on venus_100k). The weights are then non-negative and the
+//! Hessian positive definite; the metric is carried back to the input triangulation as for
+//! vertex scaling.
 
 use crate::cetm::DELAUNAY_TOLERANCE;
 use crate::delaunay::{IntrinsicTriangulation, carry_back, edge};
@@ -320,8 +322,8 @@ mod tests {
 
     #[test]
     fn weighted_delaunay_test_is_the_power_centre_test_on_valid_triangles() {
-        // Where both triangles of an edge are valid, cos φ_r + cos φ_s has the sign of the sum of
-        // the power centres' distances to it (the closed form's root is checked with it).
+        // Where both triangles of an edge are valid, the closed form is cos φ_r + cos φ_s of the
+        // power centres, and has the sign of the sum of their distances to the edge.
         let mesh = crate::delaunay::tests::jittered_sphere(2, 0.1, 17);
         let solve = decorated_input(&mesh, &mesh.edge_lengths());
         let u = pseudo_random(mesh.num_vertices(), 9, 1.0);
@@ -336,7 +338,13 @@ mod tests {
             valid += 1;
             let sum = d1[0] + d2[0];
             let value = solve.model.delaunay_value(&solve.tri, e, &u);
-            assert!(value.is_finite());
+            // The same value from the power centres: cos φ = d / sqrt(h² + d²), with h half the
+            // distance between the two points all circles orthogonal to p's and q's pass through.
+            let cx = (l[0] * l[0] + r[0] * r[0] - r[1] * r[1]) / (2.0 * l[0]);
+            let h2 = cx * cx - r[0] * r[0];
+            let cos = |d: f64| d / (h2 + d * d).sqrt();
+            let direct = cos(d1[0]) + cos(d2[0]);
+            assert!((value - direct).abs() < 1e-8 * (1.0 + direct.abs()), "edge {e}: {value} vs {direct}");
             if sum.abs() > 1e-9 * l[0] {
                 assert_eq!(value > 0.0, sum > 0.0, "edge {e}: {value} vs {sum}");
                 agree += 1;

@@ -2,32 +2,8 @@
 //! the factors `u` give edge lengths ([`Model`]), what one pass over the faces gives at one `u`
 //! ([`State`]), and how far rounding alone can move the residual there ([`RoundOff`]).
 //!
-//! # The round-off bound
-//!
-//! The residual `r_i = Θ_i(u) − Θ̂_i` is evaluated in floating point (unit round-off `ε`). To
-//! first order, the computed value differs from the exact one at the same `u` by at most
-//! `b_i = ε · (Σ_c s_c + (d_i + 3) Θ_i + Θ̂_i)`, where the sum runs over the `d_i` corners `c` at
-//! vertex `i`:
-//!
-//! - each length is computed with relative error `δ_e ε`, `δ_e = 4 + |λ̃_e| + 2(|u_i| + |u_j|)`
-//!   (`λ̃_e = 2 log ℓ_e`: the sum `λ_e + u_i + u_j` and the exponential for vertex scaling, the
-//!   radii `e^{u} γ` and the square root for Ricci flow; the rounding of `u` itself, which
-//!   stands for the exact solution's, is the `|u|` part; the subtractions `a + b − c` inside
-//!   the angle formula count as one more relative error of each length);
-//! - a corner `α` opposite side `a`, between sides `b` and `c` (opposite angles `β`, `γ`), moves
-//!   by `∂α/∂ log a = cot β + cot γ`, `∂α/∂ log b = −cot γ`, `∂α/∂ log c = −cot β`, so
-//!   `s_c = |cot β + cot γ| δ_a + |cot γ| δ_b + |cot β| δ_c` (large next to needles: the bound
-//!   follows the mesh's quality);
-//! - the angle formula's own rounding (`2 ε α`), the sum of the `d_i` corners (`d_i ε Θ_i`) and
-//!   the subtraction of the target (`ε (Θ_i + Θ̂_i)`).
-//!
-//! Newton cannot drive a residual reliably below its own evaluation error, so a solve whose
-//! free residual is `≤ max_i b_i` and no longer decreases has converged as far as `f64` allows
-//! ([`crate::Convergence::RoundOff`]). A gauge vertex is pinned, not solved for: its residual is
-//! minus the sum of the free residuals of its component (each up to `b_i`, of either sign) plus
-//! the spec's own Gauss–Bonnet defect, so its bound is `b_g + sqrt(Σ_i b_i²) + defect` — the
-//! square root is the random-walk growth of a sum of independent errors (`≈ sqrt(V) · b`), not
-//! the worst case `Σ_i b_i`.
+//! [`State::noise`] and [`State::round_off`] are the round-off bound of the crate docs
+//! ("Convergence and round-off"), which derive it.
 
 use crate::delaunay::IntrinsicTriangulation;
 use crate::delaunay::edge;
@@ -64,7 +40,7 @@ pub(crate) struct State {
     pub energy_scale: f64,
     /// Intrinsic faces that are not triangles.
     pub invalid: Vec<usize>,
-    /// Per vertex, the first-order bound `b_i` on the rounding error of its residual (module
+    /// Per vertex, the first-order bound `b_i` on the rounding error of its residual (crate
     /// docs); 0 at vertices without a target.
     pub noise: Vec<f64>,
 }
@@ -74,7 +50,7 @@ pub(crate) struct State {
 pub(crate) struct RoundOff {
     /// `max b_i` over the free vertices: what the driver's stall test compares with.
     pub free: f64,
-    /// Over every vertex with a target, gauge vertices included (module docs).
+    /// Over every vertex with a target, gauge vertices included (crate docs).
     pub all: f64,
 }
 
@@ -83,7 +59,7 @@ pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup:
     let (ne, nv) = (tri.num_edges(), tri.num_vertices());
     let mut lengths = vec![0.0; ne];
     let mut log_lengths = vec![0.0; ne];
-    // Relative rounding of each length, in units of ε.
+    // Relative rounding of each length, in units of ε (δ_e of the crate docs).
     let mut delta = vec![0.0; ne];
     for e in 0..ne {
         let (l, log_l) = model.edge(tri, e, &u);
@@ -145,7 +121,7 @@ impl State {
     pub fn max_free_residual(&self, setup: &Setup) -> f64 {
         setup.max_free_residual(&self.angle_sum)
     }
-    /// The round-off bound here (module docs).
+    /// The round-off bound here (crate docs).
     pub fn round_off(&self, setup: &Setup) -> RoundOff {
         let free = (0..self.noise.len()).filter(|&i| setup.free[i]).fold(0.0, |m: f64, i| m.max(self.noise[i]));
         let mut all = free;
