@@ -125,13 +125,13 @@ pub fn vertex_scaling_with_progress(
             .ok_or(MetricError::FlipLimit { flips: cap })?;
     }
     let solve = Solve { tri, model: VertexScaling { energy: true }, flips };
-    let Run { solve, state, iterations, history, stop, round_off } = newton(solve, &setup, options, &mut progress)?;
+    let Run { solve, state, record } = newton(solve, &setup, options, &mut progress)?;
     let metric = if flips {
         carry_back(mesh, &setup, solve.tri, state, Method::VertexScaling)?
     } else {
         on_input(mesh, &setup, state, Method::VertexScaling)
     };
-    Run::<VertexScaling>::conclude(stop, iterations, history, round_off, metric)
+    record.conclude(metric)
 }
 
 #[cfg(test)]

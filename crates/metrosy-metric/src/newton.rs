@@ -56,26 +56,26 @@ pub(crate) enum Stop {
     IterationLimit,
 }
 
-/// A finished iteration: the last accepted state on its triangulation.
+/// A finished iteration: the last accepted state on its triangulation, and how it got there.
 pub(crate) struct Run<M> {
     pub solve: Solve<M>,
     pub state: State,
+    pub record: Record,
+}
+
+/// The driver's bookkeeping of a run.
+pub(crate) struct Record {
     pub iterations: usize,
     pub history: Vec<IterationRecord>,
     pub stop: Stop,
     pub round_off: RoundOff,
 }
 
-impl<M> Run<M> {
-    /// The solver's result from the metric built at the last state: the run's bookkeeping, and
+impl Record {
+    /// The solver's result from the metric built at the run's last state: the bookkeeping, and
     /// [`MetricError::NotConverged`] unless it converged or stalled at `≤ STALL_ACCEPTANCE`.
-    pub fn conclude(
-        stop: Stop,
-        iterations: usize,
-        history: Vec<IterationRecord>,
-        round_off: RoundOff,
-        mut metric: ConeMetric,
-    ) -> Result<ConeMetric, MetricError> {
+    pub fn conclude(self, mut metric: ConeMetric) -> Result<ConeMetric, MetricError> {
+        let Self { iterations, history, stop, round_off } = self;
         let residual = history.last().map_or(f64::INFINITY, |r| r.max_residual);
         metric.iterations = iterations;
         metric.history = history;
@@ -290,7 +290,7 @@ pub(crate) fn newton<M: Model>(
             break Stop::RoundOff;
         }
     };
-    Ok(Run { solve, state, iterations: iteration, history, stop, round_off: bound })
+    Ok(Run { solve, state, record: Record { iterations: iteration, history, stop, round_off: bound } })
 }
 
 #[cfg(test)]

@@ -199,14 +199,14 @@ pub fn ricci_flow_with_progress(
     check_triangles(mesh, lengths)?;
     let setup = Setup::new(mesh, spec);
     let flips = options.flips == Flips::Delaunay;
-    let solve = if flips { decorated_delaunay(mesh, lengths)? } else { decorated_input(mesh, lengths) };
-    let run = newton(solve, &setup, options, &mut progress);
+    // With flips, every failure but bad input says why and points to vertex scaling.
     let wrap = |cause: MetricError| match cause {
         MetricError::Option { .. } | MetricError::Spec(_) | MetricError::Input(_) => cause,
         cause if flips => MetricError::RicciFlow { cause: Box::new(cause) },
         cause => cause,
     };
-    let Run { solve, state, iterations, history, stop, round_off } = run.map_err(wrap)?;
+    let solve = if flips { decorated_delaunay(mesh, lengths).map_err(wrap)? } else { decorated_input(mesh, lengths) };
+    let Run { solve, state, record } = newton(solve, &setup, options, &mut progress).map_err(wrap)?;
     let metric = if flips {
         let lengths = state.lengths.clone();
         let mut metric = carry_back(mesh, &setup, solve.tri, state, Method::RicciFlow).map_err(wrap)?;
@@ -218,7 +218,7 @@ pub fn ricci_flow_with_progress(
     } else {
         on_input(mesh, &setup, state, Method::RicciFlow)
     };
-    Run::<InversiveDistance>::conclude(stop, iterations, history, round_off, metric).map_err(wrap)
+    record.conclude(metric).map_err(wrap)
 }
 
 /// The input triangulation with inversive distances and radii from its lengths.
