@@ -74,6 +74,11 @@ struct LoopJson {
 struct MetricJson {
     method: String,
     max_residual: f64,
+    /// How the solve ended: `Tolerance`, `RoundOff` (stalled within the round-off bound) or
+    /// `Stalled` (stalled above it but at most 1e-8).
+    convergence: String,
+    /// The round-off bound of the residual.
+    round_off: f64,
     iterations: usize,
     #[serde(flatten)]
     triangulation: TriangulationJson,
@@ -261,6 +266,8 @@ pub(crate) fn render_design(
         alignment: d.alignment.as_ref(),
         metric: d.metric.as_ref().map(|m| MetricJson {
             method: format!("{:?}", m.method),
+            convergence: format!("{:?}", m.convergence),
+            round_off: m.round_off,
             max_residual: m.max_residual,
             iterations: m.iterations,
             triangulation: TriangulationJson::from(m),
