@@ -5,8 +5,8 @@ use crate::outputs::Outputs;
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
 use metrosy::metric::{
-    ConeMetric, ConeSpec, Flips, MetricError, NewtonOptions, Triangulation, linear_scaling, ricci_flow_with_progress,
-    vertex_scaling_with_progress,
+    ConeMetric, ConeSpec, Convergence, Flips, MetricError, NewtonOptions, Triangulation, linear_scaling,
+    ricci_flow_with_progress, vertex_scaling_with_progress,
 };
 use serde::Serialize;
 use std::fmt::Write;
@@ -68,7 +68,11 @@ struct MetricJson {
     method: String,
     cones: usize,
     converged: bool,
+    /// How the solve ended: `Tolerance`, `RoundOff`, `Stalled`, `SingleStep` or `NotConverged`.
+    convergence: String,
     max_residual: f64,
+    /// The round-off bound of the residual.
+    round_off: f64,
     iterations: usize,
     invalid_faces: usize,
     #[serde(flatten)]
@@ -113,6 +117,11 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         MethodArg::Ricci => ricci_flow_with_progress(&mesh, &lengths, &cones, &options, &mut note),
     };
     // A metric that stopped at the iteration limit is still reported (and written).
+    // Ricci flow with flips wraps its failures, with advice; the partial metric is inside.
+    let result = match result {
+        Err(MetricError::RicciFlow { cause }) => Err(*cause),
+        other => other,
+    };
     let (metric, failure): (ConeMetric, Option<String>) = match result {
         Ok(m) => (m, None),
         Err(MetricError::NotConverged { metric, .. }) => {
@@ -131,8 +140,16 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         mesh: name,
         method: format!("{:?}", metric.method),
         cones: spec.singularities.len(),
-        converged: metric.invalid_faces.is_empty() && metric.converged(options.tolerance),
+        // Converged: the tolerance met, or stalled at round-off (as exact as f64 allows), or
+        // stalled below 1e-8; a linear solve is converged only when it meets the tolerance.
+        converged: metric.invalid_faces.is_empty()
+            && match metric.convergence {
+                Convergence::Tolerance | Convergence::RoundOff | Convergence::Stalled => true,
+                _ => metric.converged(options.tolerance),
+            },
+        convergence: format!("{:?}", metric.convergence),
         max_residual: metric.max_residual,
+        round_off: metric.round_off,
         iterations: metric.iterations,
         invalid_faces: metric.invalid_faces.len(),
         triangulation: TriangulationJson::from(&metric),

@@ -3,6 +3,7 @@
 //! triangulation cannot carry it.
 
 use metrosy_mesh::{SurfaceMesh, VertexData, VertexId, shapes};
+use metrosy_metric::{Flips, NewtonOptions};
 use metrosy_rosy::{DesignOptions, DesignStatus, MetricSource, RosySpec, design, design_with};
 use metrosy_testkit::Rng;
 use nalgebra::Point3;
@@ -40,20 +41,36 @@ fn ricci_flow_is_used_where_it_converges() {
 }
 
 #[test]
-fn ricci_flow_falls_back_to_vertex_scaling_with_the_reason() {
-    // Ricci flow cannot flip edges: on this spec its triangles degenerate, and vertex scaling
-    // with flips takes over.
+fn ricci_flow_with_flips_reaches_what_the_input_triangulation_cannot() {
+    // On the input triangulation the triangles of this spec degenerate; with weighted Delaunay
+    // (hyperideal) flips Ricci flow converges, and the design stays on it.
     let mesh = jittered_sphere(2, 0.15);
-    let d = design(&mesh, &RosySpec::new(4, strong(&mesh)).with_source(MetricSource::RicciFlow)).unwrap();
-    assert_eq!(d.source, MetricSource::FlatCone, "{:?}", d.fallback);
-    let reason = d.fallback.as_deref().expect("the fallback is reported");
-    assert!(reason.starts_with("Ricci flow:"), "{reason}");
+    let spec = RosySpec::new(4, strong(&mesh)).with_source(MetricSource::RicciFlow);
+    let d = design(&mesh, &spec).unwrap();
+    assert_eq!(d.source, MetricSource::RicciFlow, "{:?}", d.fallback);
+    assert!(d.fallback.is_none());
     let metric = d.metric.as_ref().unwrap();
-    assert_eq!(metric.method, metrosy_metric::Method::VertexScaling);
+    assert_eq!(metric.method, metrosy_metric::Method::RicciFlow);
     assert!(metric.max_residual <= 1e-10);
     // k = −4 at a vertex of valence 5 is more than its ring can show in 3D: spread (with the
-    // clusters its neighbourhood forces), and said so.
+    // clusters its neighbourhood forces), and said so; refined, exact.
     assert!(matches!(d.status(), DesignStatus::Spread | DesignStatus::Forced), "{:?}", d.comparison);
+    let r = design_with(&mesh, &spec, &DesignOptions::default().with_refine(true), |_| {}).unwrap();
+    assert!(r.is_exact(), "{:?}", r.comparison);
+    assert_eq!(r.source, MetricSource::RicciFlow, "{:?}", r.fallback);
+}
+
+#[test]
+fn without_flips_ricci_flow_falls_back_with_the_reason() {
+    // The paper's setting, the input triangulation kept: Ricci flow's triangles degenerate, the
+    // design says so and takes the next source.
+    let mesh = jittered_sphere(2, 0.15);
+    let spec = RosySpec::new(4, strong(&mesh)).with_source(MetricSource::RicciFlow);
+    let options = DesignOptions::default().with_newton(NewtonOptions::default().with_flips(Flips::None));
+    let d = design_with(&mesh, &spec, &options, |_| {}).unwrap();
+    assert_ne!(d.source, MetricSource::RicciFlow);
+    let reason = d.fallback.as_deref().expect("the fallback is reported");
+    assert!(reason.starts_with("Ricci flow:"), "{reason}");
 }
 
 #[test]
