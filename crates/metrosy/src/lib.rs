@@ -15,6 +15,32 @@
 //! assert_eq!(vectors.len(), 4 * mesh.num_faces());
 //! ```
 //!
+//! Files in, files out — the path a downstream crate takes (here on files it writes itself):
+//!
+//! ```
+//! use metrosy::mesh::{io, shapes, VertexId};
+//! use metrosy::rosy::io::{read_rawfield, read_sings, write_rawfield, write_sings, RawfieldOptions};
+//! use metrosy::{DesignOptions, RosySpec, design_with};
+//!
+//! let dir = std::env::temp_dir().join(format!("metrosy-doc-{}", std::process::id()));
+//! std::fs::create_dir_all(&dir)?;
+//! let torus = shapes::torus(3.0, 1.0, 24, 12);
+//! io::save(dir.join("torus.obj"), torus.positions().as_slice(), &torus.triangles())?;
+//! write_sings(dir.join("pair.sings"), 4, &[(VertexId(5), 1), (VertexId(150), -1)])?;
+//!
+//! let mesh = io::load(dir.join("torus.obj"))?;
+//! let spec = RosySpec::from(read_sings(dir.join("pair.sings"), Some(&mesh))?);
+//! // Refine only where the mesh cannot carry the spec: the field is exact vertex by vertex.
+//! let d = design_with(&mesh, &spec, &DesignOptions::default().with_refine(true), |_| {})?;
+//! assert!(d.is_exact());
+//! let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh()); // the mesh the field lives on
+//! write_rawfield(dir.join("pair.rawfield"), &d.field, on)?;
+//! let back = read_rawfield(dir.join("pair.rawfield"), on, &RawfieldOptions::default())?;
+//! assert_eq!(back.n(), 4);
+//! std::fs::remove_dir_all(&dir)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! It follows *Metric-Driven RoSy Fields Design* (Lai, Jin, Xie, He, Palacios, Zhang, Hu, Gu,
 //! 2008): the metric is deformed conformally into a flat cone metric whose cones are the
 //! singularities ([`metric`]), a direction is transported in it ([`holonomy`]), a harmonic
