@@ -99,7 +99,7 @@ fn rough_plate(holes: usize, resolution: usize) -> SurfaceMesh {
 }
 
 #[test]
-fn a_rough_plate_with_25_holes_is_exact_free() {
+fn a_rough_plate_with_25_holes_is_exact_free_and_aligned() {
     let plate = rough_plate(5, 6);
     let valences: Vec<usize> =
         plate.vertices().filter(|&v| plate.is_interior_vertex(v)).map(|v| plate.valence(v)).collect();
@@ -108,7 +108,7 @@ fn a_rough_plate_with_25_holes_is_exact_free() {
     let plain =
         design_with(&plate, &RosySpec::new(4, pairs(&plate, 12, 1)), &DesignOptions::default(), |_| {}).unwrap();
     println!("rough plate without refinement: {:?}, {} forced", plain.status(), plain.forced.len());
-    for align in [false] {
+    for align in [false, true] {
         let mut spec = RosySpec::new(4, pairs(&plate, 12, 1));
         spec.align_boundary = align;
         let d = check(&format!("rough plate aligned {align}"), &plate, &spec);

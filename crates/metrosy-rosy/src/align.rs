@@ -8,21 +8,32 @@
 //! the field makes relative to the tangent there: a *corner* of the aligned field. These are
 //! vertex targets of the same form as the interior ones (`Σ ω = 2π k/N − K`), so the compensation
 //! handles them alike, and Poincaré–Hopf for aligned fields, `Σ k + Σ m = N χ` per component, is
-//! the solvability of that system; the corners are the rounded `N k_g / 2π`, corrected by whole
-//! units where they load the fans' interior edges least. A vertex whose only face is one triangle
+//! the solvability of that system. A vertex whose only face is one triangle
 //! (an *ear*: no interior edge) has no fan; its face is aligned with the boundary edge before it
 //! and its turn is handed to the next boundary vertex. Several boundary loops of one component
 //! are tied together by open dual paths between reference faces (`θ_B = θ_A + Σ (ρ + ω)`), and
 //! the exact repair keeps every boundary face at one face potential.
+//!
+//! The corner counts and the ties' turn counts are not rounded one by one (each rounding error
+//! would add up along an arc and across the ties, into more flux than a curve between two
+//! boundary loops can carry): they come from one free reference field (`reference`) snapped to an
+//! aligned direction at every boundary face, so that every curve between boundary faces carries
+//! the free field's flux plus what the snaps at its two ends add (DESIGN §3.4c).
+
+mod reference;
 
 use crate::compensation::{LoopConstraint, OpenConstraints, has_interior_edge};
+use crate::design::DesignError;
 use crate::field::RosyField;
 use crate::metric_view::MetricView;
+use crate::topology::{TopologyError, loop_turning};
 use metrosy_mesh::{FaceId, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId, intrinsic};
 use nalgebra::Vector3;
+pub(crate) use reference::UserLoop;
+use reference::{LoopSnap, ReferenceField, best_rotation, units};
 use serde::Serialize;
 use std::collections::VecDeque;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// Why a boundary cannot be aligned.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -54,6 +65,8 @@ struct Reference {
     component: usize,
     face: FaceId,
     halfedge: HalfedgeId,
+    /// Its index in [`BoundaryAlignment::aligned`].
+    index: usize,
 }
 
 /// An open dual path from one loop's reference face to another's, with its turn count `q`.
@@ -92,8 +105,14 @@ pub(crate) struct BoundaryAlignment {
     references: Vec<Reference>,
     ties: Vec<Tie>,
     /// Face-side halfedges of the boundary edges the field is aligned with, one per boundary face
-    /// (an ear's face: the edge before the ear).
+    /// (an ear's face: the edge before the ear), loop by loop; `aligned[i]` starts at
+    /// `corners[i].vertex`.
     aligned: Vec<HalfedgeId>,
+    /// The free field the integers were taken from (`None` without a boundary).
+    reference: Option<ReferenceField>,
+    /// Largest distance of a corner count or turn count from a whole number before rounding:
+    /// 0 up to rounding when the reference field is a field (a check, not a tolerance).
+    pub(crate) snap_error: f64,
 }
 
 /// Angle of each halfedge in its face's frame, in `view`.
@@ -102,13 +121,15 @@ fn edge_angles(mesh: &SurfaceMesh, view: &MetricView) -> HalfedgeData<f64> {
 }
 
 impl BoundaryAlignment {
-    /// Corners and ties from the embedding's geometry (`view3`), for the interior singularities.
+    /// Corners and ties from the embedding's geometry (`view3`), for the interior singularities
+    /// and the user's loops.
     pub(crate) fn new(
         mesh: &SurfaceMesh,
         view3: &MetricView,
         n: u32,
         singularities: &[(VertexId, i32)],
-    ) -> Result<Self, AlignmentError> {
+        user: &[UserLoop<'_>],
+    ) -> Result<Self, DesignError> {
         let comps = mesh.components();
         let component = |v: VertexId| mesh.vertex_faces(v).next().map(|f| comps.face_component[f] as usize);
         let loops = mesh.boundary_loops();
@@ -119,7 +140,10 @@ impl BoundaryAlignment {
         let mut corners: Vec<Corner> = Vec::new();
         let mut corner_of = vec![usize::MAX; mesh.num_vertices()];
         let mut aligned = Vec::new();
+        // Where each loop's aligned halfedges start in `aligned` (and, last, where they end).
+        let mut starts = Vec::with_capacity(sides.len() + 1);
         for side in &sides {
+            starts.push(aligned.len());
             for &t in side {
                 let v = mesh.tail(t);
                 if ear(v) {
@@ -130,6 +154,7 @@ impl BoundaryAlignment {
                 corners.push(Corner { vertex: v, ears: Vec::new(), m: 0 });
             }
         }
+        starts.push(aligned.len());
         for side in &sides {
             for &t in side {
                 let v = mesh.tail(t);
@@ -141,62 +166,21 @@ impl BoundaryAlignment {
                 let w = mesh.head(t);
                 let face = mesh.face(t).expect("face side of a boundary edge");
                 if ear(w) {
-                    return Err(AlignmentError::LoneTriangle { face });
+                    return Err(AlignmentError::LoneTriangle { face }.into());
                 }
                 corners[corner_of[w.index()]].ears.push(v);
             }
         }
-        // Corner counts: rounded, then whole units where the rounding was closest to a half,
-        // until each component's Poincaré–Hopf sum holds.
-        let k_g = view3.defects();
-        let unit = TAU / f64::from(n);
-        let exact: Vec<f64> =
-            corners.iter().map(|c| (k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>()) / unit).collect();
-        for (c, x) in corners.iter_mut().zip(&exact) {
-            c.m = x.round() as i32;
-        }
-        let mut need = vec![0i64; comps.components.len()];
-        for (ci, comp) in comps.components.iter().enumerate() {
-            need[ci] = i64::from(n) * comp.euler_characteristic;
-        }
-        for &(v, k) in singularities {
-            if let Some(c) = component(v) {
-                need[c] -= i64::from(k);
-            }
-        }
-        let mut by_component: Vec<Vec<usize>> = vec![Vec::new(); comps.components.len()];
-        for (i, c) in corners.iter().enumerate() {
-            if let Some(ci) = component(c.vertex) {
-                need[ci] -= i64::from(c.m);
-                by_component[ci].push(i);
-            }
-        }
-        // Each missing unit goes where it loads the fan's interior edges least: the turn
-        // `|m − x| · 2π/N` a corner leaves to ω is shared by its interior edges.
-        let fan_edges: Vec<f64> = corners
-            .iter()
-            .map(|c| mesh.outgoing(c.vertex).filter(|&h| !mesh.is_boundary_edge(mesh.edge(h))).count().max(1) as f64)
-            .collect();
-        for (ci, members) in by_component.iter().enumerate() {
-            let d = need[ci];
-            if d == 0 || members.is_empty() {
-                continue;
-            }
-            let step = d.signum() as i32;
-            for _ in 0..d.unsigned_abs() {
-                let load = |i: usize| (f64::from(corners[i].m + step) - exact[i]).abs() / fan_edges[i];
-                let best = members.iter().copied().min_by(|&a, &b| load(a).total_cmp(&load(b))).expect("members");
-                corners[best].m += step;
-            }
-        }
         // One reference per loop; paths from each component's first loop to its others.
         let mut references = Vec::new();
-        for (l, side) in loops.iter().zip(&sides) {
-            if let Some(&t) = side.iter().find(|&&t| !ear(mesh.tail(t))) {
+        for (l, w) in loops.iter().zip(starts.windows(2)) {
+            if w[0] < w[1] {
+                let t = aligned[w[0]];
                 references.push(Reference {
                     component: l.component,
                     face: mesh.face(t).expect("face side"),
                     halfedge: t,
+                    index: w[0],
                 });
             }
         }
@@ -207,14 +191,135 @@ impl BoundaryAlignment {
                 ties.push(Tie { halfedges, from: *first, to: *r, q: 0 });
             }
         }
-        let mut this = Self { n, corners, references, ties, aligned };
-        // Each tie's turn count: the one needing the least ω in the embedding.
-        let phi = edge_angles(mesh, view3);
-        for i in 0..this.ties.len() {
-            let free = this.tie_turn(view3, &phi, i);
-            this.ties[i].q = (-free / unit).round() as i64;
+        let mut this = Self { n, corners, references, ties, aligned, reference: None, snap_error: 0.0 };
+        if this.aligned.is_empty() {
+            return Ok(this);
+        }
+        let reference = ReferenceField::new(mesh, view3, n, singularities, user)?;
+        this.snap(mesh, view3, &starts, &reference);
+        this.reference = Some(reference);
+        // Poincaré–Hopf holds for the snapped corners by construction (the reference field's
+        // fan turns sum to it); should rounding ever break it, whole units go where they load
+        // the fans' interior edges least.
+        let mut need = vec![0i64; comps.components.len()];
+        for (ci, comp) in comps.components.iter().enumerate() {
+            need[ci] = i64::from(n) * comp.euler_characteristic;
+        }
+        for &(v, k) in singularities {
+            if let Some(c) = component(v) {
+                need[c] -= i64::from(k);
+            }
+        }
+        let mut by_component: Vec<Vec<usize>> = vec![Vec::new(); comps.components.len()];
+        for (i, c) in this.corners.iter().enumerate() {
+            if let Some(ci) = component(c.vertex) {
+                need[ci] -= i64::from(c.m);
+                by_component[ci].push(i);
+            }
+        }
+        let fan_edges: Vec<f64> = this.corners.iter().map(|c| interior_edges(mesh, c.vertex) as f64).collect();
+        let k_g = view3.defects();
+        let turn: Vec<f64> =
+            this.corners.iter().map(|c| k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>()).collect();
+        let unit = TAU / f64::from(n);
+        for (ci, members) in by_component.iter().enumerate() {
+            let d = need[ci];
+            if d == 0 || members.is_empty() {
+                continue;
+            }
+            this.snap_error = this.snap_error.max(0.5);
+            let step = d.signum() as i32;
+            for _ in 0..d.unsigned_abs() {
+                let load = |i: usize| (unit * f64::from(this.corners[i].m + step) - turn[i]).abs() / fan_edges[i];
+                let best = members.iter().copied().min_by(|&a, &b| load(a).total_cmp(&load(b))).expect("members");
+                this.corners[best].m += step;
+            }
         }
         Ok(this)
+    }
+
+    /// Sets every corner count and tie turn count from `reference` snapped to an aligned
+    /// direction at every aligned face (DESIGN §3.4c). With `δ_i` the reference's angle to aligned
+    /// halfedge i in units of 2π/N and `r_i = s_i − δ_i − c` its snap (`s_i` whole, c one rotation
+    /// per component), the aligned field turns across corner v (from its aligned face i to the
+    /// next one around the loop, j) `x_v + r_j − r_i` units relative to the boundary, x_v the
+    /// reference's own turn `(Σ_fan ω_ref + k_g)/(2π/N)`; along a tie from A to B it needs
+    /// `(Σ ω_ref − τ)/(2π/N) + r_B − r_A` units. Both are whole numbers for a field. The snaps
+    /// and c are chosen where the corner targets load their fans' interior edges least
+    /// ([`LoopSnap::snap`]).
+    fn snap(&mut self, mesh: &SurfaceMesh, view3: &MetricView, starts: &[usize], reference: &ReferenceField) {
+        let n = self.n;
+        let unit = TAU / f64::from(n);
+        let phi = edge_angles(mesh, view3);
+        let k_g = view3.defects();
+        let comps = mesh.components();
+        let delta: Vec<f64> = self
+            .aligned
+            .iter()
+            .map(|&t| units(reference.angles[mesh.face(t).expect("face side")], phi[t], n))
+            .collect();
+        let fan: Vec<f64> = self.corners.iter().map(|c| reference.fan_sum(mesh, c.vertex)).collect();
+        let turn: Vec<f64> =
+            self.corners.iter().map(|c| k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>()).collect();
+        let capacity: Vec<f64> =
+            self.corners.iter().map(|c| interior_edges(mesh, c.vertex).max(1) as f64 * PI / f64::from(n)).collect();
+        // The aligned halfedge after each one in loop order. Boundary loops run with the hole on
+        // the left, so face-side halfedges follow each other backwards: the next one ends where
+        // this one starts, and corner i (the tail of aligned[i]) lies between the two.
+        let mut next = vec![0usize; self.aligned.len()];
+        for w in starts.windows(2) {
+            for (i, slot) in next.iter_mut().enumerate().take(w[1]).skip(w[0]) {
+                *slot = if i + 1 == w[1] { w[0] } else { i + 1 };
+            }
+        }
+        let loops: Vec<(usize, LoopSnap<'_>)> = starts
+            .windows(2)
+            .filter(|w| w[0] < w[1])
+            .map(|w| {
+                let face = mesh.face(self.aligned[w[0]]).expect("face side");
+                let (a, b) = (w[0], w[1]);
+                let snap = LoopSnap { delta: &delta[a..b], fan: &fan[a..b], capacity: &capacity[a..b], unit };
+                (comps.face_component[face] as usize, snap)
+            })
+            .collect();
+        let mut rotation = vec![0.0f64; comps.components.len()];
+        for (ci, rot) in rotation.iter_mut().enumerate() {
+            let members: Vec<&LoopSnap<'_>> = loops.iter().filter(|l| l.0 == ci).map(|l| &l.1).collect();
+            if !members.is_empty() {
+                *rot = best_rotation(|c| members.iter().map(|l| l.snap(c).0).sum());
+            }
+        }
+        let r: Vec<f64> = loops.iter().flat_map(|(ci, l)| l.snap(rotation[*ci]).1).collect();
+        let mut worst = 0.0f64;
+        let mut whole = |x: f64| {
+            worst = worst.max((x - x.round()).abs());
+            x.round()
+        };
+        for i in 0..self.corners.len() {
+            let x = (fan[i] + turn[i]) / unit;
+            self.corners[i].m = whole(x + r[next[i]] - r[i]) as i32;
+        }
+        for i in 0..self.ties.len() {
+            let t = &self.ties[i];
+            let (a, b) = (t.from.index, t.to.index);
+            let free = self.tie_turn(view3, &phi, i);
+            self.ties[i].q = whole((reference.path_sum(&t.halfedges) - free) / unit + r[b] - r[a]) as i64;
+        }
+        self.snap_error = worst;
+    }
+
+    /// The turning number (units of 2π/N) of the reference field along a closed dual loop: the
+    /// default for a loop the user did not prescribe, consistent with the corners and ties.
+    /// `None` without a boundary to align.
+    pub(crate) fn turning(
+        &self,
+        mesh: &SurfaceMesh,
+        view3: &MetricView,
+        halfedges: &[HalfedgeId],
+    ) -> Result<Option<i64>, TopologyError> {
+        let Some(reference) = &self.reference else { return Ok(None) };
+        let a = loop_turning(mesh, view3, halfedges)?;
+        Ok(Some(((reference.path_sum(halfedges) - a) / (TAU / f64::from(self.n))).round() as i64))
     }
 
     /// `α_B − α_A − Σ ρ` along tie `i` in `view`: what ω must add, up to whole units.
@@ -279,6 +384,11 @@ impl BoundaryAlignment {
         let corners = self.corners.iter().filter(|c| c.m != 0).map(|c| (c.vertex.0, c.m)).collect();
         AlignmentReport { faces: self.aligned.len(), max_error, corners }
     }
+}
+
+/// Interior edges at `v`: the jumps its fan has.
+fn interior_edges(mesh: &SurfaceMesh, v: VertexId) -> usize {
+    mesh.outgoing(v).filter(|&h| !mesh.is_boundary_edge(mesh.edge(h))).count()
 }
 
 /// A shortest dual path (fewest faces) from face `a` to face `b` across interior edges: the

@@ -6,7 +6,7 @@ use super::merge::{group_forced, merge_clusters};
 use super::outcome::{Design, DesignError, DesignedLoop, LoopKind, Spread, Timings};
 use super::source::source_metric;
 use super::spec::{DesignOptions, MetricSource, RosySpec};
-use crate::align::{AlignmentError, BoundaryAlignment};
+use crate::align::{AlignmentError, BoundaryAlignment, UserLoop};
 use crate::clusters::{ResolveLimits, resolve};
 use crate::compensation::{BoundOptions, Compensator, LoopConstraint, vertex_targets};
 use crate::forced::{ForcedVertex, forced_vertices};
@@ -81,9 +81,16 @@ pub(crate) fn validate(mesh: &SurfaceMesh, spec: &RosySpec) -> Result<Validated,
     Ok(Validated { view3, targets3, forced })
 }
 
+/// The user's loops with their turning numbers.
+pub(crate) fn user_loops(spec: &RosySpec) -> Vec<UserLoop<'_>> {
+    spec.turning.iter().map(|t| (t.dual_loop.halfedges(), t.turning)).collect()
+}
+
 /// Stage 3: the user's loops completed to a basis by the generators, each with its turning
 /// number: the user's, or the admissible value nearest the source's Levi-Civita (the one
-/// needing the least ω along the loop). Returns the loops and their targets in the source.
+/// needing the least ω along the loop); aligned, the boundary's reference field's, so that the
+/// loops agree with the corners and ties (crate::align). Returns the loops and their targets in
+/// the source.
 fn designed_loops(
     mesh: &SurfaceMesh,
     spec: &RosySpec,
@@ -91,8 +98,9 @@ fn designed_loops(
     view3: &MetricView,
     compensator: &mut Compensator<'_>,
     targets_src: &VertexData<Option<f64>>,
-    aligned: bool,
+    align: Option<&BoundaryAlignment>,
 ) -> Result<(Vec<DesignedLoop>, Vec<f64>), DesignError> {
+    let aligned = align.is_some();
     let sector = TAU / f64::from(spec.n);
     let basis = HomologyBasis::new(mesh, view_src.lengths(), &BasisOptions::default())?;
     let mut loops: Vec<(LoopKind, DualLoop, Option<i64>)> =
@@ -124,7 +132,11 @@ fn designed_loops(
     let mut turning_src = Vec::with_capacity(loops.len());
     for (kind, dual_loop, user) in loops {
         let a = loop_turning(mesh, view_src, dual_loop.halfedges())?;
-        let target = user.unwrap_or_else(|| (-a / sector).round() as i64);
+        let reference = match (user, align) {
+            (None, Some(al)) => al.turning(mesh, view3, dual_loop.halfedges())?,
+            _ => None,
+        };
+        let target = user.or(reference).unwrap_or_else(|| (-a / sector).round() as i64);
         turning_src.push(target as f64 * sector + a);
         let hol = |m: &MetricView| dual_loop.halfedges().iter().map(|&h| m.connection().angle(h)).sum::<f64>();
         designed.push(DesignedLoop {
@@ -241,7 +253,7 @@ pub(crate) fn run_pass(
     // weights, and each loop is solved for once.
     let clock = Instant::now();
     let align = match spec.align_boundary {
-        true => Some(BoundaryAlignment::new(mesh, &view3, n, &spec.singularities)?),
+        true => Some(BoundaryAlignment::new(mesh, &view3, n, &spec.singularities, &user_loops(spec))?),
         false => None,
     };
     let mut targets_src = vertex_targets(mesh, &view_src, n, &spec.singularities)?;
@@ -250,7 +262,7 @@ pub(crate) fn run_pass(
     }
     let mut compensator = Compensator::new(mesh);
     let (mut designed, turning_src) =
-        designed_loops(mesh, spec, &view_src, &view3, &mut compensator, &targets_src, align.is_some())?;
+        designed_loops(mesh, spec, &view_src, &view3, &mut compensator, &targets_src, align.as_ref())?;
     timings.basis = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
 

@@ -20,7 +20,7 @@
 //! stays near the source metric's field, meets it.
 
 use super::outcome::DesignError;
-use super::pipeline::validate;
+use super::pipeline::{user_loops, validate};
 use super::spec::{DesignOptions, RosySpec};
 use crate::align::BoundaryAlignment;
 use crate::compensation::{Compensator, has_interior_edge};
@@ -127,7 +127,7 @@ pub(crate) fn prepass(
         let validated = validate(&cur, spec)?;
         let mut targets = validated.targets3;
         let align = match spec.align_boundary {
-            true => Some(BoundaryAlignment::new(&cur, &validated.view3, n, &spec.singularities)?),
+            true => Some(BoundaryAlignment::new(&cur, &validated.view3, n, &spec.singularities, &user_loops(spec))?),
             false => None,
         };
         if let Some(a) = &align {
