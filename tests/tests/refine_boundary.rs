@@ -1,8 +1,8 @@
 //! Boundaries as exact as closed surfaces (issue "Exact means exact", item 8): a plate with 25
-//! holes and the three shared boundary meshes, with interior ±1/N singularities, free and aligned
-//! with the boundary, design strictly exact with refinement — singularities counted in this test
-//! independently of the design's report — and aligned fields are within 1e-9 rad of every
-//! boundary edge.
+//! holes, a rough one (N = 2, 4, 6), an octagon whose fans cannot turn, and the three shared
+//! boundary meshes, with interior ±1/N singularities, free and aligned with the boundary, design
+//! strictly exact with refinement — singularities counted in this test independently of the
+//! design's report — and aligned fields are within 1e-9 rad of every boundary edge.
 
 use metrosy_mesh::{SurfaceMesh, VertexId, io, shapes};
 use metrosy_rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with};
@@ -118,4 +118,57 @@ fn a_rough_plate_with_25_holes_is_exact_free_and_aligned() {
             d.refinement.as_ref().map(|r| (r.rounds.len(), r.mesh().num_faces()))
         );
     }
+}
+
+#[test]
+fn rough_plates_at_n_2_and_6_are_exact_aligned() {
+    let plate = rough_plate(5, 6);
+    for n in [2u32, 6] {
+        let spec = RosySpec::new(n, pairs(&plate, 12, 1)).with_boundary_alignment();
+        let d = check(&format!("rough plate N = {n} aligned"), &plate, &spec);
+        println!(
+            "rough plate N = {n} aligned: refined {:?}",
+            d.refinement.as_ref().map(|r| (r.rounds.len(), r.mesh().num_faces()))
+        );
+    }
+}
+
+/// A regular octagon fanned from its centre: every boundary vertex turns the tangent by π/4 and
+/// has one interior edge (its spoke), so an aligned 4-RoSy field must turn ±π/4 across one edge
+/// at each of them, which principal matching cannot read.
+fn octagon_fan() -> SurfaceMesh {
+    use metrosy_mesh::nalgebra::Point3;
+    let mut positions = vec![Point3::origin()];
+    for i in 0..8 {
+        let a = std::f64::consts::TAU * f64::from(i) / 8.0;
+        positions.push(Point3::new(a.cos(), a.sin(), 0.0));
+    }
+    let triangles: Vec<[u32; 3]> = (0..8u32).map(|i| [0, 1 + i, 1 + (i + 1) % 8]).collect();
+    SurfaceMesh::new(positions, triangles).expect("a fan is a disk")
+}
+
+#[test]
+fn boundary_fans_that_cannot_turn_are_refined() {
+    let mesh = octagon_fan();
+    let spec = RosySpec::new(4, vec![]).with_boundary_alignment();
+    let plain = design_with(&mesh, &spec, &DesignOptions::default(), |_| {}).unwrap();
+    println!("octagon without refinement: {:?}, max |ω| {:.4}, {:?}", plain.status(), plain.max_omega, plain.alignment);
+    assert!(plain.max_omega >= std::f64::consts::PI / 4.0 * (1.0 - 1e-6));
+    assert_eq!(plain.status(), DesignStatus::NotExact, "a field that matching cannot read is not exact");
+    let d = check("octagon", &mesh, &spec);
+    let r = d.refinement.as_ref().expect("refined");
+    let boundary: Vec<u32> = r.rounds[0]
+        .reasons
+        .iter()
+        .filter_map(|reason| match reason {
+            metrosy_rosy::RefineReason::Vertex { vertex, edges, .. } => Some((*vertex, *edges)),
+            _ => None,
+        })
+        .map(|(v, edges)| {
+            assert_eq!(edges, 1, "{v}: a boundary vertex's fan has one interior edge");
+            v
+        })
+        .collect();
+    assert_eq!(boundary, (1..=8).collect::<Vec<_>>(), "every boundary vertex's fan is refined first");
+    println!("octagon refined: {} rounds, {} faces", r.rounds.len(), r.mesh().num_faces());
 }

@@ -25,6 +25,7 @@ mod reference;
 use crate::compensation::{LoopConstraint, OpenConstraints, has_interior_edge};
 use crate::design::DesignError;
 use crate::field::RosyField;
+use crate::matching::jump;
 use crate::metric_view::MetricView;
 use crate::topology::{TopologyError, loop_turning};
 use metrosy_mesh::{FaceId, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId, intrinsic};
@@ -86,14 +87,22 @@ pub struct AlignmentReport {
     /// Largest angle between the field (its nearest direction) and the boundary edge, radians.
     pub max_error: f64,
     /// The corners: boundary vertices where the field turns `m · 2π/N` relative to the tangent
-    /// (m ≠ 0 only).
+    /// (m ≠ 0 only), as designed.
     pub corners: Vec<(u32, i32)>,
+    /// Corners where the field, its jumps read by principal matching, turns otherwise than
+    /// designed: vertex, designed m, measured m. A jump of π/N or more across an edge between two
+    /// boundary vertices changes no interior index, so only this shows it.
+    pub mismatched_corners: Vec<(u32, i32, i32)>,
 }
 
 impl AlignmentReport {
     /// Whether every boundary face is aligned (to 1e-6 rad).
     pub fn is_aligned(&self) -> bool {
         self.max_error <= 1e-6
+    }
+    /// Whether the field turns at every boundary fan as designed (no mismatched corners).
+    pub fn corners_hold(&self) -> bool {
+        self.mismatched_corners.is_empty()
     }
 }
 
@@ -322,6 +331,27 @@ impl BoundaryAlignment {
         Ok(Some(((reference.path_sum(halfedges) - a) / (TAU / f64::from(self.n))).round() as i64))
     }
 
+    /// The loops the reference field prescribes beyond the corners (the user's and the handles,
+    /// at the reference's turning numbers), with their sums in the embedding: with them, the
+    /// vertex targets and the open constraints, a compensation has the 3D re-solve's constraints.
+    pub(crate) fn loop_constraints(&self) -> Vec<LoopConstraint<'_>> {
+        let loops = self.reference.as_ref().map_or(&[][..], |r| &r.loops[..]);
+        loops.iter().map(|(halfedges, target)| LoopConstraint { halfedges, target: *target }).collect()
+    }
+
+    /// Of the flux `flux` that a closed dual curve of the exact repair must carry (`Σ ω` over
+    /// `cut`, each halfedge in the face the curve leaves), what the integer choices put there
+    /// beyond anything the snap can: the flux less the reference field's along the same halfedges
+    /// (a field with the same vertex and loop sums: for a curve that meets no boundary face the
+    /// difference is rounding) and less the 3 units of 2π/N that the snaps at the two ends of its
+    /// one passage through the tied faces can add. Positive only where the corner and tie counts
+    /// are inconsistent with each other: then no refinement can help.
+    pub(crate) fn integer_excess(&self, cut: &[HalfedgeId], flux: f64) -> f64 {
+        let Some(reference) = &self.reference else { return 0.0 };
+        let unit = TAU / f64::from(self.n);
+        (flux - reference.path_sum(cut)).abs() - 3.0 * unit
+    }
+
     /// `α_B − α_A − Σ ρ` along tie `i` in `view`: what ω must add, up to whole units.
     fn tie_turn(&self, view: &MetricView, phi: &HalfedgeData<f64>, i: usize) -> f64 {
         let t = &self.ties[i];
@@ -382,7 +412,20 @@ impl BoundaryAlignment {
             max_error = max_error.max(d.min(sector - d));
         }
         let corners = self.corners.iter().filter(|c| c.m != 0).map(|c| (c.vertex.0, c.m)).collect();
-        AlignmentReport { faces: self.aligned.len(), max_error, corners }
+        // The turn across each fan as matching reads it: `Σ_{h into v} δ(h) + k_g`, in units.
+        let k_g = view3.defects();
+        let rho = view3.connection();
+        let mismatched_corners = self
+            .corners
+            .iter()
+            .filter_map(|c| {
+                let jumps: f64 = mesh.incoming(c.vertex).map(|h| jump(mesh, field, rho, h)).sum();
+                let turn = k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>();
+                let measured = ((jumps + turn) / sector).round() as i32;
+                (measured != c.m).then_some((c.vertex.0, c.m, measured))
+            })
+            .collect();
+        AlignmentReport { faces: self.aligned.len(), max_error, corners, mismatched_corners }
     }
 }
 
@@ -420,4 +463,72 @@ fn dual_path(mesh: &SurfaceMesh, a: FaceId, b: FaceId) -> Vec<HalfedgeId> {
     }
     path.reverse();
     path
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compensation::{Compensator, vertex_targets};
+    use crate::repair::{RepairFailure, repair};
+    use metrosy_mesh::shapes;
+
+    /// A plate with four holes, its heights noisy at the grid's spacing.
+    fn rough_plate() -> SurfaceMesh {
+        let plate = shapes::perforated_plane(2, 4);
+        let hash = |x: f64| ((x * 12.9898).sin() * 43758.5453).fract().abs();
+        let moved = plate.vertices().map(|v| {
+            let p = plate.position(v);
+            nalgebra::Point3::new(p.x, p.y, p.z + 0.05 * (hash(f64::from(v.0) + 0.5) - 0.5))
+        });
+        plate.with_positions(moved.collect()).unwrap()
+    }
+
+    /// The reference field's corner and tie counts are whole numbers before rounding (it is a
+    /// field, and the snap is read in its frames), and Poincaré–Hopf needs no correction.
+    #[test]
+    fn snapped_counts_are_whole_and_complete_poincare_hopf() {
+        let mesh = rough_plate();
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
+        let sings = [(interior[5], 1), (interior[interior.len() - 5], -1)];
+        for n in [1, 2, 4, 6] {
+            let a = BoundaryAlignment::new(&mesh, &view, n, &sings, &[]).unwrap();
+            assert!(a.snap_error < 1e-9, "N = {n}: {:e}", a.snap_error);
+            let m: i64 = a.corners.iter().map(|c| i64::from(c.m)).sum();
+            assert_eq!(m, i64::from(n) * mesh.euler_characteristic(), "N = {n}");
+        }
+    }
+
+    /// A tie whose turn count is far off the others' makes a curve through the boundary faces
+    /// infeasible, and the excess names it as the integers' doing; the snapped count does not.
+    #[test]
+    fn an_inconsistent_tie_is_told_from_geometry() {
+        let mesh = shapes::annulus(1.0, 2.0, 24, 4);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let n = 4;
+        let mut a = BoundaryAlignment::new(&mesh, &view, n, &[], &[]).unwrap();
+        assert_eq!(a.ties.len(), 1);
+        let solve = |a: &BoundaryAlignment| {
+            let mut targets = vertex_targets(&mesh, &view, n, &[]).unwrap();
+            a.add_targets(&view, &mut targets);
+            let open = a.open_constraints(&mesh, &view);
+            let omega = Compensator::new(&mesh).compensation_with(&targets, &a.loop_constraints(), &open).unwrap();
+            let mut per_edge: Vec<f64> = mesh.edges().map(|e| omega.omega[mesh.edge_halfedge(e)]).collect();
+            let caps = vec![0.99 * PI / f64::from(n); mesh.num_edges()];
+            let result = repair(&mesh, &mut per_edge, &caps, &open.tied_faces);
+            (result, per_edge)
+        };
+        assert!(solve(&a).0.is_ok());
+        a.ties[0].q += 6;
+        let (result, per_edge) = solve(&a);
+        let Err(RepairFailure::Infeasible(cut)) = result else { panic!("six units across four rings fit") };
+        let flux: f64 = cut
+            .iter()
+            .map(|&h| {
+                let e = mesh.edge(h);
+                if mesh.edge_halfedge(e) == h { per_edge[e.index()] } else { -per_edge[e.index()] }
+            })
+            .sum();
+        assert!(a.integer_excess(&cut, flux) > 1.0, "excess {}", a.integer_excess(&cut, flux));
+    }
 }

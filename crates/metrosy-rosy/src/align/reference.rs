@@ -15,7 +15,7 @@ use crate::compensation::{Compensator, LoopConstraint, least_turning, loop_targe
 use crate::design::DesignError;
 use crate::metric_view::MetricView;
 use crate::propagate::{PropagationOptions, parallel_field};
-use metrosy_holonomy::{BasisOptions, HomologyBasis};
+use metrosy_holonomy::{BasisOptions, GeneratorKind, HomologyBasis};
 use metrosy_mesh::{FaceData, HalfedgeData, HalfedgeId, SurfaceMesh, VertexId};
 use std::f64::consts::TAU;
 
@@ -26,6 +26,9 @@ pub(crate) struct ReferenceField {
     pub(crate) omega: HalfedgeData<f64>,
     /// Representative angle per face (3D frames).
     pub(crate) angles: FaceData<f64>,
+    /// The loops it was solved with that an aligned design prescribes too (the user's and the
+    /// handles; not the boundary loops, which the corners imply), with their sums `Σ_γ ω`.
+    pub(crate) loops: Vec<(Vec<HalfedgeId>, f64)>,
 }
 
 /// A loop the user gave a turning number (units of 2π/N).
@@ -51,20 +54,24 @@ impl ReferenceField {
             sums.push(loop_target(mesh, view3, h, n, t)?);
         }
         let mut compensator = Compensator::new(mesh);
+        let mut boundary = vec![false; halfedges.len()];
         for g in basis.independent() {
             let h = g.dual_loop.halfedges();
             halfedges.push(h);
             sums.push(loop_target(mesh, view3, h, n, least_turning(mesh, view3, h, n)?)?);
+            boundary.push(matches!(g.kind, GeneratorKind::Boundary { .. }));
             // A generator homologous to the user's loops is theirs already.
             if !user.is_empty() && compensator.check_loops(&targets, &constraints(&halfedges, &sums)).is_err() {
                 halfedges.pop();
                 sums.pop();
+                boundary.pop();
             }
         }
         let omega = compensator.compensation(&targets, &constraints(&halfedges, &sums))?.omega;
         let rho = view3.connection().compensated(&omega);
         let angles = parallel_field(mesh, &rho, n, &PropagationOptions::default())?.field.angles().clone();
-        Ok(Self { omega, angles })
+        let loops = (0..halfedges.len()).filter(|&i| !boundary[i]).map(|i| (halfedges[i].to_vec(), sums[i])).collect();
+        Ok(Self { omega, angles, loops })
     }
 
     /// `Σ ω` over the halfedges into `v`: what the field turns across `v`'s fan beyond ρ.

@@ -81,6 +81,12 @@ pub fn design_with(
     let mut seconds = clock.elapsed().as_secs_f64();
     loop {
         let last = r.rounds.len() >= options.max_refine_rounds;
+        if last && options.max_refine_rounds > 0 {
+            progress(&format!(
+                "refine: all {} rounds used; designing on this mesh without further refinement",
+                options.max_refine_rounds
+            ));
+        }
         match run_pass(r.mesh(), spec, options, &mut progress, !last)? {
             Pass::Done(mut d) => {
                 d.timings.refine = seconds;

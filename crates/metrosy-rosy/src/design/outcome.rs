@@ -96,7 +96,7 @@ pub struct Timings {
 #[serde(rename_all = "snake_case")]
 pub enum DesignStatus {
     /// Measured singularities are the prescribed ones, vertex by vertex; every loop has its
-    /// turning number; an aligned field is aligned.
+    /// turning number; an aligned field is aligned and turns at its corners as designed.
     Exact,
     /// Every prescribed sum is honoured, but a singularity too large for its vertex is spread
     /// over a ball of vertices around it ([`Design::spread`]).
@@ -154,7 +154,7 @@ impl Design {
     /// How the topology stands to the spec; see [`DesignStatus`].
     pub fn status(&self) -> DesignStatus {
         let loops = self.loops.iter().all(|l| l.measured == Some(l.target));
-        let aligned = self.alignment.as_ref().is_none_or(AlignmentReport::is_aligned);
+        let aligned = self.alignment.as_ref().is_none_or(|a| a.is_aligned() && a.corners_hold());
         if !(loops && aligned) {
             return DesignStatus::NotExact;
         }

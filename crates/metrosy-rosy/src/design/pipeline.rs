@@ -4,6 +4,7 @@
 
 use super::merge::{group_forced, merge_clusters};
 use super::outcome::{Design, DesignError, DesignedLoop, LoopKind, Spread, Timings};
+use super::refine::unrefinable;
 use super::source::source_metric;
 use super::spec::{DesignOptions, MetricSource, RosySpec};
 use crate::align::{AlignmentError, BoundaryAlignment, UserLoop};
@@ -326,21 +327,34 @@ pub(crate) fn run_pass(
         let tight = TIGHT * PI / f64::from(n);
         let mut per_edge: Vec<f64> = mesh.edges().map(|e| omega[mesh.edge_halfedge(e)]).collect();
         let caps = vec![tight; mesh.num_edges()];
-        match repair(mesh, &mut per_edge, &caps, &open3.tied_faces) {
+        let repaired = repair(mesh, &mut per_edge, &caps, &open3.tied_faces);
+        // Σ ω over a curve, and how much of it inconsistent boundary integers would have set
+        // (crate::align; never positive for consistent ones): such a curve is not for refining.
+        let signed = |cut: &[HalfedgeId]| cut.iter().map(|&h| edge_value(mesh, &per_edge, h)).sum::<f64>();
+        let excess = |cut: &[HalfedgeId]| align.as_ref().map_or(0.0, |a| a.integer_excess(cut, signed(cut)));
+        match repaired {
             Ok(_) => {
                 per_halfedge(mesh, &per_edge, &mut omega);
                 max_omega = per_edge.iter().fold(0.0f64, |a, w| a.max(w.abs()));
                 beyond_margin = true;
                 progress(&format!("3D re-solve: beyond the jump margin, max |ω| {max_omega:.6} < π/N"));
             }
-            Err(RepairFailure::Infeasible(cut)) if stop_at_infeasible => {
-                let flux = cut.iter().map(|&h| edge_value(mesh, &per_edge, h)).sum::<f64>().abs();
+            Err(RepairFailure::Infeasible(cut)) if stop_at_infeasible && excess(&cut) <= 1e-6 => {
+                let flux = signed(&cut).abs();
                 return Ok(Pass::Infeasible { capacity: cut.len() as f64 * tight, cut, flux });
             }
-            Err(_) if align.is_some() => {
+            Err(failure) if align.is_some() => {
+                if let RepairFailure::Infeasible(cut) = &failure
+                    && excess(cut) > 1e-6
+                {
+                    progress(&unrefinable(cut.len(), signed(cut), excess(cut)));
+                }
                 // Moving units of index across a curve would turn the boundary faces apart; the
-                // field keeps every constraint and the report says whether matching reads it.
-                progress(&format!("3D re-solve: max |ω| {max_omega:.4} stays over π/N to keep the boundary aligned"));
+                // field keeps every constraint, and its measured topology and corners (crate::align)
+                // make the status not exact.
+                progress(&format!(
+                    "3D re-solve: max |ω| {max_omega:.4} stays over π/N to keep the boundary aligned: not exact"
+                ));
             }
             Err(_) => {
                 // Some closed dual curve cannot carry what it encloses: units of k are moved

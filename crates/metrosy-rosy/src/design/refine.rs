@@ -15,9 +15,17 @@
 //!
 //! Both are checked first in the embedding with the vertex constraints alone (cheap: one
 //! factorization per round); a curve around a handle, whose flux depends on the loops' turning
-//! numbers, is found by the design itself, which then refines and designs again. Each round
-//! aims at the jump margin's bound with 3% to spare, so that the design's own re-solve, which
-//! stays near the source metric's field, meets it.
+//! numbers, is found by the design itself, which then refines and designs again. With boundary
+//! alignment the check has every constraint of the 3D re-solve (corners, ties, tied boundary
+//! faces, and the loops at the turning numbers of the alignment's reference field), so it refines
+//! curves between boundary faces and around handles too. Each round aims at the jump margin's
+//! bound with 3% to spare, so that the design's own re-solve, which stays near the source
+//! metric's field, meets it.
+//!
+//! A curve through the boundary faces carries the flux of the reference field plus what the
+//! snaps at its ends add (crate::align); flux beyond that would be set by inconsistent corner and
+//! tie counts, which refinement cannot change: such a curve is reported, not refined, and the
+//! design's status says it is not exact.
 
 use super::outcome::DesignError;
 use super::pipeline::{user_loops, validate};
@@ -152,6 +160,8 @@ pub(crate) fn prepass(
             }
         }
         if !edges.is_empty() {
+            edges.sort_unstable();
+            edges.dedup();
             progress(&format!(
                 "refine: {} vertices cannot carry their demand; splitting {} edges",
                 reasons.len(),
@@ -161,23 +171,40 @@ pub(crate) fn prepass(
             continue;
         }
         // Then regions: any ω with the vertex sums, brought under the bound by the exact repair,
-        // or the curve that proves it cannot be.
+        // or the curve that proves it cannot be. Aligned, with the ties, the tied boundary faces
+        // and the reference field's loops too: these are all the 3D re-solve's constraints, so
+        // every curve found is a proof for it, also one through the boundary faces or around a
+        // handle.
         let open = align.as_ref().map(|a| a.open_constraints(&cur, &validated.view3)).unwrap_or_default();
-        let omega = Compensator::new(&cur).compensation_with(&targets, &[], &open)?;
+        let loops = align.as_ref().map(|a| a.loop_constraints()).unwrap_or_default();
+        let omega = Compensator::new(&cur).compensation_with(&targets, &loops, &open)?;
         let mut per_edge: Vec<f64> = cur.edges().map(|e| omega.omega[cur.edge_halfedge(e)]).collect();
         let caps = vec![aim; cur.num_edges()];
         match repair(&cur, &mut per_edge, &caps, &open.tied_faces) {
             Ok(_) | Err(RepairFailure::Budget) => break,
             Err(RepairFailure::Infeasible(cut)) => {
-                if !separates(&cur, &cut) {
+                if align.is_none() && !separates(&cur, &cut) {
                     break;
                 }
-                let flux = cut.iter().map(|&h| value(&cur, &per_edge, h)).sum::<f64>().abs();
-                split_curve(&mut r, &cut, flux, cut.len() as f64 * aim, progress)?;
+                let signed = cut.iter().map(|&h| value(&cur, &per_edge, h)).sum::<f64>();
+                if let Some(excess) = align.as_ref().map(|a| a.integer_excess(&cut, signed)).filter(|&x| x > 1e-6) {
+                    progress(&unrefinable(cut.len(), signed, excess));
+                    break;
+                }
+                split_curve(&mut r, &cut, signed.abs(), cut.len() as f64 * aim, progress)?;
             }
         }
     }
     Ok(r)
+}
+
+/// Why a curve is not refined: its flux is set by the boundary's integer choices.
+pub(crate) fn unrefinable(crossing: usize, flux: f64, excess: f64) -> String {
+    format!(
+        "refine: a curve of {crossing} edges through the boundary faces must carry {:.3}, {excess:.3} of it set by \
+         inconsistent corner and tie counts, which refinement cannot change; not refined",
+        flux.abs()
+    )
 }
 
 /// Splits, in every face the curve `cut` passes through, the edges it does not cross.
