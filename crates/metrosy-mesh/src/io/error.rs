@@ -120,7 +120,11 @@ pub enum IoError {
         error: ParseError,
     },
     /// The extension names no supported format.
-    #[error("{}: unknown mesh format {extension:?} (expected obj, off or ply)", .path.display())]
+    #[error(
+        "{}: {} (expected .obj, .off or .ply)",
+        .path.display(),
+        match .extension { Some(e) => format!("unknown mesh format .{e}"), None => "no file extension to tell the mesh format".to_string() }
+    )]
     UnknownFormat {
         /// The file.
         path: PathBuf,

@@ -151,7 +151,9 @@ mod tests {
         let e = load(&path).unwrap_err();
         assert!(e.mesh_error().is_some() && e.to_string().contains("bad.off"), "{e}");
         std::fs::remove_file(&path).unwrap();
-        assert!(matches!(read_source(temp("x.stl")), Err(IoError::UnknownFormat { .. })));
+        let stl = read_source(temp("x.stl")).unwrap_err();
+        assert!(matches!(stl, IoError::UnknownFormat { .. }));
+        assert!(stl.to_string().contains("unknown mesh format .stl (expected .obj, .off or .ply)"), "{stl}");
         assert!(matches!(read_source(temp("missing.obj")), Err(IoError::Io { .. })));
     }
 
