@@ -330,9 +330,9 @@ pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: 
     } else if r.status == DesignStatus::Exact {
         if !quiet {
             eprintln!(
-                "{label}: exact: {} singularities, {} loops, source {:?}; written to {}",
-                d.report.singularities.len(),
-                d.loops.len(),
+                "{label}: exact: {}, {}, source {:?}; written to {}",
+                plural(d.report.singularities.len(), "singularity", "singularities"),
+                plural(d.loops.len(), "loop", "loops"),
                 d.source,
                 dir.display()
             );
@@ -394,6 +394,11 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     }
     summary("design", &d, &r, &args.out, quiet);
     Ok(exit_code(r.status))
+}
+
+/// `count` and the noun in the right number.
+fn plural(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
 }
 
 /// The exit code of a design: 0 exact, 3 prescribed sums honoured with reported clusters
