@@ -1,9 +1,9 @@
 //! [`MetricError`]: why no metric was returned.
 
 use crate::metric::ConeMetric;
-use crate::solver::SolverError;
 use crate::spec::SpecError;
 use metrosy_mesh::{FaceId, GeometryError};
+use metrosy_sparse::SolverError;
 
 /// A failure of a metric solver.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -55,7 +55,6 @@
 //! assert!(metric.curvature.iter().all(|(v, &k)| (k - spec.target()[v]).abs() <= 1e-9));
 //! ```
 
-mod assembly;
 mod cetm;
 mod delaunay;
 mod error;
@@ -69,16 +68,15 @@ mod options;
 mod ricci;
 mod scheme;
 mod setup;
-mod solver;
 mod spec;
 
-pub use assembly::LaplacianPattern;
 pub use cetm::{vertex_scaling, vertex_scaling_with_progress};
 pub use delaunay::IntrinsicTriangulation;
 pub use error::MetricError;
 pub use linear::linear_scaling;
 pub use metric::{ConeMetric, Convergence, InvalidTriangles, IterationRecord, Method, STALL_ACCEPTANCE, Triangulation};
+/// The sparse solver underneath, from `metrosy-sparse` (re-exported: it is part of this crate's API).
+pub use metrosy_sparse::{LaplacianPattern, LaplacianSolver, SolverError, SpdSolver};
 pub use options::{Flips, LineSearch, NewtonOptions};
 pub use ricci::{ricci_flow, ricci_flow_with_progress};
-pub use solver::{LaplacianSolver, SolverError, SpdSolver};
 pub use spec::{Boundary, ConeSpec, SpecError};

@@ -6,15 +6,15 @@
 //! The schemes differ only in their [`Model`]: how `u` gives lengths, what each face adds to the
 //! Hessian and the energy, and which edges to flip before an evaluation.
 
-use crate::assembly::LaplacianPattern;
 use crate::delaunay::IntrinsicTriangulation;
 use crate::error::MetricError;
 use crate::metric::{ConeMetric, Convergence, IterationRecord, STALL_ACCEPTANCE};
 use crate::options::{LineSearch, NewtonOptions};
 use crate::scheme::{Model, RoundOff, State, evaluate};
 use crate::setup::Setup;
-use crate::solver::SpdSolver;
 use metrosy_mesh::FaceId;
+use metrosy_sparse::LaplacianPattern;
+use metrosy_sparse::SpdSolver;
 
 /// A scheme on its triangulation: the model, and whether it flips before each evaluation.
 pub(crate) struct Solve<M> {

@@ -13,10 +13,9 @@
 
 use crate::field::{FieldError, RosyField};
 use crate::matching::{ConnectionCountError, check_connection, red_n};
-use faer::sparse::SymbolicSparseColMat;
 use metrosy_holonomy::Connection;
 use metrosy_mesh::{EdgeId, FaceData, FaceFrame, FaceId, SurfaceMesh};
-use metrosy_metric::SpdSolver;
+use metrosy_sparse::SpdSolver;
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -375,8 +374,8 @@ impl Editor {
             col_ptr.push(row_idx.len());
         }
         let rows = row_idx.clone();
-        let symbolic = SymbolicSparseColMat::new_checked(nf, nf, col_ptr, None, row_idx);
-        let analysed = SpdSolver::new(symbolic.as_ref(), &[]).map_err(|_| EditorError::Analysis { faces: nf })?;
+        let analysed =
+            SpdSolver::from_columns(nf, col_ptr, row_idx, &[]).map_err(|_| EditorError::Analysis { faces: nf })?;
         let comps = mesh.components();
         Ok(Self {
             field,

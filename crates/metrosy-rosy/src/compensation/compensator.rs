@@ -6,7 +6,7 @@ use super::{
     BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, OpenConstraints, unit_weights,
 };
 use metrosy_mesh::{EdgeData, HalfedgeData, HalfedgeMesh, VertexData};
-use metrosy_metric::{LaplacianPattern, SpdSolver};
+use metrosy_sparse::{LaplacianPattern, SpdSolver};
 use nalgebra::DVector;
 use std::f64::consts::PI;
 

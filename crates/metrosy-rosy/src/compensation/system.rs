@@ -4,7 +4,7 @@
 use super::{Compensation, CompensationError, LoopConstraint, OpenConstraints, has_interior_edge};
 use crate::topology::check_loop;
 use metrosy_mesh::{EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
-use metrosy_metric::SpdSolver;
+use metrosy_sparse::SpdSolver;
 use nalgebra::DMatrix;
 
 /// Validated constraints.

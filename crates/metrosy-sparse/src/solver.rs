@@ -25,6 +25,16 @@ use std::sync::Arc;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SolverError {
+    /// A pattern given by columns is not valid compressed-column storage.
+    #[error("column {column} of the {size} × {size} pattern is invalid: {why}")]
+    BadPattern {
+        /// The first invalid column.
+        column: usize,
+        /// The matrix size.
+        size: usize,
+        /// What is wrong.
+        why: &'static str,
+    },
     /// The matrix is not square.
     #[error("the matrix is {rows} × {cols}, not square")]
     NotSquare {
@@ -113,7 +123,7 @@ struct Coupling {
 ///
 /// ```
 /// use faer::sparse::{SparseColMat, Triplet};
-/// use metrosy_metric::SpdSolver;
+/// use metrosy_sparse::SpdSolver;
 ///
 /// // The path Laplacian on 3 vertices, pinned at vertex 0 (u_0 = 1).
 /// let t = |i, j, v| Triplet::new(i, j, v);
@@ -154,6 +164,37 @@ pub struct SpdSolver {
 pub type LaplacianSolver = SpdSolver;
 
 impl SpdSolver {
+    /// [`SpdSolver::new`] for a pattern given as compressed columns of an `n × n` symmetric
+    /// matrix (both triangles stored): column `j` holds rows `row_idx[col_ptr[j]..col_ptr[j+1]]`,
+    /// strictly increasing and below `n`. For callers that build their own pattern (a face
+    /// Laplacian) without depending on faer.
+    pub fn from_columns(
+        n: usize,
+        col_ptr: Vec<usize>,
+        row_idx: Vec<usize>,
+        pinned: &[usize],
+    ) -> Result<Self, SolverError> {
+        let bad = |column: usize, why: &'static str| SolverError::BadPattern { column, size: n, why };
+        if col_ptr.len() != n + 1 || col_ptr.first() != Some(&0) || col_ptr.last() != Some(&row_idx.len()) {
+            return Err(bad(0, "col_ptr must have n + 1 entries from 0 to the number of rows stored"));
+        }
+        for j in 0..n {
+            let (a, b) = (col_ptr[j], col_ptr[j + 1]);
+            if a > b {
+                return Err(bad(j, "col_ptr decreases"));
+            }
+            let rows = &row_idx[a..b];
+            if rows.iter().any(|&r| r >= n) {
+                return Err(bad(j, "a row index is out of range"));
+            }
+            if rows.windows(2).any(|w| w[0] >= w[1]) {
+                return Err(bad(j, "row indices are not strictly increasing"));
+            }
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        Self::new(symbolic.as_ref(), pinned)
+    }
+
     /// Analyses the pattern of a symmetric matrix (both triangles stored) with the unknowns in
     /// `pinned` eliminated. Duplicates in `pinned` are allowed.
     pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>, pinned: &[usize]) -> Result<Self, SolverError> {
@@ -469,7 +510,7 @@ fn gather_values(a: SparseColMatRef<'_, usize, f64>) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assembly::LaplacianPattern;
+    use crate::pattern::LaplacianPattern;
     use metrosy_mesh::{intrinsic, shapes};
 
     fn laplacian() -> (metrosy_mesh::SurfaceMesh, LaplacianPattern) {
