@@ -54,3 +54,50 @@ pub fn spread_out(mesh: &SurfaceMesh, count: usize, start: usize) -> Vec<VertexI
     sampling::farthest_points(mesh, &interior, first, count.min(interior.len()))
         .expect("distinct interior vertices, as many as asked")
 }
+
+/// The closed manifold meshes of the shared folder, small to large.
+pub const CLOSED_MESHES: [&str; 11] = [
+    "bob_small.obj",
+    "spot_low.obj",
+    "bimba_1k.obj",
+    "rocker_arm_1250.obj",
+    "eight_1536.obj",
+    "genus3_3572.obj",
+    "fertility_9k.obj",
+    "bunny.obj",
+    "amphora.obj",
+    "botijo.obj",
+    "venus_100k.obj",
+];
+
+/// The shared meshes with boundary.
+pub const BOUNDARY_MESHES: [&str; 3] = ["cat_head.obj", "half_torus.obj", "chipped_torus.obj"];
+
+/// A random valid cone spec: on a closed mesh Σk = χN, made of |χ|N singularities of the sign of
+/// χ at random interior vertices plus random ± pairs (and, for χ < 0, sometimes all of it at one
+/// vertex); on a mesh with boundary (lengths fixed there) random ± singularities inside.
+pub fn random_spec(mesh: &SurfaceMesh, n: u32, rng: &mut Rng) -> Vec<(VertexId, i32)> {
+    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
+    let mut taken = std::collections::HashSet::new();
+    let mut pick = |rng: &mut Rng| loop {
+        let v = interior[rng.below(interior.len())];
+        if taken.insert(v) {
+            return v;
+        }
+    };
+    let closed = mesh.num_boundary_halfedges() == 0;
+    let chi = mesh.euler_characteristic();
+    let mut spec = Vec::new();
+    if closed && chi < 0 && rng.below(3) == 0 {
+        spec.push((pick(rng), (chi * i64::from(n)) as i32));
+    } else if closed {
+        let sign = if chi > 0 { 1 } else { -1 };
+        for _ in 0..chi.unsigned_abs() as usize * n as usize {
+            spec.push((pick(rng), sign));
+        }
+    }
+    for i in 0..2 * (1 + rng.below(3)) {
+        spec.push((pick(rng), if i % 2 == 0 { 1 } else { -1 }));
+    }
+    spec
+}

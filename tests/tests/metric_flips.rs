@@ -3,39 +3,10 @@
 //! the shared folder and on the repaired teapot and Stanford bunny, to 1e-10 on the input
 //! triangulation; the designs built on those metrics use them (no fallback) and are exact.
 
-use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_mesh::SurfaceMesh;
 use metrosy_metric::{ConeSpec, NewtonOptions, Triangulation, vertex_scaling};
 use metrosy_rosy::{DesignOptions, MetricSource, RosySpec, design_with};
-use metrosy_tests::{Rng, load_shared_mesh, meshes_dir, read_index, repaired_shared_mesh};
-
-/// A random valid spec: on a closed mesh Σk = χN, made of |χ|N singularities of the sign of χ
-/// at random interior vertices plus random ± pairs (and, for χ < 0, sometimes all of it at one
-/// vertex); on a mesh with boundary (lengths fixed there) random ± singularities inside.
-fn random_spec(mesh: &SurfaceMesh, n: u32, rng: &mut Rng) -> Vec<(VertexId, i32)> {
-    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let mut taken = std::collections::HashSet::new();
-    let mut pick = |rng: &mut Rng| loop {
-        let v = interior[rng.below(interior.len())];
-        if taken.insert(v) {
-            return v;
-        }
-    };
-    let closed = mesh.num_boundary_halfedges() == 0;
-    let chi = mesh.euler_characteristic();
-    let mut spec = Vec::new();
-    if closed && chi < 0 && rng.below(3) == 0 {
-        spec.push((pick(rng), (chi * i64::from(n)) as i32));
-    } else if closed {
-        let sign = if chi > 0 { 1 } else { -1 };
-        for _ in 0..chi.unsigned_abs() as usize * n as usize {
-            spec.push((pick(rng), sign));
-        }
-    }
-    for i in 0..2 * (1 + rng.below(3)) {
-        spec.push((pick(rng), if i % 2 == 0 { 1 } else { -1 }));
-    }
-    spec
-}
+use metrosy_tests::{Rng, load_shared_mesh, meshes_dir, random_spec, read_index, repaired_shared_mesh};
 
 /// Every good mesh of `INDEX.md` in its order, then the repaired teapot and Stanford bunny.
 fn manifold_meshes(dir: &std::path::Path) -> Option<Vec<(String, SurfaceMesh)>> {

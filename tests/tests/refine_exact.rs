@@ -6,7 +6,7 @@
 
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId};
 use metrosy_rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io as rosy_io};
-use metrosy_tests::{count, load_shared_mesh, shared_file, spread_out};
+use metrosy_tests::{CLOSED_MESHES, count, load_shared_mesh, shared_file, spread_out};
 
 /// The mesh a design's field lives on.
 fn field_mesh<'a>(input: &'a SurfaceMesh, d: &'a Design) -> &'a SurfaceMesh {
@@ -53,24 +53,10 @@ fn design_refined(mesh: &SurfaceMesh, spec: &RosySpec) -> Design {
     design_with(mesh, spec, &options, |_| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
-const CLOSED: [&str; 11] = [
-    "bob_small.obj",
-    "spot_low.obj",
-    "bimba_1k.obj",
-    "rocker_arm_1250.obj",
-    "eight_1536.obj",
-    "genus3_3572.obj",
-    "fertility_9k.obj",
-    "bunny.obj",
-    "amphora.obj",
-    "botijo.obj",
-    "venus_100k.obj",
-];
-
 #[test]
 fn one_singularity_carrying_chi_is_exact_with_refinement() {
     let mut refined = 0;
-    for name in CLOSED {
+    for name in CLOSED_MESHES {
         let Some(mesh) = load_shared_mesh(name) else { return };
         let v = spread_out(&mesh, 1, 7)[0];
         for n in [2u32, 3, 4, 6] {

@@ -3,14 +3,13 @@
 //! every manifold mesh of the shared folder (closed, and with a fixed boundary), to 1e-10 on the
 //! input triangulation, where on the input triangulation alone it stops at a degenerate face.
 //!
-//! The specs are drawn as in `metric_flips.rs` (the same SplitMix64 stream and rules; the test
-//! crates cannot share code outside `tests/src`).
+//! The specs are drawn as in `metric_flips.rs` (`metrosy_tests::random_spec`, the same stream).
 
 use metrosy_mesh::{SurfaceMesh, VertexId, io};
 use metrosy_metric::{
     ConeMetric, ConeSpec, Convergence, Flips, Method, MetricError, NewtonOptions, Triangulation, ricci_flow,
 };
-use metrosy_tests::meshes_dir;
+use metrosy_tests::{Rng, meshes_dir, random_spec};
 
 /// Every manifold mesh of the shared folder (`INDEX.md` without `bad/`).
 const MESHES: [&str; 14] = [
@@ -29,51 +28,6 @@ const MESHES: [&str; 14] = [
     "chipped_torus.obj",
     "bunny.obj",
 ];
-
-/// A SplitMix64 stream: reproducible "random" specs.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
-/// A random valid spec: on a closed mesh Σk = χN, made of |χ|N singularities of the sign of χ
-/// at random interior vertices plus random ± pairs (and, for χ < 0, sometimes all of it at one
-/// vertex); on a mesh with boundary (lengths fixed there) random ± singularities inside.
-fn random_spec(mesh: &SurfaceMesh, n: u32, rng: &mut Rng) -> Vec<(VertexId, i32)> {
-    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let mut taken = std::collections::HashSet::new();
-    let mut pick = |rng: &mut Rng| loop {
-        let v = interior[rng.below(interior.len())];
-        if taken.insert(v) {
-            return v;
-        }
-    };
-    let closed = mesh.num_boundary_halfedges() == 0;
-    let chi = mesh.euler_characteristic();
-    let mut spec = Vec::new();
-    if closed && chi < 0 && rng.below(3) == 0 {
-        spec.push((pick(rng), (chi * i64::from(n)) as i32));
-    } else if closed {
-        let sign = if chi > 0 { 1 } else { -1 };
-        for _ in 0..chi.unsigned_abs() as usize * n as usize {
-            spec.push((pick(rng), sign));
-        }
-    }
-    for i in 0..2 * (1 + rng.below(3)) {
-        spec.push((pick(rng), if i % 2 == 0 { 1 } else { -1 }));
-    }
-    spec
-}
 
 /// Checks an exact Ricci-flow metric: residual on the input triangulation, every curvature at
 /// its target (read from the signed corner angles where input faces fold), Gauss–Bonnet.
@@ -100,7 +54,7 @@ fn check(case: &str, mesh: &SurfaceMesh, spec: &ConeSpec, metric: &ConeMetric) {
 #[test]
 fn ricci_flow_meets_random_cone_specs_on_every_manifold_mesh() {
     let Some(dir) = meshes_dir() else { return };
-    let mut rng = Rng(2026);
+    let mut rng = Rng::new(2026);
     let mut flipped = 0;
     for name in MESHES {
         let mesh = io::load(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -41,19 +41,7 @@ fn runs(mesh: &str, n: u32, kind: &str) -> bool {
 
 #[test]
 fn closed_meshes_get_exactly_the_prescribed_topology() {
-    let meshes = [
-        "bob_small.obj",
-        "spot_low.obj",
-        "bimba_1k.obj",
-        "rocker_arm_1250.obj",
-        "eight_1536.obj",
-        "genus3_3572.obj",
-        "fertility_9k.obj",
-        "bunny.obj",
-        "amphora.obj",
-        "botijo.obj",
-        "venus_100k.obj",
-    ];
+    let meshes = metrosy_tests::CLOSED_MESHES;
     let (mut designs, mut grouped, mut exact) = (0, 0, 0);
     for name in meshes {
         let Some(mesh) = load_shared_mesh(name) else { return };
