@@ -11,6 +11,7 @@ use std::collections::VecDeque;
 
 /// Options of [`HomologyBasis::new`].
 #[derive(Clone, Debug, Default, PartialEq)]
+#[non_exhaustive]
 pub struct BasisOptions {
     /// Root of the shortest-path tree in its component (default: the lowest referenced vertex of
     /// every component).

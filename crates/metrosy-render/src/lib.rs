@@ -64,6 +64,7 @@ pub enum RenderError {
 
 /// How to render: size, views, colours.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct RenderOptions {
     /// Output width in pixels (all views together).
     pub width: u32,
@@ -96,6 +97,16 @@ impl Default for RenderOptions {
 }
 
 impl RenderOptions {
+    /// With this background colour.
+    pub fn with_background(mut self, color: Rgba) -> Self {
+        self.background = color;
+        self
+    }
+    /// With this empty border around the model (a fraction of each viewport).
+    pub fn with_margin(mut self, margin: f64) -> Self {
+        self.margin = margin;
+        self
+    }
     /// With this output size.
     pub fn with_size(mut self, width: u32, height: u32) -> Self {
         self.width = width;

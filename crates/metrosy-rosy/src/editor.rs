@@ -34,6 +34,7 @@ pub enum DualWeights {
 
 /// Options of an [`Editor`].
 #[derive(Clone, Debug, Default, PartialEq)]
+#[non_exhaustive]
 pub struct EditorOptions {
     /// The weights of the face Laplacian.
     pub weights: DualWeights,

@@ -275,6 +275,7 @@ pub fn write_sings(path: impl AsRef<Path>, n: u32, singularities: &[(VertexId, i
 
 /// Tolerances for reading a `.rawfield`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct RawfieldOptions {
     /// Largest sine of the angle between a vector and its face plane.
     pub plane_tolerance: f64,

@@ -19,6 +19,7 @@ pub enum BaseDirection {
 
 /// Where propagation starts.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct PropagationOptions {
     /// Explicit bases, at most one per component. Components without one start at their
     /// lowest face with [`default_angle`](Self::default_angle).

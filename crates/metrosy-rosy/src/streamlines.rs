@@ -9,6 +9,7 @@ use std::f64::consts::TAU;
 
 /// How to trace streamlines.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct StreamlineOptions {
     /// Distance between neighbouring lines, as a fraction of the bounding box diagonal.
     pub spacing: f64,
@@ -30,6 +31,21 @@ impl StreamlineOptions {
     /// With this spacing (fraction of the bounding box diagonal).
     pub fn with_spacing(mut self, spacing: f64) -> Self {
         self.spacing = spacing;
+        self
+    }
+    /// With lines stopped when closer than `spacing · ratio` to another.
+    pub fn with_stop_ratio(mut self, ratio: f64) -> Self {
+        self.stop_ratio = ratio;
+        self
+    }
+    /// With lines at most this long (a multiple of the bounding box diagonal).
+    pub fn with_max_length(mut self, length: f64) -> Self {
+        self.max_length = length;
+        self
+    }
+    /// With at most this many seed faces tried.
+    pub fn with_max_seeds(mut self, seeds: usize) -> Self {
+        self.max_seeds = seeds;
         self
     }
 }

@@ -155,6 +155,7 @@ pub fn compensation(
 
 /// How [`bounded_compensation`] pushes every `|ω_e|` under a bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct BoundOptions {
     /// The symmetry order N: principal matching reads ω itself only where `|ω| < π/N`.
     pub n: u32,
@@ -172,6 +173,11 @@ impl BoundOptions {
     /// Sets the bound τ.
     pub fn with_bound(mut self, bound: f64) -> Self {
         self.bound = bound;
+        self
+    }
+    /// Sets the symmetry order N (the bound is left as it is).
+    pub fn with_order(mut self, n: u32) -> Self {
+        self.n = n;
         self
     }
     /// Sets the most reweighting rounds.
