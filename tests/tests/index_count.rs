@@ -20,8 +20,7 @@ fn the_count_of_rough_fields_meets_poincare_hopf_and_the_report() {
             assert!(counted.len() > 10, "{label} N = {n}: only {} singularities", counted.len());
             let view = MetricView::of_embedding(&mesh).unwrap();
             let report = TopologyReport::new(&mesh, &field, &view).unwrap();
-            let reported: Vec<_> =
-                report.singularities.iter().map(|s| (metrosy_mesh::VertexId(s.vertex), s.k)).collect();
+            let reported: Vec<_> = report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
             assert_eq!(counted, reported, "{label} N = {n}");
         }
     }

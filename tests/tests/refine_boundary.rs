@@ -156,7 +156,7 @@ fn boundary_fans_that_cannot_turn_are_refined() {
     assert_eq!(plain.status(), DesignStatus::NotExact, "a field that matching cannot read is not exact");
     let d = check("octagon", &mesh, &spec);
     let r = d.refinement.as_ref().expect("refined");
-    let boundary: Vec<u32> = r.rounds[0]
+    let boundary: Vec<metrosy_mesh::VertexId> = r.rounds[0]
         .reasons
         .iter()
         .filter_map(|reason| match reason {
@@ -168,6 +168,10 @@ fn boundary_fans_that_cannot_turn_are_refined() {
             v
         })
         .collect();
-    assert_eq!(boundary, (1..=8).collect::<Vec<_>>(), "every boundary vertex's fan is refined first");
+    assert_eq!(
+        boundary,
+        (1..=8).map(metrosy_mesh::VertexId).collect::<Vec<_>>(),
+        "every boundary vertex's fan is refined first"
+    );
     println!("octagon refined: {} rounds, {} faces", r.rounds.len(), r.mesh().num_faces());
 }

@@ -86,7 +86,7 @@ fn run(name: &str) -> Option<Outcome> {
     let forced = forced_vertices(&mesh, &metric, n, &spec).unwrap();
     for f in &forced {
         // A forced vertex cannot have its index read from its ring: an edge there breaks π/N.
-        assert!(mesh.incoming(VertexId(f.vertex)).any(|h| comp.omega[h].abs() >= limit));
+        assert!(mesh.incoming(f.vertex).any(|h| comp.omega[h].abs() >= limit));
     }
     Some(Outcome { edges_over, excess: cmp.excess.len() + cmp.wrong.len(), forced: forced.len() })
 }
@@ -137,7 +137,7 @@ fn bimba_bounded_compensation_is_exact() {
 struct Bounded {
     mesh: SurfaceMesh,
     spec: Vec<(VertexId, i32)>,
-    forced: Vec<u32>,
+    forced: Vec<VertexId>,
     cmp: metrosy_rosy::Comparison,
     fits: bool,
 }
@@ -153,7 +153,7 @@ fn bounded(name: &str) -> Option<Bounded> {
     let p = parallel_field(&mesh, &rho, n, &PropagationOptions::default()).unwrap();
     let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
     let cmp = report.compare(&spec);
-    let forced: Vec<u32> = forced_vertices(&mesh, &metric, n, &spec).unwrap().iter().map(|f| f.vertex).collect();
+    let forced: Vec<VertexId> = forced_vertices(&mesh, &metric, n, &spec).unwrap().iter().map(|f| f.vertex).collect();
     let fits = b.compensation.fits(n);
     Some(Bounded { mesh, spec, forced, cmp, fits })
 }
@@ -174,25 +174,24 @@ fn venus_bounded_compensation_confines_forced_vertices() {
     let Some(Bounded { mesh, spec, forced, cmp, .. }) = bounded("venus_100k") else { return };
     assert_eq!(forced.len(), 3);
     assert!(cmp.missing.is_empty() && cmp.duplicates.is_empty());
-    let mut near = std::collections::BTreeSet::new();
+    let mut near: std::collections::BTreeSet<VertexId> = std::collections::BTreeSet::new();
     for &f in &forced {
-        let f = VertexId(f);
-        near.insert(f.0);
+        near.insert(f);
         for w in mesh.vertex_neighbors(f) {
-            near.insert(w.0);
-            near.extend(mesh.vertex_neighbors(w).map(|x| x.0));
+            near.insert(w);
+            near.extend(mesh.vertex_neighbors(w));
         }
     }
     let mut change = 0i64;
     for &(v, k) in &cmp.excess {
-        assert!(near.contains(&v), "excess singularity at vertex {v} away from every forced vertex");
+        assert!(near.contains(&v), "excess singularity at {v} away from every forced vertex");
         change += k as i64;
     }
     for &(v, want, got) in &cmp.wrong {
-        assert!(near.contains(&v), "wrong index at vertex {v} away from every forced vertex");
+        assert!(near.contains(&v), "wrong index at {v} away from every forced vertex");
         change += (got - want) as i64;
     }
     assert_eq!(change, 0, "the clusters do not balance");
     assert!(!cmp.excess.is_empty());
-    assert!(spec.iter().all(|(v, _)| !near.contains(&v.0)));
+    assert!(spec.iter().all(|(v, _)| !near.contains(v)));
 }

@@ -85,11 +85,7 @@ fn closed_meshes_get_exactly_the_prescribed_topology() {
                 for f in d.forced.iter().filter(|f| !f.group.is_empty()) {
                     assert!(f.demand >= f.capacity, "{name} N={n} {kind}: {f:?}");
                     assert!(
-                        f.group.iter().any(|&v| d.spread.iter().any(|s| s
-                            .ball
-                            .distribution
-                            .iter()
-                            .any(|u| u.0.0 == v))),
+                        f.group.iter().any(|&v| d.spread.iter().any(|s| s.ball.distribution.iter().any(|u| u.0 == v))),
                         "{name} N={n} {kind}: group-forced set outside every cluster"
                     );
                     grouped += 1;
@@ -160,7 +156,7 @@ fn venus_forced_vertices_are_reported_and_carry_zero_sum_clusters() {
     for f in &d.forced {
         assert_eq!(f.valence, 3);
         // Each forced vertex is the centre of a zero-sum cluster, and nothing else is off.
-        let ball = d.spread.iter().find(|s| s.ball.vertex.0 == f.vertex).expect("forced vertex spread");
+        let ball = d.spread.iter().find(|s| s.ball.vertex == f.vertex).expect("forced vertex spread");
         assert_eq!((ball.ball.k, ball.measured), (0, 0));
     }
     // Not exact, and said so: the clusters are the only difference.

@@ -116,7 +116,9 @@ fn print_text(name: &str, r: &TopologyReport, c: Option<&Comparison>) {
         if c.is_exact() {
             outln!("spec              matched exactly");
         } else {
-            let fmt = |v: &[(u32, i32)]| v.iter().map(|(v, k)| format!("{v}:{k}")).collect::<Vec<_>>().join(" ");
+            let fmt = |v: &[(metrosy::mesh::VertexId, i32)]| {
+                v.iter().map(|(v, k)| format!("{}:{k}", v.0)).collect::<Vec<_>>().join(" ")
+            };
             outln!("spec              NOT matched");
             outln!("  excess          {}", fmt(&c.excess));
             outln!("  missing         {}", fmt(&c.missing));

@@ -149,7 +149,9 @@ struct FaceMapJson {
 pub(crate) fn problems(d: &Design) -> Vec<String> {
     let mut out = Vec::new();
     let c = &d.comparison;
-    let list = |v: &[(u32, i32)]| v.iter().take(6).map(|(v, k)| format!("v{v} (k={k})")).collect::<Vec<_>>().join(", ");
+    let list = |v: &[(VertexId, i32)]| {
+        v.iter().take(6).map(|(v, k)| format!("v{} (k={k})", v.0)).collect::<Vec<_>>().join(", ")
+    };
     if !c.excess.is_empty() {
         out.push(format!("{} unwanted singularities: {}", c.excess.len(), list(&c.excess)));
     }
@@ -203,8 +205,7 @@ pub(crate) fn render_design(
     args: &PictureArgs,
 ) -> Result<Rendered, CliError> {
     let mesh = d.refinement.as_ref().map_or(input, |r| r.mesh());
-    let singularities: Vec<(VertexId, i32)> =
-        d.report.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect();
+    let singularities: Vec<(VertexId, i32)> = d.report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
     let layer = FieldLayer {
         field: &d.field,
         singularities: singularities.clone(),

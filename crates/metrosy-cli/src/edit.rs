@@ -3,8 +3,8 @@
 
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::{CliError, check, input, outputs::Outputs};
+use metrosy::mesh::FaceId;
 use metrosy::mesh::nalgebra::Vector3;
-use metrosy::mesh::{FaceId, VertexId};
 use metrosy::rosy::io::format_rawfield;
 use metrosy::rosy::{Editor, EditorOptions, MetricView, TopologyReport};
 use serde::{Deserialize, Serialize};
@@ -132,7 +132,7 @@ pub(crate) fn run(args: &EditArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let out_dir = args.out.clone().unwrap_or_else(|| args.dir.join("edited"));
     let layer = FieldLayer {
         field: &result.field,
-        singularities: after.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect(),
+        singularities: after.singularities.iter().map(|s| (s.vertex, s.k)).collect(),
         loops: Vec::new(),
     };
     let (scene, _) = picture::scene(&mesh, Some(&layer), &args.picture)?;

@@ -2,7 +2,6 @@
 
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::{CliError, check, input, outputs};
-use metrosy::mesh::VertexId;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -28,7 +27,7 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<ExitCode, CliError> 
             let report = check::report(&mesh, f)?;
             Some(FieldLayer {
                 field: f,
-                singularities: report.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect(),
+                singularities: report.singularities.iter().map(|s| (s.vertex, s.k)).collect(),
                 loops: Vec::new(),
             })
         }

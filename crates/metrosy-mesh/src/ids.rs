@@ -17,7 +17,10 @@ pub trait ElementId: Copy + Eq + Ord + std::hash::Hash + fmt::Debug {
 macro_rules! element_id {
     ($(#[$doc:meta])* $name:ident, $kind:literal) => {
         $(#[$doc])*
+        ///
+        /// With the `serde` feature it serializes as its plain number.
         #[derive(Copy, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(transparent))]
         pub struct $name(pub u32);
 
         impl $name {

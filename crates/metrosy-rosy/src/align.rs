@@ -88,11 +88,11 @@ pub struct AlignmentReport {
     pub max_error: f64,
     /// The corners: boundary vertices where the field turns `m · 2π/N` relative to the tangent
     /// (m ≠ 0 only), as designed.
-    pub corners: Vec<(u32, i32)>,
+    pub corners: Vec<(VertexId, i32)>,
     /// Corners where the field, its jumps read by principal matching, turns otherwise than
     /// designed: vertex, designed m, measured m. A jump of π/N or more across an edge between two
     /// boundary vertices changes no interior index, so only this shows it.
-    pub mismatched_corners: Vec<(u32, i32, i32)>,
+    pub mismatched_corners: Vec<(VertexId, i32, i32)>,
 }
 
 impl AlignmentReport {
@@ -411,7 +411,7 @@ impl BoundaryAlignment {
             let d = (field.angle(f) - phi[t]).rem_euclid(sector);
             max_error = max_error.max(d.min(sector - d));
         }
-        let corners = self.corners.iter().filter(|c| c.m != 0).map(|c| (c.vertex.0, c.m)).collect();
+        let corners = self.corners.iter().filter(|c| c.m != 0).map(|c| (c.vertex, c.m)).collect();
         // The turn across each fan as matching reads it: `Σ_{h into v} δ(h) + k_g`, in units.
         let k_g = view3.defects();
         let rho = view3.connection();
@@ -422,7 +422,7 @@ impl BoundaryAlignment {
                 let jumps: f64 = mesh.incoming(c.vertex).map(|h| jump(mesh, field, rho, h)).sum();
                 let turn = k_g[c.vertex] + c.ears.iter().map(|&e| k_g[e]).sum::<f64>();
                 let measured = ((jumps + turn) / sector).round() as i32;
-                (measured != c.m).then_some((c.vertex.0, c.m, measured))
+                (measured != c.m).then_some((c.vertex, c.m, measured))
             })
             .collect();
         AlignmentReport { faces: self.aligned.len(), max_error, corners, mismatched_corners }

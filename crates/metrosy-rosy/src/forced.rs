@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ForcedVertex {
     /// The vertex.
-    pub vertex: u32,
+    pub vertex: VertexId,
     /// Its prescribed k (index k/N; 0 for a regular vertex).
     pub k: i32,
     /// Its angle defect K(v) in the metric.
@@ -32,7 +32,7 @@ pub struct ForcedVertex {
     /// `d π/N`, the most they can turn.
     pub capacity: f64,
     /// The vertices of a group-forced set; empty for a single forced vertex.
-    pub group: Vec<u32>,
+    pub group: Vec<VertexId>,
     /// What the user can do about it.
     pub fix: String,
 }
@@ -47,21 +47,21 @@ pub(crate) fn carried_range(defect: f64, count: usize, n: u32) -> (i64, i64) {
 
 /// The fix to suggest for a forced vertex (`group` empty) or region: what would help, with the
 /// option that refines and the k its ring (or boundary) could carry.
-pub(crate) fn fix_text(vertex: u32, group: &[u32], defect: f64, k: i32, crossing: usize, n: u32) -> String {
+pub(crate) fn fix_text(vertex: VertexId, group: &[VertexId], defect: f64, k: i32, crossing: usize, n: u32) -> String {
     let (lo, hi) = carried_range(defect, crossing, n);
     let range = if lo == hi { format!("k = {lo}") } else { format!("k from {lo} to {hi}") };
     let refine = "run with --refine (DesignOptions::with_refine) to refine the mesh there";
     match (group.len(), k) {
         (0 | 1, 0) => format!(
-            "vertex {vertex} cannot be regular here (its {crossing} edges turn less than its angle defect): {refine}, \
+            "{vertex} cannot be regular here (its {crossing} edges turn less than its angle defect): {refine}, \
              or put a singularity of {range} at it (index k/{n})"
         ),
         (0 | 1, _) => format!(
-            "vertex {vertex} cannot carry k = {k} (index {k}/{n}): its {crossing} edges can show {range}; {refine}, \
+            "{vertex} cannot carry k = {k} (index {k}/{n}): its {crossing} edges can show {range}; {refine}, \
              prescribe {range} there, or move the singularity to a vertex of higher valence"
         ),
         (m, _) => format!(
-            "the region of {m} vertices around vertex {vertex} encloses more turning than the {crossing} edges \
+            "the region of {m} vertices around {vertex} encloses more turning than the {crossing} edges \
              around it can carry: {refine}, or make the singularities inside sum to {range}"
         ),
     }
@@ -87,14 +87,14 @@ pub fn forced_vertices(
         let capacity = valence as f64 * PI / n as f64;
         if t.abs() >= capacity {
             out.push(ForcedVertex {
-                vertex: v.0,
+                vertex: v,
                 k: k[v],
                 defect: metric.defects()[v],
                 valence,
                 demand: t.abs(),
                 capacity,
                 group: Vec::new(),
-                fix: fix_text(v.0, &[], metric.defects()[v], k[v], valence, n),
+                fix: fix_text(v, &[], metric.defects()[v], k[v], valence, n),
             });
         }
     }

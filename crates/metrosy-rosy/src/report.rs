@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Singularity {
     /// The vertex.
-    pub vertex: u32,
+    pub vertex: VertexId,
     /// `k`, with index `k/N`.
     pub k: i32,
 }
@@ -38,7 +38,7 @@ pub struct ComponentBalance {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct IndexDifference {
     /// The vertex.
-    pub vertex: u32,
+    pub vertex: VertexId,
     /// `k` in the report's metric.
     pub k: i32,
     /// `k` in the other metric.
@@ -82,13 +82,13 @@ pub struct LoopTurning {
 #[derive(Clone, Debug, PartialEq, Eq, Default, Serialize)]
 pub struct Comparison {
     /// Found, not expected: `(vertex, k)`.
-    pub excess: Vec<(u32, i32)>,
+    pub excess: Vec<(VertexId, i32)>,
     /// Expected, not found: `(vertex, k)`.
-    pub missing: Vec<(u32, i32)>,
+    pub missing: Vec<(VertexId, i32)>,
     /// Found with another index: `(vertex, expected k, found k)`.
-    pub wrong: Vec<(u32, i32, i32)>,
+    pub wrong: Vec<(VertexId, i32, i32)>,
     /// Vertices listed more than once among the expected ones.
-    pub duplicates: Vec<u32>,
+    pub duplicates: Vec<VertexId>,
 }
 
 impl Comparison {
@@ -114,7 +114,7 @@ impl TopologyReport {
         }
         Ok(Self {
             n: field.n(),
-            singularities: indices.singularities().into_iter().map(|(v, k)| Singularity { vertex: v.0, k }).collect(),
+            singularities: indices.singularities().into_iter().map(|(v, k)| Singularity { vertex: v, k }).collect(),
             components: balances(mesh, &indices),
             max_rounding_error: indices.max_rounding_error,
             max_jump,
@@ -138,7 +138,7 @@ impl TopologyReport {
         let differences =
             a.k.iter()
                 .filter_map(|(v, ka)| match (ka, b.k[v]) {
-                    (Some(ka), Some(kb)) if *ka != kb => Some(IndexDifference { vertex: v.0, k: *ka, k_other: kb }),
+                    (Some(ka), Some(kb)) if *ka != kb => Some(IndexDifference { vertex: v, k: *ka, k_other: kb }),
                     _ => None,
                 })
                 .collect();
@@ -173,13 +173,13 @@ impl TopologyReport {
     /// demand a regular vertex).
     pub fn compare(&self, expected: &[(VertexId, i32)]) -> Comparison {
         let mut out = Comparison::default();
-        let mut want: BTreeMap<u32, i32> = BTreeMap::new();
+        let mut want: BTreeMap<VertexId, i32> = BTreeMap::new();
         for &(v, k) in expected {
-            if want.insert(v.0, k).is_some() && !out.duplicates.contains(&v.0) {
-                out.duplicates.push(v.0);
+            if want.insert(v, k).is_some() && !out.duplicates.contains(&v) {
+                out.duplicates.push(v);
             }
         }
-        let mut found: BTreeMap<u32, i32> = BTreeMap::new();
+        let mut found: BTreeMap<VertexId, i32> = BTreeMap::new();
         for s in &self.singularities {
             found.insert(s.vertex, s.k);
             match want.get(&s.vertex) {

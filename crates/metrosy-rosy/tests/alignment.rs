@@ -62,7 +62,7 @@ fn a_square_gets_the_grid_field_with_four_corners() {
         let (i, j) = (v / 9, v % 9);
         (i == 0 || i == 8) && (j <= 1 || j >= 7) || (j == 0 || j == 8) && (i <= 1 || i >= 7)
     };
-    assert!(a.corners.iter().all(|c| near_corner(c.0)), "{a:?}");
+    assert!(a.corners.iter().all(|c| near_corner(c.0.0)), "{a:?}");
     assert!(misalignment(&mesh, &d.field) < 1e-9);
     // Flat with straight sides: the field is the grid's own (no ω needed).
     assert!(d.max_omega < 1e-9, "{}", d.max_omega);

@@ -56,7 +56,7 @@ fn report(mesh: &SurfaceMesh, field: &RosyField, metric: &MetricView, loops: &[V
 }
 
 /// Indices of every vertex and turning numbers, the parts of a report an edit must keep.
-fn topology(r: &TopologyReport) -> (Vec<(u32, i32)>, Vec<i64>) {
+fn topology(r: &TopologyReport) -> (Vec<(metrosy_mesh::VertexId, i32)>, Vec<i64>) {
     let sing = r.singularities.iter().map(|s| (s.vertex, s.k)).collect();
     let t = r.turning_numbers.as_ref().unwrap().iter().map(|t| t.t).collect();
     (sing, t)

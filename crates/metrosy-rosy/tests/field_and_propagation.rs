@@ -169,12 +169,12 @@ fn indices_in_two_metrics() {
     for v in mesh.vertices() {
         let stable = mesh.incoming(v).all(|h| delta[h].abs() + drho(h) < PI / n as f64 - 1e-9);
         if stable {
-            assert!(!diffs.iter().any(|d| d.vertex == v.0), "{v} changed though stable");
+            assert!(!diffs.iter().any(|d| d.vertex == v), "{v} changed though stable");
         }
     }
     let ks = vertex_indices(&mesh, &field, &src).unwrap();
     let k3 = vertex_indices(&mesh, &field, &m3).unwrap();
-    let expected: Vec<u32> = mesh.vertices().filter(|&v| ks.k[v] != k3.k[v]).map(|v| v.0).collect();
+    let expected: Vec<VertexId> = mesh.vertices().filter(|&v| ks.k[v] != k3.k[v]).collect();
     assert_eq!(diffs.iter().map(|d| d.vertex).collect::<Vec<_>>(), expected);
     // Each metric balances on its own.
     let total = |k: &metrosy_rosy::VertexIndices| k.k.as_slice().iter().map(|x| x.unwrap()).sum::<i32>();
@@ -190,7 +190,7 @@ fn compare_lists_excess_missing_wrong() {
     let metric = MetricView::of_embedding(&mesh).unwrap();
     let p = parallel_field(&mesh, metric.connection(), 4, &PropagationOptions::default()).unwrap();
     let report = TopologyReport::new(&mesh, &p.field, &metric).unwrap();
-    let found: Vec<(VertexId, i32)> = report.singularities.iter().map(|s| (VertexId(s.vertex), s.k)).collect();
+    let found: Vec<(VertexId, i32)> = report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
     assert!(!found.is_empty());
     assert!(report.compare(&found).is_exact());
     let mut spec = found.clone();
@@ -201,10 +201,10 @@ fn compare_lists_excess_missing_wrong() {
     spec.push((spec[1].0, spec[1].1));
     let cmp = report.compare(&spec);
     assert!(!cmp.is_exact());
-    assert_eq!(cmp.excess, vec![(dropped.0.0, dropped.1)]);
-    assert_eq!(cmp.wrong, vec![(found[1].0.0, found[1].1 + 1, found[1].1)]);
-    assert_eq!(cmp.missing, vec![(free.0, -1)]);
-    assert_eq!(cmp.duplicates, vec![found[2].0.0]);
+    assert_eq!(cmp.excess, vec![(dropped.0, dropped.1)]);
+    assert_eq!(cmp.wrong, vec![(found[1].0, found[1].1 + 1, found[1].1)]);
+    assert_eq!(cmp.missing, vec![(free, -1)]);
+    assert_eq!(cmp.duplicates, vec![found[2].0]);
 }
 
 /// DESIGN §3.6: the parallel field of ρ_src, read in the 3D frames, is the parallel field of

@@ -85,16 +85,16 @@ pub(crate) fn group_forced(
         group.dedup();
     }
     ForcedVertex {
-        vertex: group.first().map_or(0, |v| v.0),
+        vertex: group.first().copied().unwrap_or(VertexId(0)),
         k: group.iter().map(|&v| k[v]).sum(),
         defect: group.iter().map(|&v| view.defects()[v]).sum(),
         valence: set.crossing,
         demand: set.demand.abs(),
         capacity: set.capacity,
-        group: group.iter().map(|v| v.0).collect(),
+        group: group.clone(),
         fix: crate::forced::fix_text(
-            group.first().map_or(0, |v| v.0),
-            &group.iter().map(|v| v.0).collect::<Vec<_>>(),
+            group.first().copied().unwrap_or(VertexId(0)),
+            &group,
             group.iter().map(|&v| view.defects()[v]).sum(),
             group.iter().map(|&v| k[v]).sum(),
             set.crossing,

@@ -167,7 +167,7 @@ impl Design {
             if s.measured != s.ball.k {
                 return DesignStatus::NotExact;
             }
-            in_ball.extend(s.ball.distribution.iter().map(|d| d.0.0));
+            in_ball.extend(s.ball.distribution.iter().map(|d| d.0));
         }
         let c = &self.comparison;
         let outside =
@@ -205,7 +205,6 @@ impl Design {
             .map(|e| e.0)
             .chain(c.missing.iter().map(|m| m.0))
             .chain(c.wrong.iter().map(|w| w.0))
-            .map(VertexId)
             .collect();
         v.sort_unstable();
         v.dedup();

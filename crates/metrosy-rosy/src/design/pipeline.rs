@@ -461,7 +461,7 @@ fn measure_balls(mesh: &SurfaceMesh, spec: &RosySpec, balls: Vec<SpreadBall>, re
     let mut spread: Vec<Spread> =
         balls.into_iter().map(|ball| Spread { ball, measured: 0, singular: 0, prescribed: 0 }).collect();
     for s in &report.singularities {
-        if let Some(sp) = spread.get_mut(in_ball[s.vertex as usize]) {
+        if let Some(sp) = spread.get_mut(in_ball[s.vertex.index()]) {
             sp.measured += s.k;
             sp.singular += 1;
         }

@@ -46,7 +46,7 @@ pub enum RefineReason {
     /// A vertex whose ring could not carry its demand.
     Vertex {
         /// The vertex (an input vertex keeps its id).
-        vertex: u32,
+        vertex: VertexId,
         /// Its prescribed k.
         k: i32,
         /// Interior edges at it before the round.
@@ -151,7 +151,7 @@ pub(crate) fn prepass(
                 edges.extend(link_edges(&cur, v));
                 let kv = k.get(v.index()).copied().unwrap_or(0);
                 reasons.push(RefineReason::Vertex {
-                    vertex: v.0,
+                    vertex: v,
                     k: kv,
                     edges: count,
                     demand: t.abs(),
