@@ -54,6 +54,14 @@
 //! assert!(metric.max_residual <= 1e-10);
 //! assert!(metric.curvature.iter().all(|(v, &k)| (k - spec.target()[v]).abs() <= 1e-9));
 //! ```
+//!
+//! What lives where: `spec` ([`ConeSpec`]), `options` ([`NewtonOptions`], [`Flips`]), `newton` (the one
+//! damped-Newton driver every exact solver runs on, its convergence rules and round-off bound), `scheme`
+//! and `setup` (what a solver evaluates, the free and pinned unknowns), `cetm` ([`vertex_scaling`]),
+//! `ricci` and `inversive` ([`ricci_flow`], weighted Delaunay flips), `linear` ([`linear_scaling`]),
+//! `delaunay` (intrinsic triangulations, Ptolemy flips, the correspondence carried back:
+//! [`IntrinsicTriangulation`]), `metric` and `finish` ([`ConeMetric`], [`Convergence`]), `error`
+//! ([`MetricError`]); the sparse solver is `metrosy-sparse`'s ([`SpdSolver`]).
 
 mod cetm;
 mod delaunay;

@@ -35,6 +35,25 @@
 //! assert!(TopologyReport::new(&sphere, &field, &metric).unwrap().compare(&spec).is_exact());
 //! ```
 //!
+//! What lives where (the paper's concepts, one module each):
+//!
+//! | concept | module | main items |
+//! |---|---|---|
+//! | a field, one angle per face | `field` | [`RosyField`] |
+//! | principal matching, jumps | `matching` | [`jumps`], [`red_n`] |
+//! | index and turning number | `topology` | [`vertex_indices`], [`turning_number`], [`loop_turning`] |
+//! | the measured topology | `report` | [`TopologyReport`], [`Comparison`] |
+//! | a metric's connection and defects | `metric_view` | [`MetricView`] |
+//! | parallel propagation | `propagate` | [`parallel_field`], [`PropagationOptions`] |
+//! | rotation compensation (harmonic 1-form) | `compensation/` | [`compensation()`], [`Compensator`], [`bounded_compensation`] |
+//! | the exact bounded repair, forced curves | `repair`, `clusters`, `forced`, `spread` | [`ForcedVertex`], [`SpreadBall`] |
+//! | the source's field read in 3D | `transfer` | [`source_form`] |
+//! | boundary alignment | `align` | [`AlignmentReport`] |
+//! | the design pipeline and refinement | `design/` | [`design()`], [`design_with`], [`Design`], [`DesignStatus`], [`DesignRefinement`] |
+//! | harmonic editing | `editor` | [`Editor`] |
+//! | streamlines | `streamlines` | [`trace_streamlines`] |
+//! | Directional's formats, the JSON spec | [`io`], `spec_file` | [`io::read_sings`], [`io::write_rawfield`], [`SpecFile`] |
+//!
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
