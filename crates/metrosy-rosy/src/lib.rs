@@ -52,7 +52,7 @@
 //! | the design pipeline and refinement | `design/` | [`design()`], [`design_with`], [`Design`], [`DesignStatus`], [`DesignRefinement`] |
 //! | harmonic editing | `editor` | [`Editor`] |
 //! | streamlines | `streamlines` | [`trace_streamlines`] |
-//! | Directional's formats, the JSON spec | [`io`], `spec_file` | [`io::read_sings`], [`io::write_rawfield`], [`SpecFile`] |
+//! | Directional's formats, the JSON spec | [`io`] (`io/`: sings, rawfield, spec) | [`io::read_sings`], [`io::write_rawfield`], [`SpecFile`] |
 //!
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
@@ -70,7 +70,7 @@ mod metric_view;
 mod propagate;
 mod repair;
 mod report;
-mod spec_file;
+
 mod spread;
 mod streamlines;
 mod topology;
@@ -89,11 +89,11 @@ pub use design::{
 pub use editor::{ConstraintChange, DualWeights, EditResult, Editor, EditorError, EditorOptions, EditorStats};
 pub use field::{FieldError, RosyField, VertexDirection};
 pub use forced::{ForcedVertex, forced_vertices};
+pub use io::spec::{BaseEntry, LoopEntry, SingularityEntry, SpecFile, SpecFileError};
 pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
 pub use metric_view::MetricView;
 pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};
 pub use report::{Comparison, ComponentBalance, IndexDifference, LoopTurning, Singularity, TopologyReport};
-pub use spec_file::{BaseEntry, LoopEntry, SingularityEntry, SpecFile, SpecFileError};
 pub use spread::SpreadBall;
 pub use streamlines::{Streamline, StreamlineError, StreamlineOptions, trace_streamlines};
 pub use topology::{
