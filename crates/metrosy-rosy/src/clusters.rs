@@ -124,15 +124,15 @@ pub(crate) fn resolve(
     }
 }
 
-/// ω on a halfedge from its per-edge value.
-fn value(mesh: &HalfedgeMesh, omega: &[f64], h: HalfedgeId) -> f64 {
+/// ω on a halfedge from its per-edge value (on canonical halfedges).
+pub(crate) fn value(mesh: &HalfedgeMesh, omega: &[f64], h: HalfedgeId) -> f64 {
     let e = mesh.edge(h);
     if mesh.edge_halfedge(e) == h { omega[e.index()] } else { -omega[e.index()] }
 }
 
 /// The vertices on the smaller side of the curve crossing `cut`; `None` when it does not
 /// separate its component.
-fn enclose(mesh: &HalfedgeMesh, cut: &[EdgeId]) -> Option<Vec<VertexId>> {
+pub(crate) fn enclose(mesh: &HalfedgeMesh, cut: &[EdgeId]) -> Option<Vec<VertexId>> {
     let mut blocked = vec![false; mesh.num_edges()];
     for &e in cut {
         blocked[e.index()] = true;

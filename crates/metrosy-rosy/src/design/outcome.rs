@@ -169,10 +169,7 @@ impl Design {
             }
             in_ball.extend(s.ball.distribution.iter().map(|d| d.0));
         }
-        let c = &self.comparison;
-        let outside =
-            c.excess.iter().map(|e| e.0).chain(c.missing.iter().map(|m| m.0)).chain(c.wrong.iter().map(|w| w.0));
-        if !c.duplicates.is_empty() || outside.into_iter().any(|v| !in_ball.contains(&v)) {
+        if !self.comparison.duplicates.is_empty() || self.differing_vertices().iter().any(|v| !in_ball.contains(v)) {
             return DesignStatus::NotExact;
         }
         // Forced: a regular vertex, or a region, that cannot be regular; a prescribed singularity

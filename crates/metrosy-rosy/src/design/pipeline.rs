@@ -8,7 +8,7 @@ use super::refine::unrefinable;
 use super::source::source_metric;
 use super::spec::{DesignOptions, MetricSource, RosySpec};
 use crate::align::{AlignmentError, BoundaryAlignment, UserLoop};
-use crate::clusters::{ResolveLimits, resolve};
+use crate::clusters::{ResolveLimits, resolve, value};
 use crate::compensation::{BoundOptions, Compensator, LoopConstraint, vertex_targets};
 use crate::forced::{ForcedVertex, forced_vertices};
 use crate::metric_view::MetricView;
@@ -19,7 +19,7 @@ use crate::spread::{SpreadBall, SpreadLimits, spread, spread_exact};
 use crate::topology::{TopologyError, loop_turning, turning_number};
 use crate::transfer::source_form;
 use metrosy_holonomy::{BasisOptions, DualLoop, GeneratorKind, HomologyBasis};
-use metrosy_mesh::{EdgeId, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId};
+use metrosy_mesh::{HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId};
 use std::f64::consts::{PI, TAU};
 use std::time::Instant;
 
@@ -330,7 +330,7 @@ pub(crate) fn run_pass(
         let repaired = repair(mesh, &mut per_edge, &caps, &open3.tied_faces);
         // Σ ω over a curve, and how much of it inconsistent boundary integers would have set
         // (crate::align; never positive for consistent ones): such a curve is not for refining.
-        let signed = |cut: &[HalfedgeId]| cut.iter().map(|&h| edge_value(mesh, &per_edge, h)).sum::<f64>();
+        let signed = |cut: &[HalfedgeId]| cut.iter().map(|&h| value(mesh, &per_edge, h)).sum::<f64>();
         let excess = |cut: &[HalfedgeId]| align.as_ref().map_or(0.0, |a| a.integer_excess(cut, signed(cut)));
         match repaired {
             Ok(_) => {
@@ -442,12 +442,6 @@ pub(crate) fn run_pass(
         refinement: None,
         timings,
     })))
-}
-
-/// ω of halfedge `h` from per-edge values on canonical halfedges.
-fn edge_value(mesh: &SurfaceMesh, per_edge: &[f64], h: HalfedgeId) -> f64 {
-    let e: EdgeId = mesh.edge(h);
-    if mesh.edge_halfedge(e) == h { per_edge[e.index()] } else { -per_edge[e.index()] }
 }
 
 /// What the output has inside each ball.

@@ -31,12 +31,12 @@ use super::outcome::DesignError;
 use super::pipeline::{user_loops, validate};
 use super::spec::{DesignOptions, RosySpec};
 use crate::align::BoundaryAlignment;
+use crate::clusters::{enclose, value};
 use crate::compensation::{Compensator, has_interior_edge};
 use crate::repair::{RepairFailure, repair};
 use metrosy_mesh::refine::{Refinement, link_edges};
 use metrosy_mesh::{EdgeId, FaceId, HalfedgeId, SurfaceMesh, VertexId};
 use serde::Serialize;
-use std::collections::VecDeque;
 use std::f64::consts::PI;
 
 /// Why a place was refined.
@@ -131,11 +131,11 @@ pub(crate) fn prepass(
         }
     }
     while r.rounds.len() < options.max_refine_rounds {
-        let cur = r.refinement.mesh.clone();
-        let validated = validate(&cur, spec)?;
+        let cur = &r.refinement.mesh;
+        let validated = validate(cur, spec)?;
         let mut targets = validated.targets3;
         let align = match spec.align_boundary {
-            true => Some(BoundaryAlignment::new(&cur, &validated.view3, n, &spec.singularities, &user_loops(spec))?),
+            true => Some(BoundaryAlignment::new(cur, &validated.view3, n, &spec.singularities, &user_loops(spec))?),
             false => None,
         };
         if let Some(a) = &align {
@@ -146,9 +146,9 @@ pub(crate) fn prepass(
         let mut reasons = Vec::new();
         for (v, t) in targets.iter() {
             let Some(t) = *t else { continue };
-            let count = interior_edges(&cur, v);
-            if has_interior_edge(&cur, v) && t.abs() >= count as f64 * aim {
-                edges.extend(link_edges(&cur, v));
+            let count = interior_edges(cur, v);
+            if has_interior_edge(cur, v) && t.abs() >= count as f64 * aim {
+                edges.extend(link_edges(cur, v));
                 let kv = k.get(v.index()).copied().unwrap_or(0);
                 reasons.push(RefineReason::Vertex {
                     vertex: v,
@@ -160,14 +160,10 @@ pub(crate) fn prepass(
             }
         }
         if !edges.is_empty() {
-            edges.sort_unstable();
-            edges.dedup();
-            progress(&format!(
-                "refine: {} vertices cannot carry their demand; splitting {} edges",
-                reasons.len(),
-                edges.len()
-            ));
+            let vertices = reasons.len();
             r.split(&edges, reasons)?;
+            let split = r.rounds.last().map_or(0, |round| round.split_edges);
+            progress(&format!("refine: {vertices} vertices cannot carry their demand; split {split} edges"));
             continue;
         }
         // Then regions: any ω with the vertex sums, brought under the bound by the exact repair,
@@ -175,18 +171,18 @@ pub(crate) fn prepass(
         // and the reference field's loops too: these are all the 3D re-solve's constraints, so
         // every curve found is a proof for it, also one through the boundary faces or around a
         // handle.
-        let open = align.as_ref().map(|a| a.open_constraints(&cur, &validated.view3)).unwrap_or_default();
+        let open = align.as_ref().map(|a| a.open_constraints(cur, &validated.view3)).unwrap_or_default();
         let loops = align.as_ref().map(|a| a.loop_constraints()).unwrap_or_default();
-        let omega = Compensator::new(&cur).compensation_with(&targets, &loops, &open)?;
+        let omega = Compensator::new(cur).compensation_with(&targets, &loops, &open)?;
         let mut per_edge: Vec<f64> = cur.edges().map(|e| omega.omega[cur.edge_halfedge(e)]).collect();
         let caps = vec![aim; cur.num_edges()];
-        match repair(&cur, &mut per_edge, &caps, &open.tied_faces) {
+        match repair(cur, &mut per_edge, &caps, &open.tied_faces) {
             Ok(_) | Err(RepairFailure::Budget) => break,
             Err(RepairFailure::Infeasible(cut)) => {
-                if align.is_none() && !separates(&cur, &cut) {
+                if align.is_none() && enclose(cur, &cut.iter().map(|&h| cur.edge(h)).collect::<Vec<_>>()).is_none() {
                     break;
                 }
-                let signed = cut.iter().map(|&h| value(&cur, &per_edge, h)).sum::<f64>();
+                let signed = cut.iter().map(|&h| value(cur, &per_edge, h)).sum::<f64>();
                 if let Some(excess) = align.as_ref().map(|a| a.integer_excess(&cut, signed)).filter(|&x| x > 1e-6) {
                     progress(&unrefinable(cut.len(), signed, excess));
                     break;
@@ -228,34 +224,4 @@ pub(crate) fn split_curve(
     ));
     let reason = RefineReason::Curve { faces: faces.len(), crossing: crossed.len(), flux, capacity };
     r.split(&edges, vec![reason])
-}
-
-/// ω of halfedge `h` from per-edge values on canonical halfedges.
-fn value(mesh: &SurfaceMesh, per_edge: &[f64], h: HalfedgeId) -> f64 {
-    let e = mesh.edge(h);
-    if mesh.edge_halfedge(e) == h { per_edge[e.index()] } else { -per_edge[e.index()] }
-}
-
-/// Whether the closed dual curve crossing `cut` separates the surface: the two ends of a crossed
-/// edge are not joined by edges it does not cross.
-fn separates(mesh: &SurfaceMesh, cut: &[HalfedgeId]) -> bool {
-    let Some(&first) = cut.first() else { return false };
-    let crossed: std::collections::HashSet<EdgeId> = cut.iter().map(|&h| mesh.edge(h)).collect();
-    let (from, to) = (mesh.tail(first), mesh.head(first));
-    let mut seen = vec![false; mesh.num_vertices()];
-    seen[from.index()] = true;
-    let mut queue = VecDeque::from([from]);
-    while let Some(v) = queue.pop_front() {
-        for h in mesh.outgoing(v) {
-            let w = mesh.head(h);
-            if !seen[w.index()] && !crossed.contains(&mesh.edge(h)) {
-                if w == to {
-                    return false;
-                }
-                seen[w.index()] = true;
-                queue.push_back(w);
-            }
-        }
-    }
-    true
 }
