@@ -27,6 +27,28 @@ fn check(label: &str, mesh: &SurfaceMesh, spec: &RosySpec) -> Design {
     if spec.align_boundary {
         let a = d.alignment.as_ref().expect("alignment measured");
         assert!(a.max_error <= 1e-9, "{label}: {:.2e} rad off the boundary", a.max_error);
+        // Measured here too, from the field's 3D vectors: on every face with one boundary edge, one
+        // of its N directions runs along that edge.
+        let n = spec.n as usize;
+        let mut worst = 0.0f64;
+        for b in on.boundary_halfedges() {
+            let t = on.twin(b);
+            let Some(f) = on.face(t) else { continue };
+            if on.face_halfedges(f).iter().filter(|&&h| on.is_boundary_edge(on.edge(h))).count() != 1 {
+                continue;
+            }
+            let edge = (on.position(on.head(t)) - on.position(on.tail(t))).normalize();
+            // Angle between the edge's line and the nearest field direction.
+            let off = vectors[n * f.index()..n * (f.index() + 1)]
+                .iter()
+                .map(|u| u.cross(&edge).norm().atan2(u.dot(&edge).abs()))
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(off);
+        }
+        assert!(
+            worst <= 1e-9,
+            "{label}: a boundary face's field is {worst:.2e} rad off its edge (measured in the test)"
+        );
     }
     if let Some(r) = &d.refinement {
         for v in mesh.vertices() {
