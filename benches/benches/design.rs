@@ -5,7 +5,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use metrosy_benches::{cholesky_unit, load_shared_mesh, spread_out};
 use metrosy_mesh::SurfaceMesh;
-use metrosy_rosy::{BoundOptions, MetricView, RosySpec, bounded_compensation, design, vertex_targets};
+use metrosy_rosy::compensation::{BoundOptions, bounded_compensation, vertex_targets};
+use metrosy_rosy::{MetricView, RosySpec, design};
 use std::hint::black_box;
 
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {

@@ -6,7 +6,9 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use metrosy_benches::load_shared_mesh;
 use metrosy_mesh::{FaceId, SurfaceMesh, shapes};
-use metrosy_rosy::{Editor, EditorOptions, MetricView, PropagationOptions, parallel_field};
+use metrosy_rosy::editor::EditorOptions;
+use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+use metrosy_rosy::{Editor, MetricView};
 use std::hint::black_box;
 
 fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {

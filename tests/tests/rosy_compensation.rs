@@ -5,11 +5,12 @@
 
 use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_rosy::compensation::{BoundOptions, bounded_compensation, compensation, vertex_targets};
+use metrosy_rosy::forced::forced_vertices;
+use metrosy_rosy::index::vertex_indices;
 use metrosy_rosy::io::read_sings;
-use metrosy_rosy::{
-    BoundOptions, MetricView, PropagationOptions, TopologyReport, bounded_compensation, compensation, forced_vertices,
-    parallel_field, vertex_indices, vertex_targets,
-};
+use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+use metrosy_rosy::{MetricView, TopologyReport};
 use metrosy_tests::{load_shared_mesh, shared_file, shared_file_if_present};
 use std::f64::consts::PI;
 

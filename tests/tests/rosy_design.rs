@@ -3,7 +3,8 @@
 //! measured independently in the embedding, is exactly the prescribed one.
 
 use metrosy_mesh::{SurfaceMesh, VertexId};
-use metrosy_rosy::{DesignStatus, MetricSource, MetricView, RosySpec, design, io as rosy_io, vertex_targets};
+use metrosy_rosy::compensation::vertex_targets;
+use metrosy_rosy::{DesignStatus, MetricSource, MetricView, RosySpec, design, io as rosy_io};
 use metrosy_tests::{load_shared_mesh, shared_file};
 
 fn spread_out(mesh: &SurfaceMesh, count: usize) -> Vec<VertexId> {

@@ -3,7 +3,8 @@
 use metrosy_holonomy::Connection;
 use metrosy_mesh::nalgebra::Vector3;
 use metrosy_rosy::io::{RawfieldOptions, format_rawfield, parse_rawfield, read_rawfield, read_sings};
-use metrosy_rosy::{MetricView, TopologyReport, jumps};
+use metrosy_rosy::matching::jumps;
+use metrosy_rosy::{MetricView, TopologyReport};
 use metrosy_tests::{load_mesh, shared_file};
 use std::f64::consts::TAU;
 

@@ -7,7 +7,8 @@
 use metrosy_benches::{median_time, meshes_dir, spread_out};
 use metrosy_mesh::{FaceId, SurfaceMesh, io, shapes};
 use metrosy_metric::Triangulation;
-use metrosy_rosy::{Design, Editor, EditorOptions, MetricView, RosySpec, design};
+use metrosy_rosy::editor::EditorOptions;
+use metrosy_rosy::{Design, Editor, MetricView, RosySpec, design};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;

@@ -3,7 +3,8 @@
 use crate::{CliError, input, spec};
 use metrosy::mesh::SurfaceMesh;
 use metrosy::rosy::io::{self, RawfieldOptions};
-use metrosy::rosy::{Comparison, MetricView, RosyField, TopologyReport};
+use metrosy::rosy::report::Comparison;
+use metrosy::rosy::{MetricView, RosyField, TopologyReport};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

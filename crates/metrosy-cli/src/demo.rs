@@ -1,7 +1,7 @@
 //! `metrosy demo`: the embedded default designs on the built-in genus-2 surface: eight
 //! singularities of index −1/4, well spread, and a single singularity carrying all of χ.
 
-use crate::design_cmd::{problems, render_design, run_design, summary};
+use crate::design_cmd::{render_design, run_design, summary};
 use crate::picture::{self, PictureArgs};
 use crate::{CliError, builtin, sampling};
 use metrosy::mesh::{SurfaceMesh, VertexId};
@@ -79,7 +79,7 @@ fn first_exact(
                     "N = {}, k = {}: not exact ({})",
                     spec.n,
                     spec.singularities[0].1,
-                    problems(&d).join("; ")
+                    d.problems().join("; ")
                 ));
                 best = Some((spec, d));
             }

@@ -1,15 +1,12 @@
 //! `metrosy design`: a field with the spec's topology, its report and pictures.
 
-use crate::metric_cmd::{IterationJson, TriangulationJson};
 use crate::outputs::{self, Outputs};
 use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
-use metrosy::rosy::{
-    AlignmentReport, Comparison, Design, DesignOptions, DesignStatus, ForcedVertex, LoopKind, MetricSource,
-    RefineRound, RosySpec, Timings, TopologyReport, design_with, io,
-};
+use metrosy::rosy::design::DesignReport;
+use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -48,142 +45,12 @@ pub(crate) struct DesignArgs {
     picture: PictureArgs,
 }
 
-/// A spread singularity in the report.
-#[derive(Serialize)]
-struct SpreadJson {
-    vertex: u32,
-    k: i32,
-    rings: usize,
-    /// The ball's vertices and the k given to each.
-    distribution: Vec<(u32, i32)>,
-    measured: i32,
-}
-
-/// A designed loop in the report.
-#[derive(Serialize)]
-struct LoopJson {
-    kind: LoopKind,
-    faces: Vec<u32>,
-    target: i64,
-    measured: Option<i64>,
-    holonomy_source: f64,
-    holonomy_input: f64,
-}
-
-#[derive(Serialize)]
-struct MetricJson {
-    method: String,
-    max_residual: f64,
-    /// How the solve ended: `Tolerance`, `RoundOff` (stalled within the round-off bound) or
-    /// `Stalled` (stalled above it but at most 1e-8).
-    convergence: String,
-    /// The round-off bound of the residual.
-    round_off: f64,
-    iterations: usize,
-    #[serde(flatten)]
-    triangulation: TriangulationJson,
-    history: Vec<IterationJson>,
-}
-
-#[derive(Serialize)]
-struct Moved {
-    max: f64,
-    mean: f64,
-}
-
-/// `report.json`.
-#[derive(Serialize)]
-pub(crate) struct DesignReport<'a> {
-    mesh: &'a str,
-    vertices: usize,
-    faces: usize,
-    n: u32,
-    exact: bool,
-    /// `exact`, `spread` or `forced` (prescribed sums honoured, with reported clusters), or
-    /// `not_exact`.
-    status: DesignStatus,
-    /// Singularities beyond the prescribed ones, inside the reported clusters.
-    extra_singularities: usize,
-    /// Why not exact, if not.
-    problems: Vec<String>,
-    prescribed: Vec<(u32, i32)>,
-    topology: &'a TopologyReport,
-    comparison: &'a Comparison,
-    spread: Vec<SpreadJson>,
-    loops: Vec<LoopJson>,
-    source: MetricSource,
-    fallback: Option<&'a str>,
-    max_omega: f64,
-    moved: Moved,
-    rounds: usize,
-    forced: &'a [ForcedVertex],
-    #[serde(skip_serializing_if = "Option::is_none")]
-    alignment: Option<&'a AlignmentReport>,
-    metric: Option<MetricJson>,
-    timings: &'a Timings,
-    streamlines: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    refinement: Option<RefinementJson<'a>>,
-}
-
-/// The refinement, in `report.json`: what was refined and why (the face map is in
-/// `refinement.json`).
-#[derive(Serialize)]
-struct RefinementJson<'a> {
-    input_vertices: usize,
-    input_faces: usize,
-    vertices: usize,
-    faces: usize,
-    rounds: &'a [RefineRound],
-}
-
 /// `refinement.json`: the input face of every face of the refined mesh.
 #[derive(Serialize)]
 struct FaceMapJson {
     input_vertices: usize,
     input_faces: usize,
     parent_face: Vec<u32>,
-}
-
-/// Why a design is not exact, one sentence per problem.
-pub(crate) fn problems(d: &Design) -> Vec<String> {
-    let mut out = Vec::new();
-    let c = &d.comparison;
-    let list = |v: &[(VertexId, i32)]| {
-        v.iter().take(6).map(|(v, k)| format!("v{} (k={k})", v.0)).collect::<Vec<_>>().join(", ")
-    };
-    if !c.excess.is_empty() {
-        out.push(format!("{} unwanted singularities: {}", c.excess.len(), list(&c.excess)));
-    }
-    if !c.missing.is_empty() {
-        out.push(format!("{} prescribed singularities missing: {}", c.missing.len(), list(&c.missing)));
-    }
-    for &(v, want, got) in c.wrong.iter().take(6) {
-        out.push(format!("v{v} has k = {got} instead of {want}"));
-    }
-    if !c.duplicates.is_empty() {
-        out.push(format!("vertices listed twice in the spec: {:?}", c.duplicates));
-    }
-    for s in d.spread.iter().filter(|s| s.measured != s.ball.k) {
-        out.push(format!(
-            "the singularity k = {} at {} spread over {} rings sums to {} there",
-            s.ball.k, s.ball.vertex, s.ball.rings, s.measured
-        ));
-    }
-    for l in d.loops.iter().filter(|l| l.measured != Some(l.target)) {
-        out.push(format!("a {} loop turns {:?} instead of {}", l.kind, l.measured, l.target));
-    }
-    if let Some(a) = d.alignment.as_ref().filter(|a| !a.is_aligned()) {
-        out.push(format!("the field is {:.2e} rad off the boundary on some of its {} faces", a.max_error, a.faces));
-    }
-    if d.status() != DesignStatus::Exact && !d.forced.is_empty() {
-        out.push(format!(
-            "{} vertices cannot carry their angle defect without a singularity (forced): {}",
-            d.forced.len(),
-            d.forced.iter().take(6).map(|f| format!("v{}", f.vertex)).collect::<Vec<_>>().join(", ")
-        ));
-    }
-    out
 }
 
 /// Everything a design writes, in memory; and the picture.
@@ -214,69 +81,9 @@ pub(crate) fn render_design(
     let (scene, streamlines) = picture::scene(mesh, Some(&layer), args)?;
     let (image, png) = picture::png(&scene, args)?;
     let svg = picture::svg(&scene, args)?;
-    let problems = problems(d);
     let status = d.status();
-    let report = DesignReport {
-        status,
-        extra_singularities: d.extra_singularities(),
-        refinement: d.refinement.as_ref().map(|r| RefinementJson {
-            input_vertices: input.num_vertices(),
-            input_faces: input.num_faces(),
-            vertices: mesh.num_vertices(),
-            faces: mesh.num_faces(),
-            rounds: &r.rounds,
-        }),
-        mesh: name,
-        vertices: mesh.num_vertices(),
-        faces: mesh.num_faces(),
-        n: spec.n,
-        exact: status == DesignStatus::Exact,
-        problems: problems.clone(),
-        prescribed: spec.singularities.iter().map(|(v, k)| (v.0, *k)).collect(),
-        topology: &d.report,
-        comparison: &d.comparison,
-        spread: d
-            .spread
-            .iter()
-            .map(|s| SpreadJson {
-                vertex: s.ball.vertex.0,
-                k: s.ball.k,
-                rings: s.ball.rings,
-                distribution: s.ball.distribution.iter().map(|&(v, k)| (v.0, k)).collect(),
-                measured: s.measured,
-            })
-            .collect(),
-        loops: d
-            .loops
-            .iter()
-            .map(|l| LoopJson {
-                kind: l.kind,
-                faces: l.dual_loop.faces().map(|f| f.0).collect(),
-                target: l.target,
-                measured: l.measured,
-                holonomy_source: l.holonomy_source,
-                holonomy_input: l.holonomy_input,
-            })
-            .collect(),
-        source: d.source,
-        fallback: d.fallback.as_deref(),
-        max_omega: d.max_omega,
-        moved: Moved { max: d.moved.0, mean: d.moved.1 },
-        rounds: d.rounds,
-        forced: &d.forced,
-        alignment: d.alignment.as_ref(),
-        metric: d.metric.as_ref().map(|m| MetricJson {
-            method: format!("{:?}", m.method),
-            convergence: format!("{:?}", m.convergence),
-            round_off: m.round_off,
-            max_residual: m.max_residual,
-            iterations: m.iterations,
-            triangulation: TriangulationJson::from(m),
-            history: m.history.iter().map(IterationJson::from).collect(),
-        }),
-        timings: &d.timings,
-        streamlines: streamlines.len(),
-    };
+    let report = DesignReport::new(name, input, spec, d).with_streamlines(streamlines.len());
+    let problems = report.problems.clone();
     let report_json = serde_json::to_string_pretty(&report)? + "\n";
     let rawfield =
         io::format_rawfield(&d.field, mesh).map_err(|e| CliError::input(format!("cannot write the field: {e}")))?;
@@ -306,7 +113,7 @@ pub(crate) fn render_design(
 pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, refine: bool, quiet: bool) -> Result<Design, CliError> {
     let mut progress = Progress::new(quiet);
     let options = DesignOptions::default().with_refine(refine);
-    design_with(mesh, spec, &options, |m| progress.note(m))
+    design_with(mesh, spec, &options, |e| progress.note(&e.to_string()))
         .map_err(|e| CliError::input(format!("the design failed: {e}{}", spec::design_hint(mesh, &e))))
 }
 

@@ -4,8 +4,9 @@
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
 use metrosy::holonomy::{BasisOptions, Connection, Generator, GeneratorKind, HomologyBasis, holonomy, reduce_angle};
-use metrosy::metric::{ConeSpec, NewtonOptions, vertex_scaling_with_progress};
-use metrosy::rosy::{MetricView, loop_turning};
+use metrosy::metric::{ConeSpec, Method, NewtonOptions, cone_metric};
+use metrosy::rosy::MetricView;
+use metrosy::rosy::index::loop_turning;
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::path::PathBuf;
@@ -67,7 +68,8 @@ pub(crate) fn run(args: &LoopsArgs, quiet: bool) -> Result<ExitCode, CliError> {
             let cones = ConeSpec::from_cones(&mesh, &spec.singularities, spec.n)
                 .map_err(|e| CliError::input(format!("spec {}: {e}", path.display())))?;
             let mut progress = Progress::new(quiet);
-            let metric = vertex_scaling_with_progress(&mesh, &lengths, &cones, &NewtonOptions::default(), |r| {
+            let options = NewtonOptions::default();
+            let metric = cone_metric(Method::VertexScaling, &mesh, &lengths, &cones, &options, |r| {
                 progress
                     .note(&format!("flat cone metric: iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
             })

@@ -4,10 +4,8 @@
 use crate::outputs::Outputs;
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
-use metrosy::metric::{
-    ConeMetric, ConeSpec, Convergence, Flips, MetricError, NewtonOptions, Triangulation, linear_scaling,
-    ricci_flow_with_progress, vertex_scaling_with_progress,
-};
+use metrosy::metric::{ConeMetric, ConeSpec, Convergence, Flips, Method, MetricError, NewtonOptions, cone_metric};
+use metrosy::rosy::design::{IterationSummary, TriangulationSummary};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -49,20 +47,6 @@ pub(crate) struct MetricArgs {
 
 /// One Newton iteration in a JSON report (also used by `design`'s report).
 #[derive(Serialize)]
-pub(crate) struct IterationJson {
-    iteration: usize,
-    max_residual: f64,
-    energy: f64,
-    step: f64,
-}
-
-impl From<&metrosy::metric::IterationRecord> for IterationJson {
-    fn from(r: &metrosy::metric::IterationRecord) -> Self {
-        Self { iteration: r.iteration, max_residual: r.max_residual, energy: r.energy, step: r.step }
-    }
-}
-
-#[derive(Serialize)]
 struct MetricJson {
     mesh: String,
     method: String,
@@ -76,27 +60,8 @@ struct MetricJson {
     iterations: usize,
     invalid_faces: usize,
     #[serde(flatten)]
-    triangulation: TriangulationJson,
-    history: Vec<IterationJson>,
-}
-
-/// How a metric's triangulation changed (also used by `design`'s report).
-#[derive(Serialize)]
-pub(crate) struct TriangulationJson {
-    /// Intrinsic Delaunay flips made, `null` when solved on the input triangulation.
-    flips: Option<usize>,
-    /// Input faces whose chords fold in the metric (carried by signed corner angles).
-    folded_faces: usize,
-}
-
-impl From<&ConeMetric> for TriangulationJson {
-    fn from(m: &ConeMetric) -> Self {
-        let flips = match m.triangulation {
-            Triangulation::IntrinsicDelaunay { flips } => Some(flips),
-            _ => None,
-        };
-        Self { flips, folded_faces: m.folded_faces.len() }
-    }
+    triangulation: TriangulationSummary,
+    history: Vec<IterationSummary>,
 }
 
 pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> {
@@ -108,14 +73,14 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let flips = if args.no_flips { Flips::None } else { Flips::Delaunay };
     let options = NewtonOptions::default().with_flips(flips);
     let mut progress = Progress::new(quiet);
-    let mut note = |r: &metrosy::metric::IterationRecord| {
+    let method = match args.method {
+        MethodArg::Linear => Method::LinearScaling,
+        MethodArg::Cetm => Method::VertexScaling,
+        MethodArg::Ricci => Method::RicciFlow,
+    };
+    let result = cone_metric(method, &mesh, &lengths, &cones, &options, |r| {
         progress.note(&format!("iteration {}, max residual {:.3e}", r.iteration, r.max_residual))
-    };
-    let result = match args.method {
-        MethodArg::Linear => linear_scaling(&mesh, &lengths, &cones),
-        MethodArg::Cetm => vertex_scaling_with_progress(&mesh, &lengths, &cones, &options, &mut note),
-        MethodArg::Ricci => ricci_flow_with_progress(&mesh, &lengths, &cones, &options, &mut note),
-    };
+    });
     // A metric that stopped at the iteration limit is still reported (and written).
     // Ricci flow with flips wraps its failures, with advice; the partial metric is inside.
     let result = match result {
@@ -152,8 +117,8 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         round_off: metric.round_off,
         iterations: metric.iterations,
         invalid_faces: metric.invalid_faces.len(),
-        triangulation: TriangulationJson::from(&metric),
-        history: metric.history.iter().map(IterationJson::from).collect(),
+        triangulation: TriangulationSummary::from(&metric),
+        history: metric.history.iter().map(IterationSummary::from).collect(),
     };
     if args.json {
         outln!("{}", serde_json::to_string_pretty(&report)?);

@@ -6,7 +6,8 @@ use crate::CliError;
 use metrosy::holonomy::DualLoop;
 use metrosy::mesh::nalgebra::{Point3, Vector3};
 use metrosy::mesh::{SurfaceMesh, VertexId};
-use metrosy::rosy::{RosyField, Streamline, StreamlineOptions, trace_streamlines};
+use metrosy::rosy::RosyField;
+use metrosy::rosy::streamlines::{Streamline, StreamlineOptions, trace_streamlines};
 use metrosy_render::{Image, Marker, Polyline, RenderOptions, Rgba, Scene, View, Views, render, render_svg};
 
 /// Meshes with fewer faces than this also get a small cross per face.

@@ -2,7 +2,9 @@
 
 use crate::CliError;
 use metrosy::mesh::{SurfaceMesh, VertexId};
-use metrosy::rosy::{CompensationError, DesignError, RosySpec, SpecFile, io};
+use metrosy::rosy::compensation::CompensationError;
+use metrosy::rosy::io::SpecFile;
+use metrosy::rosy::{DesignError, RosySpec, io};
 use std::path::Path;
 
 /// Whether `path` holds a JSON spec (by extension, or a first non-blank character `{`).

@@ -84,7 +84,8 @@ pub(crate) fn face_terms(l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3], with_
 }
 
 /// Exact vertex scaling: the metric conformal to `lengths` (by vertex scaling) whose curvature
-/// is the spec's, to `options.tolerance`.
+/// is the spec's, to `options.tolerance`. [`cone_metric`](crate::cone_metric) with
+/// [`Method::VertexScaling`] does the same and reports every Newton step.
 ///
 /// A solve whose residual stalls within its round-off bound is converged
 /// ([`crate::Convergence::RoundOff`]); one that stalls or reaches the iteration limit above it
@@ -99,16 +100,16 @@ pub fn vertex_scaling(
     spec: &ConeSpec,
     options: &NewtonOptions,
 ) -> Result<ConeMetric, MetricError> {
-    vertex_scaling_with_progress(mesh, lengths, spec, options, |_| {})
+    solve(mesh, lengths, spec, options, &mut |_| {})
 }
 
 /// [`vertex_scaling`], calling `progress` with the initial state and after every Newton step.
-pub fn vertex_scaling_with_progress(
+pub(crate) fn solve(
     mesh: &HalfedgeMesh,
     lengths: &EdgeData<f64>,
     spec: &ConeSpec,
     options: &NewtonOptions,
-    mut progress: impl FnMut(&IterationRecord),
+    progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<ConeMetric, MetricError> {
     spec.validate(mesh)?;
     check_triangles(mesh, lengths)?;
@@ -125,7 +126,7 @@ pub fn vertex_scaling_with_progress(
             .ok_or(MetricError::FlipLimit { flips: cap })?;
     }
     let solve = Solve { tri, model: VertexScaling { energy: true }, flips };
-    let Run { solve, state, record } = newton(solve, &setup, options, &mut progress)?;
+    let Run { solve, state, record } = newton(solve, &setup, options, progress)?;
     let metric = if flips {
         carry_back(mesh, &setup, solve.tri, state, Method::VertexScaling)?
     } else {

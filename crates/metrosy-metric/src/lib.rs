@@ -59,6 +59,7 @@
 //! damped-Newton driver every exact solver runs on, its convergence rules and round-off bound), `scheme`
 //! and `setup` (what a solver evaluates, the free and pinned unknowns), `cetm` ([`vertex_scaling`]),
 //! `ricci` and `inversive` ([`ricci_flow`], weighted Delaunay flips), `linear` ([`linear_scaling`]),
+//! `solve` ([`cone_metric`]: any of the three by [`Method`], with progress),
 //! `delaunay` (intrinsic triangulations, Ptolemy flips, the correspondence carried back:
 //! [`IntrinsicTriangulation`]), `metric` and `finish` ([`ConeMetric`], [`Convergence`]), `error`
 //! ([`MetricError`]); the sparse solver is `metrosy-sparse`'s ([`SpdSolver`]).
@@ -76,9 +77,10 @@ mod options;
 mod ricci;
 mod scheme;
 mod setup;
+mod solve;
 mod spec;
 
-pub use cetm::{vertex_scaling, vertex_scaling_with_progress};
+pub use cetm::vertex_scaling;
 pub use delaunay::IntrinsicTriangulation;
 pub use error::MetricError;
 pub use linear::linear_scaling;
@@ -86,5 +88,6 @@ pub use metric::{ConeMetric, Convergence, InvalidTriangles, IterationRecord, Met
 /// The sparse solver underneath, from `metrosy-sparse` (re-exported: it is part of this crate's API).
 pub use metrosy_sparse::{LaplacianPattern, LaplacianSolver, SolverError, SpdSolver};
 pub use options::{Flips, LineSearch, NewtonOptions};
-pub use ricci::{ricci_flow, ricci_flow_with_progress};
+pub use ricci::ricci_flow;
+pub use solve::cone_metric;
 pub use spec::{Boundary, ConeSpec, SpecError};

@@ -174,6 +174,8 @@ fn euclidean_flip(model: &InversiveDistance, tri: &IntrinsicTriangulation, e: us
 /// Discrete Ricci flow: the inversive-distance circle packing metric (same inversive distances
 /// as the input, or the same decorated surface with flips) whose curvature is the spec's, to
 /// `options.tolerance` (or stalled at round-off, as for [`crate::vertex_scaling`]).
+/// [`cone_metric`](crate::cone_metric) with [`Method::RicciFlow`] does the same and reports every
+/// Newton step.
 ///
 /// `ConeMetric::u` holds `log(r_i / γ_i)`. Without flips the errors are those of
 /// [`crate::vertex_scaling`]; with flips a flow that cannot reach the target fails with
@@ -184,16 +186,16 @@ pub fn ricci_flow(
     spec: &ConeSpec,
     options: &NewtonOptions,
 ) -> Result<ConeMetric, MetricError> {
-    ricci_flow_with_progress(mesh, lengths, spec, options, |_| {})
+    solve(mesh, lengths, spec, options, &mut |_| {})
 }
 
 /// [`ricci_flow`], calling `progress` with the initial state and after every Newton step.
-pub fn ricci_flow_with_progress(
+pub(crate) fn solve(
     mesh: &HalfedgeMesh,
     lengths: &EdgeData<f64>,
     spec: &ConeSpec,
     options: &NewtonOptions,
-    mut progress: impl FnMut(&IterationRecord),
+    progress: &mut dyn FnMut(&IterationRecord),
 ) -> Result<ConeMetric, MetricError> {
     spec.validate(mesh)?;
     check_triangles(mesh, lengths)?;
@@ -206,7 +208,7 @@ pub fn ricci_flow_with_progress(
         cause => cause,
     };
     let solve = if flips { decorated_delaunay(mesh, lengths).map_err(wrap)? } else { decorated_input(mesh, lengths) };
-    let Run { solve, state, record } = newton(solve, &setup, options, &mut progress).map_err(wrap)?;
+    let Run { solve, state, record } = newton(solve, &setup, options, progress).map_err(wrap)?;
     let metric = if flips {
         let lengths = state.lengths.clone();
         let mut metric = carry_back(mesh, &setup, solve.tri, state, Method::RicciFlow).map_err(wrap)?;

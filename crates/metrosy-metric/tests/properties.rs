@@ -3,7 +3,7 @@
 use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic, shapes};
 use metrosy_metric::{
-    Boundary, ConeMetric, ConeSpec, Flips, MetricError, NewtonOptions, SpecError, linear_scaling, ricci_flow,
+    Boundary, ConeMetric, ConeSpec, Flips, Method, MetricError, NewtonOptions, SpecError, linear_scaling, ricci_flow,
     vertex_scaling,
 };
 use proptest::prelude::*;
@@ -265,9 +265,8 @@ fn progress_sees_every_iteration() {
     let l = mesh.edge_lengths();
     let spec = ConeSpec::from_cones(&mesh, &[], 4).unwrap();
     let mut seen = Vec::new();
-    let m =
-        metrosy_metric::vertex_scaling_with_progress(&mesh, &l, &spec, &NewtonOptions::default(), |r| seen.push(*r))
-            .unwrap();
+    let options = NewtonOptions::default();
+    let m = metrosy_metric::cone_metric(Method::VertexScaling, &mesh, &l, &spec, &options, |r| seen.push(*r)).unwrap();
     assert!(m.iterations >= 2);
     assert_eq!(seen, m.history);
     assert_eq!(seen.len(), m.iterations + 1);

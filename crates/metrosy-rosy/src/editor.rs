@@ -232,7 +232,9 @@ struct System {
 ///
 /// ```
 /// use metrosy_mesh::{FaceId, nalgebra::Vector3, shapes};
-/// use metrosy_rosy::{Editor, EditorOptions, MetricView, PropagationOptions, TopologyReport, parallel_field};
+/// use metrosy_rosy::{Editor, MetricView, TopologyReport};
+/// use metrosy_rosy::editor::EditorOptions;
+/// use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
 ///
 /// let torus = shapes::torus(3.0, 1.0, 24, 12);
 /// let metric = MetricView::of_embedding(&torus).unwrap();

@@ -3,9 +3,15 @@
 //! parallel propagation of a (compensated) connection, rotation compensation (least-norm and
 //! bounded), forced vertices, and Directional's `.sings`/`.rawfield` formats.
 //!
+//! The root holds what a design needs: [`design()`] / [`design_with`] with [`RosySpec`],
+//! [`DesignOptions`] and the resulting [`Design`]; the field ([`RosyField`]), its measured
+//! topology ([`TopologyReport`]), a metric's connection ([`MetricView`]) and the harmonic
+//! [`Editor`]. Each stage underneath is a public module of its own (table below).
+//!
 //! ```
 //! use metrosy_mesh::shapes;
-//! use metrosy_rosy::{MetricView, PropagationOptions, TopologyReport, parallel_field};
+//! use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+//! use metrosy_rosy::{MetricView, TopologyReport};
 //!
 //! // A parallel 4-RoSy field of the sphere's own connection: its indices sum to χ = 2.
 //! let sphere = shapes::icosphere(2);
@@ -21,7 +27,9 @@
 //!
 //! ```
 //! use metrosy_mesh::{VertexId, shapes};
-//! use metrosy_rosy::{MetricView, PropagationOptions, TopologyReport, compensation, parallel_field, vertex_targets};
+//! use metrosy_rosy::compensation::{compensation, vertex_targets};
+//! use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+//! use metrosy_rosy::{MetricView, TopologyReport};
 //!
 //! let sphere = shapes::icosphere(2);
 //! let metric = MetricView::of_embedding(&sphere).unwrap();
@@ -39,64 +47,44 @@
 //!
 //! | concept | module | main items |
 //! |---|---|---|
-//! | a field, one angle per face | `field` | [`RosyField`] |
-//! | principal matching, jumps | `matching` | [`jumps`], [`red_n`] |
-//! | index and turning number | `topology` | [`vertex_indices`], [`turning_number`], [`loop_turning`] |
-//! | the measured topology | `report` | [`TopologyReport`], [`Comparison`] |
-//! | a metric's connection and defects | `metric_view` | [`MetricView`] |
-//! | parallel propagation | `propagate` | [`parallel_field`], [`PropagationOptions`] |
-//! | rotation compensation (harmonic 1-form) | `compensation/` | [`compensation()`], [`Compensator`], [`bounded_compensation`] |
-//! | the exact bounded repair, forced curves | `repair`, `clusters`, `forced`, `spread` | [`ForcedVertex`], [`SpreadBall`] |
-//! | the source's field read in 3D | `transfer` | [`source_form`] |
-//! | boundary alignment | `align` | [`AlignmentReport`] |
-//! | the design pipeline and refinement | `design/` | [`design()`], [`design_with`], [`Design`], [`DesignStatus`], [`DesignRefinement`] |
-//! | harmonic editing | `editor` | [`Editor`] |
-//! | streamlines | `streamlines` | [`trace_streamlines`] |
-//! | Directional's formats, the JSON spec | [`io`] (`io/`: sings, rawfield, spec) | [`io::read_sings`], [`io::write_rawfield`], [`SpecFile`] |
+//! | the design pipeline and refinement | [`design`] | [`design()`], [`design_with`], [`Design`], [`DesignStatus`], [`design::DesignEvent`], [`design::DesignReport`] |
+//! | a field, one angle per face | [`field`] | [`RosyField`] |
+//! | principal matching, jumps | [`matching`] | [`matching::jumps`], [`matching::red_n`] |
+//! | index and turning number, loop targets | [`index`] | [`index::vertex_indices`], [`index::turning_number`], [`index::loop_turning`] |
+//! | the measured topology | [`report`] | [`TopologyReport`], [`report::Comparison`] |
+//! | a metric's connection and defects | [`metric_view`] | [`MetricView`] |
+//! | parallel propagation | [`propagate`] | [`propagate::parallel_field`] |
+//! | rotation compensation (harmonic 1-form) | [`compensation`] | [`compensation::compensation()`], [`compensation::Compensator`] |
+//! | forced vertices, spread singularities | [`forced`], [`spread`] | [`forced::ForcedVertex`], [`spread::SpreadBall`] |
+//! | the source's field read in 3D | [`transfer`] | [`transfer::source_form`] |
+//! | boundary alignment | [`align`] | [`align::AlignmentReport`] |
+//! | harmonic editing | [`editor`] | [`Editor`] |
+//! | streamlines | [`streamlines`] | [`streamlines::trace_streamlines`] |
+//! | Directional's formats, the JSON spec | [`io`] (sings, rawfield, spec) | [`io::read_sings`], [`io::write_rawfield`], [`io::SpecFile`] |
 //!
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
 
-mod align;
+pub mod align;
 mod clusters;
-mod compensation;
-mod design;
-mod editor;
-mod field;
-mod forced;
+pub mod compensation;
+pub mod design;
+pub mod editor;
+pub mod field;
+pub mod forced;
+pub mod index;
 pub mod io;
-mod matching;
-mod metric_view;
-mod propagate;
+pub mod matching;
+pub mod metric_view;
+pub mod propagate;
 mod repair;
-mod report;
+pub mod report;
+pub mod spread;
+pub mod streamlines;
+pub mod transfer;
 
-mod spread;
-mod streamlines;
-mod topology;
-mod transfer;
-
-pub use align::{AlignmentError, AlignmentReport};
-pub use compensation::{
-    BoundOptions, BoundedCompensation, Compensation, CompensationError, Compensator, CompensatorStats, LoopConstraint,
-    OpenConstraints, bounded_compensation, bounded_compensation_near, compensation, least_turning, loop_target,
-    vertex_targets,
-};
-pub use design::{
-    Design, DesignError, DesignOptions, DesignRefinement, DesignStatus, DesignedLoop, LoopKind, MetricSource,
-    RefineReason, RefineRound, RosySpec, Spread, Timings, TurningConstraint, design, design_with,
-};
-pub use editor::{ConstraintChange, DualWeights, EditResult, Editor, EditorError, EditorOptions, EditorStats};
-pub use field::{FieldError, RosyField, VertexDirection};
-pub use forced::{ForcedVertex, forced_vertices};
-pub use io::spec::{BaseEntry, LoopEntry, SingularityEntry, SpecFile, SpecFileError};
-pub use matching::{ConnectionCountError, MatchingError, check_connection, jumps, red_n};
+pub use design::{Design, DesignError, DesignOptions, DesignStatus, MetricSource, RosySpec, design, design_with};
+pub use editor::Editor;
+pub use field::RosyField;
 pub use metric_view::MetricView;
-pub use propagate::{BaseDirection, ParallelField, PropagationError, PropagationOptions, parallel_field};
-pub use report::{Comparison, ComponentBalance, IndexDifference, LoopTurning, Singularity, TopologyReport};
-pub use spread::SpreadBall;
-pub use streamlines::{Streamline, StreamlineError, StreamlineOptions, trace_streamlines};
-pub use topology::{
-    TopologyError, TurningNumber, VertexIndices, index_by_defect, loop_turning, turning_number, vertex_indices,
-};
-pub use transfer::source_form;
+pub use report::TopologyReport;

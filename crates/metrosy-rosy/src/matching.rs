@@ -9,7 +9,7 @@ use std::f64::consts::{PI, TAU};
 /// a non-finite `x` gives NaN.
 ///
 /// ```
-/// use metrosy_rosy::red_n;
+/// use metrosy_rosy::matching::red_n;
 /// use std::f64::consts::PI;
 /// assert!((red_n(PI / 2.0 + 0.1, 4) - 0.1).abs() < 1e-15);
 /// assert_eq!(red_n(PI / 4.0, 4), PI / 4.0);

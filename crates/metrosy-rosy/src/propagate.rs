@@ -112,7 +112,7 @@ pub struct ParallelField {
 /// ```
 /// use metrosy_holonomy::Connection;
 /// use metrosy_mesh::shapes;
-/// use metrosy_rosy::{PropagationOptions, parallel_field};
+/// use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
 /// let torus = shapes::torus(3.0, 1.0, 16, 8);
 /// let rho = Connection::of_embedding(&torus).unwrap();
 /// let p = parallel_field(&torus, &rho, 4, &PropagationOptions::default()).unwrap();

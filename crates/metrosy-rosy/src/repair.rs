@@ -216,7 +216,7 @@ mod tests {
                 (0..nv).flat_map(|j| [HalfedgeId(a(0, j) + 2), HalfedgeId(a(0, j) + 3 + 1)]).collect();
             let longitude: Vec<HalfedgeId> = (0..nu).flat_map(|i| [HalfedgeId(a(i, 0) + 3), HalfedgeId(a(i, 0) + 1)]).collect();
             for l in [meridian, longitude] {
-                crate::topology::check_loop(&mesh, &l).unwrap();
+                crate::index::check_loop(&mesh, &l).unwrap();
                 let (s0, s1) = (sum(&mesh, &before, l.iter().copied()), sum(&mesh, &omega, l.iter().copied()));
                 prop_assert!((s0 - s1).abs() < 1e-9);
             }

@@ -1,9 +1,9 @@
 //! [`TopologyReport`]: the singularities of a field, Poincaré–Hopf, and a comparison with a spec.
 
 use crate::field::RosyField;
+use crate::index::{TopologyError, VertexIndices, turning_number, vertex_indices};
 use crate::matching::jumps;
 use crate::metric_view::MetricView;
-use crate::topology::{TopologyError, VertexIndices, turning_number, vertex_indices};
 use metrosy_mesh::{HalfedgeId, HalfedgeMesh, VertexId};
 use serde::Serialize;
 use std::collections::BTreeMap;

@@ -7,7 +7,8 @@ mod common;
 use common::Rng;
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, shapes};
-use metrosy_rosy::{AlignmentError, DesignError, RosySpec, design};
+use metrosy_rosy::align::AlignmentError;
+use metrosy_rosy::{DesignError, RosySpec, design};
 use proptest::prelude::*;
 
 /// `shapes::grid(k)` lifted by a bump of height `h`: a disk whose boundary has four right-angle

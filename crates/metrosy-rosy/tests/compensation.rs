@@ -6,10 +6,10 @@ mod common;
 use metrosy_holonomy::Connection;
 use metrosy_mesh::nalgebra::Vector3;
 use metrosy_mesh::{HalfedgeId, VertexId, shapes};
-use metrosy_rosy::{
-    CompensationError, LoopConstraint, MetricView, PropagationOptions, TopologyReport, compensation, least_turning,
-    loop_target, parallel_field, turning_number, vertex_targets,
-};
+use metrosy_rosy::compensation::{CompensationError, LoopConstraint, compensation, vertex_targets};
+use metrosy_rosy::index::{least_turning, loop_target, turning_number};
+use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+use metrosy_rosy::{MetricView, TopologyReport};
 use std::f64::consts::PI;
 
 #[test]
@@ -243,7 +243,7 @@ fn a_disk_takes_any_interior_spec() {
 /// constraint; bad options are refused.
 #[test]
 fn bounded_compensation_keeps_constraints() {
-    use metrosy_rosy::{BoundOptions, bounded_compensation};
+    use metrosy_rosy::compensation::{BoundOptions, bounded_compensation};
     let mesh = shapes::icosphere(1);
     let metric = MetricView::of_embedding(&mesh).unwrap();
     // Eight +1/4 on icosahedron vertices; then two neighbouring +1/2 and four +1/4, whose
@@ -289,7 +289,7 @@ fn bounded_compensation_keeps_constraints() {
 /// weights stay, and one solve per loop while the factorization stays.
 #[test]
 fn a_reused_compensator_matches_fresh_solves() {
-    use metrosy_rosy::{BoundOptions, Compensator, bounded_compensation, bounded_compensation_near};
+    use metrosy_rosy::compensation::{BoundOptions, Compensator, bounded_compensation, bounded_compensation_near};
     let (nu, nv) = (24, 12);
     let mesh = shapes::torus(3.0, 1.2, nu, nv);
     let metric = MetricView::of_embedding(&mesh).unwrap();

@@ -8,10 +8,10 @@ use common::{Rng, shape};
 use metrosy_holonomy::{BasisOptions, DualLoop, HomologyBasis};
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceId, HalfedgeId, SurfaceMesh, VertexId, shapes};
-use metrosy_rosy::{
-    ConstraintChange, DualWeights, EditResult, Editor, EditorError, EditorOptions, MetricView, PropagationOptions,
-    RosyField, TopologyReport, jumps, parallel_field, red_n,
-};
+use metrosy_rosy::editor::{ConstraintChange, DualWeights, EditResult, EditorError, EditorOptions};
+use metrosy_rosy::matching::{jumps, red_n};
+use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+use metrosy_rosy::{Editor, MetricView, RosyField, TopologyReport};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 

@@ -6,10 +6,12 @@ mod common;
 use common::{Rng, cube, jitter, random_field, shape};
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceData, FaceId, SurfaceMesh, VertexId};
-use metrosy_rosy::{
-    BaseDirection, FieldError, MetricView, PropagationError, PropagationOptions, RosyField, TopologyReport, jumps,
-    parallel_field, source_form, vertex_indices,
-};
+use metrosy_rosy::field::FieldError;
+use metrosy_rosy::index::vertex_indices;
+use metrosy_rosy::matching::jumps;
+use metrosy_rosy::propagate::{BaseDirection, PropagationError, PropagationOptions, parallel_field};
+use metrosy_rosy::transfer::source_form;
+use metrosy_rosy::{MetricView, RosyField, TopologyReport};
 use std::f64::consts::{PI, TAU};
 
 #[test]

@@ -8,7 +8,8 @@ use metrosy_rosy::io::{
     FileErrorKind, FormatErrorKind as K, RawfieldOptions, Sings, format_rawfield, format_sings, parse_rawfield,
     parse_sings, read_rawfield, read_sings, write_rawfield, write_sings,
 };
-use metrosy_rosy::{MetricView, RosyField, TopologyReport, red_n};
+use metrosy_rosy::matching::red_n;
+use metrosy_rosy::{MetricView, RosyField, TopologyReport};
 use std::f64::consts::TAU;
 
 #[test]

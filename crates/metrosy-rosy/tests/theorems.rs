@@ -2,9 +2,9 @@
 
 use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
 use metrosy_metric::{ConeSpec, NewtonOptions, vertex_scaling};
-use metrosy_rosy::{
-    MetricSource, MetricView, PropagationOptions, RosySpec, TopologyReport, design, jumps, parallel_field,
-};
+use metrosy_rosy::matching::jumps;
+use metrosy_rosy::propagate::{PropagationOptions, parallel_field};
+use metrosy_rosy::{MetricSource, MetricView, RosySpec, TopologyReport, design};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 

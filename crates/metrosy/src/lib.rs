@@ -59,7 +59,8 @@ pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
 pub use metrosy_rosy as rosy;
 
+pub use metrosy_rosy::design::{DesignRefinement, DesignReport};
 pub use metrosy_rosy::{
-    Design, DesignError, DesignOptions, DesignRefinement, DesignStatus, MetricSource, RosyField, RosySpec,
-    TopologyReport, design, design_with,
+    Design, DesignError, DesignOptions, DesignStatus, MetricSource, RosyField, RosySpec, TopologyReport, design,
+    design_with,
 };

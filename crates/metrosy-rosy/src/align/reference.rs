@@ -11,8 +11,9 @@
 //! (δ rounded, after one rotation of the whole component that snaps it best), so every curve
 //! between boundary faces carries the free field's flux plus less than one unit of 2π/N.
 
-use crate::compensation::{Compensator, LoopConstraint, least_turning, loop_target, vertex_targets};
+use crate::compensation::{Compensator, LoopConstraint, vertex_targets};
 use crate::design::DesignError;
+use crate::index::{least_turning, loop_target};
 use crate::metric_view::MetricView;
 use crate::propagate::{PropagationOptions, parallel_field};
 use metrosy_holonomy::{BasisOptions, GeneratorKind, HomologyBasis};

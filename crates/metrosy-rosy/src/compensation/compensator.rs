@@ -39,7 +39,8 @@ pub struct CompensatorStats {
 ///
 /// ```
 /// use metrosy_mesh::{VertexId, shapes};
-/// use metrosy_rosy::{BoundOptions, Compensator, MetricView, compensation, vertex_targets};
+/// use metrosy_rosy::MetricView;
+/// use metrosy_rosy::compensation::{BoundOptions, Compensator, compensation, vertex_targets};
 ///
 /// let sphere = shapes::icosphere(3);
 /// let metric = MetricView::of_embedding(&sphere).unwrap();

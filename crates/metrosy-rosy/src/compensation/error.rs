@@ -1,6 +1,6 @@
 //! Why a compensation problem cannot be solved as posed.
 
-use crate::topology::TopologyError;
+use crate::index::TopologyError;
 use metrosy_mesh::{EdgeId, FaceId, HalfedgeId, VertexId};
 
 /// A compensation problem that cannot be solved as posed.

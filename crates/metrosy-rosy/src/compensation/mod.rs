@@ -31,7 +31,6 @@ pub use compensator::{Compensator, CompensatorStats};
 pub use error::CompensationError;
 
 use crate::metric_view::MetricView;
-use crate::topology::{TopologyError, loop_turning};
 use metrosy_mesh::{EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use std::f64::consts::{PI, TAU};
 
@@ -107,29 +106,6 @@ pub fn vertex_targets(
         .vertices()
         .map(|v| mesh.is_interior_vertex(v).then(|| TAU * k[v].unwrap_or(0) as f64 / n as f64 - metric.defects()[v]))
         .collect())
-}
-
-/// The target `Σ_γ ω = T + τ(γ)` for turning number `T = 2π t/N` along `halfedges`
-/// (DESIGN §3.4), with τ the loop's own turning in `metric`.
-pub fn loop_target(
-    mesh: &HalfedgeMesh,
-    metric: &MetricView,
-    halfedges: &[HalfedgeId],
-    n: u32,
-    t: i64,
-) -> Result<f64, TopologyError> {
-    Ok(TAU * t as f64 / n.max(1) as f64 + loop_turning(mesh, metric, halfedges)?)
-}
-
-/// The turning number `t` (T = 2πt/N) along `halfedges` that needs the least `|Σ_γ ω|`.
-pub fn least_turning(
-    mesh: &HalfedgeMesh,
-    metric: &MetricView,
-    halfedges: &[HalfedgeId],
-    n: u32,
-) -> Result<i64, TopologyError> {
-    let tau = loop_turning(mesh, metric, halfedges)?;
-    Ok((-tau * n.max(1) as f64 / TAU).round() as i64)
 }
 
 /// Unit weights on interior edges, 0 on boundary edges (which no dual path crosses, so ω there is

@@ -2,7 +2,7 @@
 //! of its loops.
 
 use super::{Compensation, CompensationError, LoopConstraint, OpenConstraints, has_interior_edge};
-use crate::topology::check_loop;
+use crate::index::check_loop;
 use metrosy_mesh::{EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use metrosy_sparse::SpdSolver;
 use nalgebra::DMatrix;

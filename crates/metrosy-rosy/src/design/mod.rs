@@ -6,17 +6,29 @@
 //! - `pipeline`: one pass on one mesh, in named stages;
 //! - `source`: the source metric; `merge`: clusters of the re-solve as reported balls;
 //! - [`refine`](DesignRefinement): where and why the mesh was refined;
-//! - [`outcome`](Design): the design, its [`DesignStatus`], and [`DesignError`].
+//! - [`outcome`](Design): the design, its [`DesignStatus`], and [`DesignError`];
+//! - [`report`](DesignReport): the design as serializable data, and why it is not exact;
+//! - [`progress`](DesignEvent): what a design reports while it runs; [`fallback`](Fallback): why
+//!   the requested source metric was replaced.
 
+mod fallback;
 mod merge;
 mod outcome;
 mod pipeline;
+mod progress;
 mod refine;
+mod report;
 mod source;
 mod spec;
 
+pub use fallback::{Fallback, FallbackReason};
 pub use outcome::{Design, DesignError, DesignStatus, DesignedLoop, LoopKind, Spread, Timings};
+pub use progress::DesignEvent;
 pub use refine::{DesignRefinement, RefineReason, RefineRound};
+pub use report::{
+    DesignReport, IterationSummary, LoopSummary, MetricSummary, Moved, RefinementSummary, SpreadSummary,
+    TriangulationSummary,
+};
 pub use spec::{DesignOptions, MetricSource, RosySpec, TurningConstraint};
 
 use metrosy_mesh::SurfaceMesh;
@@ -65,7 +77,7 @@ pub fn design_with(
     mesh: &SurfaceMesh,
     spec: &RosySpec,
     options: &DesignOptions,
-    mut progress: impl FnMut(&str),
+    mut progress: impl FnMut(&DesignEvent<'_>),
 ) -> Result<Design, DesignError> {
     if !options.refine {
         return match run_pass(mesh, spec, options, &mut progress, false)? {
@@ -82,21 +94,17 @@ pub fn design_with(
     loop {
         let last = r.rounds.len() >= options.max_refine_rounds;
         if last && options.max_refine_rounds > 0 {
-            progress(&format!(
-                "refine: all {} rounds used; designing on this mesh without further refinement",
-                options.max_refine_rounds
-            ));
+            progress(&DesignEvent::RefineRoundsUsed { rounds: options.max_refine_rounds });
         }
         match run_pass(r.mesh(), spec, options, &mut progress, !last)? {
             Pass::Done(mut d) => {
                 d.timings.refine = seconds;
                 if !r.refinement.is_identity() {
-                    progress(&format!(
-                        "refined: {} rounds, {} → {} faces",
-                        r.rounds.len(),
-                        mesh.num_faces(),
-                        r.mesh().num_faces()
-                    ));
+                    progress(&DesignEvent::Refined {
+                        rounds: r.rounds.len(),
+                        input_faces: mesh.num_faces(),
+                        faces: r.mesh().num_faces(),
+                    });
                     d.refinement = Some(r);
                 }
                 return Ok(*d);

@@ -1,15 +1,16 @@
 //! What a design returns ([`Design`], its [`DesignStatus`]) and why it may fail ([`DesignError`]).
 
+use super::fallback::Fallback;
 use super::refine::DesignRefinement;
 use super::spec::MetricSource;
 use crate::align::{AlignmentError, AlignmentReport};
 use crate::compensation::CompensationError;
 use crate::field::RosyField;
 use crate::forced::ForcedVertex;
+use crate::index::TopologyError;
 use crate::propagate::PropagationError;
 use crate::report::{Comparison, TopologyReport};
 use crate::spread::SpreadBall;
-use crate::topology::TopologyError;
 use metrosy_holonomy::{BasisError, DualLoop};
 use metrosy_mesh::refine::RefineError;
 use metrosy_mesh::{GeometryError, HalfedgeData, VertexId};
@@ -126,7 +127,7 @@ pub struct Design {
     /// The source actually used.
     pub source: MetricSource,
     /// Why the requested source was replaced, if it was.
-    pub fallback: Option<String>,
+    pub fallback: Option<Fallback>,
     /// The flat cone or linear metric, when one was computed.
     pub metric: Option<ConeMetric>,
     /// The compensating 1-form in the embedding: the field is the parallel field of `ρ₃ + ω`.

@@ -4,19 +4,19 @@
 
 use super::merge::{group_forced, merge_clusters};
 use super::outcome::{Design, DesignError, DesignedLoop, LoopKind, Spread, Timings};
-use super::refine::unrefinable;
+use super::progress::DesignEvent;
 use super::source::source_metric;
 use super::spec::{DesignOptions, MetricSource, RosySpec};
 use crate::align::{AlignmentError, BoundaryAlignment, UserLoop};
 use crate::clusters::{ResolveLimits, resolve, value};
 use crate::compensation::{BoundOptions, Compensator, LoopConstraint, vertex_targets};
 use crate::forced::{ForcedVertex, forced_vertices};
+use crate::index::{TopologyError, loop_turning, turning_number};
 use crate::metric_view::MetricView;
 use crate::propagate::{BaseDirection, PropagationOptions, parallel_field};
 use crate::repair::{RepairFailure, repair};
 use crate::report::TopologyReport;
 use crate::spread::{SpreadBall, SpreadLimits, spread, spread_exact};
-use crate::topology::{TopologyError, loop_turning, turning_number};
 use crate::transfer::source_form;
 use metrosy_holonomy::{BasisOptions, DualLoop, GeneratorKind, HomologyBasis};
 use metrosy_mesh::{HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId};
@@ -161,7 +161,7 @@ fn spread_balls(
     options: &DesignOptions,
     view3: &MetricView,
     targets3: &mut VertexData<Option<f64>>,
-    progress: &mut impl FnMut(&str),
+    progress: &mut impl FnMut(&DesignEvent<'_>),
 ) -> Vec<SpreadBall> {
     let n = spec.n;
     let sector = TAU / f64::from(n);
@@ -183,12 +183,12 @@ fn spread_balls(
             continue;
         }
         if let Some(ball) = spread(mesh, v, k3[v], &limits, &taken) {
-            progress(&format!(
-                "spreading k = {} at {v} over {} vertices ({} rings)",
-                ball.k,
-                ball.distribution.len(),
-                ball.rings
-            ));
+            progress(&DesignEvent::Spreading {
+                vertex: v,
+                k: ball.k,
+                vertices: ball.distribution.len(),
+                rings: ball.rings,
+            });
             for &(u, _) in &ball.distribution {
                 taken[u.index()] = true;
             }
@@ -230,7 +230,7 @@ pub(crate) fn run_pass(
     mesh: &SurfaceMesh,
     spec: &RosySpec,
     options: &DesignOptions,
-    progress: &mut impl FnMut(&str),
+    progress: &mut impl FnMut(&DesignEvent<'_>),
     stop_at_infeasible: bool,
 ) -> Result<Pass, DesignError> {
     let n = spec.n;
@@ -278,7 +278,7 @@ pub(crate) fn run_pass(
             .collect();
         let open = align.as_ref().map(|a| a.open_constraints(mesh, &view_src)).unwrap_or_default();
         let omega_src = compensator.compensation_with(&targets_src, &c, &open)?;
-        progress(&format!("compensation in the source metric: max |ω| {:.4}", omega_src.max_abs));
+        progress(&DesignEvent::SourceCompensation { max_omega: omega_src.max_abs });
         let rho_src = view_src.connection().compensated(&omega_src.omega);
         source_form(mesh, &rho_src, view3.connection()).map_err(TopologyError::from)?
     };
@@ -303,20 +303,12 @@ pub(crate) fn run_pass(
     let open3 = align.as_ref().map(|a| a.open_constraints(mesh, &view3)).unwrap_or_default();
     let bounded = compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?;
     if bounded.rounds > 0 {
-        progress(&format!(
-            "3D re-solve: {} reweighting rounds, max |ω| {:.4} (limit π/N = {:.4})",
-            bounded.rounds,
-            bounded.compensation.max_abs,
-            PI / f64::from(n)
-        ));
+        progress(&DesignEvent::Reweighted { rounds: bounded.rounds, max_omega: bounded.compensation.max_abs, n });
     }
     let work = compensator.stats();
     // The factor is the largest thing alive here; nothing below solves again.
     drop(compensator);
-    progress(&format!(
-        "compensation: {} symbolic analyses, {} factorizations, {} solves",
-        work.analyses, work.factorizations, work.solves
-    ));
+    progress(&DesignEvent::SolverWork(work));
     let mut omega = bounded.compensation.omega;
     let mut max_omega = bounded.compensation.max_abs;
     let mut forced = forced;
@@ -337,7 +329,7 @@ pub(crate) fn run_pass(
                 per_halfedge(mesh, &per_edge, &mut omega);
                 max_omega = per_edge.iter().fold(0.0f64, |a, w| a.max(w.abs()));
                 beyond_margin = true;
-                progress(&format!("3D re-solve: beyond the jump margin, max |ω| {max_omega:.6} < π/N"));
+                progress(&DesignEvent::BeyondMargin { max_omega });
             }
             Err(RepairFailure::Infeasible(cut)) if stop_at_infeasible && excess(&cut) <= 1e-6 => {
                 let flux = signed(&cut).abs();
@@ -347,14 +339,12 @@ pub(crate) fn run_pass(
                 if let RepairFailure::Infeasible(cut) = &failure
                     && excess(cut) > 1e-6
                 {
-                    progress(&unrefinable(cut.len(), signed(cut), excess(cut)));
+                    progress(&DesignEvent::Unrefinable { crossing: cut.len(), flux: signed(cut), excess: excess(cut) });
                 }
                 // Moving units of index across a curve would turn the boundary faces apart; the
                 // field keeps every constraint, and its measured topology and corners (crate::align)
                 // make the status not exact.
-                progress(&format!(
-                    "3D re-solve: max |ω| {max_omega:.4} stays over π/N to keep the boundary aligned: not exact"
-                ));
+                progress(&DesignEvent::AlignedOverLimit { max_omega });
             }
             Err(_) => {
                 // Some closed dual curve cannot carry what it encloses: units of k are moved
@@ -380,7 +370,7 @@ pub(crate) fn run_pass(
                 }
                 let limits = ResolveLimits { n, bound: tight, max_sets: options.max_forced_sets };
                 if let Some(sets) = resolve(mesh, &mut per_edge, &mut trial_targets, &mut trial_k, &on_loop, &limits) {
-                    progress(&format!("3D re-solve: {} group-forced vertex sets given index", sets.len()));
+                    progress(&DesignEvent::GroupForced { sets: sets.len() });
                     per_halfedge(mesh, &per_edge, &mut omega);
                     max_omega = per_edge.iter().fold(0.0f64, |a, w| a.max(w.abs()));
                     merge_clusters(mesh, &mut balls, &prescribed, &trial_k, &sets);

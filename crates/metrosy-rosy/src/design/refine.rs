@@ -29,6 +29,7 @@
 
 use super::outcome::DesignError;
 use super::pipeline::{user_loops, validate};
+use super::progress::DesignEvent;
 use super::spec::{DesignOptions, RosySpec};
 use crate::align::BoundaryAlignment;
 use crate::clusters::{enclose, value};
@@ -119,7 +120,7 @@ pub(crate) fn prepass(
     mesh: &SurfaceMesh,
     spec: &RosySpec,
     options: &DesignOptions,
-    progress: &mut impl FnMut(&str),
+    progress: &mut impl FnMut(&DesignEvent<'_>),
 ) -> Result<DesignRefinement, DesignError> {
     let n = spec.n;
     let aim = aimed_bound(options, n);
@@ -163,7 +164,7 @@ pub(crate) fn prepass(
             let vertices = reasons.len();
             r.split(&edges, reasons)?;
             let split = r.rounds.last().map_or(0, |round| round.split_edges);
-            progress(&format!("refine: {vertices} vertices cannot carry their demand; split {split} edges"));
+            progress(&DesignEvent::RefineVertices { vertices, split });
             continue;
         }
         // Then regions: any ω with the vertex sums, brought under the bound by the exact repair,
@@ -184,7 +185,7 @@ pub(crate) fn prepass(
                 }
                 let signed = cut.iter().map(|&h| value(cur, &per_edge, h)).sum::<f64>();
                 if let Some(excess) = align.as_ref().map(|a| a.integer_excess(&cut, signed)).filter(|&x| x > 1e-6) {
-                    progress(&unrefinable(cut.len(), signed, excess));
+                    progress(&DesignEvent::Unrefinable { crossing: cut.len(), flux: signed, excess });
                     break;
                 }
                 split_curve(&mut r, &cut, signed.abs(), cut.len() as f64 * aim, progress)?;
@@ -194,22 +195,13 @@ pub(crate) fn prepass(
     Ok(r)
 }
 
-/// Why a curve is not refined: its flux is set by the boundary's integer choices.
-pub(crate) fn unrefinable(crossing: usize, flux: f64, excess: f64) -> String {
-    format!(
-        "refine: a curve of {crossing} edges through the boundary faces must carry {:.3}, {excess:.3} of it set by \
-         inconsistent corner and tie counts, which refinement cannot change; not refined",
-        flux.abs()
-    )
-}
-
 /// Splits, in every face the curve `cut` passes through, the edges it does not cross.
 pub(crate) fn split_curve(
     r: &mut DesignRefinement,
     cut: &[HalfedgeId],
     flux: f64,
     capacity: f64,
-    progress: &mut impl FnMut(&str),
+    progress: &mut impl FnMut(&DesignEvent<'_>),
 ) -> Result<(), DesignError> {
     let mesh = &r.refinement.mesh;
     let crossed: std::collections::HashSet<EdgeId> = cut.iter().map(|&h| mesh.edge(h)).collect();
@@ -217,11 +209,7 @@ pub(crate) fn split_curve(
     faces.sort_unstable();
     faces.dedup();
     let edges: Vec<EdgeId> = faces.iter().flat_map(|&f| mesh.face_edges(f)).filter(|e| !crossed.contains(e)).collect();
-    progress(&format!(
-        "refine: a curve of {} edges must carry {flux:.3} but can carry {capacity:.3}; splitting {} edges",
-        crossed.len(),
-        edges.len()
-    ));
+    progress(&DesignEvent::RefineCurve { crossing: crossed.len(), flux, capacity, split: edges.len() });
     let reason = RefineReason::Curve { faces: faces.len(), crossing: crossed.len(), flux, capacity };
     r.split(&edges, vec![reason])
 }

@@ -1,4 +1,5 @@
-//! Index of a field at every interior vertex, and its turning number along a dual loop (DESIGN §2).
+//! The index of a field at every interior vertex and its turning number along a dual loop (DESIGN §2),
+//! with the loop targets a compensation needs: everything about counting turns, in one place.
 //!
 //! Both come out as whole multiples of `2π/N` up to rounding; they are returned as the integer
 //! with the rounding error beside it, so that a caller can tell a clean count from a doubtful one.
@@ -234,4 +235,27 @@ fn turning_sum(mesh: &HalfedgeMesh, metric: &MetricView, halfedges: &[HalfedgeId
         turning += red_n(alpha((i + 1) % m) - alpha(i) - rho.angle(h), 1);
     }
     turning
+}
+
+/// The target `Σ_γ ω = T + τ(γ)` for turning number `T = 2π t/N` along `halfedges`
+/// (DESIGN §3.4), with τ the loop's own turning in `metric`.
+pub fn loop_target(
+    mesh: &HalfedgeMesh,
+    metric: &MetricView,
+    halfedges: &[HalfedgeId],
+    n: u32,
+    t: i64,
+) -> Result<f64, TopologyError> {
+    Ok(TAU * t as f64 / n.max(1) as f64 + loop_turning(mesh, metric, halfedges)?)
+}
+
+/// The turning number `t` (T = 2πt/N) along `halfedges` that needs the least `|Σ_γ ω|`.
+pub fn least_turning(
+    mesh: &HalfedgeMesh,
+    metric: &MetricView,
+    halfedges: &[HalfedgeId],
+    n: u32,
+) -> Result<i64, TopologyError> {
+    let tau = loop_turning(mesh, metric, halfedges)?;
+    Ok((-tau * n.max(1) as f64 / TAU).round() as i64)
 }
