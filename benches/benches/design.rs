@@ -18,7 +18,7 @@ fn bench_mesh(c: &mut Criterion, name: &str, mesh: &SurfaceMesh) {
     eprintln!(
         "{name}: source {:?}{}, exact {}, stages {:?}",
         d.source,
-        d.fallback.as_deref().map(|f| format!(" ({f})")).unwrap_or_default(),
+        d.fallback.as_ref().map(|f| format!(" ({f})")).unwrap_or_default(),
         d.is_exact(),
         d.timings
     );

@@ -383,7 +383,7 @@ fn sings_with_vertex_out_of_range() {
     let e = sings_err("4 2\n3 1\n10 -1\n", Some(10));
     assert_eq!(e, FormatError { line: 3, kind: FormatErrorKind::VertexOutOfRange { vertex: 10, vertices: 10 } });
     let e = sings_err("4 2\n3 1\n3 -1\n", Some(10));
-    assert_eq!(e, FormatError { line: 3, kind: FormatErrorKind::DuplicateVertex { vertex: 3 } });
+    assert_eq!(e, FormatError { line: 3, kind: FormatErrorKind::DuplicateVertex { vertex: VertexId(3) } });
 }
 
 // ---- .rawfield --------------------------------------------------------------------------

@@ -182,7 +182,7 @@ fn boundary_fans_that_cannot_turn_are_refined() {
         .reasons
         .iter()
         .filter_map(|reason| match reason {
-            metrosy_rosy::RefineReason::Vertex { vertex, edges, .. } => Some((*vertex, *edges)),
+            metrosy_rosy::design::RefineReason::Vertex { vertex, edges, .. } => Some((*vertex, *edges)),
             _ => None,
         })
         .map(|(v, edges)| {

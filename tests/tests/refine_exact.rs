@@ -106,7 +106,7 @@ fn shared_specs_and_venus_forced_vertices_are_exact_with_refinement() {
     for f in plain.forced.iter().filter(|f| f.group.is_empty()) {
         assert!(
             r.rounds.iter().flat_map(|x| &x.reasons).any(
-                |reason| matches!(reason, metrosy_rosy::RefineReason::Vertex { vertex, .. } if *vertex == f.vertex)
+                |reason| matches!(reason, metrosy_rosy::design::RefineReason::Vertex { vertex, .. } if *vertex == f.vertex)
             ),
             "forced vertex {} was not refined",
             f.vertex

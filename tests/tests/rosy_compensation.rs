@@ -139,7 +139,7 @@ struct Bounded {
     mesh: SurfaceMesh,
     spec: Vec<(VertexId, i32)>,
     forced: Vec<VertexId>,
-    cmp: metrosy_rosy::Comparison,
+    cmp: metrosy_rosy::report::Comparison,
     fits: bool,
 }
 

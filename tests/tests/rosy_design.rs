@@ -115,7 +115,7 @@ fn boundary_meshes_get_exactly_the_prescribed_topology() {
                 d.comparison,
                 d.loops.iter().map(|l| (l.kind, l.target, l.measured)).collect::<Vec<_>>()
             );
-            let boundaries = d.loops.iter().filter(|l| l.kind == metrosy_rosy::LoopKind::Boundary).count();
+            let boundaries = d.loops.iter().filter(|l| l.kind == metrosy_rosy::design::LoopKind::Boundary).count();
             assert_eq!(
                 boundaries,
                 mesh.num_boundary_loops().saturating_sub(1),
@@ -135,7 +135,7 @@ fn bimba_corner_spec_is_exact_where_least_norm_is_not() {
     // The plain least-norm compensation leaves excess singularities here (DESIGN §3.4a) …
     let view = MetricView::of_embedding(&mesh).unwrap();
     let targets = vertex_targets(&mesh, &view, sings.n, &sings.singularities).unwrap();
-    let least = metrosy_rosy::compensation(&mesh, &targets, &[]).unwrap();
+    let least = metrosy_rosy::compensation::compensation(&mesh, &targets, &[]).unwrap();
     assert!(least.max_abs > std::f64::consts::PI / 4.0, "least-norm ω fits: {}", least.max_abs);
     // … the pipeline's bounded re-solve is exact.
     let d = design(&mesh, &RosySpec::new(sings.n, sings.singularities.clone())).unwrap();

@@ -179,7 +179,7 @@ fn main() {
             "- {ours_name}: k = {:?} (index k/4); source {:?}{}; stages metric {} s, basis {} s, compensation {} s, field {} s; median of {reps} design(s)",
             row.ks,
             d.source,
-            d.fallback.as_deref().map(|f| format!(" (fallback: {f})")).unwrap_or_default(),
+            d.fallback.as_ref().map(|f| format!(" (fallback: {f})")).unwrap_or_default(),
             secs(t[0]),
             secs(t[1]),
             secs(t[2]),

@@ -5,6 +5,9 @@
 //! `--refine` makes it exact), 1 any other topology (or an invalid mesh for `info`), 2 bad input
 //! (unreadable or invalid mesh, spec or field; a spec the design rejects).
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 /// `println!` that ends the process quietly when standard output is closed early
 /// (`metrosy info mesh.obj | head`): a reader going away is not an error of ours.
 macro_rules! outln {

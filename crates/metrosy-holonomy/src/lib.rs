@@ -45,6 +45,9 @@
 //!   the surface with its holes capped; each boundary gets the loop through the faces along it,
 //!   interior on its left; all but the longest of each component are independent.
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 mod basis;
 mod connection;
 mod develop;

@@ -19,6 +19,9 @@
 //! halfedges `3f..3f+3`, the first of which is the origin of its angle frame; numbering of
 //! vertices and faces is that of the input.
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 mod build;
 pub mod dijkstra;
 mod embedding;

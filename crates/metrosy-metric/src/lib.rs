@@ -64,6 +64,9 @@
 //! [`IntrinsicTriangulation`]), `metric` and `finish` ([`ConeMetric`], [`Convergence`]), `error`
 //! ([`MetricError`]); the sparse solver is `metrosy-sparse`'s ([`SpdSolver`]).
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 mod cetm;
 mod delaunay;
 mod error;

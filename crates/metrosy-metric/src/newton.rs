@@ -25,7 +25,7 @@ pub(crate) struct Solve<M> {
 
 impl<M: Model> Solve<M> {
     /// Flips the triangulation to the scheme's Delaunay one at `u` (nothing without flips).
-    pub fn prepare(&mut self, u: &[f64]) -> Result<(), MetricError> {
+    pub(crate) fn prepare(&mut self, u: &[f64]) -> Result<(), MetricError> {
         if !self.flips {
             return Ok(());
         }
@@ -38,7 +38,7 @@ impl<M: Model> Solve<M> {
             .map(|_| ())
             .ok_or(MetricError::FlipLimit { flips: cap })
     }
-    pub fn evaluate(&self, setup: &Setup, u: Vec<f64>) -> State {
+    pub(crate) fn evaluate(&self, setup: &Setup, u: Vec<f64>) -> State {
         evaluate(&self.model, &self.tri, setup, u)
     }
 }
@@ -74,7 +74,7 @@ pub(crate) struct Record {
 impl Record {
     /// The solver's result from the metric built at the run's last state: the bookkeeping, and
     /// [`MetricError::NotConverged`] unless it converged or stalled at `≤ STALL_ACCEPTANCE`.
-    pub fn conclude(self, mut metric: ConeMetric) -> Result<ConeMetric, MetricError> {
+    pub(crate) fn conclude(self, mut metric: ConeMetric) -> Result<ConeMetric, MetricError> {
         let Self { iterations, history, stop, round_off } = self;
         let residual = history.last().map_or(f64::INFINITY, |r| r.max_residual);
         metric.iterations = iterations;
@@ -302,7 +302,7 @@ pub(crate) mod tests {
     use metrosy_mesh::{SurfaceMesh, intrinsic, shapes};
 
     /// A closed mesh with its own curvature as the (valid) target.
-    pub fn closed_setup(mesh: &SurfaceMesh) -> (ConeSpec, Setup) {
+    pub(crate) fn closed_setup(mesh: &SurfaceMesh) -> (ConeSpec, Setup) {
         let angles = intrinsic::corner_angles(mesh, &mesh.edge_lengths()).unwrap();
         let k = intrinsic::curvatures(mesh, &angles);
         let spec = ConeSpec::new(mesh, k, Boundary::FixedLengths).unwrap();
@@ -312,13 +312,13 @@ pub(crate) mod tests {
 
     /// Central differences of `K(u)` along `dir` against `H(u) dir` on the input triangulation;
     /// returns the max error relative to the size of `H dir`.
-    pub fn hessian_error<M: Model>(model: &M, mesh: &SurfaceMesh, setup: &Setup, u: &[f64], dir: &[f64]) -> f64 {
+    pub(crate) fn hessian_error<M: Model>(model: &M, mesh: &SurfaceMesh, setup: &Setup, u: &[f64], dir: &[f64]) -> f64 {
         let tri = IntrinsicTriangulation::new(mesh, &mesh.edge_lengths());
         hessian_error_on(model, &tri, setup, u, dir)
     }
 
     /// [`hessian_error`] on a given triangulation (whose coordinates are the model's).
-    pub fn hessian_error_on<M: Model>(
+    pub(crate) fn hessian_error_on<M: Model>(
         model: &M,
         tri: &IntrinsicTriangulation,
         setup: &Setup,
@@ -346,7 +346,7 @@ pub(crate) mod tests {
         err / scale
     }
 
-    pub fn pseudo_random(n: usize, seed: u64, amplitude: f64) -> Vec<f64> {
+    pub(crate) fn pseudo_random(n: usize, seed: u64, amplitude: f64) -> Vec<f64> {
         let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (0..n)
             .map(|_| {

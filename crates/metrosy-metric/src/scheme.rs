@@ -115,14 +115,14 @@ pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup:
 }
 
 impl State {
-    pub fn rhs(&self, setup: &Setup) -> Vec<f64> {
+    pub(crate) fn rhs(&self, setup: &Setup) -> Vec<f64> {
         setup.rhs(&self.angle_sum)
     }
-    pub fn max_free_residual(&self, setup: &Setup) -> f64 {
+    pub(crate) fn max_free_residual(&self, setup: &Setup) -> f64 {
         setup.max_free_residual(&self.angle_sum)
     }
     /// The round-off bound here (crate docs).
-    pub fn round_off(&self, setup: &Setup) -> RoundOff {
+    pub(crate) fn round_off(&self, setup: &Setup) -> RoundOff {
         let free = (0..self.noise.len()).filter(|&i| setup.free[i]).fold(0.0, |m: f64, i| m.max(self.noise[i]));
         let mut all = free;
         if !setup.gauges.is_empty() {

@@ -31,7 +31,7 @@ pub(crate) struct Gauge {
 }
 
 impl Setup {
-    pub fn new(mesh: &HalfedgeMesh, spec: &ConeSpec) -> Self {
+    pub(crate) fn new(mesh: &HalfedgeMesh, spec: &ConeSpec) -> Self {
         let n = mesh.num_vertices();
         let target_angle: Vec<f64> = mesh.vertices().map(|v| spec.target_angle(mesh, v).unwrap_or(f64::NAN)).collect();
         let comps = mesh.components();
@@ -73,17 +73,17 @@ impl Setup {
     }
 
     /// `r_i = K̂_i − K_i = Θ_i − Θ̂_i` at the free vertices (0 elsewhere): the Newton right-hand side.
-    pub fn rhs(&self, angle_sum: &[f64]) -> Vec<f64> {
+    pub(crate) fn rhs(&self, angle_sum: &[f64]) -> Vec<f64> {
         (0..angle_sum.len()).map(|i| if self.free[i] { angle_sum[i] - self.target_angle[i] } else { 0.0 }).collect()
     }
 
     /// `max |K̂ − K|` over the free vertices.
-    pub fn max_free_residual(&self, angle_sum: &[f64]) -> f64 {
+    pub(crate) fn max_free_residual(&self, angle_sum: &[f64]) -> f64 {
         self.rhs(angle_sum).iter().fold(0.0, |m, r| m.max(r.abs()))
     }
 
     /// `max |K̂ − K|` over every vertex with a target (the gauge vertices too).
-    pub fn max_residual(&self, angle_sum: &[f64]) -> f64 {
+    pub(crate) fn max_residual(&self, angle_sum: &[f64]) -> f64 {
         self.target_angle
             .iter()
             .zip(angle_sum)
@@ -92,7 +92,7 @@ impl Setup {
     }
 
     /// The energy's linear term `Σ Θ̂_i u_i` over targeted vertices, and the sum of its magnitudes.
-    pub fn target_energy(&self, u: &[f64]) -> (f64, f64) {
+    pub(crate) fn target_energy(&self, u: &[f64]) -> (f64, f64) {
         let (mut energy, mut scale) = (0.0, 0.0);
         for (t, x) in self.target_angle.iter().zip(u) {
             if !t.is_nan() {

@@ -17,6 +17,9 @@
 //! assert_eq!(&png[1..4], b"PNG");
 //! ```
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 mod camera;
 mod image;
 mod raster;

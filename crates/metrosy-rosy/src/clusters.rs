@@ -181,7 +181,8 @@ pub(crate) fn enclose(mesh: &HalfedgeMesh, cut: &[EdgeId]) -> Option<Vec<VertexI
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{MetricView, compensation, vertex_targets};
+    use crate::MetricView;
+    use crate::compensation::{compensation, vertex_targets};
     use metrosy_mesh::shapes;
 
     /// An index no ring can carry (5/4 at one vertex of an icosphere): units move off it until

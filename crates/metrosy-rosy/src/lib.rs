@@ -47,7 +47,7 @@
 //!
 //! | concept | module | main items |
 //! |---|---|---|
-//! | the design pipeline and refinement | [`design`] | [`design()`], [`design_with`], [`Design`], [`DesignStatus`], [`design::DesignEvent`], [`design::DesignReport`] |
+//! | the design pipeline and refinement | [`design`](mod@design) | [`design()`], [`design_with`], [`Design`], [`DesignStatus`], [`design::DesignEvent`], [`design::DesignReport`] |
 //! | a field, one angle per face | [`field`] | [`RosyField`] |
 //! | principal matching, jumps | [`matching`] | [`matching::jumps`], [`matching::red_n`] |
 //! | index and turning number, loop targets | [`index`] | [`index::vertex_indices`], [`index::turning_number`], [`index::loop_turning`] |
@@ -64,6 +64,9 @@
 //!
 //! Conventions: angles are counter-clockwise from each face's first halfedge in the face's own
 //! layout; `δ(h) = red_N(θ_g − θ_f − ρ(h))`; `2π ind(v) = K(v) + Σ δ` over the halfedges into v.
+
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 pub mod align;
 mod clusters;

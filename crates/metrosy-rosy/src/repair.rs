@@ -156,7 +156,8 @@ fn parent_cycle(parent: &[usize]) -> Option<Vec<usize>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{MetricView, compensation, vertex_targets};
+    use crate::MetricView;
+    use crate::compensation::{compensation, vertex_targets};
     use metrosy_mesh::{VertexId, shapes};
     use proptest::prelude::*;
 

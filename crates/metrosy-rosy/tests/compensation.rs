@@ -119,7 +119,7 @@ fn bad_specs_are_named() {
     assert_eq!(vertex_targets(&mesh, &metric, 0, &[]), Err(CompensationError::ZeroOrder));
     assert!(matches!(
         vertex_targets(&mesh, &metric, 4, &[(VertexId(9999), 1)]),
-        Err(CompensationError::VertexOutOfRange { vertex: 9999, .. })
+        Err(CompensationError::VertexOutOfRange { vertex: VertexId(9999), .. })
     ));
     assert!(matches!(
         vertex_targets(&mesh, &metric, 4, &[(VertexId(1), 1), (VertexId(1), 1)]),
@@ -180,14 +180,14 @@ fn forced_vertices_of_a_tetrahedron() {
     ];
     let mesh = metrosy_mesh::SurfaceMesh::new(p, vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]).unwrap();
     let metric = MetricView::of_embedding(&mesh).unwrap();
-    let none = metrosy_rosy::forced_vertices(&mesh, &metric, 4, &[]).unwrap();
+    let none = metrosy_rosy::forced::forced_vertices(&mesh, &metric, 4, &[]).unwrap();
     assert_eq!(none.len(), 4);
     for f in &none {
         assert_eq!((f.k, f.valence), (0, 3));
         assert!((f.demand - PI).abs() < 1e-9 && (f.capacity - 0.75 * PI).abs() < 1e-12);
     }
     let halves: Vec<(VertexId, i32)> = mesh.vertices().map(|v| (v, 2)).collect();
-    assert!(metrosy_rosy::forced_vertices(&mesh, &metric, 4, &halves).unwrap().is_empty());
+    assert!(metrosy_rosy::forced::forced_vertices(&mesh, &metric, 4, &halves).unwrap().is_empty());
     // And then the compensated parallel field has exactly those indices.
     let targets = vertex_targets(&mesh, &metric, 4, &halves).unwrap();
     let comp = compensation(&mesh, &targets, &[]).unwrap();
@@ -307,7 +307,7 @@ fn a_reused_compensator_matches_fresh_solves() {
     let a = vertex_targets(&mesh, &metric, n, &[]).unwrap();
     let b = vertex_targets(&mesh, &metric, n, &[(VertexId(3), 1), (VertexId(150), -1)]).unwrap();
     let mut comp = Compensator::new(&mesh);
-    let close = |x: &metrosy_rosy::Compensation, y: &metrosy_rosy::Compensation| {
+    let close = |x: &metrosy_rosy::compensation::Compensation, y: &metrosy_rosy::compensation::Compensation| {
         mesh.halfedges().map(|h| (x.omega[h] - y.omega[h]).abs()).fold(0.0f64, f64::max)
     };
     let wa = comp.compensation(&a, &constraints(0)).unwrap();

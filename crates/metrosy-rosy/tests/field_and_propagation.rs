@@ -179,7 +179,7 @@ fn indices_in_two_metrics() {
     let expected: Vec<VertexId> = mesh.vertices().filter(|&v| ks.k[v] != k3.k[v]).collect();
     assert_eq!(diffs.iter().map(|d| d.vertex).collect::<Vec<_>>(), expected);
     // Each metric balances on its own.
-    let total = |k: &metrosy_rosy::VertexIndices| k.k.as_slice().iter().map(|x| x.unwrap()).sum::<i32>();
+    let total = |k: &metrosy_rosy::index::VertexIndices| k.k.as_slice().iter().map(|x| x.unwrap()).sum::<i32>();
     assert_eq!(total(&ks), 8);
     assert_eq!(total(&k3), 8);
     let same = TopologyReport::new(&mesh, &field, &m3).unwrap().with_comparison(&mesh, &field, &m3, &m3).unwrap();

@@ -27,7 +27,7 @@ fn sings_round_trip_and_errors() {
     assert!(
         matches!(kind("4 1\n\n\n7 1\n", Some(5)), e if e.line == 4 && e.kind == K::VertexOutOfRange { vertex: 7, vertices: 5 })
     );
-    assert!(matches!(kind("4 2\n1 1\n1 1\n", None).kind, K::DuplicateVertex { vertex: 1 }));
+    assert!(matches!(kind("4 2\n1 1\n1 1\n", None).kind, K::DuplicateVertex { vertex: VertexId(1) }));
     assert!(matches!(kind("0 0\n", None).kind, K::ZeroOrder));
     assert!(matches!(kind("4 1 2\n", None).kind, K::ValueCount { expected: 2, found: 3 }));
     let e = kind("4 1\n-3 1\n", None);

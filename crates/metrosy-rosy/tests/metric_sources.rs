@@ -4,6 +4,7 @@
 
 use metrosy_mesh::{SurfaceMesh, VertexData, VertexId, shapes};
 use metrosy_metric::{Flips, NewtonOptions};
+use metrosy_rosy::design::FallbackReason;
 use metrosy_rosy::{DesignOptions, DesignStatus, MetricSource, RosySpec, design, design_with};
 use metrosy_testkit::Rng;
 use nalgebra::Point3;
@@ -69,8 +70,11 @@ fn without_flips_ricci_flow_falls_back_with_the_reason() {
     let options = DesignOptions::default().with_newton(NewtonOptions::default().with_flips(Flips::None));
     let d = design_with(&mesh, &spec, &options, |_| {}).unwrap();
     assert_ne!(d.source, MetricSource::RicciFlow);
-    let reason = d.fallback.as_deref().expect("the fallback is reported");
-    assert!(reason.starts_with("Ricci flow:"), "{reason}");
+    let fallback = d.fallback.as_ref().expect("the fallback is reported");
+    // The metric crate's error is kept, typed, and the sentence says which solver failed.
+    assert!(matches!(fallback.reasons.first(), Some(FallbackReason::RicciFlow(_))), "{fallback:?}");
+    assert_eq!(fallback.used, d.source);
+    assert!(fallback.to_string().starts_with("Ricci flow:"), "{fallback}");
 }
 
 #[test]

@@ -22,6 +22,9 @@
 //! assert!(pattern.apply(&u)[1..].iter().all(|r| (r - 1.0).abs() < 1e-9));
 //! ```
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 mod pattern;
 mod solver;
 

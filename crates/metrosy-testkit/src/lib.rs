@@ -9,6 +9,9 @@
 //!
 //! What needs the mesh types (loading a shared mesh) is in `metrosy-tests`, built on these.
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 mod rng;
 mod shared;
 

@@ -4,11 +4,11 @@
 use metrosy_holonomy::DualLoop;
 use metrosy_mesh::nalgebra::{self, Point3, Vector2};
 use metrosy_mesh::{EdgeData, EdgeId, FaceId, HalfedgeMesh, SurfaceMesh, VertexData, VertexId, shapes};
-pub use metrosy_testkit::Rng;
+pub(crate) use metrosy_testkit::Rng;
 use std::collections::VecDeque;
 
 /// A planar grid `n × m` over the unit square, lifted by a smooth bump: a disk (one boundary loop).
-pub fn bumpy_disk(n: usize, m: usize) -> SurfaceMesh {
+pub(crate) fn bumpy_disk(n: usize, m: usize) -> SurfaceMesh {
     let flat = shapes::rectangle(n, m);
     let lifted = flat.positions().map(|p| Point3::new(p.x, p.y, 0.3 * (3.0 * p.x).sin() * (2.0 * p.y).cos()));
     flat.with_positions(lifted).unwrap()
@@ -16,7 +16,7 @@ pub fn bumpy_disk(n: usize, m: usize) -> SurfaceMesh {
 
 /// An open cylinder (two boundary loops), `n` around and `m` along: the flat annulus
 /// `1 ≤ r ≤ 3` rolled up, radius `r` becoming height `z = r − 1` on a flaring tube.
-pub fn cylinder(n: usize, m: usize) -> SurfaceMesh {
+pub(crate) fn cylinder(n: usize, m: usize) -> SurfaceMesh {
     let ring = shapes::annulus(1.0, 3.0, n, m);
     let rolled = ring.positions().map(|p| {
         let (z, a) = (p.coords.xy().norm() - 1.0, p.y.atan2(p.x));
@@ -27,7 +27,7 @@ pub fn cylinder(n: usize, m: usize) -> SurfaceMesh {
 }
 
 /// A genus-1 surface with one hole: a torus with a few faces removed around one vertex.
-pub fn holed_torus() -> SurfaceMesh {
+pub(crate) fn holed_torus() -> SurfaceMesh {
     let t = shapes::torus(3.0, 1.0, 12, 8);
     let drop: Vec<FaceId> = t.vertex_faces(VertexId(0)).collect();
     let tris: Vec<[u32; 3]> =
@@ -36,7 +36,7 @@ pub fn holed_torus() -> SurfaceMesh {
 }
 
 /// One of a few shapes: sphere, torus, genus 2, disk, cylinder, holed torus.
-pub fn shape(which: usize) -> SurfaceMesh {
+pub(crate) fn shape(which: usize) -> SurfaceMesh {
     match which % 6 {
         0 => shapes::icosphere(1),
         1 => shapes::torus(3.0, 1.0, 10, 7),
@@ -49,7 +49,7 @@ pub fn shape(which: usize) -> SurfaceMesh {
 
 /// `mesh` with its vertices jittered (relative to the shortest edge), vertex ids permuted and
 /// every face's corners rotated (which moves face frames), all driven by `seed`.
-pub fn scramble(mesh: &SurfaceMesh, seed: u64, jitter: f64) -> SurfaceMesh {
+pub(crate) fn scramble(mesh: &SurfaceMesh, seed: u64, jitter: f64) -> SurfaceMesh {
     let mut rng = Rng::new(seed);
     let h = mesh.edge_lengths().as_slice().iter().cloned().fold(f64::INFINITY, f64::min);
     let perm = rng.permutation(mesh.num_vertices());
@@ -73,7 +73,7 @@ pub fn scramble(mesh: &SurfaceMesh, seed: u64, jitter: f64) -> SurfaceMesh {
 /// periodic layout `P(i, j) = i·u + j·w + jitter(i, j)`, whose periods are `nu·u` and `nv·w`.
 /// Returns the mesh, the lengths and the planar position of every vertex (in the fundamental
 /// domain).
-pub fn flat_torus(
+pub(crate) fn flat_torus(
     nu: usize,
     nv: usize,
     u: Vector2<f64>,
@@ -100,7 +100,7 @@ pub fn flat_torus(
 }
 
 /// The planar position of `b` nearest to `a` among its periodic copies.
-pub fn unwrapped(
+pub(crate) fn unwrapped(
     planar: &VertexData<Vector2<f64>>,
     a: VertexId,
     b: VertexId,
@@ -125,7 +125,7 @@ pub fn unwrapped(
 /// A polycube surface: the boundary of the unit voxels for which `filled` holds in an
 /// `nx × ny × nz` box, each voxel face split into `r × r` squares. Its metric is flat with cones
 /// at the corners (curvature in (π/2)Z).
-pub fn polycube(nx: i64, ny: i64, nz: i64, r: i64, filled: impl Fn(i64, i64, i64) -> bool) -> SurfaceMesh {
+pub(crate) fn polycube(nx: i64, ny: i64, nz: i64, r: i64, filled: impl Fn(i64, i64, i64) -> bool) -> SurfaceMesh {
     let inside = |x: i64, y: i64, z: i64| x >= 0 && y >= 0 && z >= 0 && x < nx && y < ny && z < nz && filled(x, y, z);
     let mut index = std::collections::HashMap::new();
     let mut p = Vec::new();
@@ -182,7 +182,7 @@ pub fn polycube(nx: i64, ny: i64, nz: i64, r: i64, filled: impl Fn(i64, i64, i64
 }
 
 /// The square ring of 8 voxels around a hole: a genus-1 polycube.
-pub fn polycube_ring(r: i64) -> SurfaceMesh {
+pub(crate) fn polycube_ring(r: i64) -> SurfaceMesh {
     polycube(3, 3, 1, r, |x, y, _| !(x == 1 && y == 1))
 }
 
@@ -195,7 +195,7 @@ pub fn polycube_ring(r: i64) -> SurfaceMesh {
 /// spanning H₁(S, ∂S): cycles of the primal graph with all boundary vertices merged into one
 /// point. Tree-cotree on that graph (BFS trees, unlike the library's) gives a spanning set of
 /// 2g + b − 1 of them (2g when closed).
-pub fn z2_rank(mesh: &HalfedgeMesh, loops: &[&DualLoop]) -> usize {
+pub(crate) fn z2_rank(mesh: &HalfedgeMesh, loops: &[&DualLoop]) -> usize {
     let cycles = relative_cycles(mesh);
     let rows: Vec<Vec<bool>> = loops
         .iter()
@@ -212,7 +212,7 @@ pub fn z2_rank(mesh: &HalfedgeMesh, loops: &[&DualLoop]) -> usize {
 
 /// Fundamental cycles, in the primal graph of interior edges with the boundary merged into one
 /// vertex, of the edges in neither a BFS vertex tree nor a BFS face tree on the rest.
-pub fn relative_cycles(mesh: &HalfedgeMesh) -> Vec<Vec<EdgeId>> {
+pub(crate) fn relative_cycles(mesh: &HalfedgeMesh) -> Vec<Vec<EdgeId>> {
     let nv = mesh.num_vertices();
     let comps = mesh.components();
     let nc = comps.components.len();
@@ -294,7 +294,7 @@ pub fn relative_cycles(mesh: &HalfedgeMesh) -> Vec<Vec<EdgeId>> {
 }
 
 /// Rank over Z/2 by Gaussian elimination.
-pub fn rank_z2(mut rows: Vec<Vec<bool>>) -> usize {
+pub(crate) fn rank_z2(mut rows: Vec<Vec<bool>>) -> usize {
     let cols = rows.first().map_or(0, |r| r.len());
     let mut rank = 0;
     for c in 0..cols {
@@ -315,7 +315,7 @@ pub fn rank_z2(mut rows: Vec<Vec<bool>>) -> usize {
 
 /// The loop obtained from `l` by replacing crossing `i`, whose head `v` must be an interior
 /// vertex, by the way round `v` on the other side (a homotopy across `v`).
-pub fn reroute_across_vertex(mesh: &HalfedgeMesh, l: &DualLoop, i: usize) -> Option<DualLoop> {
+pub(crate) fn reroute_across_vertex(mesh: &HalfedgeMesh, l: &DualLoop, i: usize) -> Option<DualLoop> {
     let hs = l.halfedges();
     let h = hs[i];
     let v = mesh.head(h);
@@ -335,7 +335,7 @@ pub fn reroute_across_vertex(mesh: &HalfedgeMesh, l: &DualLoop, i: usize) -> Opt
 
 /// The loop obtained from `l` by a detour into the face across edge `j` of `face(h_{i+1})` and
 /// straight back (a homotopy across an edge into a face).
-pub fn with_spike(mesh: &HalfedgeMesh, l: &DualLoop, i: usize, j: usize) -> Option<DualLoop> {
+pub(crate) fn with_spike(mesh: &HalfedgeMesh, l: &DualLoop, i: usize, j: usize) -> Option<DualLoop> {
     let hs = l.halfedges();
     let f = mesh.face(hs[(i + 1) % hs.len()])?;
     let s = mesh.face_halfedges(f)[j % 3];

@@ -81,7 +81,7 @@ impl Quad {
 
 impl Correspondence {
     /// Every input edge along itself.
-    pub fn new(num_edges: usize, num_faces: usize) -> Self {
+    pub(crate) fn new(num_edges: usize, num_faces: usize) -> Self {
         Self {
             paths: (0..num_edges as u32).map(|e| Path::Along(2 * e)).collect(),
             visits: vec![Vec::new(); num_faces],
@@ -90,7 +90,7 @@ impl Correspondence {
     }
 
     /// Crossings of an input edge with an intrinsic one.
-    pub fn crossings(&self) -> usize {
+    pub(crate) fn crossings(&self) -> usize {
         self.paths
             .iter()
             .map(|p| match p {
@@ -103,7 +103,7 @@ impl Correspondence {
     /// The new paths of every input edge the flip of `e` touches, computed on the triangulation
     /// before the flip. The new diagonal's halfedges keep the ids `a` (`s→r`, in the triangle
     /// on `p`'s side) and `b` (`r→s`).
-    pub fn rewrite_for_flip(&self, tri: &IntrinsicTriangulation, e: usize) -> Vec<(u32, Path)> {
+    pub(crate) fn rewrite_for_flip(&self, tri: &IntrinsicTriangulation, e: usize) -> Vec<(u32, Path)> {
         let quad = Quad::of(tri, e);
         let mut ids: Vec<u32> = quad.faces.iter().flat_map(|&f| self.visits[f as usize].iter().copied()).collect();
         ids.sort_unstable();
@@ -126,7 +126,7 @@ impl Correspondence {
     }
 
     /// Installs the paths of [`Correspondence::rewrite_for_flip`] after the flip of `e`.
-    pub fn apply_flip(&mut self, tri: &IntrinsicTriangulation, e: usize, rewritten: Vec<(u32, Path)>) {
+    pub(crate) fn apply_flip(&mut self, tri: &IntrinsicTriangulation, e: usize, rewritten: Vec<(u32, Path)>) {
         let faces = [tri.face[2 * e], tri.face[2 * e + 1]];
         for f in faces {
             self.visits[f as usize].clear();
@@ -262,14 +262,14 @@ fn develop(tri: &IntrinsicTriangulation, lengths: &[f64], c: &[u32]) -> (f64, [C
 impl Correspondence {
     /// The chord of every input edge at vertex-scaling factors `u`.
     #[cfg(test)]
-    pub fn chords(&self, tri: &IntrinsicTriangulation, u: &[f64]) -> Vec<f64> {
+    pub(crate) fn chords(&self, tri: &IntrinsicTriangulation, u: &[f64]) -> Vec<f64> {
         let lengths: Vec<f64> = (0..tri.num_edges()).map(|e| tri.length(e, u)).collect();
         self.chord_ends(tri, &lengths).into_iter().map(|c| c.0).collect()
     }
 
     /// Per input edge, for the given intrinsic edge lengths: its chord's length, and how the
     /// chord leaves each end (the edge's first vertex, then its second).
-    pub fn chord_ends(&self, tri: &IntrinsicTriangulation, lengths: &[f64]) -> Vec<(f64, [ChordStart; 2])> {
+    pub(crate) fn chord_ends(&self, tri: &IntrinsicTriangulation, lengths: &[f64]) -> Vec<(f64, [ChordStart; 2])> {
         self.paths
             .iter()
             .map(|p| match p {

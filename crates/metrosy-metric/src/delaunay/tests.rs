@@ -1,8 +1,8 @@
 use super::triangulation::{FlipKind, IntrinsicTriangulation};
 use crate::newton::tests::pseudo_random;
 use crate::{ConeSpec, Flips, MetricError, NewtonOptions, Triangulation, vertex_scaling};
+use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, VertexData, VertexId, shapes};
-use nalgebra::Point3;
 
 /// An icosphere whose vertices are pushed around on the sphere: valid triangles, many of them
 /// far from Delaunay.

@@ -11,10 +11,10 @@ pub enum CompensationError {
     #[error("symmetry order N = 0")]
     ZeroOrder,
     /// A singular vertex is not a vertex of the mesh.
-    #[error("singularity at vertex {vertex} out of range (mesh has {vertices} vertices)")]
+    #[error("singularity at {vertex} out of range (mesh has {vertices} vertices)")]
     VertexOutOfRange {
         /// The vertex.
-        vertex: u32,
+        vertex: VertexId,
         /// Vertices of the mesh.
         vertices: usize,
     },

@@ -15,7 +15,7 @@
 //! where that heuristic stalls adds the exact dual potential of `crate::repair` (a system of
 //! difference constraints on the faces), which reaches the bound whenever any ω can.
 //!
-//! The sparse solve is the metric crate's [`SpdSolver`]. A [`Compensator`] keeps its analysis,
+//! The sparse solve is `metrosy-sparse`'s [`SpdSolver`](metrosy_sparse::SpdSolver). A [`Compensator`] keeps its analysis,
 //! its factorization and the loops' solves for the next compensation on the same mesh (the design
 //! pipeline runs the source's compensation, the 3D re-solve and the loop probes on one).
 //!
@@ -93,7 +93,7 @@ pub fn vertex_targets(
     let mut k = mesh.vertex_data(None::<i32>);
     for &(v, kv) in singularities {
         if v.index() >= mesh.num_vertices() {
-            return Err(CompensationError::VertexOutOfRange { vertex: v.0, vertices: mesh.num_vertices() });
+            return Err(CompensationError::VertexOutOfRange { vertex: v, vertices: mesh.num_vertices() });
         }
         if !mesh.is_interior_vertex(v) {
             return Err(CompensationError::NotInterior { vertex: v });

@@ -104,7 +104,7 @@ pub struct DesignOptions {
     /// Most group-forced vertex sets the exact re-solve may give index (DESIGN §3.4a).
     pub max_forced_sets: usize,
     /// Refine the mesh where a vertex or a region cannot carry what the spec asks of it, so that
-    /// the design is exact vertex by vertex instead of spreading (see [`DesignRefinement`](crate::DesignRefinement)).
+    /// the design is exact vertex by vertex instead of spreading (see [`DesignRefinement`](crate::design::DesignRefinement)).
     pub refine: bool,
     /// Most refinement rounds.
     pub max_refine_rounds: usize,

@@ -18,7 +18,7 @@ pub use sings::{Sings, format_sings, parse_sings, read_sings, write_sings};
 pub use spec::{BaseEntry, LoopEntry, SingularityEntry, SpecFile, SpecFileError};
 
 use crate::field::FieldError;
-use metrosy_mesh::FaceId;
+use metrosy_mesh::{FaceId, VertexId};
 use std::path::PathBuf;
 
 /// What is wrong with a file's contents.
@@ -78,10 +78,10 @@ pub enum FormatErrorKind {
         vertex: i64,
     },
     /// The same vertex is listed twice.
-    #[error("vertex {vertex} is listed twice")]
+    #[error("{vertex} is listed twice")]
     DuplicateVertex {
         /// The vertex.
-        vertex: u32,
+        vertex: VertexId,
     },
     /// A value is not finite.
     #[error("non-finite value {value}")]

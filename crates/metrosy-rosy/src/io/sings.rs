@@ -45,7 +45,7 @@ pub fn parse_sings(text: &str, num_vertices: Option<usize>) -> Result<Sings, For
             return Err(at(line, FormatErrorKind::VertexOutOfRange { vertex: v, vertices: limit }));
         }
         if !seen.insert(v) {
-            return Err(at(line, FormatErrorKind::DuplicateVertex { vertex: v as u32 }));
+            return Err(at(line, FormatErrorKind::DuplicateVertex { vertex: VertexId(v as u32) }));
         }
         singularities.push((VertexId(v as u32), k));
     }

@@ -4,10 +4,10 @@
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceData, SurfaceMesh, shapes};
 use metrosy_rosy::RosyField;
-pub use metrosy_testkit::Rng;
+pub(crate) use metrosy_testkit::Rng;
 
 /// One of the built-in closed shapes: 0 icosphere, 1 torus, 2 genus-2 surface.
-pub fn shape(kind: u8) -> SurfaceMesh {
+pub(crate) fn shape(kind: u8) -> SurfaceMesh {
     match kind % 3 {
         0 => shapes::icosphere(2),
         1 => shapes::torus(3.0, 1.2, 18, 9),
@@ -16,7 +16,7 @@ pub fn shape(kind: u8) -> SurfaceMesh {
 }
 
 /// Moves every vertex by up to `amount` times the shortest edge, in a random direction.
-pub fn jitter(mesh: &SurfaceMesh, amount: f64, rng: &mut Rng) -> SurfaceMesh {
+pub(crate) fn jitter(mesh: &SurfaceMesh, amount: f64, rng: &mut Rng) -> SurfaceMesh {
     let shortest = mesh.edge_lengths().as_slice().iter().copied().fold(f64::INFINITY, f64::min);
     let moved = mesh.positions().map(|p| {
         let d = Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
@@ -26,14 +26,14 @@ pub fn jitter(mesh: &SurfaceMesh, amount: f64, rng: &mut Rng) -> SurfaceMesh {
 }
 
 /// Independent uniform angles per face.
-pub fn random_field(mesh: &SurfaceMesh, n: u32, rng: &mut Rng) -> RosyField {
+pub(crate) fn random_field(mesh: &SurfaceMesh, n: u32, rng: &mut Rng) -> RosyField {
     let angles = mesh.faces().map(|_| rng.uniform(-10.0, 10.0)).collect::<FaceData<f64>>();
     RosyField::new(n, angles).unwrap()
 }
 
 /// The unit cube, its 6 faces split into 2 triangles and subdivided `level` times: flat
 /// everywhere but at its 8 corners, which have curvature π/2.
-pub fn cube(level: u32) -> SurfaceMesh {
+pub(crate) fn cube(level: u32) -> SurfaceMesh {
     let p: Vec<Point3<f64>> =
         (0..8).map(|i| Point3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)).collect();
     // Each face counter-clockwise seen from outside.
@@ -47,7 +47,7 @@ pub fn cube(level: u32) -> SurfaceMesh {
 }
 
 /// The regular octahedron: 6 vertices of curvature 2π/3.
-pub fn octahedron() -> SurfaceMesh {
+pub(crate) fn octahedron() -> SurfaceMesh {
     let p = vec![
         Point3::new(1.0, 0.0, 0.0),
         Point3::new(-1.0, 0.0, 0.0),
