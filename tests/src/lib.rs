@@ -3,6 +3,7 @@
 //! spreading singularities.
 
 pub mod count;
+pub mod energy;
 mod index;
 
 pub use index::{IndexRow, first_number, number_before, read_index};

@@ -55,6 +55,7 @@
 //! | a metric's connection and defects | [`metric_view`] | [`MetricView`] |
 //! | parallel propagation | [`propagate`] | [`propagate::parallel_field`] |
 //! | rotation compensation (harmonic 1-form) | [`compensation`] | [`compensation::compensation()`], [`compensation::Compensator`] |
+//! | the field's Dirichlet energy (smoothness) | [`energy`] | [`energy::dirichlet_energy`], [`energy::dirichlet_weights`] |
 //! | forced vertices, spread singularities | [`forced`], [`spread`] | [`forced::ForcedVertex`], [`spread::SpreadBall`] |
 //! | the source's field read in 3D | [`transfer`] | [`transfer::source_form`] |
 //! | boundary alignment | [`align`] | [`align::AlignmentReport`] |
@@ -73,6 +74,7 @@ mod clusters;
 pub mod compensation;
 pub mod design;
 pub mod editor;
+pub mod energy;
 pub mod field;
 pub mod forced;
 pub mod index;

@@ -165,6 +165,23 @@ impl<'m> Compensator<'m> {
         self.reweighted(problem, options)
     }
 
+    /// The smoothest ω under the constraints and the bound: [`Compensator::bounded_near_with`]
+    /// minimizing the energy `Σ w_e ω_e²` with `weights` (e.g. the Dirichlet weights of
+    /// [`crate::energy::dirichlet_weights`], so that the field of `ρ + ω` has the least
+    /// Dirichlet energy of all fields with this topology, its jumps being ω) instead of the
+    /// distance to a base form. The reweighting for the bound starts from these weights.
+    pub fn smoothest_with(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        open: &OpenConstraints<'_>,
+        weights: &EdgeData<f64>,
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?.with_weights(weights)?;
+        self.reweighted(problem, options)
+    }
+
     /// Whether `loops` can be prescribed together with the vertex constraints of `targets`: the
     /// error [`compensation`](super::compensation) would give for these loops, without solving for ω (the loops'
     /// targets do not matter). With the factorization at unit weights already made, this costs
@@ -340,7 +357,7 @@ impl<'m> Compensator<'m> {
         let excess = |omega: &[f64]| -> f64 {
             omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
         };
-        let mut weights = unit_weights(mesh);
+        let mut weights = problem.initial_weights();
         let mut touched = vec![false; mesh.num_edges()];
         let aim = 0.98 * options.bound;
         let mut omega = self.solve(&problem, &weights)?;

@@ -101,6 +101,14 @@ pub enum CompensationError {
         /// Its value.
         value: f64,
     },
+    /// An energy weight is not a positive number.
+    #[error("the weight {value} of {edge} is not a positive number")]
+    BadWeight {
+        /// The edge.
+        edge: EdgeId,
+        /// Its weight.
+        value: f64,
+    },
     /// The bound of a bounded compensation is not a positive number.
     #[error("bound {bound} is not a positive number")]
     BadBound {

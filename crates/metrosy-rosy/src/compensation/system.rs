@@ -1,9 +1,9 @@
 //! The validated constraints of a compensation, the vertex system it solves and the Gram matrix
 //! of its loops.
 
-use super::{Compensation, CompensationError, LoopConstraint, OpenConstraints, has_interior_edge};
+use super::{Compensation, CompensationError, LoopConstraint, OpenConstraints, has_interior_edge, unit_weights};
 use crate::index::check_loop;
-use metrosy_mesh::{EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
+use metrosy_mesh::{EdgeData, EdgeId, FaceId, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexData, VertexId};
 use metrosy_sparse::SpdSolver;
 use nalgebra::DMatrix;
 
@@ -19,6 +19,9 @@ pub(super) struct Problem<'a> {
     pub(super) tied: Vec<FaceId>,
     /// The form ω is sought closest to, per edge (on canonical halfedges); zero by default.
     pub(super) base: Vec<f64>,
+    /// Per edge `1/w_e` of the energy `Σ w_e (ω_e − base_e)²` minimized (0 on boundary edges);
+    /// unit weights when `None`.
+    pub(super) inverse_weights: Option<Vec<f64>>,
 }
 
 impl<'a> Problem<'a> {
@@ -49,7 +52,15 @@ impl<'a> Problem<'a> {
         }
         let ells = loops.iter().map(|l| incidence(mesh, l.halfedges)).collect();
         let ell_targets = loops.iter().map(|l| l.target).collect();
-        Ok(Self { mesh, targets, ells, ell_targets, tied: Vec::new(), base: vec![0.0; mesh.num_edges()] })
+        Ok(Self {
+            mesh,
+            targets,
+            ells,
+            ell_targets,
+            tied: Vec::new(),
+            base: vec![0.0; mesh.num_edges()],
+            inverse_weights: None,
+        })
     }
 
     /// Adds open paths (after the loops) and tied faces.
@@ -91,6 +102,30 @@ impl<'a> Problem<'a> {
             return Err(CompensationError::NonFiniteBase { edge: EdgeId::new(e), value: self.base[e] });
         }
         Ok(self)
+    }
+
+    /// Minimizes `Σ w_e (ω_e − base_e)²` instead of the unweighted sum (`weights`: one positive
+    /// finite value per interior edge; boundary edges' are ignored).
+    pub(super) fn with_weights(mut self, weights: &EdgeData<f64>) -> Result<Self, CompensationError> {
+        let mesh = self.mesh;
+        if weights.len() != mesh.num_edges() {
+            return Err(CompensationError::TargetCount { got: weights.len(), expected: mesh.num_edges() });
+        }
+        let mut inverse = vec![0.0; mesh.num_edges()];
+        for e in mesh.edges().filter(|&e| !mesh.is_boundary_edge(e)) {
+            let w = weights[e];
+            if !(w.is_finite() && w > 0.0) {
+                return Err(CompensationError::BadWeight { edge: e, value: w });
+            }
+            inverse[e.index()] = 1.0 / w;
+        }
+        self.inverse_weights = Some(inverse);
+        Ok(self)
+    }
+
+    /// The solver's weights `c_e` (the inverse of the energy's) the first solve takes.
+    pub(super) fn initial_weights(&self) -> Vec<f64> {
+        self.inverse_weights.clone().unwrap_or_else(|| unit_weights(self.mesh))
     }
 
     /// Per halfedge, with its largest value and the residuals of every constraint.

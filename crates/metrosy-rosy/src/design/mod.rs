@@ -29,7 +29,7 @@ pub use report::{
     DesignReport, IterationSummary, LoopSummary, MetricSummary, Moved, RefinementSummary, SpreadSummary,
     TriangulationSummary,
 };
-pub use spec::{DesignOptions, MetricSource, RosySpec, TurningConstraint};
+pub use spec::{DesignOptions, FieldObjective, MetricSource, RosySpec, TurningConstraint};
 
 use metrosy_mesh::SurfaceMesh;
 use pipeline::{Pass, run_pass};

@@ -6,10 +6,11 @@ use super::merge::{group_forced, merge_clusters};
 use super::outcome::{Design, DesignError, DesignedLoop, LoopKind, Spread, Timings};
 use super::progress::DesignEvent;
 use super::source::source_metric;
-use super::spec::{DesignOptions, MetricSource, RosySpec};
+use super::spec::{DesignOptions, FieldObjective, MetricSource, RosySpec};
 use crate::align::{AlignmentError, BoundaryAlignment, UserLoop};
 use crate::clusters::{ResolveLimits, resolve, value};
-use crate::compensation::{BoundOptions, Compensator, LoopConstraint, vertex_targets};
+use crate::compensation::{BoundOptions, Compensator, LoopConstraint, OpenConstraints, vertex_targets};
+use crate::energy::dirichlet_weights;
 use crate::forced::{ForcedVertex, forced_vertices};
 use crate::index::{TopologyError, loop_turning, turning_number};
 use crate::metric_view::MetricView;
@@ -19,7 +20,7 @@ use crate::report::TopologyReport;
 use crate::spread::{SpreadBall, SpreadLimits, spread, spread_exact};
 use crate::transfer::source_form;
 use metrosy_holonomy::{BasisOptions, DualLoop, GeneratorKind, HomologyBasis};
-use metrosy_mesh::{HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId};
+use metrosy_mesh::{EdgeData, HalfedgeData, HalfedgeId, SurfaceMesh, VertexData, VertexId};
 use std::f64::consts::{PI, TAU};
 use std::time::Instant;
 
@@ -224,6 +225,37 @@ fn per_halfedge(mesh: &SurfaceMesh, per_edge: &[f64], omega: &mut HalfedgeData<f
     }
 }
 
+/// Stage 6a, for the smoothest field: the turning numbers of the loops the user left free (the
+/// basis' generators), rounded from the least-energy field with only the user's loops
+/// prescribed, so that the final solve is the smoothest among the integer choices near the
+/// continuous optimum.
+fn choose_turning(
+    mesh: &SurfaceMesh,
+    view3: &MetricView,
+    designed: &mut [DesignedLoop],
+    compensator: &mut Compensator<'_>,
+    targets3: &VertexData<Option<f64>>,
+    weights: &EdgeData<f64>,
+    bound: &BoundOptions,
+) -> Result<(), DesignError> {
+    if designed.iter().all(|d| d.kind == LoopKind::User) {
+        return Ok(());
+    }
+    let sector = TAU / f64::from(bound.n);
+    let mut user = Vec::new();
+    for d in designed.iter().filter(|d| d.kind == LoopKind::User) {
+        let a3 = loop_turning(mesh, view3, d.dual_loop.halfedges())?;
+        user.push(LoopConstraint { halfedges: d.dual_loop.halfedges(), target: d.target as f64 * sector + a3 });
+    }
+    let free = compensator.smoothest_with(targets3, &user, &OpenConstraints::default(), weights, bound)?;
+    for d in designed.iter_mut().filter(|d| d.kind != LoopKind::User) {
+        let sum: f64 = d.dual_loop.halfedges().iter().map(|&h| free.compensation.omega[h]).sum();
+        let a3 = loop_turning(mesh, view3, d.dual_loop.halfedges())?;
+        d.target = ((sum - a3) / sector).round() as i64;
+    }
+    Ok(())
+}
+
 /// Designs on `mesh` in one pass. With `stop_at_infeasible`, a bounded re-solve that cannot
 /// meet even the tight bound returns the curve that proves it instead of spreading.
 pub(crate) fn run_pass(
@@ -267,8 +299,9 @@ pub(crate) fn run_pass(
     timings.basis = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
 
-    // 4. The source's field read in the 3D frames (DESIGN §3.6).
-    let base3 = if source == MetricSource::Input {
+    // 4. The source's field read in the 3D frames (DESIGN §3.6); the smoothest field needs none.
+    let smoothest = options.objective == FieldObjective::Smoothest;
+    let base3 = if source == MetricSource::Input || smoothest {
         mesh.halfedge_data(0.0)
     } else {
         let c: Vec<LoopConstraint<'_>> = designed
@@ -287,7 +320,19 @@ pub(crate) fn run_pass(
     let mut targets3 = targets3;
     let mut balls = spread_balls(mesh, spec, options, &view3, &mut targets3, progress);
 
-    // 6. The constrained re-solve in 3D: closest to the source's field, every |ω| under the limit.
+    // 6. The constrained re-solve in 3D, every |ω| under the limit: the smoothest field, or the
+    // one closest to the source's.
+    let bound = BoundOptions::for_order(n).with_bound(limit).with_max_rounds(options.max_rounds);
+    if let Some(a) = &align {
+        a.add_targets(&view3, &mut targets3);
+    }
+    let open3 = align.as_ref().map(|a| a.open_constraints(mesh, &view3)).unwrap_or_default();
+    let weights = if smoothest { Some(dirichlet_weights(mesh, view3.lengths())?) } else { None };
+    if let Some(w) = &weights
+        && align.is_none()
+    {
+        choose_turning(mesh, &view3, &mut designed, &mut compensator, &targets3, w, &bound)?;
+    }
     let mut constraints: Vec<(Vec<_>, f64)> = Vec::new();
     for d in &designed {
         let a3 = loop_turning(mesh, &view3, d.dual_loop.halfedges())?;
@@ -295,13 +340,13 @@ pub(crate) fn run_pass(
     }
     let c3: Vec<LoopConstraint<'_>> =
         constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
-    let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
-    let bound = BoundOptions::for_order(n).with_bound(limit).with_max_rounds(options.max_rounds);
-    if let Some(a) = &align {
-        a.add_targets(&view3, &mut targets3);
-    }
-    let open3 = align.as_ref().map(|a| a.open_constraints(mesh, &view3)).unwrap_or_default();
-    let bounded = compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?;
+    let bounded = match &weights {
+        Some(w) => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
+        None => {
+            let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
+            compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?
+        }
+    };
     if bounded.rounds > 0 {
         progress(&DesignEvent::Reweighted { rounds: bounded.rounds, max_omega: bounded.compensation.max_abs, n });
     }

@@ -24,6 +24,25 @@ pub enum MetricSource {
     Input,
 }
 
+/// What the design's final solve in the embedding minimizes, among the fields with the
+/// prescribed topology (DESIGN §3.4d).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum FieldObjective {
+    /// The least Dirichlet energy `Σ w_e δ_e²` (`w_e = |e|²/(A_f + A_g)`, δ the jumps in the
+    /// embedding's connection): the smoothest field with exactly the prescribed singularities,
+    /// jumps under the bound, and the loops' turning numbers (those not prescribed chosen by
+    /// rounding the least-energy field's).
+    #[default]
+    Smoothest,
+    /// Closest to the source metric's parallel field read in the embedding (the paper's field,
+    /// changed only where the embedding needs it): for a field that follows the flat cone
+    /// metric's geometry rather than the least energy, and the loops' turning numbers of the
+    /// source's Levi-Civita connection.
+    NearSource,
+}
+
 /// A loop with a prescribed turning number `T = 2π · turning / N`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TurningConstraint {
@@ -108,6 +127,8 @@ pub struct DesignOptions {
     pub refine: bool,
     /// Most refinement rounds.
     pub max_refine_rounds: usize,
+    /// What the final solve in the embedding minimizes.
+    pub objective: FieldObjective,
 }
 
 impl Default for DesignOptions {
@@ -121,6 +142,7 @@ impl Default for DesignOptions {
             max_forced_sets: 400,
             refine: false,
             max_refine_rounds: 24,
+            objective: FieldObjective::Smoothest,
         }
     }
 }
@@ -164,6 +186,11 @@ impl DesignOptions {
     /// With at most this many refinement rounds.
     pub fn with_max_refine_rounds(mut self, rounds: usize) -> Self {
         self.max_refine_rounds = rounds;
+        self
+    }
+    /// With this objective for the final solve in the embedding.
+    pub fn with_objective(mut self, objective: FieldObjective) -> Self {
+        self.objective = objective;
         self
     }
 }
