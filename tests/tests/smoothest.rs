@@ -22,13 +22,9 @@ fn the_default_field_is_exact_and_no_rougher_than_the_near_source_one() {
         let sings = rosy_io::read_sings(&path, Some(&mesh)).expect("peers spec reads");
         let spec = RosySpec::new(sings.n, sings.singularities.clone());
         let smooth = design_with(&mesh, &spec, &DesignOptions::default(), |_| {}).expect("design");
-        let near = design_with(
-            &mesh,
-            &spec,
-            &DesignOptions::default().with_objective(FieldObjective::NearSource),
-            |_| {},
-        )
-        .expect("design near the source");
+        let near =
+            design_with(&mesh, &spec, &DesignOptions::default().with_objective(FieldObjective::NearSource), |_| {})
+                .expect("design near the source");
         let mut counted = count::singularities(&mesh, &smooth.field.vectors(&mesh).unwrap(), spec.n);
         let mut want = spec.singularities.clone();
         counted.sort();

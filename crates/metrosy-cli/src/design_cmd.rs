@@ -160,7 +160,7 @@ pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: 
         for f in d.forced.iter().take(SHOWN) {
             let what = if f.k == 0 && f.group.is_empty() { "a zero-sum cluster there" } else { "spread there" };
             eprintln!(
-                "{label}: note: forced at vertex {} (turning {:.3} ≥ {:.3} its edges can carry; {what}): {}",
+                "{label}: note: forced at {} (turning {:.3} ≥ {:.3} its edges can carry; {what}): {}",
                 f.vertex, f.demand, f.capacity, f.fix
             );
         }

@@ -46,7 +46,7 @@ pub enum BasisError {
         expected: usize,
     },
     /// A length that is not positive and finite.
-    #[error("edge {edge} has length {value}; lengths must be positive and finite")]
+    #[error("{edge} has length {value}; lengths must be positive and finite")]
     InvalidLength {
         /// The edge.
         edge: EdgeId,
@@ -54,7 +54,7 @@ pub enum BasisError {
         value: f64,
     },
     /// The base vertex is not a vertex used by a face.
-    #[error("base vertex {vertex} is not used by any face of the mesh ({vertices} vertices)")]
+    #[error("base {vertex} is not used by any face of the mesh ({vertices} vertices)")]
     InvalidBase {
         /// The vertex.
         vertex: VertexId,

@@ -38,7 +38,7 @@ pub enum DevelopError {
     /// The cut leaves an interior edge through which the faces, glued back, close a loop: the
     /// faces of a piece must hang on a tree of uncut edges (a piece with an interior vertex would
     /// not close up in a curved metric).
-    #[error("the cut does not open the mesh into disks: uncut edge {edge} closes a loop of faces")]
+    #[error("the cut does not open the mesh into disks: uncut {edge} closes a loop of faces")]
     NotADiskCut {
         /// An uncut interior edge that closes a cycle of faces.
         edge: EdgeId,
@@ -52,7 +52,7 @@ pub enum DevelopError {
         expected: usize,
     },
     /// An edge index beyond the mesh.
-    #[error("edge {edge} is not in the mesh ({edges} edges)")]
+    #[error("{edge} is not in the mesh ({edges} edges)")]
     EdgeOutOfRange {
         /// The edge.
         edge: EdgeId,

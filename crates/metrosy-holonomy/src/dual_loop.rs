@@ -10,7 +10,7 @@ pub enum LoopError {
     #[error("a dual loop needs at least one crossing")]
     Empty,
     /// A halfedge index beyond the mesh.
-    #[error("halfedge {halfedge} at position {position} is not in the mesh ({halfedges} halfedges)")]
+    #[error("{halfedge} at position {position} is not in the mesh ({halfedges} halfedges)")]
     HalfedgeOutOfRange {
         /// Position in the sequence.
         position: usize,
@@ -20,7 +20,7 @@ pub enum LoopError {
         halfedges: usize,
     },
     /// A crossing of a boundary edge: there is no face on one side.
-    #[error("halfedge {halfedge} at position {position} lies on the boundary: a dual loop cannot cross it")]
+    #[error("{halfedge} at position {position} lies on the boundary: a dual loop cannot cross it")]
     BoundaryHalfedge {
         /// Position in the sequence.
         position: usize,
@@ -28,7 +28,7 @@ pub enum LoopError {
         halfedge: HalfedgeId,
     },
     /// `face(twin h_i) ≠ face(h_{i+1})`.
-    #[error("halfedge {halfedge} at position {position} enters {entered}, but the next crossing {next} leaves {left}")]
+    #[error("{halfedge} at position {position} enters {entered}, but the next crossing {next} leaves {left}")]
     NotConsecutive {
         /// Position in the sequence.
         position: usize,
@@ -42,7 +42,7 @@ pub enum LoopError {
         left: FaceId,
     },
     /// A face index beyond the mesh.
-    #[error("face {face} at position {position} is not in the mesh ({faces} faces)")]
+    #[error("{face} at position {position} is not in the mesh ({faces} faces)")]
     FaceOutOfRange {
         /// Position in the sequence.
         position: usize,
@@ -62,7 +62,7 @@ pub enum LoopError {
         next: FaceId,
     },
     /// A vertex index beyond the mesh.
-    #[error("vertex {vertex} at position {position} is not in the mesh ({vertices} vertices)")]
+    #[error("{vertex} at position {position} is not in the mesh ({vertices} vertices)")]
     VertexOutOfRange {
         /// Position in the sequence (0 for a single vertex).
         position: usize,
@@ -72,7 +72,7 @@ pub enum LoopError {
         vertices: usize,
     },
     /// A loop around a vertex that is on the boundary or used by no face.
-    #[error("vertex {vertex} is not an interior vertex: no dual loop goes around it")]
+    #[error("{vertex} is not an interior vertex: no dual loop goes around it")]
     NotInterior {
         /// The vertex.
         vertex: VertexId,
@@ -95,7 +95,7 @@ pub enum LoopError {
     },
     /// A primal path with no face on its left at a vertex (it runs along the boundary with the
     /// hole on its left).
-    #[error("the primal path has no face on its left at vertex {vertex} (position {position})")]
+    #[error("the primal path has no face on its left at {vertex} (position {position})")]
     NoFaceOnLeft {
         /// Position in the vertex sequence.
         position: usize,

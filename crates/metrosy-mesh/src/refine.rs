@@ -33,7 +33,7 @@ use nalgebra::Point3;
 #[non_exhaustive]
 pub enum RefineError {
     /// An edge id beyond the mesh.
-    #[error("edge {edge} does not exist: the mesh has {edges} edges")]
+    #[error("{edge} does not exist: the mesh has {edges} edges")]
     NoSuchEdge {
         /// The edge.
         edge: EdgeId,

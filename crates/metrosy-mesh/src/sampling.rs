@@ -31,7 +31,7 @@ use crate::mesh::SurfaceMesh;
 #[non_exhaustive]
 pub enum SamplingError {
     /// A candidate is not a vertex of the mesh.
-    #[error("candidate vertex {vertex} is out of range (the mesh has {vertices} vertices)")]
+    #[error("candidate {vertex} is out of range (the mesh has {vertices} vertices)")]
     VertexOutOfRange {
         /// The candidate.
         vertex: VertexId,
@@ -39,13 +39,13 @@ pub enum SamplingError {
         vertices: usize,
     },
     /// A vertex is listed twice among the candidates.
-    #[error("vertex {vertex} is a candidate twice")]
+    #[error("{vertex} is a candidate twice")]
     DuplicateCandidate {
         /// The vertex.
         vertex: VertexId,
     },
     /// The first sample asked for is not a candidate.
-    #[error("the start vertex {vertex} is not among the candidates")]
+    #[error("the start {vertex} is not among the candidates")]
     StartNotCandidate {
         /// The start asked for.
         vertex: VertexId,
@@ -68,7 +68,7 @@ pub enum SamplingError {
         edges: usize,
     },
     /// An edge length is negative or not finite.
-    #[error("edge {edge} has length {length}; lengths must be finite and non-negative")]
+    #[error("{edge} has length {length}; lengths must be finite and non-negative")]
     BadLength {
         /// The edge.
         edge: EdgeId,

@@ -64,7 +64,7 @@ pub enum CompensationError {
         source: TopologyError,
     },
     /// An open path of [`OpenConstraints`](super::OpenConstraints) is not a walk across interior edges from face to face.
-    #[error("path {index}: halfedge {halfedge} at position {position} does not continue the path")]
+    #[error("path {index}: {halfedge} at position {position} does not continue the path")]
     Path {
         /// Which path.
         index: usize,
@@ -74,7 +74,7 @@ pub enum CompensationError {
         halfedge: HalfedgeId,
     },
     /// A tied face is not a face of the mesh.
-    #[error("tied face {face} out of range (mesh has {faces} faces)")]
+    #[error("tied {face} out of range (mesh has {faces} faces)")]
     TiedFace {
         /// The face.
         face: FaceId,
