@@ -5,7 +5,7 @@ use crate::design_cmd::{render_design, run_design, summary};
 use crate::picture::{self, PictureArgs};
 use crate::{CliError, builtin, sampling};
 use metrosy::mesh::{SurfaceMesh, VertexId};
-use metrosy::rosy::{Design, RosySpec};
+use metrosy::rosy::{Design, DesignOptions, RosySpec};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -72,7 +72,7 @@ fn first_exact(
     let mut last_error = None;
     for spec in specs {
         // One vertex cannot show the whole χ in 3D: the design refines around it (--refine).
-        match run_design(mesh, &spec, true, quiet) {
+        match run_design(mesh, &spec, &DesignOptions::default().with_refine(true), quiet) {
             Ok(d) if d.is_exact() => return Ok((spec, d, notes)),
             Ok(d) => {
                 notes.push(format!(
@@ -110,7 +110,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
         crate::outputs::DESIGN_FOLDER.check(&args.out.join(label))?;
     }
     let eight = eight_spec(&mesh);
-    let eight_design = run_design(&mesh, &eight, false, quiet)?;
+    let eight_design = run_design(&mesh, &eight, &DesignOptions::default(), quiet)?;
     let (single, single_design, notes) = first_exact(&mesh, single_specs(&mesh), quiet)?;
     if !quiet {
         for note in &notes {

@@ -5,7 +5,7 @@ use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
-use metrosy::rosy::design::DesignReport;
+use metrosy::rosy::design::{DesignReport, FieldObjective};
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
 use serde::Serialize;
@@ -32,6 +32,11 @@ pub(crate) struct DesignArgs {
     /// refinement.json giving the input face of every face.
     #[arg(long)]
     refine: bool,
+    /// Keep the field closest to the source metric's parallel field read on the surface (the
+    /// paper's field) instead of the smoothest field with the prescribed topology (the default:
+    /// least Dirichlet energy).
+    #[arg(long)]
+    near_source: bool,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj. A folder of an earlier design is replaced whole (its
     /// `edited/` too), once the new design has succeeded; a folder holding anything else is
@@ -109,11 +114,15 @@ pub(crate) fn render_design(
     Ok(Rendered { outputs, image, report_json, status, problems })
 }
 
-/// Runs the design with progress on stderr, refining where needed if `refine`.
-pub(crate) fn run_design(mesh: &SurfaceMesh, spec: &RosySpec, refine: bool, quiet: bool) -> Result<Design, CliError> {
+/// Runs the design with progress on stderr.
+pub(crate) fn run_design(
+    mesh: &SurfaceMesh,
+    spec: &RosySpec,
+    options: &DesignOptions,
+    quiet: bool,
+) -> Result<Design, CliError> {
     let mut progress = Progress::new(quiet);
-    let options = DesignOptions::default().with_refine(refine);
-    design_with(mesh, spec, &options, |e| progress.note(&e.to_string()))
+    design_with(mesh, spec, options, |e| progress.note(&e.to_string()))
         .map_err(|e| CliError::input(format!("the design failed: {e}{}", spec::design_hint(mesh, &e))))
 }
 
@@ -194,7 +203,9 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     spec.align_boundary |= args.align_boundary;
     // Refused before the design rather than after it.
     outputs::DESIGN_FOLDER.check(&args.out)?;
-    let d = run_design(&mesh, &spec, refine || args.refine, quiet)?;
+    let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
+    let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
+    let d = run_design(&mesh, &spec, &options, quiet)?;
     let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
     r.outputs.replace(&args.out, &outputs::DESIGN_FOLDER)?;
     if args.json {
