@@ -118,7 +118,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
         }
     }
     for (label, spec, d) in [("eight", eight, eight_design), ("single", single, single_design)] {
-        let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture)?;
+        let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture, None)?;
         all_exact &= r.status == metrosy::rosy::DesignStatus::Exact;
         images.push(r.image.clone());
         rendered.push((label, d, r));

@@ -5,6 +5,7 @@ use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
+use metrosy::rosy::cones::{AutoCones, ConeOptions, auto_cones};
 use metrosy::rosy::design::{DesignReport, FieldObjective};
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
@@ -37,6 +38,14 @@ pub(crate) struct DesignArgs {
     /// least Dirichlet energy).
     #[arg(long)]
     near_source: bool,
+    /// Choose the singularities automatically (the globally smoothest N-RoSy field's, opposite
+    /// pairs merged while the energy allows) instead of reading a spec; the chosen spec is
+    /// written as spec.sings.
+    #[arg(long, conflicts_with = "spec")]
+    auto_cones: bool,
+    /// The symmetry order N of --auto-cones.
+    #[arg(long, default_value_t = 4, requires = "auto_cones")]
+    n: u32,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj. A folder of an earlier design is replaced whole (its
     /// `edited/` too), once the new design has succeeded; a folder holding anything else is
@@ -75,6 +84,7 @@ pub(crate) fn render_design(
     spec: &RosySpec,
     d: &Design,
     args: &PictureArgs,
+    cones: Option<&AutoCones>,
 ) -> Result<Rendered, CliError> {
     let mesh = d.refinement.as_ref().map_or(input, |r| r.mesh());
     let singularities: Vec<(VertexId, i32)> = d.report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
@@ -87,7 +97,10 @@ pub(crate) fn render_design(
     let (image, png) = picture::png(&scene, args)?;
     let svg = picture::svg(&scene, args)?;
     let status = d.status();
-    let report = DesignReport::new(name, input, spec, d).with_streamlines(streamlines.len());
+    let mut report = DesignReport::new(name, input, spec, d).with_streamlines(streamlines.len());
+    if let Some(c) = cones {
+        report = report.with_auto_cones(c.summary());
+    }
     let problems = report.problems.clone();
     let report_json = serde_json::to_string_pretty(&report)? + "\n";
     let rawfield =
@@ -98,6 +111,9 @@ pub(crate) fn render_design(
     outputs.add("report.json", report_json.clone());
     outputs.add("field.png", png);
     outputs.add("field.svg", svg);
+    if let Some(c) = cones {
+        outputs.add("spec.sings", io::format_sings(c.n, &c.singularities));
+    }
     outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
     if let Some(r) = &d.refinement {
         let mut obj = Vec::new();
@@ -183,7 +199,19 @@ pub(crate) fn summary(label: &str, d: &Design, r: &Rendered, dir: &Path, quiet: 
 }
 
 pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> {
+    let mut cones = None;
     let (name, mesh, spec) = match (&args.mesh, &args.spec) {
+        (Some(m), None) if args.auto_cones => {
+            let (name, mesh) = input::load_mesh(m)?;
+            let auto = auto_cones(&mesh, &ConeOptions::for_order(args.n))
+                .map_err(|e| CliError::input(format!("automatic cones: {e}")))?;
+            let spec = auto.spec();
+            cones = Some(auto);
+            (name, mesh, (spec, false))
+        }
+        (None, None) if args.auto_cones => {
+            return Err(CliError::input("--auto-cones needs a mesh: metrosy design MESH --auto-cones --out DIR"));
+        }
         (Some(m), Some(s)) => {
             let (name, mesh) = input::load_mesh(m)?;
             let spec = spec::read_with_refine(s, &mesh)?;
@@ -206,7 +234,7 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
     let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
     let d = run_design(&mesh, &spec, &options, quiet)?;
-    let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
+    let r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref())?;
     r.outputs.replace(&args.out, &outputs::DESIGN_FOLDER)?;
     if args.json {
         print!("{}", r.report_json);

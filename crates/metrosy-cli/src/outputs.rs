@@ -67,6 +67,7 @@ pub(crate) const DESIGN_FOLDER: OwnedFolder = OwnedFolder {
         "streamlines.obj",
         "mesh.obj",
         "refinement.json",
+        "spec.sings",
     ],
     subfolders: &[("edited", &["field.rawfield", "field.png", "report.json"])],
 };

@@ -55,6 +55,7 @@
 //! | a metric's connection and defects | [`metric_view`] | [`MetricView`] |
 //! | parallel propagation | [`propagate`] | [`propagate::parallel_field`] |
 //! | rotation compensation (harmonic 1-form) | [`compensation`] | [`compensation::compensation()`], [`compensation::Compensator`] |
+//! | automatic cones (the smoothest field's singularities) | [`cones`] | [`cones::auto_cones`] |
 //! | the field's Dirichlet energy (smoothness) | [`energy`] | [`energy::dirichlet_energy`], [`energy::dirichlet_weights`] |
 //! | forced vertices, spread singularities | [`forced`], [`spread`] | [`forced::ForcedVertex`], [`spread::SpreadBall`] |
 //! | the source's field read in 3D | [`transfer`] | [`transfer::source_form`] |
@@ -72,6 +73,7 @@
 pub mod align;
 mod clusters;
 pub mod compensation;
+pub mod cones;
 pub mod design;
 pub mod editor;
 pub mod energy;

@@ -5,6 +5,7 @@ use super::outcome::{Design, DesignStatus, LoopKind, Timings};
 use super::refine::RefineRound;
 use super::spec::{MetricSource, RosySpec};
 use crate::align::AlignmentReport;
+use crate::cones::ConeSummary;
 use crate::forced::ForcedVertex;
 use crate::report::{Comparison, TopologyReport};
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId};
@@ -82,6 +83,9 @@ pub struct DesignReport<'a> {
     /// The refinement, if the design refined.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refinement: Option<RefinementSummary<'a>>,
+    /// How the cones were chosen, when they were chosen automatically ([`crate::cones`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub auto_cones: Option<ConeSummary>,
 }
 
 /// A spread singularity or a cluster, in the report.
@@ -270,7 +274,14 @@ impl<'a> DesignReport<'a> {
                 faces: mesh.num_faces(),
                 rounds: &r.rounds,
             }),
+            auto_cones: None,
         }
+    }
+
+    /// The same report, saying how the cones were chosen.
+    pub fn with_auto_cones(mut self, cones: ConeSummary) -> Self {
+        self.auto_cones = Some(cones);
+        self
     }
 
     /// The same report, saying how many streamlines the caller drew.

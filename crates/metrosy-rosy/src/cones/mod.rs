@@ -1,0 +1,203 @@
+//! Automatic cones: where the singularities go when the user does not say (DESIGN §3.7).
+//!
+//! [`auto_cones`] places the singularities of an N-RoSy field by a [`ConeStrategy`]:
+//! - [`ConeStrategy::SmoothestField`]: the globally smoothest N-RoSy field of the surface
+//!   (Knöppel, Crane, Pinkall, Schröder 2013; one factorization, inverse iteration), its
+//!   singularities read by principal matching;
+//!
+//! then pairs of opposite cones closer than [`ConeOptions::merge_rings`] rings are merged away,
+//! nearest first, as many as keep the least-energy field with the remaining cones under the
+//! smoothest field's own energy (a ± pair that near is mostly noise of the relaxed power field,
+//! not shape; the energy says when it is not). The result is a spec for
+//! [`design`](crate::design()): Poincaré–Hopf holds by construction (the indices of a field).
+//!
+//! ```
+//! use metrosy_mesh::shapes;
+//! use metrosy_rosy::cones::{ConeOptions, auto_cones};
+//! use metrosy_rosy::design;
+//!
+//! let sphere = shapes::icosphere(3);
+//! let cones = auto_cones(&sphere, &ConeOptions::for_order(4)).unwrap();
+//! let total: i32 = cones.singularities.iter().map(|s| s.1).sum();
+//! assert_eq!(total, 4 * 2); // Σ k = N χ
+//! let d = design(&sphere, &cones.spec()).unwrap();
+//! assert!(d.is_exact());
+//! ```
+
+mod merge;
+mod smoothest;
+
+use crate::design::RosySpec;
+use crate::energy::{EnergyError, dirichlet_energy, dirichlet_weights};
+use crate::field::{FieldError, RosyField};
+use crate::index::TopologyError;
+use crate::metric_view::MetricView;
+use crate::report::TopologyReport;
+use metrosy_mesh::{GeometryError, SurfaceMesh, VertexId};
+use serde::Serialize;
+
+/// How [`auto_cones`] chooses the cones.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ConeStrategy {
+    /// The singularities of the globally smoothest N-RoSy field (Knöppel et al. 2013).
+    #[default]
+    SmoothestField,
+}
+
+/// Options of [`auto_cones`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct ConeOptions {
+    /// The symmetry order N.
+    pub n: u32,
+    /// The strategy.
+    pub strategy: ConeStrategy,
+    /// Opposite cones at most this many rings apart are merged away (0: none).
+    pub merge_rings: usize,
+}
+
+impl ConeOptions {
+    /// N = 4, the smoothest field's cones, pairs within 3 rings merged.
+    pub const DEFAULT: Self = Self { n: 4, strategy: ConeStrategy::SmoothestField, merge_rings: 3 };
+
+    /// The default options for order `n`.
+    pub fn for_order(n: u32) -> Self {
+        Self { n, ..Self::DEFAULT }
+    }
+    /// With this order N.
+    pub fn with_order(mut self, n: u32) -> Self {
+        self.n = n;
+        self
+    }
+    /// With this strategy.
+    pub fn with_strategy(mut self, strategy: ConeStrategy) -> Self {
+        self.strategy = strategy;
+        self
+    }
+    /// Merging opposite cones at most `rings` apart.
+    pub fn with_merge_rings(mut self, rings: usize) -> Self {
+        self.merge_rings = rings;
+        self
+    }
+}
+
+impl Default for ConeOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Why cones cannot be placed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConeError {
+    /// N = 0.
+    #[error("symmetry order N = 0")]
+    ZeroOrder,
+    /// The mesh has a degenerate triangle.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    /// The field could not be made.
+    #[error(transparent)]
+    Field(#[from] FieldError),
+    /// Its singularities could not be read.
+    #[error(transparent)]
+    Topology(#[from] TopologyError),
+    /// The smoothest field's system could not be factored.
+    #[error("the connection Laplacian could not be factored")]
+    Factorization,
+}
+
+/// Cones chosen by [`auto_cones`], and why.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct AutoCones {
+    /// The order N.
+    pub n: u32,
+    /// The cones `(vertex, k)`, index k/N, in vertex order.
+    pub singularities: Vec<(VertexId, i32)>,
+    /// The strategy that chose them.
+    pub strategy: ConeStrategy,
+    /// Opposite pairs merged away.
+    pub merged_pairs: usize,
+    /// The smoothest field they were read from (for [`ConeStrategy::SmoothestField`]).
+    pub field: Option<RosyField>,
+    /// That field's Dirichlet energy ([`crate::energy`]): merging stops before the least-energy
+    /// field with the remaining cones would exceed it.
+    pub smoothest_energy: f64,
+}
+
+impl AutoCones {
+    /// The spec of a design with these cones.
+    pub fn spec(&self) -> RosySpec {
+        RosySpec::new(self.n, self.singularities.clone())
+    }
+
+    /// What a report says of these cones: the strategy, counts, and why.
+    pub fn summary(&self) -> ConeSummary {
+        let why = match self.strategy {
+            ConeStrategy::SmoothestField => format!(
+                "the singularities of the globally smoothest {}-RoSy field (Knöppel et al. 2013), {} opposite pairs \
+                 merged away while the least-energy field with the rest stayed under that field's energy {:.4}",
+                self.n, self.merged_pairs, self.smoothest_energy
+            ),
+        };
+        ConeSummary {
+            strategy: self.strategy,
+            cones: self.singularities.len(),
+            merged_pairs: self.merged_pairs,
+            smoothest_energy: self.smoothest_energy,
+            why,
+        }
+    }
+}
+
+/// [`AutoCones`] in a report (`"auto_cones"` of `report.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct ConeSummary {
+    /// The strategy that chose the cones.
+    pub strategy: ConeStrategy,
+    /// How many cones.
+    pub cones: usize,
+    /// Opposite pairs merged away.
+    pub merged_pairs: usize,
+    /// The smoothest field's Dirichlet energy.
+    pub smoothest_energy: f64,
+    /// Why these cones, in a sentence.
+    pub why: String,
+}
+
+/// Share of the smoothest field's energy that the least-energy field with the merged cones may
+/// reach: a margin under it for the jump bound and the rounded turning numbers of the design.
+const MERGE_SHARE: f64 = 0.95;
+
+/// Places the cones of an N-RoSy field on `mesh` by `options.strategy` (module docs).
+pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones, ConeError> {
+    if options.n == 0 {
+        return Err(ConeError::ZeroOrder);
+    }
+    let view = MetricView::of_embedding(mesh)?;
+    let (field, _) = smoothest::smoothest_field(mesh, &view, options.n)?;
+    let report = TopologyReport::new(mesh, &field, &view)?;
+    let read: Vec<(VertexId, i32)> = report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
+    let budget =
+        dirichlet_energy(mesh, &field, view.connection(), &dirichlet_weights(mesh, view.lengths())?).map_err(|e| {
+            match e {
+                EnergyError::Matching(m) => ConeError::Topology(m.into()),
+                _ => ConeError::Factorization,
+            }
+        })?;
+    let pairs = merge::opposite_pairs(mesh, &read, options.merge_rings);
+    let (singularities, merged_pairs) =
+        merge::merge_within(mesh, &view, options.n, &read, &pairs, MERGE_SHARE * budget)?;
+    Ok(AutoCones {
+        n: options.n,
+        singularities,
+        strategy: options.strategy,
+        merged_pairs,
+        smoothest_energy: budget,
+        field: Some(field),
+    })
+}

@@ -1,0 +1,41 @@
+//! Automatic cones (`metrosy_rosy::cones`): on every closed shared mesh, N = 4 and 6, the cones
+//! satisfy Poincaré–Hopf, the design from them is strictly exact (the tests' own index count),
+//! and its field is as smooth as the smoothest field they came from (the tests' own energy).
+
+use metrosy_rosy::cones::{ConeOptions, auto_cones};
+use metrosy_rosy::{DesignOptions, design_with};
+use metrosy_tests::{CLOSED_MESHES, count, energy, load_shared_mesh};
+
+#[test]
+fn automatic_cones_give_exact_fields_as_smooth_as_the_smoothest() {
+    for name in CLOSED_MESHES {
+        let Some(mesh) = load_shared_mesh(name) else { return };
+        let chi = mesh.euler_characteristic();
+        for n in [4u32, 6] {
+            let cones = auto_cones(&mesh, &ConeOptions::for_order(n)).expect("cones");
+            let sum: i64 = cones.singularities.iter().map(|s| i64::from(s.1)).sum();
+            assert_eq!(sum, i64::from(n) * chi, "{name} N = {n}: Poincaré–Hopf");
+            let d =
+                design_with(&mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
+            let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+            let vectors = d.field.vectors(on).unwrap();
+            let mut got = count::singularities(on, &vectors, n);
+            let mut want = cones.singularities.clone();
+            got.sort();
+            want.sort();
+            assert_eq!(got, want, "{name} N = {n}: the design is not strictly exact");
+            let smoothest = cones.field.as_ref().expect("the smoothest field").vectors(&mesh).unwrap();
+            let e_smooth = energy::dirichlet_energy(&mesh, &smoothest, n);
+            let e_design = energy::dirichlet_energy(on, &vectors, n);
+            println!(
+                "{name} N = {n}: {} cones ({} pairs merged), E smoothest field {e_smooth:.2}, design {e_design:.2} \
+                 (ratio {:.3}){}",
+                cones.singularities.len(),
+                cones.merged_pairs,
+                e_design / e_smooth,
+                if d.refinement.is_some() { ", refined" } else { "" }
+            );
+            assert!(e_design <= 1.01 * e_smooth, "{name} N = {n}: design {e_design} > 1.01 × smoothest {e_smooth}");
+        }
+    }
+}
