@@ -46,6 +46,12 @@ pub(crate) struct DesignArgs {
     json: bool,
     #[command(flatten)]
     picture: PictureArgs,
+    /// Also write a pen-and-ink hatching of the field (hatch.svg, hatch.png, hatch.json) as
+    /// `metrosy hatch` makes it, with the same views.
+    #[arg(long)]
+    hatch: bool,
+    #[command(flatten)]
+    hatch_style: crate::hatch_cmd::HatchStyle,
 }
 
 /// A spread singularity in the report.
@@ -388,7 +394,14 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     // Refused before the design rather than after it.
     outputs::DESIGN_FOLDER.check(&args.out)?;
     let d = run_design(&mesh, &spec, refine || args.refine, quiet)?;
-    let r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
+    let mut r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
+    if args.hatch {
+        let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+        let line = crate::hatch_cmd::hatch_files(on, &d.field, &args.hatch_style, &args.picture, &mut r.outputs)?;
+        if !quiet {
+            eprintln!("design: hatched: {line}");
+        }
+    }
     r.outputs.replace(&args.out, &outputs::DESIGN_FOLDER)?;
     if args.json {
         print!("{}", r.report_json);

@@ -24,6 +24,7 @@ mod completions;
 mod demo;
 mod design_cmd;
 mod edit;
+mod hatch_cmd;
 mod info;
 mod input;
 mod loops;
@@ -72,6 +73,9 @@ enum Command {
     Sample(sample::SampleArgs),
     /// Render a mesh, alone or with a field's streamlines and singularities, to PNG or SVG.
     Render(render_cmd::RenderArgs),
+    /// A pen-and-ink illustration of a mesh along a cross field (the paper's Figs. 14–15):
+    /// hatches whose density follows the shading, silhouettes, to SVG (one path per stroke) and PNG.
+    Hatch(hatch_cmd::HatchArgs),
     /// Apply orientation and length constraints at chosen faces to a designed field (harmonic
     /// interpolation; the topology does not change).
     Edit(edit::EditArgs),
@@ -124,6 +128,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render_cmd::run(&args, quiet),
         Command::Sample(args) => sample::run(&args),
         Command::Edit(args) => edit::run(&args, quiet),
+        Command::Hatch(args) => hatch_cmd::run(&args, quiet),
         Command::Repair(args) => repair_cmd::run(&args, quiet),
         Command::Completions(args) => completions::run(&args),
     };

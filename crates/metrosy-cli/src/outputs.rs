@@ -67,6 +67,10 @@ pub(crate) const DESIGN_FOLDER: OwnedFolder = OwnedFolder {
         "streamlines.obj",
         "mesh.obj",
         "refinement.json",
+        "hatch.svg",
+        "hatch.png",
+        "hatch.json",
+        "hatch_field.rawfield",
     ],
     subfolders: &[("edited", &["field.rawfield", "field.png", "report.json"])],
 };

@@ -40,7 +40,7 @@ impl Default for PictureArgs {
     }
 }
 
-fn parse_direction(s: &str) -> Result<[f64; 3], String> {
+pub(crate) fn parse_direction(s: &str) -> Result<[f64; 3], String> {
     let bad = || format!("'{s}' is not a direction like 0,0,-1");
     let v: Vec<f64> = s.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
     match v[..] {
@@ -54,7 +54,7 @@ const MIN_SIDE: u32 = 16;
 /// Largest picture side: the supersampled frame of a larger one takes gigabytes.
 const MAX_SIDE: u32 = 4096;
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
+pub(crate) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let bad = || format!("'{s}' is not a size WIDTHxHEIGHT like 1600x800 (each side {MIN_SIDE} to {MAX_SIDE} pixels)");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);

@@ -18,12 +18,14 @@
 //! ```
 
 mod camera;
+mod depth;
 mod image;
 mod raster;
 mod scene;
 mod svg;
 
 pub use camera::{View, Views};
+pub use depth::{Camera, DepthBuffer, cameras, depth_buffer};
 pub use image::Image;
 pub use scene::{Marker, Polyline, Rgba, Scene};
 pub use svg::render_svg;
@@ -84,19 +86,21 @@ pub struct RenderOptions {
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        Self {
-            width: 1600,
-            height: 800,
-            views: Views::Auto,
-            background: Rgba::rgb(255, 255, 255),
-            surface: Rgba::rgb(196, 206, 222),
-            supersample: 2,
-            margin: 0.04,
-        }
+        Self::DEFAULT
     }
 }
 
 impl RenderOptions {
+    /// The defaults: 1600×800, automatic views, white background, supersampling 2.
+    pub const DEFAULT: Self = Self {
+        width: 1600,
+        height: 800,
+        views: Views::Auto,
+        background: Rgba::rgb(255, 255, 255),
+        surface: Rgba::rgb(196, 206, 222),
+        supersample: 2,
+        margin: 0.04,
+    };
     /// With this background colour.
     pub fn with_background(mut self, color: Rgba) -> Self {
         self.background = color;

@@ -52,6 +52,12 @@ impl Projection {
     pub(crate) fn forward(&self) -> Vector3<f64> {
         self.view.forward
     }
+    pub(crate) fn up(&self) -> Vector3<f64> {
+        self.view.up
+    }
+    pub(crate) fn scale(&self) -> f64 {
+        self.scale
+    }
 }
 
 /// Colour and depth buffers at the working resolution.

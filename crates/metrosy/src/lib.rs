@@ -53,7 +53,10 @@
 //! | [`metric`] | `metrosy-metric` | cone specs, linear scaling, exact vertex scaling, Ricci flow |
 //! | [`holonomy`] | `metrosy-holonomy` | connections, dual loops, homology basis, (general) holonomy |
 //! | [`rosy`] | `metrosy-rosy` | fields, compensation, topology report, the design pipeline |
+//! | `hatch` (feature `hatch`) | `metrosy-hatch` | pen-and-ink hatching along a cross field (§5, Figs. 14–15) |
 
+#[cfg(feature = "hatch")]
+pub use metrosy_hatch as hatch;
 pub use metrosy_holonomy as holonomy;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;

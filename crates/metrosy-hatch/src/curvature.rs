@@ -1,0 +1,169 @@
+//! Hatches that follow the shape: principal curvature directions from a per-face estimate of the
+//! second fundamental form (Rusinkiewicz 2004: the change of the vertex normals along the three
+//! edges, fitted in the face's frame by least squares, then averaged with the edge neighbours'),
+//! and the paper's editing step — the most anisotropic faces become orientation constraints of
+//! the harmonic [`Editor`], which rotates the field by a harmonic function and so keeps every
+//! singularity and its index.
+//!
+//! The editor reads a constraint as the rotation `red₄(φ − θ)` in (−π/4, π/4]; where the field
+//! is nearly diagonal to the curvature, neighbouring constraints would read rotations a quarter
+//! turn apart and the edit would tear. So the constraints are added in rounds: each round takes
+//! the anisotropic faces whose rotation is under π/8, edits, and the next round starts from the
+//! edited field, where more faces are within reach.
+
+use crate::HatchError;
+use crate::trace::vertex_normals;
+use metrosy_mesh::{FaceData, FaceId, SurfaceMesh, VertexId};
+use metrosy_rosy::{Editor, EditorOptions, MetricView, RosyField};
+use nalgebra::{Matrix2x3, Matrix3, Vector3};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8};
+
+/// Principal curvature directions and how distinct the two curvatures are, per face.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PrincipalDirections {
+    /// Angle of a principal direction in the face's frame (the other is a quarter turn away).
+    pub angle: FaceData<f64>,
+    /// `|κ₁ − κ₂|` (inverse length), 0 on faces without a frame.
+    pub anisotropy: FaceData<f64>,
+}
+
+/// `x` reduced modulo a quarter turn into `[−π/4, π/4]`.
+pub fn quarter_reduced(x: f64) -> f64 {
+    x - FRAC_PI_2 * (x / FRAC_PI_2).round()
+}
+
+/// The per-face principal directions of `mesh`.
+pub fn principal_directions(mesh: &SurfaceMesh) -> PrincipalDirections {
+    let normals = vertex_normals(mesh);
+    let nf = mesh.num_faces();
+    // The fitted tensor of every face as a 3×3 matrix in space, to average across frames.
+    let mut tensors = vec![Matrix3::zeros(); nf];
+    let frames: Vec<_> = mesh.faces().map(|f| mesh.face_frame(f)).collect();
+    for f in mesh.faces() {
+        let Some(frame) = frames[f.index()] else { continue };
+        let vs = mesh.face_vertices(f);
+        let (mut m, mut rhs) = (Matrix3::zeros(), Vector3::zeros());
+        for i in 0..3 {
+            let (a, b) = (vs[(i + 1) % 3], vs[(i + 2) % 3]);
+            let e = mesh.position(b) - mesh.position(a);
+            let dn = normals[b.index()] - normals[a.index()];
+            let (u, v) = (e.dot(&frame.x), e.dot(&frame.y));
+            let (p, q) = (dn.dot(&frame.x), dn.dot(&frame.y));
+            m += Matrix3::new(u * u, u * v, 0.0, u * v, u * u + v * v, u * v, 0.0, u * v, v * v);
+            rhs += Vector3::new(u * p, v * p + u * q, v * q);
+        }
+        let Some(sol) = m.lu().solve(&rhs) else { continue };
+        let basis = Matrix2x3::from_rows(&[frame.x.transpose(), frame.y.transpose()]);
+        let second = nalgebra::Matrix2::new(sol.x, sol.y, sol.y, sol.z);
+        tensors[f.index()] = basis.transpose() * second * basis;
+    }
+    let mut angle = mesh.face_data(0.0);
+    let mut anisotropy = mesh.face_data(0.0);
+    for f in mesh.faces() {
+        let Some(frame) = frames[f.index()] else { continue };
+        let mut t = tensors[f.index()] * mesh.face_area_vector(f).norm();
+        let mut w = mesh.face_area_vector(f).norm();
+        for h in mesh.face_halfedges(f) {
+            if let Some(g) = mesh.opposite_face(h) {
+                let a = mesh.face_area_vector(g).norm();
+                t += tensors[g.index()] * a;
+                w += a;
+            }
+        }
+        if w <= 0.0 {
+            continue;
+        }
+        t /= w;
+        let (e, fxy, g) = ((t * frame.x).dot(&frame.x), (t * frame.y).dot(&frame.x), (t * frame.y).dot(&frame.y));
+        angle[f] = 0.5 * (2.0 * fxy).atan2(e - g);
+        anisotropy[f] = 2.0 * (0.25 * (e - g).powi(2) + fxy * fxy).sqrt();
+    }
+    PrincipalDirections { angle, anisotropy }
+}
+
+/// Mean over `faces` of the angle between the cross field and the principal cross, radians in
+/// `[0, π/4]`.
+pub fn mean_angle_to_curvature(field: &RosyField, directions: &PrincipalDirections, faces: &[FaceId]) -> f64 {
+    if faces.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = faces.iter().map(|&f| quarter_reduced(field.angle(f) - directions.angle[f]).abs()).sum();
+    sum / faces.len() as f64
+}
+
+/// A field edited to follow curvature, and how much closer it follows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FollowedCurvature {
+    /// The edited field (same singularities and indices).
+    pub field: RosyField,
+    /// The anisotropic faces (the requested fraction, most anisotropic first).
+    pub anisotropic: Vec<FaceId>,
+    /// The faces constrained in the last round.
+    pub constrained: Vec<FaceId>,
+    /// Rounds of editing done.
+    pub rounds: usize,
+    /// Mean angle to the principal directions on the anisotropic faces, before and after (rad).
+    pub angle_before: f64,
+    /// See `angle_before`.
+    pub angle_after: f64,
+}
+
+/// Edits `field` so that it follows the principal directions on the `fraction` (0 … 1] most
+/// anisotropic faces farther than `keep_away` (fraction of the diagonal) from the singular
+/// vertices `singular`; the topology is kept exactly (each round's edit is checked by the
+/// editor; a round that would change it is retried with the more anisotropic half).
+pub fn follow_curvature(
+    mesh: &SurfaceMesh,
+    field: &RosyField,
+    singular: &[VertexId],
+    fraction: f64,
+    keep_away: f64,
+) -> Result<FollowedCurvature, HatchError> {
+    if !(fraction.is_finite() && fraction > 0.0 && fraction <= 1.0) {
+        return Err(HatchError::Option { name: "fraction", value: fraction });
+    }
+    field.check_mesh(mesh)?;
+    let metric = MetricView::of_embedding(mesh).map_err(|e| HatchError::Geometry(e.to_string()))?;
+    let directions = principal_directions(mesh);
+    let blocked = crate::near_singularities(mesh, singular, keep_away * mesh.bounding_diagonal())?;
+    let mut order: Vec<FaceId> =
+        mesh.faces().filter(|f| !blocked[f.index()] && directions.anisotropy[*f] > 0.0).collect();
+    order.sort_by(|a, b| directions.anisotropy[*b].total_cmp(&directions.anisotropy[*a]));
+    let count = ((fraction * mesh.num_faces() as f64).round() as usize).min(order.len());
+    order.truncate(count);
+    let angle_before = mean_angle_to_curvature(field, &directions, &order);
+    let mut current = field.clone();
+    let mut constrained = Vec::new();
+    let mut rounds = 0;
+    for _ in 0..4 {
+        let mut picked: Vec<FaceId> = order
+            .iter()
+            .copied()
+            .filter(|&f| quarter_reduced(directions.angle[f] - current.angle(f)).abs() < FRAC_PI_8)
+            .collect();
+        let mut edited = None;
+        while !picked.is_empty() {
+            let mut editor = Editor::new(mesh, current.clone(), metric.connection(), &EditorOptions::default())?;
+            for &f in &picked {
+                editor.set_orientation_angle(f, directions.angle[f])?;
+            }
+            let result = editor.field()?;
+            if result.preserved {
+                edited = Some(result.field);
+                break;
+            }
+            picked.truncate(picked.len() / 2);
+        }
+        let Some(next) = edited else { break };
+        let gain = mean_angle_to_curvature(&current, &directions, &order)
+            - mean_angle_to_curvature(&next, &directions, &order);
+        current = next;
+        constrained = picked;
+        rounds += 1;
+        if gain < 1e-3 * FRAC_PI_4 {
+            break;
+        }
+    }
+    let angle_after = mean_angle_to_curvature(&current, &directions, &order);
+    Ok(FollowedCurvature { field: current, anisotropic: order, constrained, rounds, angle_before, angle_after })
+}
