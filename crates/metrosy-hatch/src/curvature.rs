@@ -135,6 +135,28 @@ pub fn follow_curvature(
     let mut current = field.clone();
     let mut constrained = Vec::new();
     let mut rounds = 0;
+    // Round 0: one constraint, so a constant rotation per component — by the anisotropy-weighted
+    // circular mean of the quarter-turn misalignment — which brings a field that is diagonal to
+    // the curvature almost everywhere within reach of the rounds below.
+    if let Some(&f0) = order.first() {
+        let (mut c, mut s) = (0.0, 0.0);
+        for &f in &order {
+            let d = 4.0 * (directions.angle[f] - current.angle(f));
+            c += directions.anisotropy[f] * d.cos();
+            s += directions.anisotropy[f] * d.sin();
+        }
+        let turn = 0.25 * s.atan2(c);
+        let mut editor = Editor::new(mesh, current.clone(), metric.connection(), &EditorOptions::default())?;
+        editor.set_orientation_angle(f0, current.angle(f0) + turn)?;
+        let result = editor.field()?;
+        let better = mean_angle_to_curvature(&result.field, &directions, &order)
+            < mean_angle_to_curvature(&current, &directions, &order);
+        if result.preserved && better {
+            current = result.field;
+            constrained = vec![f0];
+            rounds = 1;
+        }
+    }
     for _ in 0..4 {
         let mut picked: Vec<FaceId> = order
             .iter()
