@@ -178,11 +178,26 @@ fn no_stroke_where_the_depth_buffer_hides_the_surface() {
     let view = View::new(Vector3::new(0.0, 1.0, -0.45), Vector3::z());
     let render = RenderOptions::default().with_size(800, 400).with_views(Views::Custom(vec![view]));
     let tolerance = 0.004 * torus.bounding_diagonal();
+    // Hidden: the face the depth buffer shows at the sample's pixel, its plane evaluated at the
+    // sample itself (not at the pixel centre: on steep faces the two differ), is in front of the
+    // sample by more than twice the library's tolerance.
     let hidden = |h: &Hatching| {
-        // The depth buffer rendered again from the hatching's cameras.
         let depth = depth_buffer(&torus, &h.cameras, h.width, h.height);
+        let camera = &h.cameras[0];
         let samples = dense_samples(h);
-        let hidden = samples.iter().filter(|p| !depth.is_visible(p[0], p[1], p[2], 2.0 * tolerance)).count();
+        let hidden = samples
+            .iter()
+            .filter(|p| {
+                let Some(i) = depth.index(p[0], p[1]) else { return true };
+                let Some(g) = depth.face[i] else { return false };
+                let [a, b, c] = torus.face_vertices(g).map(|v| camera.project(torus.position(v)));
+                let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+                let w0 = ((b[0] - p[0]) * (c[1] - p[1]) - (b[1] - p[1]) * (c[0] - p[0])) / area;
+                let w1 = ((c[0] - p[0]) * (a[1] - p[1]) - (c[1] - p[1]) * (a[0] - p[0])) / area;
+                let z = w0 * a[2] + w1 * b[2] + (1.0 - w0 - w1) * c[2];
+                p[2] > z + 2.0 * tolerance
+            })
+            .count();
         (hidden, samples.len())
     };
     let h = hatched(&torus, &HatchOptions::default().with_render(render));
@@ -206,7 +221,9 @@ fn no_stroke_where_the_depth_buffer_hides_the_surface() {
                 && !depth.is_visible(p[0], p[1], p[2], 2.0 * tolerance)
         })
         .count();
-    eprintln!("torus: {bad} of {total} stroke samples hidden; {occluded_front} front-facing vertices hidden by the torus");
+    eprintln!(
+        "torus: {bad} of {total} stroke samples hidden; {occluded_front} front-facing vertices hidden by the torus"
+    );
     assert!(total > 10_000, "too few strokes: {total}");
     assert!(occluded_front > 100, "the view does not occlude front-facing surface: the test tests nothing");
     assert_eq!(bad, 0, "stroke samples behind the surface");

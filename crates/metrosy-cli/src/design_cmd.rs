@@ -397,7 +397,7 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let mut r = render_design(&name, &mesh, &spec, &d, &args.picture)?;
     if args.hatch {
         let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
-        let line = crate::hatch_cmd::hatch_files(on, &d.field, &args.hatch_style, &args.picture, &mut r.outputs)?;
+        let line = crate::hatch_cmd::hatch_files(on, &d.field, &args.hatch_style, &args.picture, None, &mut r.outputs)?;
         if !quiet {
             eprintln!("design: hatched: {line}");
         }

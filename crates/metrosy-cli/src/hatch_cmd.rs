@@ -5,9 +5,11 @@ use crate::outputs::Outputs;
 use crate::picture::{self, PictureArgs};
 use crate::{CliError, check, input};
 use metrosy::hatch::{HatchOptions, follow_curvature, hatch};
+use metrosy::mesh::nalgebra::Vector3;
 use metrosy::mesh::{SurfaceMesh, VertexId};
 use metrosy::rosy::RosyField;
 use metrosy::rosy::io::format_rawfield;
+use metrosy_render::{View, Views};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -58,6 +60,9 @@ pub(crate) struct HatchArgs {
     /// Look along this direction X,Y,Z (front view; the back view looks the other way), y up.
     #[arg(long, value_name = "X,Y,Z", value_parser = picture::parse_direction, allow_hyphen_values = true, conflicts_with = "look_at")]
     view: Option<[f64; 3]>,
+    /// Image up for --view, X,Y,Z (default y).
+    #[arg(long, value_name = "X,Y,Z", value_parser = picture::parse_direction, allow_hyphen_values = true, requires = "view")]
+    up: Option<[f64; 3]>,
     #[command(flatten)]
     style: HatchStyle,
 }
@@ -93,13 +98,19 @@ pub(crate) fn hatch_files(
     field: &RosyField,
     style: &HatchStyle,
     picture: &PictureArgs,
+    up: Option<[f64; 3]>,
     files: &mut Outputs,
 ) -> Result<String, CliError> {
     let report = check::report(mesh, field)?;
     let singular: Vec<(VertexId, i32)> = report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
     let vertices: Vec<VertexId> = singular.iter().map(|s| s.0).collect();
+    let mut render = picture::options(mesh, picture)?;
+    if let (Some(d), Some(up)) = (picture.view, up) {
+        let (forward, up) = (Vector3::from(d), Vector3::from(up));
+        render = render.with_views(Views::Custom(vec![View::new(forward, up), View::new(-forward, up)]));
+    }
     let options = HatchOptions::default()
-        .with_render(picture::options(mesh, picture)?)
+        .with_render(render)
         .with_light(style.light)
         .with_stroke_spacing(style.stroke_spacing)
         .with_stroke_width(style.stroke_width)
@@ -168,7 +179,7 @@ pub(crate) fn run(args: &HatchArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let field = check::read_field(&args.field, &mesh)?;
     let picture = PictureArgs { size: args.size, look_at: args.look_at, view: args.view, ..PictureArgs::default() };
     let mut files = Outputs::default();
-    let summary = hatch_files(&mesh, &field, &args.style, &picture, &mut files)?;
+    let summary = hatch_files(&mesh, &field, &args.style, &picture, args.up, &mut files)?;
     files.commit(&args.out)?;
     if !quiet {
         outln!("hatched: {summary}; written to {}", args.out.display());

@@ -3,14 +3,17 @@
 //! (cross-hatching).
 //!
 //! The choice is carried from face to face by the connection across a breadth-first tree, so it
-//! is consistent wherever it can be. Around a singularity of odd index k (k/4 a quarter turn) the
-//! two line directions swap, so no consistent choice exists: the labels then switch across a
-//! seam, where single hatching changes direction (as in any hand-drawn illustration of such a
-//! field); strokes of the first family stop there instead of turning into the second.
+//! is consistent wherever it can be. Around a singularity of odd k (index k/4) the two line
+//! directions swap, so no consistent choice exists: the labels must switch across a seam, where
+//! single hatching changes direction (as in a hand-drawn illustration of such a field); strokes
+//! of the first family stop there instead of turning into the second. The seams are made short:
+//! shortest edge paths pairing the odd singularities, which the tree does not cross (on a genus-0
+//! surface the labels are then consistent everywhere else).
 
-use metrosy_mesh::{FaceData, SurfaceMesh};
-use metrosy_rosy::{MetricView, RosyField};
-use std::collections::VecDeque;
+use metrosy_mesh::dijkstra::HeapEntry;
+use metrosy_mesh::{FaceData, SurfaceMesh, VertexId};
+use metrosy_rosy::{MetricView, RosyField, TopologyReport};
+use std::collections::{BinaryHeap, VecDeque};
 use std::f64::consts::FRAC_PI_2;
 
 /// The angle of the first family in every face (defined modulo π), for a field of order N = 4
@@ -21,6 +24,10 @@ pub fn first_family(mesh: &SurfaceMesh, field: &RosyField, metric: &MetricView) 
         return out;
     }
     let connection = metric.connection();
+    let odd: Vec<VertexId> = TopologyReport::new(mesh, field, metric)
+        .map(|r| r.singularities.iter().filter(|s| s.k % 2 != 0).map(|s| s.vertex).collect())
+        .unwrap_or_default();
+    let cut = seams(mesh, &odd);
     let mut seen = vec![false; mesh.num_faces()];
     let mut queue = VecDeque::new();
     for root in mesh.faces() {
@@ -32,7 +39,7 @@ pub fn first_family(mesh: &SurfaceMesh, field: &RosyField, metric: &MetricView) 
         while let Some(f) = queue.pop_front() {
             for h in mesh.face_halfedges(f) {
                 let Some(g) = mesh.opposite_face(h) else { continue };
-                if seen[g.index()] {
+                if seen[g.index()] || cut[mesh.edge(h).index()] {
                     continue;
                 }
                 seen[g.index()] = true;
@@ -45,6 +52,63 @@ pub fn first_family(mesh: &SurfaceMesh, field: &RosyField, metric: &MetricView) 
         }
     }
     out
+}
+
+/// The edges of shortest edge paths pairing up `odd` greedily (each with its nearest unpaired
+/// one); one left over (an odd count, on a surface with boundary) gets no seam.
+fn seams(mesh: &SurfaceMesh, odd: &[VertexId]) -> Vec<bool> {
+    let mut cut = vec![false; mesh.num_edges()];
+    let mut unpaired = vec![false; mesh.num_vertices()];
+    for &v in odd {
+        unpaired[v.index()] = true;
+    }
+    let lengths = mesh.edge_lengths();
+    let mut dist = vec![f64::INFINITY; mesh.num_vertices()];
+    let mut via: Vec<Option<metrosy_mesh::HalfedgeId>> = vec![None; mesh.num_vertices()];
+    let mut touched = Vec::new();
+    for &s in odd {
+        if !unpaired[s.index()] {
+            continue;
+        }
+        unpaired[s.index()] = false;
+        for v in touched.drain(..) {
+            dist[v] = f64::INFINITY;
+            via[v] = None;
+        }
+        let mut heap = BinaryHeap::new();
+        dist[s.index()] = 0.0;
+        touched.push(s.index());
+        heap.push(HeapEntry { distance: 0.0, vertex: s });
+        let mut found = None;
+        while let Some(HeapEntry { distance: d, vertex: v }) = heap.pop() {
+            if d > dist[v.index()] {
+                continue;
+            }
+            if unpaired[v.index()] {
+                found = Some(v);
+                break;
+            }
+            for h in mesh.outgoing(v) {
+                let w = mesh.head(h);
+                let nd = d + lengths[mesh.edge(h)];
+                if nd < dist[w.index()] {
+                    if dist[w.index()].is_infinite() {
+                        touched.push(w.index());
+                    }
+                    dist[w.index()] = nd;
+                    via[w.index()] = Some(h);
+                    heap.push(HeapEntry { distance: nd, vertex: w });
+                }
+            }
+        }
+        let Some(mut v) = found else { continue };
+        unpaired[v.index()] = false;
+        while let Some(h) = via[v.index()] {
+            cut[mesh.edge(h).index()] = true;
+            v = mesh.tail(h);
+        }
+    }
+    cut
 }
 
 /// Which family (0 first, 1 second) the heading `theta` (an angle in face `f`'s frame, along

@@ -70,7 +70,8 @@ impl Family<'_, '_> {
         let t = darkness(&s.normal, &forward, &self.light);
         let spacing = self.ctx.tone.spacing(t, self.family)?;
         let p = self.camera.project(&s.position);
-        surface_point_visible(self.depth, p, self.ctx.tolerance).then_some((spacing, p, t))
+        surface_point_visible(self.ctx.surface.mesh, self.camera, self.depth, s.face, p, self.ctx.tolerance)
+            .then_some((spacing, p, t))
     }
 
     /// Traces a stroke from the picture point `(x, y)` if a seed may go there; returns its index.
@@ -95,11 +96,21 @@ impl Family<'_, '_> {
         let mut back: Vec<(f64, [f64; 3], f64)> = Vec::new();
         let step = STEP_PX / self.camera.scale();
         let grid = &self.grid;
-        let samples = surface.line(f, q, heading, step, usize::MAX, |s, forward| {
+        // Samples are at most a pixel apart and at least one per face: bounded by the length cap
+        // on the picture, up to the faces a pixel holds.
+        let max_samples = 2 * (64.0 * (half / STEP_PX + 8.0)) as usize;
+        let samples = surface.line(f, q, heading, step, max_samples, |s, forward| {
             let side = usize::from(!forward);
             let Some((spacing, p, t)) = self.admits(s) else { return false };
             if let Some(l) = last[side] {
                 walked[side] += ((p[0] - l[0]).powi(2) + (p[1] - l[1]).powi(2)).sqrt();
+                // The chord to the last point must be visible too: at an occluding contour both
+                // ends can be while the middle passes under it.
+                let mid = [0.5 * (p[0] + l[0]), 0.5 * (p[1] + l[1]), 0.5 * (p[2] + l[2])];
+                let mesh = self.ctx.surface.mesh;
+                if !surface_point_visible(mesh, self.camera, self.depth, s.face, mid, self.ctx.tolerance) {
+                    return false;
+                }
             }
             if walked[side] > half || grid.near(p[0], p[1], stop * spacing, u32::MAX) {
                 return false;

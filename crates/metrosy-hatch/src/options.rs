@@ -55,7 +55,7 @@ impl HatchOptions {
         max_length: 160.0,
         min_length: 4.0,
         taper: 6.0,
-        stop_ratio: 0.75,
+        stop_ratio: 0.7,
         singularity_distance: 0.015,
         depth_tolerance: 0.004,
         min_facing: 0.08,

@@ -111,7 +111,10 @@ impl<'a> Surface<'a> {
         let sector = std::f64::consts::TAU / f64::from(self.field.n().max(1));
         let mut entered: Option<usize> = None;
         let mut faces_left = 4 * self.mesh.num_faces() + 16;
-        while faces_left > 0 && out.len() < max_samples {
+        // Crossings without progress: a line through a vertex can hop around it from face to
+        // face at the same point; a few such hops pass the vertex, many mean it is stuck.
+        let mut stalled = 0;
+        while faces_left > 0 && out.len() < max_samples && stalled < 12 {
             faces_left -= 1;
             let Some(flat) = &self.flats[f.index()] else { break };
             let base = self.field.angle(f);
@@ -135,9 +138,17 @@ impl<'a> Surface<'a> {
                 }
             }
             let Some((t_exit, i)) = best else { break };
+            if t_exit < 1e-9 * step {
+                stalled += 1;
+            } else {
+                stalled = 0;
+            }
             // Samples along the chord inside this face (the first at the entry point).
             let pieces = ((t_exit / step).ceil() as usize).max(1);
             for k in 0..pieces {
+                if k == 0 && stalled > 0 {
+                    continue; // the same point again
+                }
                 let s = self.sample(f, flat, q + d * (t_exit * k as f64 / pieces as f64), heading);
                 if out.len() >= max_samples || !keep(&s) {
                     return out;

@@ -5,10 +5,32 @@
 use metrosy_mesh::{FaceId, SurfaceMesh};
 use metrosy_render::{Camera, DepthBuffer};
 
-/// Whether the projected point `(x, y, z)` of a stroke on the surface is visible.
-#[inline]
-pub(crate) fn surface_point_visible(depth: &DepthBuffer, p: [f64; 3], tolerance: f64) -> bool {
-    depth.is_visible(p[0], p[1], p[2], tolerance)
+/// Whether the projected point `p = (x, y, z)` of a stroke on face `face` of the surface is
+/// visible: the face the depth buffer holds at its pixel is `face`, or its plane, evaluated at
+/// `(x, y)` itself rather than at the pixel centre (which matters on steep faces), is not in
+/// front of `p` by more than `tolerance`. A pixel without surface hides nothing.
+pub(crate) fn surface_point_visible(
+    mesh: &SurfaceMesh,
+    camera: &Camera,
+    depth: &DepthBuffer,
+    face: FaceId,
+    p: [f64; 3],
+    tolerance: f64,
+) -> bool {
+    let Some(i) = depth.index(p[0], p[1]) else { return false };
+    let Some(g) = depth.face[i] else { return true };
+    if g == face {
+        return true;
+    }
+    let [a, b, c] = mesh.face_vertices(g).map(|v| camera.project(mesh.position(v)));
+    let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    if area.abs() < 1e-12 {
+        return p[2] <= f64::from(depth.depth[i]) + tolerance;
+    }
+    let w0 = ((b[0] - p[0]) * (c[1] - p[1]) - (b[1] - p[1]) * (c[0] - p[0])) / area;
+    let w1 = ((c[0] - p[0]) * (a[1] - p[1]) - (c[1] - p[1]) * (a[0] - p[0])) / area;
+    let z = w0 * a[2] + w1 * b[2] + (1.0 - w0 - w1) * c[2];
+    p[2] <= z + tolerance
 }
 
 /// Whether a point of an outline (on a silhouette or boundary, where the depth buffer jumps) is
