@@ -195,6 +195,11 @@ pub fn hatch(
         options,
         tolerance: options.depth_tolerance * diag,
     };
+    // A smooth silhouette lies up to about a face away from the mesh's contour edges, where the
+    // front faces next to it can be in front of it: outlines get a tolerance of that size.
+    let lengths = mesh.edge_lengths();
+    let mean_edge = lengths.as_slice().iter().sum::<f64>() / lengths.len().max(1) as f64;
+    let outline_tolerance = ctx.tolerance.max(1.5 * mean_edge);
     let mut strokes = Vec::new();
     let mut outlines = Vec::new();
     for camera in &cams {
@@ -205,7 +210,7 @@ pub fn hatch(
                 &normals,
                 camera,
                 &depth,
-                ctx.tolerance,
+                outline_tolerance,
                 1.5 * options.stroke_width,
                 options.crease_angle,
             ));
