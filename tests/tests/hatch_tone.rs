@@ -229,6 +229,9 @@ fn no_stroke_where_the_depth_buffer_hides_the_surface() {
     assert_eq!(bad, 0, "stroke samples behind the surface");
 }
 
+/// A stroke point in a grid cell: its stroke, position and unit tangent.
+type Located = (usize, [f64; 2], [f64; 2]);
+
 #[test]
 fn neighbouring_strokes_of_a_family_keep_their_spacing() {
     // Measured in the image: the distance from a stroke point to the nearest roughly parallel
@@ -239,7 +242,7 @@ fn neighbouring_strokes_of_a_family_keep_their_spacing() {
     for family in [0u8, 1] {
         let strokes: Vec<_> = h.hatches().filter(|s| s.kind == StrokeKind::Hatch { family }).collect();
         let cell = 8.0;
-        let mut grid: std::collections::HashMap<(i64, i64), Vec<(usize, [f64; 2], [f64; 2])>> = Default::default();
+        let mut grid: std::collections::HashMap<(i64, i64), Vec<Located>> = Default::default();
         let tangent = |s: &metrosy_hatch::Stroke, i: usize| {
             let (a, b) = (s.points[i.saturating_sub(1)], s.points[(i + 1).min(s.points.len() - 1)]);
             let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt().max(1e-12);

@@ -90,8 +90,7 @@ fn chain(pieces: &[Piece]) -> Vec<Vec<Point3<f64>>> {
         // Extend forward from key 1, then backward from key 0.
         for (end_key, at_front) in [(pieces[start].keys[1], false), (pieces[start].keys[0], true)] {
             let mut key = end_key;
-            loop {
-                let Some(&next) = by_key.get(&key).and_then(|v| v.iter().find(|&&i| !used[i])) else { break };
+            while let Some(&next) = by_key.get(&key).and_then(|v| v.iter().find(|&&i| !used[i])) {
                 used[next] = true;
                 let p = &pieces[next];
                 let (point, other) = if p.keys[0] == key { (p.points[1], p.keys[1]) } else { (p.points[0], p.keys[0]) };

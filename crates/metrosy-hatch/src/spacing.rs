@@ -25,7 +25,7 @@ impl ScreenGrid {
     fn cell_of(&self, x: f64, y: f64) -> Option<(usize, usize)> {
         let (cx, cy) = ((x / self.cell).floor(), (y / self.cell).floor());
         (cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.columns && (cy as usize) < self.rows)
-            .then(|| (cx as usize, cy as usize))
+            .then_some((cx as usize, cy as usize))
     }
 
     /// Adds the point `(x, y)` of stroke `stroke`.
