@@ -124,3 +124,27 @@ pub(crate) fn family_of(theta: f64, first: f64) -> u8 {
 pub(crate) fn family_angle(first: f64, family: u8) -> f64 {
     first + FRAC_PI_2 * f64::from(family)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+    use metrosy_rosy::{RosySpec, design};
+
+    #[test]
+    fn without_odd_singularities_the_first_family_is_consistent_across_every_edge() {
+        // Four singularities of index +1/2 on a sphere: the two line directions never swap.
+        let sphere = shapes::icosphere(3);
+        let spec = RosySpec::new(4, [0, 3, 6, 9].map(|v| (VertexId(v), 2)).to_vec());
+        let d = design(&sphere, &spec).unwrap();
+        let metric = MetricView::of_embedding(&sphere).unwrap();
+        let report = TopologyReport::new(&sphere, &d.field, &metric).unwrap();
+        assert!(report.singularities.iter().all(|s| s.k % 2 == 0), "{:?}", report.singularities);
+        let first = first_family(&sphere, &d.field, &metric);
+        for h in sphere.halfedges() {
+            let (Some(f), Some(g)) = (sphere.face(h), sphere.opposite_face(h)) else { continue };
+            let carried = first[f] + metric.connection().angle(h);
+            assert_eq!(family_of(carried, first[g]), 0, "{h:?}");
+        }
+    }
+}

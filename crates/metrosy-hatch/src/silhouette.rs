@@ -169,3 +169,24 @@ pub(crate) fn outlines(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::vertex_normals;
+    use metrosy_mesh::shapes;
+
+    #[test]
+    fn the_silhouette_of_a_sphere_is_one_loop_on_its_equator() {
+        let sphere = shapes::icosphere(3);
+        let normals = vertex_normals(&sphere);
+        let pieces = silhouette_pieces(&sphere, &normals, &Vector3::z());
+        let lines = chain(&pieces);
+        assert_eq!(lines.len(), 1, "one chain");
+        let line = &lines[0];
+        assert_eq!(line.len(), pieces.len() + 1, "every piece used once");
+        assert!((line[0] - line[line.len() - 1]).norm() < 1e-12, "closed");
+        // Zeros of the interpolated n·z: near the equator, off the mesh's edges.
+        assert!(line.iter().all(|p| p.z.abs() < 0.05 && (p.coords.norm() - 1.0).abs() < 0.05));
+    }
+}
