@@ -145,6 +145,15 @@ fn ink_coverage_follows_tone_on_a_sphere() {
 }
 
 #[test]
+fn ink_coverage_follows_tone_on_venus() {
+    let Some(mesh) = load_shared_mesh("venus_100k.obj") else {
+        eprintln!("venus_100k.obj absent: skipped");
+        return;
+    };
+    check_tone("venus_100k", &mesh, (800, 400));
+}
+
+#[test]
 fn ink_coverage_follows_tone_on_bimba() {
     let Some(mesh) = load_shared_mesh("bimba_1k.obj") else {
         eprintln!("bimba_1k.obj absent: skipped");
@@ -233,11 +242,24 @@ fn no_stroke_where_the_depth_buffer_hides_the_surface() {
 type Located = (usize, [f64; 2], [f64; 2]);
 
 #[test]
-fn neighbouring_strokes_of_a_family_keep_their_spacing() {
+fn neighbouring_strokes_of_a_family_keep_their_spacing_on_a_sphere() {
+    check_spacing("icosphere(4)", &shapes::icosphere(4));
+}
+
+#[test]
+fn neighbouring_strokes_of_a_family_keep_their_spacing_on_bimba() {
+    let Some(mesh) = load_shared_mesh("bimba_1k.obj") else {
+        eprintln!("bimba_1k.obj absent: skipped");
+        return;
+    };
+    check_spacing("bimba_1k", &mesh);
+}
+
+fn check_spacing(name: &str, mesh: &SurfaceMesh) {
     // Measured in the image: the distance from a stroke point to the nearest roughly parallel
     // point of another stroke of its family, over the target spacing of the local tone.
     let options = options(800, 400);
-    let h = hatched(&shapes::icosphere(4), &options);
+    let h = hatched(mesh, &options);
     let mut ratios = Vec::new();
     for family in [0u8, 1] {
         let strokes: Vec<_> = h.hatches().filter(|s| s.kind == StrokeKind::Hatch { family }).collect();
@@ -285,7 +307,7 @@ fn neighbouring_strokes_of_a_family_keep_their_spacing() {
     let within = ratios.iter().filter(|r| (0.7..=1.6).contains(*r)).count() as f64 / ratios.len() as f64;
     let q = |f: f64| ratios[((ratios.len() - 1) as f64 * f) as usize];
     eprintln!(
-        "spacing (image): {} interior samples with a neighbour; ratio to target: 5% {:.2}, median {:.2}, 95% {:.2}; {:.1}% within [0.7, 1.6]",
+        "{name}: spacing (image): {} interior samples with a neighbour; ratio to target: 5% {:.2}, median {:.2}, 95% {:.2}; {:.1}% within [0.7, 1.6]",
         ratios.len(),
         q(0.05),
         q(0.5),
