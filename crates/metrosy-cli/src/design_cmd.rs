@@ -57,6 +57,12 @@ pub(crate) struct DesignArgs {
     json: bool,
     #[command(flatten)]
     picture: PictureArgs,
+    /// Also write a pen-and-ink hatching of the field (hatch.svg, hatch.png, hatch.json) as
+    /// `metrosy hatch` makes it, with the same views.
+    #[arg(long)]
+    hatch: bool,
+    #[command(flatten)]
+    hatch_style: crate::hatch_cmd::HatchStyle,
 }
 
 /// `refinement.json`: the input face of every face of the refined mesh.
@@ -234,7 +240,14 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
     let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
     let d = run_design(&mesh, &spec, &options, quiet)?;
-    let r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref())?;
+    let mut r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref())?;
+    if args.hatch {
+        let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+        let line = crate::hatch_cmd::hatch_files(on, &d.field, &args.hatch_style, &args.picture, None, &mut r.outputs)?;
+        if !quiet {
+            eprintln!("design: hatched: {line}");
+        }
+    }
     r.outputs.replace(&args.out, &outputs::DESIGN_FOLDER)?;
     if args.json {
         print!("{}", r.report_json);

@@ -68,6 +68,10 @@ pub(crate) const DESIGN_FOLDER: OwnedFolder = OwnedFolder {
         "mesh.obj",
         "refinement.json",
         "spec.sings",
+        "hatch.svg",
+        "hatch.png",
+        "hatch.json",
+        "hatch_field.rawfield",
     ],
     subfolders: &[("edited", &["field.rawfield", "field.png", "report.json"])],
 };
