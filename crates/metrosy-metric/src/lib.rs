@@ -79,7 +79,7 @@ mod setup;
 mod spec;
 
 pub use cetm::{vertex_scaling, vertex_scaling_with_progress};
-pub use delaunay::IntrinsicTriangulation;
+pub use delaunay::{ChordStart, IntrinsicTriangulation};
 pub use error::MetricError;
 pub use linear::linear_scaling;
 pub use metric::{ConeMetric, Convergence, InvalidTriangles, IterationRecord, Method, STALL_ACCEPTANCE, Triangulation};

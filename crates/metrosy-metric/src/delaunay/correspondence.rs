@@ -211,11 +211,15 @@ pub(crate) fn place_left(a: [f64; 2], b: [f64; 2], ac: f64, bc: f64) -> [f64; 2]
     [a[0] + x * ex[0] + y * ey[0], a[1] + x * ex[1] + y * ey[1]]
 }
 
-/// A chord seen from its start: the intrinsic halfedge leaving the start vertex that bounds the
-/// wedge the path leaves through (clockwise side), and the chord's angle from it, counter-clockwise.
+/// An input edge's chord seen from one of its ends ([`IntrinsicTriangulation::input_chords`]):
+/// the intrinsic halfedge leaving that vertex that bounds the wedge the chord leaves through (on
+/// its clockwise side), and the chord's angle from it, counter-clockwise (0 for an input edge
+/// along an intrinsic one).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct ChordStart {
+pub struct ChordStart {
+    /// The intrinsic halfedge (leaving the end vertex) on the chord's clockwise side.
     pub wedge: u32,
+    /// The chord's angle from `wedge`, counter-clockwise, in `[0, corner)`.
     pub angle: f64,
 }
 

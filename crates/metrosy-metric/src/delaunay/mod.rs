@@ -6,6 +6,7 @@ mod correspondence;
 mod triangulation;
 
 pub(crate) use carry::carry_back;
+pub use correspondence::ChordStart;
 pub use triangulation::IntrinsicTriangulation;
 pub(crate) use triangulation::{FlipKind, edge};
 

@@ -140,6 +140,29 @@ impl IntrinsicTriangulation {
     pub fn length(&self, e: usize, u: &[f64]) -> f64 {
         (0.5 * self.scaled_log_length(e, u)).exp()
     }
+    /// The halfedge after `h` in its face, counter-clockwise (halfedges of edge `e` are `2e` and
+    /// `2e + 1`, twins of each other).
+    pub fn next_halfedge(&self, h: u32) -> u32 {
+        self.next[h as usize]
+    }
+    /// The vertex halfedge `h` leaves.
+    pub fn halfedge_tail(&self, h: u32) -> usize {
+        self.tail[h as usize] as usize
+    }
+    /// The face of halfedge `h`, `None` on the boundary.
+    pub fn halfedge_face(&self, h: u32) -> Option<usize> {
+        let f = self.face[h as usize];
+        (f != NONE).then_some(f as usize)
+    }
+    /// Per input edge at vertex-scaling factors `u` (one per vertex): the length of its chord
+    /// (the straight segment its normal path develops to in the strip of intrinsic triangles it
+    /// crosses; this is its length in [`crate::ConeMetric::lengths`]) and how the chord leaves
+    /// its first and its second vertex (those of the input's `edge_vertices`). For locating
+    /// points of the input faces, whose sides are these chords, in the intrinsic triangulation.
+    pub fn input_chords(&self, u: &[f64]) -> Vec<(f64, [super::correspondence::ChordStart; 2])> {
+        let lengths: Vec<f64> = (0..self.num_edges()).map(|e| self.length(e, u)).collect();
+        self.correspondence.chord_ends(self, &lengths)
+    }
     /// Crossings of an input edge with an intrinsic edge (0 before any flip).
     pub fn crossings(&self) -> usize {
         self.correspondence.crossings()
