@@ -9,9 +9,7 @@ use metrosy_holonomy::{
 };
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexId, intrinsic, shapes};
 use metrosy_metric::{ConeSpec, Flips, NewtonOptions, vertex_scaling};
-use metrosy_remesh::compensation::{
-    Compensation, CompensationError, CompensationOptions, LoopTargets, compensate,
-};
+use metrosy_remesh::compensation::{Compensation, CompensationError, CompensationOptions, LoopTargets, compensate};
 use metrosy_testkit::Rng;
 use nalgebra::Vector2;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -93,9 +91,11 @@ fn attempt(
         ),
         Err(e) => eprintln!("{label}: {} cones, loops off by up to {before:.3} rad; refused: {e}", cones.len()),
     }
-    Some(result.map(|compensation| {
-        (Case { label: label.to_owned(), compensation, curvature: spec.target().clone() }, basis)
-    }))
+    Some(
+        result.map(|compensation| {
+            (Case { label: label.to_owned(), compensation, curvature: spec.target().clone() }, basis)
+        }),
+    )
 }
 
 /// Every check made independently of the compensation's own bookkeeping.
@@ -204,12 +204,14 @@ fn given_targets_are_met() {
     let torus = shapes::torus(3.0, 1.0, 72, 32);
     let cones = random_cones(&torus, &mut Rng::new(31 + 16), 16);
     let spec = ConeSpec::from_cones(&torus, &cones, 4).unwrap();
-    let metric = vertex_scaling(&torus, &torus.edge_lengths(), &spec, &NewtonOptions::default().with_flips(Flips::None))
-        .unwrap();
+    let metric =
+        vertex_scaling(&torus, &torus.edge_lengths(), &spec, &NewtonOptions::default().with_flips(Flips::None))
+            .unwrap();
     let basis = HomologyBasis::new(&torus, &metric.lengths, &BasisOptions::default()).unwrap();
     let loops: Vec<DualLoop> = basis.handles().map(|g| g.dual_loop.clone()).collect();
     let rho = Connection::from_lengths(&torus, &metric.lengths).unwrap();
-    let nearest: Vec<f64> = loops.iter().map(|l| FRAC_PI_2 * (holonomy(&rho, l).unwrap() / FRAC_PI_2).round()).collect();
+    let nearest: Vec<f64> =
+        loops.iter().map(|l| FRAC_PI_2 * (holonomy(&rho, l).unwrap() / FRAC_PI_2).round()).collect();
     let given = vec![nearest[0] - 4.0 * TAU, nearest[1] + 3.0 * TAU];
     let c = compensate(
         &torus,
@@ -256,10 +258,7 @@ fn typed_errors() {
     ));
     let mut bad = l.clone();
     bad[metrosy_mesh::EdgeId::new(2)] = -1.0;
-    assert!(matches!(
-        compensate(&torus, &bad, &flat, &[], &none, &opts),
-        Err(CompensationError::InvalidLength { .. })
-    ));
+    assert!(matches!(compensate(&torus, &bad, &flat, &[], &none, &opts), Err(CompensationError::InvalidLength { .. })));
     let disk = shapes::grid(4);
     assert!(matches!(
         compensate(&disk, &disk.edge_lengths(), &disk.vertex_data(0.0), &[], &none, &opts),

@@ -184,7 +184,9 @@ fn euclidean_flips_locate_isometrically() {
     }
     assert!(crossing_edges > 0, "no intrinsic edge crosses input faces");
     let rt = fx.check_round_trips(&mut rng, 3);
-    eprintln!("Euclidean flips: {flips} flips, isometry {worst:.1e}, round trip {rt:.1e}, {crossing_edges} edge sides cross input edges");
+    eprintln!(
+        "Euclidean flips: {flips} flips, isometry {worst:.1e}, round trip {rt:.1e}, {crossing_edges} edge sides cross input edges"
+    );
 }
 
 /// The largest stretch of the affine map from a chord triangle (the metric's lengths) onto its
@@ -289,11 +291,60 @@ fn shared_meshes_round_trip() {
         if metric.folded_faces.is_empty() {
             check_cone_metric(name, mesh, metric, euclidean);
         } else {
-            let e = IntrinsicLocator::new(&mesh, &metric).unwrap_err();
-            assert!(matches!(e, LocateError::FoldedInputFace { .. }), "{name}: {e}");
-            eprintln!("{name}: {} folded input faces, refused: {e}", metric.folded_faces.len());
+            check_folded(name, &mesh, &metric);
         }
     }
+}
+
+/// A metric in which some input faces fold: points are located except those whose segment meets
+/// a folded face, which are refused naming it; located points land on vertices and round-trip.
+fn check_folded(name: &str, mesh: &SurfaceMesh, metric: &ConeMetric) {
+    let locator = IntrinsicLocator::new(mesh, metric).unwrap();
+    let folded = locator.folded_faces();
+    for f in &metric.folded_faces {
+        assert!(folded.contains(f), "{name}: folded {f} not blocked");
+    }
+    let tri = metric.intrinsic.as_deref().unwrap();
+    let (mut located, mut refused, mut worst) = (0, 0, 0.0f64);
+    let mut rng = Rng::new(9);
+    for f in 0..tri.num_faces() {
+        let corners = tri.face_vertices(f).into_iter().enumerate().map(|(k, v)| {
+            let mut b = [0.0; 3];
+            b[k] = 1.0;
+            (b, Some(v))
+        });
+        let samples: Vec<([f64; 3], Option<usize>)> =
+            corners.chain((0..3).map(|_| (random_bary(&mut rng), None))).collect();
+        for (bary, vertex) in samples {
+            match locator.locate(IntrinsicPoint { face: f, bary }) {
+                Ok(s) => {
+                    located += 1;
+                    let p = locator.position(&s).unwrap();
+                    if let Some(v) = vertex {
+                        let d = (p - mesh.position(VertexId::new(v))).norm();
+                        assert!(d <= 1e-9, "{name}: face {f} vertex {v} off by {d:e}");
+                    }
+                    if let Ok(back) = locator.locate_intrinsic(s) {
+                        if let Ok(q) = locator.intrinsic_position(back) {
+                            worst = worst.max((p - q).norm());
+                        }
+                    }
+                }
+                Err(LocateError::FoldedInputFace { face }) => {
+                    assert!(folded.contains(&face), "{name}: refused through {face}, not a folded face");
+                    refused += 1;
+                }
+                Err(e) => panic!("{name}: face {f}: {e}"),
+            }
+        }
+    }
+    assert!(worst <= 1e-9, "{name}: round trip off by {worst:e}");
+    assert!(refused * 20 < located, "{name}: {refused} refused, {located} located");
+    eprintln!(
+        "{name}: {} folded input faces ({} blocked); {located} points located, {refused} refused; round trip {worst:.1e}",
+        metric.folded_faces.len(),
+        folded.len()
+    );
 }
 
 #[test]

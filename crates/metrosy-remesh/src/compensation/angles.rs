@@ -5,9 +5,9 @@
 //! `β`, `γ`) moves by `∂α/∂λ_a = cot β + cot γ`, `∂α/∂λ_b = −cot γ`, `∂α/∂λ_c = −cot β` (the
 //! law of cosines differentiated; the three add up to 0, as scaling keeps angles).
 //!
-//! The holonomy of a dual loop (DESIGN §2) is `Σ ρ(h_i)` with `ρ(h) = φ(twin h) + π − φ(h)` and
-//! on each edge's own halfedge
-//! (`−ρ(h)` on its twin), with the edge angles `φ` of a face with halfedges `h0, h1, h2`: `φ(h0) = 0`, `φ(h1) = π − α(h1)`,
+//! The holonomy of a dual loop (DESIGN §2) is `Σ ρ(h_i)`, with `ρ(h) = φ(twin h) + π − φ(h)` on
+//! each edge's own halfedge and `−ρ` on its twin (as metrosy-holonomy's connection), and the
+//! edge angles `φ` of a face with halfedges `h0, h1, h2`: `φ(h0) = 0`, `φ(h1) = π − α(h1)`,
 //! `φ(h2) = α(h0) − π`. So the unreduced rotation is a constant plus an integer combination of
 //! corner angles, and its derivative is that combination of the corners' derivatives.
 

@@ -17,6 +17,19 @@
 //! carried to the new triangulation). A target that needs another triangulation fails with
 //! [`CompensationError::DegenerateTriangle`], naming the face.
 //!
+//! # Where it fails
+//!
+//! A loop's rotation only moves, with the cones fixed, when the conformal structure or the
+//! cones' places relative to the loop change; on a fixed triangulation that means large,
+//! concentrated changes of the lengths around cones (the least-norm step moves most edges by
+//! more than 0.1 in `λ` when a loop is π/4 off). So without flips the iteration often blocks on
+//! a degenerating triangle: on random specs of 4–32 cones of ±π/2, 5 of 8 specs compensate on a
+//! 72 × 32 torus, 2 of 5 on the genus-2 slab `shapes::genus_surface(2, 4)`, about a third on the
+//! shared genus-1 and genus-2 meshes with ~1.3k–1.5k faces (`rocker_arm_1250`, `eight_1536`)
+//! and none on `amphora` or `fertility_9k`. Where it converges, it takes 4–8 steps and moves
+//! `max |Δλ|` by 0.05–0.5. The cure is intrinsic Ptolemy flips with the loops carried through
+//! them (Capouellez & Zorin 2023).
+//!
 //! With the cone angles multiples of `2π/N`, the rotation of any loop modulo `2π/N` only depends
 //! on its homology class (two homologous loops differ by cones' curvatures), so compensating a
 //! homology basis (e.g. `metrosy_holonomy::HomologyBasis::handles`) compensates every loop.
@@ -202,7 +215,9 @@ pub fn compensate(
                 tolerance: options.tolerance,
             });
         }
-        system.factorize(mesh, &angles).map_err(|source| CompensationError::Solver { iteration: iterations, source })?;
+        system
+            .factorize(mesh, &angles)
+            .map_err(|source| CompensationError::Solver { iteration: iterations, source })?;
         let delta = system.step(&r).map_err(|source| CompensationError::Solver { iteration: iterations, source })?;
         let (mut t, mut accepted, mut degenerate) = (1.0, None, None::<FaceId>);
         let current = norm(&r);

@@ -115,7 +115,6 @@ impl System {
         })
     }
 
-
     /// Each constraint's value `Σ coefficient · α(corner)` (without constants).
     pub fn forms(&self, angles: &[f64]) -> Vec<f64> {
         self.rows.iter().map(|row| row.iter().map(|&(h, c)| c * angles[h.index()]).sum()).collect()

@@ -16,7 +16,8 @@
 //! point by point instead of stored.)
 //!
 //! Input faces whose chords fold ([`metrosy_metric::ConeMetric::folded_faces`]) carry no affine
-//! map: a locator refuses such a metric ([`LocateError::FoldedInputFace`]).
+//! map: a point whose segment meets one is refused ([`LocateError::FoldedInputFace`], naming
+//! it); every other point is located ([`IntrinsicLocator::folded_faces`] lists them).
 
 mod sheet;
 
@@ -63,9 +64,11 @@ pub enum LocateError {
         /// The intrinsic face.
         face: usize,
     },
-    /// An input face whose chords do not make a positive triangle that fits between its sides'
-    /// directions: the metric does not carry it affinely.
-    #[error("input {face} folds in the metric: its chords make no positive triangle there")]
+    /// The point lies in or behind an input face whose chords do not make a positive triangle
+    /// that fits between its sides' directions: the metric does not carry that face affinely.
+    #[error(
+        "input {face} folds in the metric (its chords make no positive triangle): the point cannot be located through it"
+    )]
     FoldedInputFace {
         /// The input face.
         face: FaceId,
@@ -101,6 +104,7 @@ pub struct IntrinsicLocator {
     sheets: Option<(Sheet, Sheet)>,
     positions: Vec<Point3<f64>>,
     triangles: Vec<[usize; 3]>,
+    folded: Vec<FaceId>,
 }
 
 impl IntrinsicLocator {
@@ -109,7 +113,9 @@ impl IntrinsicLocator {
     pub fn new(mesh: &SurfaceMesh, metric: &ConeMetric) -> Result<Self, LocateError> {
         match &metric.intrinsic {
             Some(tri) => Self::from_triangulation(mesh, tri, metric.u.as_slice()),
-            None => Ok(Self { sheets: None, positions: positions(mesh), triangles: triangles(mesh) }),
+            None => {
+                Ok(Self { sheets: None, positions: positions(mesh), triangles: triangles(mesh), folded: Vec::new() })
+            }
         }
     }
 
@@ -128,8 +134,14 @@ impl IntrinsicLocator {
         }
         let intrinsic = intrinsic_sheet(tri, u)?;
         let chords = tri.input_chords(u);
-        let input = input_sheet(mesh, &intrinsic, &chords)?;
-        Ok(Self { sheets: Some((intrinsic, input)), positions: positions(mesh), triangles: triangles(mesh) })
+        let input = input_sheet(mesh, &intrinsic, &chords);
+        let folded = (0..input.blocked.len()).filter(|&f| input.blocked[f]).map(FaceId::new).collect();
+        Ok(Self { sheets: Some((intrinsic, input)), positions: positions(mesh), triangles: triangles(mesh), folded })
+    }
+
+    /// The input faces that fold in the metric (no point is located in them).
+    pub fn folded_faces(&self) -> &[FaceId] {
+        &self.folded
     }
 
     /// Where the intrinsic point lies on the input surface.
@@ -141,7 +153,7 @@ impl IntrinsicLocator {
         };
         check_face(point.face, intrinsic.face_halfedge.len())?;
         let (v, theta, r) = intrinsic.polar(point.face, bary);
-        let (f, b) = input.trace(v, theta, r).map_err(|_| LocateError::TraceFailed { face: point.face })?;
+        let (f, b) = input.trace(v, theta, r).map_err(|e| trace_error(e, point.face))?;
         Ok(SurfacePoint { face: FaceId::new(f), bary: b })
     }
 
@@ -154,6 +166,9 @@ impl IntrinsicLocator {
             return Ok(IntrinsicPoint { face, bary });
         };
         check_face(face, input.face_halfedge.len())?;
+        if input.blocked[face] {
+            return Err(LocateError::FoldedInputFace { face: point.face });
+        }
         let (v, theta, r) = input.polar(face, bary);
         let (f, b) = intrinsic.trace(v, theta, r).map_err(|_| LocateError::TraceFailed { face })?;
         Ok(IntrinsicPoint { face: f, bary: b })
@@ -165,7 +180,9 @@ impl IntrinsicLocator {
         let t = self.triangles[point.face.index()];
         let b = point.bary;
         Ok(Point3::from(
-            self.positions[t[0]].coords * b[0] + self.positions[t[1]].coords * b[1] + self.positions[t[2]].coords * b[2],
+            self.positions[t[0]].coords * b[0]
+                + self.positions[t[1]].coords * b[1]
+                + self.positions[t[2]].coords * b[2],
         ))
     }
 
@@ -173,6 +190,14 @@ impl IntrinsicLocator {
     /// [`IntrinsicLocator::position`]).
     pub fn intrinsic_position(&self, point: IntrinsicPoint) -> Result<Point3<f64>, LocateError> {
         self.position(&self.locate(point)?)
+    }
+}
+
+/// A trace among input faces that failed, for a point given in intrinsic face `face`.
+fn trace_error(e: SheetError, face: usize) -> LocateError {
+    match e {
+        SheetError::Blocked(f) if f != usize::MAX => LocateError::FoldedInputFace { face: FaceId::new(f) },
+        _ => LocateError::TraceFailed { face },
     }
 }
 
@@ -211,12 +236,10 @@ fn intrinsic_sheet(tri: &IntrinsicTriangulation, u: &[f64]) -> Result<Sheet, Loc
         hs.clone().map(|h| tri.halfedge_face(h).map_or(NONE, |f| f as u32)).collect(),
         (0..tri.num_faces()).map(|f| tri.face_halfedges(f)[0]).collect(),
         hs.map(|h| tri.length((h >> 1) as usize, u)).collect(),
-    )
-    .map_err(|e| match e {
-        SheetError::Triangle(face) | SheetError::Corner(face) | SheetError::Trace(face) => {
-            LocateError::InvalidIntrinsicTriangle { face }
-        }
-    })?;
+    );
+    if let Some(face) = sheet.blocked.iter().position(|&b| b) {
+        return Err(LocateError::InvalidIntrinsicTriangle { face });
+    }
     sheet.walk_coordinates();
     Ok(sheet)
 }
@@ -225,14 +248,10 @@ fn intrinsic_sheet(tri: &IntrinsicTriangulation, u: &[f64]) -> Result<Sheet, Loc
 /// rounding of the developments) before it counts as folded.
 const CORNER_TOLERANCE: f64 = 1e-8;
 
-/// The input triangulation with chord lengths, its directions taken from the chords' starts.
-fn input_sheet(
-    mesh: &SurfaceMesh,
-    intrinsic: &Sheet,
-    chords: &[(f64, [metrosy_metric::ChordStart; 2])],
-) -> Result<Sheet, LocateError> {
+/// The input triangulation with chord lengths, its directions taken from the chords' starts;
+/// folded faces blocked.
+fn input_sheet(mesh: &SurfaceMesh, intrinsic: &Sheet, chords: &[(f64, [metrosy_metric::ChordStart; 2])]) -> Sheet {
     let hs: Vec<metrosy_mesh::HalfedgeId> = mesh.halfedges().collect();
-    let folded = |face: usize| LocateError::FoldedInputFace { face: FaceId::new(face) };
     let mut sheet = Sheet::new(
         mesh.num_vertices(),
         hs.iter().map(|&h| mesh.next(h).index() as u32).collect(),
@@ -241,17 +260,12 @@ fn input_sheet(
         hs.iter().map(|&h| mesh.face(h).map_or(NONE, |f| f.index() as u32)).collect(),
         mesh.faces().map(|f| mesh.face_halfedges(f)[0].index() as u32).collect(),
         hs.iter().map(|&h| chords[mesh.edge(h).index()].0).collect(),
-    )
-    .map_err(|e| match e {
-        SheetError::Triangle(f) | SheetError::Corner(f) | SheetError::Trace(f) => folded(f),
-    })?;
+    );
     let start = |h: u32| {
         let h = metrosy_mesh::HalfedgeId::new(h as usize);
         let e = mesh.edge(h);
         chords[e.index()].1[usize::from(mesh.edge_halfedge(e) != h)]
     };
-    sheet.set_coordinates(intrinsic, start, CORNER_TOLERANCE).map_err(|e| match e {
-        SheetError::Triangle(f) | SheetError::Corner(f) | SheetError::Trace(f) => folded(f),
-    })?;
-    Ok(sheet)
+    sheet.set_coordinates(intrinsic, start, CORNER_TOLERANCE);
+    sheet
 }

@@ -16,11 +16,9 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// Why a sheet could not be built or walked (the caller names which sheet).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum SheetError {
-    /// A face whose lengths are not a valid triangle.
-    Triangle(usize),
-    /// A face whose corner at a vertex does not fit between its sides' directions there (the
-    /// chords fold).
-    Corner(usize),
+    /// The trace met a blocked face (lengths that are no triangle, or a corner that does not fit
+    /// between its sides' directions: folded chords).
+    Blocked(usize),
     /// The traced segment left through a boundary edge, or did not end within the step limit.
     Trace(usize),
 }
@@ -45,6 +43,9 @@ pub(crate) struct Sheet {
     /// Per vertex, the halfedges leaving it that have a face.
     outgoing: Vec<Vec<u32>>,
     interior: Vec<bool>,
+    /// Faces that are no positive triangle fitting between their sides' directions (folded
+    /// chords): a trace that meets one stops there.
+    pub blocked: Vec<bool>,
 }
 
 /// Places `c` left of `a → b` with `|ac| = ac`, `|bc| = bc`.
@@ -68,7 +69,8 @@ fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 
 impl Sheet {
     /// A sheet from its connectivity and lengths; angular coordinates are then set by
-    /// [`Sheet::walk_coordinates`] or [`Sheet::set_coordinates`].
+    /// [`Sheet::walk_coordinates`] or [`Sheet::set_coordinates`]. A face whose lengths are no
+    /// triangle is blocked.
     pub fn new(
         num_vertices: usize,
         next: Vec<u32>,
@@ -77,14 +79,18 @@ impl Sheet {
         face: Vec<u32>,
         face_halfedge: Vec<u32>,
         length: Vec<f64>,
-    ) -> Result<Self, SheetError> {
+    ) -> Self {
         let nh = next.len();
         let mut corner = vec![0.0; nh];
+        let mut blocked = vec![false; face_halfedge.len()];
         for (f, &h0) in face_halfedge.iter().enumerate() {
             let hs = [h0, next[h0 as usize], next[next[h0 as usize] as usize]];
             let l = hs.map(|h| length[h as usize]);
             // The angle at tail(h_i) is opposite side h_{i+1}.
-            let opposite = metrosy_mesh::intrinsic::triangle_angles(l[0], l[1], l[2]).ok_or(SheetError::Triangle(f))?;
+            let Some(opposite) = metrosy_mesh::intrinsic::triangle_angles(l[0], l[1], l[2]) else {
+                blocked[f] = true;
+                continue;
+            };
             for i in 0..3 {
                 corner[hs[i] as usize] = opposite[(i + 1) % 3];
             }
@@ -105,7 +111,7 @@ impl Sheet {
                 interior[tail[twin[h] as usize] as usize] = false;
             }
         }
-        Ok(Self {
+        Self {
             next,
             twin,
             tail,
@@ -117,7 +123,8 @@ impl Sheet {
             total: vec![0.0; num_vertices],
             outgoing,
             interior,
-        })
+            blocked,
+        }
     }
 
     /// Angular coordinates by walking counter-clockwise around each vertex from a reference
@@ -149,19 +156,17 @@ impl Sheet {
 
     /// Angular coordinates given by the other sheet's (`reference`): each halfedge leaves its
     /// tail along a chord starting at `start` (a halfedge of `reference` and an angle from it).
-    /// Checks that each face's corner fits between its sides' directions.
-    pub fn set_coordinates(
-        &mut self,
-        reference: &Sheet,
-        start: impl Fn(u32) -> ChordStart,
-        tolerance: f64,
-    ) -> Result<(), SheetError> {
+    /// A face whose corners do not fit between its sides' directions is blocked.
+    pub fn set_coordinates(&mut self, reference: &Sheet, start: impl Fn(u32) -> ChordStart, tolerance: f64) {
         self.total.clone_from(&reference.total);
         for h in 0..self.next.len() {
             let s = start(h as u32);
             self.theta[h] = reference.theta.get(s.wedge as usize).copied().unwrap_or(f64::NAN) + s.angle;
         }
         for f in 0..self.face_halfedge.len() {
+            if self.blocked[f] {
+                continue;
+            }
             let h0 = self.face_halfedge[f];
             for h in [h0, self.next[h0 as usize], self.next[self.next[h0 as usize] as usize]] {
                 let v = self.tail[h as usize] as usize;
@@ -169,12 +174,11 @@ impl Sheet {
                 let other = self.twin[self.next[self.next[h as usize] as usize] as usize];
                 let gap = self.theta[other as usize] - self.theta[h as usize] - self.corner[h as usize];
                 let off = if self.interior[v] { gap - self.total[v] * (gap / self.total[v]).round() } else { gap };
-                if !(off.abs() <= tolerance) {
-                    return Err(SheetError::Corner(f));
+                if off.is_nan() || off.abs() > tolerance {
+                    self.blocked[f] = true;
                 }
             }
         }
-        Ok(())
     }
 
     /// The three halfedges of face `f`.
@@ -224,10 +228,16 @@ impl Sheet {
             let o = offset(h);
             (-o).max(o - self.corner[h as usize]).max(0.0)
         };
-        let h = *self.outgoing[v]
-            .iter()
-            .min_by(|&&a, &&b| excess(a).total_cmp(&excess(b)))
-            .ok_or(SheetError::Trace(usize::MAX))?;
+        let open = |h: &&u32| !self.blocked[self.face[**h as usize] as usize];
+        let Some(&h) = self.outgoing[v].iter().filter(open).min_by(|&&a, &&b| excess(a).total_cmp(&excess(b))) else {
+            let f = self.outgoing[v].first().map_or(usize::MAX, |&h| self.face[h as usize] as usize);
+            return Err(SheetError::Blocked(f));
+        };
+        if excess(h) > 1e-9 {
+            // The direction points into a blocked face's corner.
+            let f = self.outgoing[v].iter().find(|h| !open(h)).map_or(usize::MAX, |&h| self.face[h as usize] as usize);
+            return Err(SheetError::Blocked(f));
+        }
         let mut f = self.face[h as usize] as usize;
         let phi = offset(h).clamp(0.0, self.corner[h as usize]);
         let [h0, h1, h2] = self.halfedges(f);
@@ -280,8 +290,16 @@ impl Sheet {
                 return Err(SheetError::Trace(f));
             }
             let g = self.face[t as usize] as usize;
+            if self.blocked[g] {
+                return Err(SheetError::Blocked(g));
+            }
             // t runs b → a; the third corner of its face is left of it.
-            let third = place_left(b, a, self.length[self.next[self.next[t as usize] as usize] as usize], self.length[self.next[t as usize] as usize]);
+            let third = place_left(
+                b,
+                a,
+                self.length[self.next[self.next[t as usize] as usize] as usize],
+                self.length[self.next[t as usize] as usize],
+            );
             let gs = self.halfedges(g);
             let j = gs.iter().position(|&x| x == t).unwrap_or(0);
             let mut next_pos = [[0.0; 2]; 3];
