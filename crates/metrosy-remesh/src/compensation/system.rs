@@ -191,9 +191,9 @@ mod tests {
         // J d against central differences, for a pseudo-random direction d.
         let d: Vec<f64> = (0..lam.len()).map(|i| ((i * 7919) % 13) as f64 / 13.0 - 0.5).collect();
         let mut jd = vec![0.0; system.rows.len()];
-        for e in 0..lam.len() {
+        for (e, de) in d.iter().enumerate() {
             for &(r, p) in &system.column[system.column_ptr[e]..system.column_ptr[e + 1]] {
-                jd[r] += system.values[p] * d[e];
+                jd[r] += system.values[p] * de;
             }
         }
         let eps = 1e-6;
