@@ -364,3 +364,43 @@ impl IntrinsicTriangulation {
         Some(done)
     }
 }
+
+/// Editing for metric optimisation in Penner coordinates (vertex-scaling triangulations: the
+/// coordinate of an edge is `2 log ℓ` at `u = 0`), as metrosy-remesh's metric compensation does:
+/// start on the input, change log lengths, flip by Ptolemy's relation (which keeps the decorated
+/// surface and tracks the input edges).
+impl IntrinsicTriangulation {
+    /// The input triangulation with the given lengths, or the first face that breaks the
+    /// triangle inequality.
+    pub fn from_input(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<Self, metrosy_mesh::GeometryError> {
+        metrosy_mesh::intrinsic::check_triangles(mesh, lengths)?;
+        Ok(Self::new(mesh, lengths))
+    }
+    /// `log ℓ_e` at `u = 0`.
+    pub fn log_length(&self, e: usize) -> f64 {
+        0.5 * self.coordinate[e]
+    }
+    /// Sets `log ℓ_e` at `u = 0`.
+    pub fn set_log_length(&mut self, e: usize, value: f64) {
+        self.coordinate[e] = 2.0 * value;
+    }
+    /// Whether interior edge `e` can be flipped (two distinct triangles, four distinct sides).
+    pub fn is_flippable(&self, e: usize) -> bool {
+        self.flippable(e)
+    }
+    /// The Delaunay test of edge `e` at factors `u` (`2 cos γ + 2 cos δ` of the corners
+    /// opposite it; negative when the edge is not Delaunay).
+    pub fn delaunay_test(&self, e: usize, u: &[f64]) -> f64 {
+        self.delaunay_value(e, u)
+    }
+    /// Flips edge `e` by Ptolemy's relation, if it [`IntrinsicTriangulation::is_flippable`];
+    /// the new diagonal keeps the id `e` (halfedge `2e` in the triangle that keeps `e`'s old
+    /// face id on the side of `tail(2e)`'s old position).
+    pub fn flip_ptolemy(&mut self, e: usize) -> bool {
+        if !self.flippable(e) {
+            return false;
+        }
+        self.flip_to(e, self.flipped_coordinate(e, FlipKind::Ptolemy));
+        true
+    }
+}

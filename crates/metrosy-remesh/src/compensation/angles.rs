@@ -11,22 +11,21 @@
 //! `φ(h2) = α(h0) − π`. So the unreduced rotation is a constant plus an integer combination of
 //! corner angles, and its derivative is that combination of the corners' derivatives.
 
+use super::tri::Tri;
 use metrosy_mesh::intrinsic::triangle_angles;
-use metrosy_mesh::{FaceId, HalfedgeId, HalfedgeMesh};
 use std::f64::consts::PI;
 
 /// Corner angles (`[h]` at `tail(h)` in `face(h)`, indexed by halfedge) from log lengths, or
 /// the first face that is not a valid triangle.
-pub(crate) fn corner_angles(mesh: &HalfedgeMesh, log_lengths: &[f64]) -> Result<Vec<f64>, FaceId> {
-    let mut out = vec![0.0; mesh.num_halfedges()];
-    for f in mesh.faces() {
-        let hs = mesh.face_halfedges(f);
-        let l = hs.map(|h| log_lengths[mesh.edge(h).index()].exp());
+pub(crate) fn corner_angles(tri: &Tri, log_lengths: &[f64]) -> Result<Vec<f64>, usize> {
+    let mut out = vec![0.0; tri.next.len()];
+    for (f, &hs) in tri.faces.iter().enumerate() {
+        let l = hs.map(|h| log_lengths[tri.edge_of(h)].exp());
         // triangle_angles gives the angle opposite each side; the corner at tail(h_i) is
         // opposite side h_{i+1}.
         let opposite = triangle_angles(l[0], l[1], l[2]).ok_or(f)?;
         for i in 0..3 {
-            out[hs[i].index()] = opposite[(i + 1) % 3];
+            out[hs[i] as usize] = opposite[(i + 1) % 3];
         }
     }
     Ok(out)
@@ -35,9 +34,9 @@ pub(crate) fn corner_angles(mesh: &HalfedgeMesh, log_lengths: &[f64]) -> Result<
 /// The derivative of the corner at `tail(h)` with respect to the log lengths of
 /// `[edge(h), edge(next h), edge(prev h)]`.
 #[inline]
-pub(crate) fn corner_gradient(mesh: &HalfedgeMesh, angles: &[f64], h: HalfedgeId) -> [f64; 3] {
-    let cot = |g: HalfedgeId| 1.0 / angles[g.index()].tan();
-    let (n, p) = (mesh.next(h), mesh.prev(h));
+pub(crate) fn corner_gradient(tri: &Tri, angles: &[f64], h: u32) -> [f64; 3] {
+    let cot = |g: u32| 1.0 / angles[g as usize].tan();
+    let (n, p) = (tri.next[h as usize], tri.prev(h));
     // edge(h) joins tail(h) and tail(n): the other adjacent side is edge(p), opposite tail(n).
     [-cot(n), cot(n) + cot(p), -cot(p)]
 }
@@ -46,24 +45,24 @@ pub(crate) fn corner_gradient(mesh: &HalfedgeMesh, angles: &[f64], h: HalfedgeId
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct LoopForm {
     /// `(corner halfedge, coefficient)`, one entry per corner, non-zero coefficients only.
-    pub terms: Vec<(HalfedgeId, f64)>,
+    pub terms: Vec<(u32, f64)>,
     pub constant: f64,
 }
 
 impl LoopForm {
     /// The form of the loop crossing `halfedges` (a validated dual loop of a closed mesh).
-    pub fn new(mesh: &HalfedgeMesh, halfedges: &[HalfedgeId]) -> Self {
-        let mut terms: Vec<(HalfedgeId, f64)> = Vec::new();
+    pub fn new(tri: &Tri, halfedges: &[u32]) -> Self {
+        let mut terms: Vec<(u32, f64)> = Vec::new();
         let mut constant = 0.0;
         for &h in halfedges {
             // As metrosy-holonomy's connection: `ρ = φ(twin h) + π − φ(h)` on each edge's own
             // halfedge and its negative on the twin (the same modulo 2π).
-            constant += if mesh.edge_halfedge(mesh.edge(h)) == h { PI } else { -PI };
-            add_edge_angle(mesh, mesh.twin(h), 1.0, &mut terms, &mut constant);
-            add_edge_angle(mesh, h, -1.0, &mut terms, &mut constant);
+            constant += if tri.canonical[h as usize] { PI } else { -PI };
+            add_edge_angle(tri, tri.twin[h as usize], 1.0, &mut terms, &mut constant);
+            add_edge_angle(tri, h, -1.0, &mut terms, &mut constant);
         }
         terms.sort_unstable_by_key(|t| t.0);
-        let mut merged: Vec<(HalfedgeId, f64)> = Vec::with_capacity(terms.len());
+        let mut merged: Vec<(u32, f64)> = Vec::with_capacity(terms.len());
         for (h, c) in terms {
             match merged.last_mut() {
                 Some(last) if last.0 == h => last.1 += c,
@@ -76,14 +75,17 @@ impl LoopForm {
 
     /// The rotation at the given corner angles.
     pub fn value(&self, angles: &[f64]) -> f64 {
-        self.constant + self.terms.iter().map(|&(h, c)| c * angles[h.index()]).sum::<f64>()
+        self.constant + self.terms.iter().map(|&(h, c)| c * angles[h as usize]).sum::<f64>()
     }
 }
 
 /// Adds `sign · φ(h)` to the form.
-fn add_edge_angle(mesh: &HalfedgeMesh, h: HalfedgeId, sign: f64, terms: &mut Vec<(HalfedgeId, f64)>, c: &mut f64) {
-    let Some(f) = mesh.face(h) else { return };
-    let [h0, h1, _] = mesh.face_halfedges(f);
+fn add_edge_angle(tri: &Tri, h: u32, sign: f64, terms: &mut Vec<(u32, f64)>, c: &mut f64) {
+    let f = tri.face[h as usize];
+    if f == u32::MAX {
+        return;
+    }
+    let [h0, h1, _] = tri.faces[f as usize];
     if h == h0 {
         // φ(h0) = 0.
     } else if h == h1 {
@@ -104,18 +106,19 @@ mod tests {
     fn gradient_matches_finite_differences() {
         let mesh = shapes::torus(3.0, 1.0, 7, 5);
         let lam: Vec<f64> = mesh.edge_lengths().iter().map(|(_, l)| l.ln()).collect();
-        let a = corner_angles(&mesh, &lam).unwrap();
+        let tri = Tri::of_mesh(&mesh);
+        let a = corner_angles(&tri, &lam).unwrap();
         let eps = 1e-6;
-        for h in mesh.halfedges().take(40) {
-            let g = corner_gradient(&mesh, &a, h);
-            let edges = [mesh.edge(h), mesh.edge(mesh.next(h)), mesh.edge(mesh.prev(h))];
+        for h in 0..40u32 {
+            let g = corner_gradient(&tri, &a, h);
+            let edges = [tri.edge_of(h), tri.edge_of(tri.next[h as usize]), tri.edge_of(tri.prev(h))];
             for (k, e) in edges.into_iter().enumerate() {
                 let mut plus = lam.clone();
                 let mut minus = lam.clone();
-                plus[e.index()] += eps;
-                minus[e.index()] -= eps;
-                let d = (corner_angles(&mesh, &plus).unwrap()[h.index()]
-                    - corner_angles(&mesh, &minus).unwrap()[h.index()])
+                plus[e] += eps;
+                minus[e] -= eps;
+                let d = (corner_angles(&tri, &plus).unwrap()[h as usize]
+                    - corner_angles(&tri, &minus).unwrap()[h as usize])
                     / (2.0 * eps);
                 assert!((d - g[k]).abs() < 1e-7, "halfedge {h:?} side {k}: {d} vs {}", g[k]);
             }

@@ -37,6 +37,7 @@
 mod angles;
 mod error;
 mod system;
+mod tri;
 
 pub use error::CompensationError;
 
@@ -45,6 +46,7 @@ use metrosy_holonomy::DualLoop;
 use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData, VertexId};
 use std::f64::consts::TAU;
 use system::System;
+use tri::Tri;
 
 /// Loop targets of [`compensate`].
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -162,8 +164,9 @@ pub fn compensate(
 ) -> Result<Compensation, CompensationError> {
     let gauge = validate(mesh, lengths, curvature, options)?;
     let step = TAU / f64::from(options.order);
+    let tri = Tri::of_mesh(mesh);
     let lam0: Vec<f64> = lengths.iter().map(|(_, l)| l.ln()).collect();
-    let angles0 = corner_angles(mesh, &lam0).map_err(|face| CompensationError::InvalidInput { face })?;
+    let angles0 = corner_angles(&tri, &lam0).map_err(|f| CompensationError::InvalidInput { face: FaceId::new(f) })?;
     let forms: Vec<LoopForm> = loops
         .iter()
         .enumerate()
@@ -175,7 +178,8 @@ pub fn compensate(
                     mesh: mesh.num_halfedges(),
                 });
             }
-            Ok(LoopForm::new(mesh, l.halfedges()))
+            let hs: Vec<u32> = l.halfedges().iter().map(|h| h.index() as u32).collect();
+            Ok(LoopForm::new(&tri, &hs))
         })
         .collect::<Result<_, _>>()?;
     let initial: Vec<f64> = forms.iter().map(|f| f.value(&angles0)).collect();
@@ -186,7 +190,7 @@ pub fn compensate(
     let mut rhs = Vec::new();
     for v in mesh.vertices() {
         if mesh.is_referenced(v) && !gauge[v] {
-            rows.push(mesh.outgoing(v).map(|h| (h, 1.0)).collect());
+            rows.push(tri.corners[v.index()].iter().map(|&h| (h, 1.0)).collect());
             rhs.push(TAU - curvature[v]);
         }
     }
@@ -194,7 +198,7 @@ pub fn compensate(
         rows.push(form.terms.clone());
         rhs.push(t - form.constant);
     }
-    let mut system = System::new(mesh, rows).map_err(|source| CompensationError::Solver { iteration: 0, source })?;
+    let mut system = System::new(&tri, rows).map_err(|source| CompensationError::Solver { iteration: 0, source })?;
     let residual = |system: &System, angles: &[f64]| -> Vec<f64> {
         system.forms(angles).iter().zip(&rhs).map(|(v, t)| v - t).collect()
     };
@@ -216,15 +220,15 @@ pub fn compensate(
             });
         }
         system
-            .factorize(mesh, &angles)
+            .factorize(&tri, &angles)
             .map_err(|source| CompensationError::Solver { iteration: iterations, source })?;
         let delta = system.step(&r).map_err(|source| CompensationError::Solver { iteration: iterations, source })?;
         let (mut t, mut accepted, mut degenerate) = (1.0, None, None::<FaceId>);
         let current = norm(&r);
         for _ in 0..=options.max_backtracks {
             let trial: Vec<f64> = lam.iter().zip(&delta).map(|(l, d)| l + t * d).collect();
-            match corner_angles(mesh, &trial) {
-                Err(face) => degenerate = Some(face),
+            match corner_angles(&tri, &trial) {
+                Err(f) => degenerate = Some(FaceId::new(f)),
                 Ok(a) => {
                     let rt = residual(&system, &a);
                     // A full step near the solution may only tie at round-off: accept it when

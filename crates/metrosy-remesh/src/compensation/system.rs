@@ -9,14 +9,14 @@
 //! couple within two rings, a loop row with the vertices along it.
 
 use super::angles::corner_gradient;
-use metrosy_mesh::{HalfedgeId, HalfedgeMesh};
+use super::tri::Tri;
 use metrosy_sparse::{SolverError, SpdSolver};
 
 /// `J`, `J Jᵀ` and the solver of the normal equations, on one triangulation.
 #[derive(Debug)]
 pub(crate) struct System {
     /// Each constraint as `(corner, coefficient)`.
-    rows: Vec<Vec<(HalfedgeId, f64)>>,
+    rows: Vec<Vec<(u32, f64)>>,
     /// Per row term (flattened in row order), the positions in `values` of its corner's three
     /// edges `[edge(h), edge(next h), edge(prev h)]`.
     term_positions: Vec<[usize; 3]>,
@@ -34,8 +34,8 @@ pub(crate) struct System {
 
 impl System {
     /// Builds the patterns and analyses the normal matrix.
-    pub fn new(mesh: &HalfedgeMesh, rows: Vec<Vec<(HalfedgeId, f64)>>) -> Result<Self, SolverError> {
-        let ne = mesh.num_edges();
+    pub fn new(tri: &Tri, rows: Vec<Vec<(u32, f64)>>) -> Result<Self, SolverError> {
+        let ne = tri.num_edges;
         // J's pattern, row by row.
         let mut values_len = 0;
         let mut term_positions = Vec::new();
@@ -44,10 +44,9 @@ impl System {
         for (r, row) in rows.iter().enumerate() {
             let start = values_len;
             for &(h, _) in row {
-                let edges = [mesh.edge(h), mesh.edge(mesh.next(h)), mesh.edge(mesh.prev(h))];
+                let edges = [tri.edge_of(h), tri.edge_of(tri.next[h as usize]), tri.edge_of(tri.prev(h))];
                 let mut pos = [0; 3];
                 for (k, e) in edges.into_iter().enumerate() {
-                    let e = e.index();
                     if seen[e] == usize::MAX || seen[e] < start {
                         seen[e] = values_len;
                         entries.push((e, r, values_len));
@@ -117,16 +116,16 @@ impl System {
 
     /// Each constraint's value `Σ coefficient · α(corner)` (without constants).
     pub fn forms(&self, angles: &[f64]) -> Vec<f64> {
-        self.rows.iter().map(|row| row.iter().map(|&(h, c)| c * angles[h.index()]).sum()).collect()
+        self.rows.iter().map(|row| row.iter().map(|&(h, c)| c * angles[h as usize]).sum()).collect()
     }
 
     /// Refills `J` and `J Jᵀ` at the given corner angles and factorizes the normal matrix.
-    pub fn factorize(&mut self, mesh: &HalfedgeMesh, angles: &[f64]) -> Result<(), SolverError> {
+    pub fn factorize(&mut self, tri: &Tri, angles: &[f64]) -> Result<(), SolverError> {
         self.values.iter_mut().for_each(|v| *v = 0.0);
         let mut t = 0;
         for row in &self.rows {
             for &(h, c) in row {
-                let g = corner_gradient(mesh, angles, h);
+                let g = corner_gradient(tri, angles, h);
                 for (k, &p) in self.term_positions[t].iter().enumerate() {
                     self.values[p] += c * g[k];
                 }
@@ -177,17 +176,19 @@ mod tests {
         let lam: Vec<f64> = lengths.iter().map(|(_, l)| l.ln()).collect();
         let basis = HomologyBasis::new(&mesh, &lengths, &BasisOptions::default()).unwrap();
         let rho = Connection::from_lengths(&mesh, &lengths).unwrap();
-        let mut rows: Vec<Vec<(HalfedgeId, f64)>> =
-            mesh.vertices().take(5).map(|v| mesh.outgoing(v).map(|h| (h, 1.0)).collect()).collect();
-        let a = corner_angles(&mesh, &lam).unwrap();
+        let tri = Tri::of_mesh(&mesh);
+        let mut rows: Vec<Vec<(u32, f64)>> =
+            tri.corners.iter().take(5).map(|c| c.iter().map(|&h| (h, 1.0)).collect()).collect();
+        let a = corner_angles(&tri, &lam).unwrap();
         for g in basis.handles() {
-            let form = LoopForm::new(&mesh, g.dual_loop.halfedges());
+            let hs: Vec<u32> = g.dual_loop.halfedges().iter().map(|h| h.index() as u32).collect();
+            let form = LoopForm::new(&tri, &hs);
             let hol = holonomy(&rho, &g.dual_loop).unwrap();
             assert!((form.value(&a) - hol).abs() < 1e-12, "{} vs {hol}", form.value(&a));
             rows.push(form.terms);
         }
-        let mut system = System::new(&mesh, rows).unwrap();
-        system.factorize(&mesh, &a).unwrap();
+        let mut system = System::new(&tri, rows).unwrap();
+        system.factorize(&tri, &a).unwrap();
         // J d against central differences, for a pseudo-random direction d.
         let d: Vec<f64> = (0..lam.len()).map(|i| ((i * 7919) % 13) as f64 / 13.0 - 0.5).collect();
         let mut jd = vec![0.0; system.rows.len()];
@@ -199,7 +200,7 @@ mod tests {
         let eps = 1e-6;
         let at = |s: f64| {
             let l: Vec<f64> = lam.iter().zip(&d).map(|(x, y)| x + s * y).collect();
-            system.forms(&corner_angles(&mesh, &l).unwrap())
+            system.forms(&corner_angles(&tri, &l).unwrap())
         };
         let (p, m) = (at(eps), at(-eps));
         for r in 0..jd.len() {
