@@ -127,6 +127,18 @@ pub enum CompensationError {
         /// The tolerance asked for.
         tolerance: f64,
     },
+    /// Delaunay flips did not end (rounding cycles).
+    #[error("intrinsic Delaunay flips did not terminate within {flips} flips")]
+    FlipLimit {
+        /// The cap.
+        flips: usize,
+    },
+    /// A loop carried through the flip of this intrinsic edge vanished (it was contractible).
+    #[error("a loop vanished when intrinsic edge {edge} was flipped: it was contractible")]
+    LoopVanished {
+        /// The intrinsic edge.
+        edge: usize,
+    },
     /// The normal equations `J Jᵀ y = F` could not be solved (the constraints are dependent:
     /// e.g. two loops of the same homology class).
     #[error("the normal equations failed at iteration {iteration}: {source}")]

@@ -35,11 +35,14 @@
 //! homology basis (e.g. `metrosy_holonomy::HomologyBasis::handles`) compensates every loop.
 
 mod angles;
+mod carry;
 mod error;
+mod flips;
 mod system;
 mod tri;
 
 pub use error::CompensationError;
+pub use flips::{IntrinsicCompensation, compensate_with_flips};
 
 use angles::{LoopForm, corner_angles};
 use metrosy_holonomy::DualLoop;
