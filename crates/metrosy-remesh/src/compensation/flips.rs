@@ -13,7 +13,7 @@ use super::system::System;
 use super::tri::Tri;
 use super::{CompensationOptions, LoopTargets, loop_targets, validate};
 use metrosy_holonomy::DualLoop;
-use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData, intrinsic::triangle_angles};
+use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData};
 use metrosy_metric::IntrinsicTriangulation;
 use std::f64::consts::{PI, TAU};
 
@@ -25,8 +25,9 @@ pub struct IntrinsicCompensation {
     pub triangulation: IntrinsicTriangulation,
     /// The input edges' lengths in the new metric (their chords).
     pub lengths: EdgeData<f64>,
-    /// Input faces whose chords make no positive triangle (then the lengths alone do not carry
-    /// the metric on the input triangulation).
+    /// Input faces whose chords make no positive triangle fitting between their sides'
+    /// directions (then the lengths alone do not carry the metric on the input triangulation;
+    /// [`crate::locate::IntrinsicLocator`] locates points around them, not through them).
     pub folded_faces: Vec<FaceId>,
     /// Each loop on the final triangulation (intrinsic halfedges crossed).
     pub loops: Vec<Vec<u32>>,
@@ -98,8 +99,9 @@ pub fn compensate_with_flips(
 
     let zeros = vec![0.0; mesh.num_vertices()];
     let mut flips = make_delaunay(&mut tri, &mut cycles, &zeros)?;
-    let mut state = State::of(&tri, &cycles, &free, &angle_target, &targets)
-        .map_err(|f| CompensationError::DegenerateTriangle { face: FaceId::new(f), residual: f64::INFINITY, iterations: 0 })?;
+    let mut state = State::of(&tri, &cycles, &free, &angle_target, &targets).map_err(|f| {
+        CompensationError::DegenerateTriangle { face: FaceId::new(f), residual: f64::INFINITY, iterations: 0 }
+    })?;
     let mut iterations = 0;
     let max_abs = |r: &[f64]| r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let norm = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -248,20 +250,12 @@ fn finish(
         .filter(|&v| mesh.is_referenced(v))
         .map(|v| (sums[v.index()] - angle_target[v.index()]).abs())
         .fold(0.0, f64::max);
-    let max_loop_residual =
-        state.rotations.iter().zip(targets).map(|(r, t)| reduce(r - t).abs()).fold(0.0, f64::max);
+    let max_loop_residual = state.rotations.iter().zip(targets).map(|(r, t)| reduce(r - t).abs()).fold(0.0, f64::max);
     let zeros = vec![0.0; mesh.num_vertices()];
     let chords = tri.input_chords(&zeros);
     let new = EdgeData::from_vec(chords.iter().map(|c| c.0).collect());
-    let folded = mesh
-        .faces()
-        .filter(|&f| {
-            let l = mesh.face_edges(f).map(|e| new[e]);
-            triangle_angles(l[0], l[1], l[2]).is_none()
-        })
-        .collect();
-    let max_log_change =
-        mesh.edges().map(|e| (new[e].ln() - lengths[e].ln()).abs()).fold(0.0, f64::max);
+    let folded = crate::locate::folded_input_faces(mesh, &tri, &zeros);
+    let max_log_change = mesh.edges().map(|e| (new[e].ln() - lengths[e].ln()).abs()).fold(0.0, f64::max);
     Ok(IntrinsicCompensation {
         triangulation: tri,
         lengths: new,

@@ -193,6 +193,15 @@ impl IntrinsicLocator {
     }
 }
 
+/// The input faces that fold in the metric of `tri` at factors `u` (their chords make no positive
+/// triangle fitting between their sides' directions); empty if the intrinsic triangulation is
+/// itself invalid.
+pub(crate) fn folded_input_faces(mesh: &HalfedgeMesh, tri: &IntrinsicTriangulation, u: &[f64]) -> Vec<FaceId> {
+    let Ok(intrinsic) = intrinsic_sheet(tri, u) else { return Vec::new() };
+    let input = input_sheet(mesh, &intrinsic, &tri.input_chords(u));
+    (0..input.blocked.len()).filter(|&f| input.blocked[f]).map(FaceId::new).collect()
+}
+
 /// A trace among input faces that failed, for a point given in intrinsic face `face`.
 fn trace_error(e: SheetError, face: usize) -> LocateError {
     match e {
@@ -250,7 +259,7 @@ const CORNER_TOLERANCE: f64 = 1e-8;
 
 /// The input triangulation with chord lengths, its directions taken from the chords' starts;
 /// folded faces blocked.
-fn input_sheet(mesh: &SurfaceMesh, intrinsic: &Sheet, chords: &[(f64, [metrosy_metric::ChordStart; 2])]) -> Sheet {
+fn input_sheet(mesh: &HalfedgeMesh, intrinsic: &Sheet, chords: &[(f64, [metrosy_metric::ChordStart; 2])]) -> Sheet {
     let hs: Vec<metrosy_mesh::HalfedgeId> = mesh.halfedges().collect();
     let mut sheet = Sheet::new(
         mesh.num_vertices(),
