@@ -6,7 +6,9 @@
 //! corners between them and metrosy-holonomy's connection of those corners. Nothing of the
 //! compensation's loop bookkeeping (its forms, the loops carried through flips) is used.
 
-use metrosy_holonomy::{BasisOptions, Connection, DualLoop, HomologyBasis, holonomy};
+use metrosy_holonomy::{
+    BasisOptions, Connection, DualLoop, HomologyBasis, Tessellation, check_tessellation, develop_disk, holonomy,
+};
 use metrosy_mesh::intrinsic::{edge_angles, triangle_angles};
 use metrosy_mesh::{HalfedgeData, HalfedgeMesh, SurfaceMesh, VertexId, shapes};
 use metrosy_metric::{ConeSpec, Flips, IntrinsicTriangulation, NewtonOptions, vertex_scaling};
@@ -14,6 +16,7 @@ use metrosy_remesh::compensation::{
     CompensationError, CompensationOptions, LoopTargets, compensate, compensate_with_flips,
 };
 use metrosy_testkit::Rng;
+use nalgebra::Vector2;
 use std::f64::consts::TAU;
 
 fn lattice_distance(x: f64, n: u32) -> f64 {
@@ -147,6 +150,14 @@ fn check_spec(mesh: &SurfaceMesh, cones: &[(VertexId, i32)], label: &str) -> Opt
         worst = worst.max(lattice_distance(holonomy(&rho, l).unwrap(), 4));
     }
     assert!(worst <= 1e-9, "{label}: a loop is {worst:e} off (π/2)Z");
+    if c.folded_faces.is_empty() {
+        // The chords alone carry the metric: Theorem 3.5's rotational part by the holonomy
+        // crate's own check, on the input triangulation.
+        let chart = develop_disk(mesh, &c.lengths, basis.cut_graph()).unwrap();
+        let square = Tessellation::new(4, [Vector2::x(), Vector2::y()]).unwrap();
+        let checks = check_tessellation(mesh, &c.lengths, &chart, &loops, &square).unwrap();
+        assert!(checks.iter().all(|k| k.rotation_ok), "{label}: {checks:?}");
+    }
     eprintln!(
         "{label}: {} cones, from {}, loops off by {before:.3}; without flips {}; with flips {} iterations, {} flips, max |Δλ| {:.3}, {} folded input faces, {wraps} vertices with folds, loops within {worst:.1e}",
         cones.len(),

@@ -12,10 +12,12 @@
 //! component always add up to `π · #faces` (Gauss–Bonnet), which makes its row dependent; the
 //! targets are checked to add up to `2πχ` so that its equation holds too.
 //!
-//! The triangulation is the input's: no intrinsic flips are made (Capouellez & Zorin 2023 keep
-//! triangles valid by Ptolemy flips in Penner coordinates; then the loops would have to be
-//! carried to the new triangulation). A target that needs another triangulation fails with
-//! [`CompensationError::DegenerateTriangle`], naming the face.
+//! [`compensate`] keeps the input triangulation: a target that needs another triangulation
+//! fails with [`CompensationError::DegenerateTriangle`], naming the face.
+//! [`compensate_with_flips`] solves the same constraints on an intrinsic triangulation kept
+//! Delaunay by Ptolemy flips (Capouellez & Zorin 2023, Penner coordinates), the loops carried
+//! through the flips; its result is an intrinsic triangulation, carried back to the input edges
+//! as chords ([`IntrinsicCompensation`]).
 //!
 //! # Where it fails
 //!
@@ -27,8 +29,13 @@
 //! 72 × 32 torus, 2 of 5 on the genus-2 slab `shapes::genus_surface(2, 4)`, about a third on the
 //! shared genus-1 and genus-2 meshes with ~1.3k–1.5k faces (`rocker_arm_1250`, `eight_1536`)
 //! and none on `amphora` or `fertility_9k`. Where it converges, it takes 4–8 steps and moves
-//! `max |Δλ|` by 0.05–0.5. The cure is intrinsic Ptolemy flips with the loops carried through
-//! them (Capouellez & Zorin 2023).
+//! `max |Δλ|` by 0.05–0.5. With flips, 11 of 12 random specs on the torus and the slab converge
+//! (4–11 steps, 500–3400 flips, `max |Δλ|` 0.2–1.9 on the input edges' chords), and so do 20 of
+//! 22 specs on the shared `rocker_arm_1250`, `eight_1536`, `genus3_3572`, `fertility_9k` and
+//! `amphora` (0.5–0.6 s on amphora's 20k faces); what still fails is a spec with very few cones
+//! (two on a torus or on `rocker_arm_1250`, five on `amphora`: the cones must move far and the
+//! iteration creeps (the cones must move half a period: the iteration creeps,
+//! [`CompensationError::NotConverged`] with its residual).
 //!
 //! With the cone angles multiples of `2π/N`, the rotation of any loop modulo `2π/N` only depends
 //! on its homology class (two homologous loops differ by cones' curvatures), so compensating a
