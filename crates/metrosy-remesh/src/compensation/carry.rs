@@ -73,3 +73,72 @@ fn push_reduced(out: &mut Vec<u32>, h: u32) {
         out.push(h);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_holonomy::{BasisOptions, HomologyBasis};
+    use metrosy_mesh::shapes;
+
+    /// Whether `c` is a closed dual loop of `tri`: each crossing enters the face the next leaves.
+    fn closed(tri: &IntrinsicTriangulation, c: &[u32]) -> bool {
+        (0..c.len()).all(|i| tri.halfedge_face(c[i] ^ 1) == tri.halfedge_face(c[(i + 1) % c.len()]))
+    }
+
+    /// A carried loop stays a closed dual loop, and flipping an edge twice (back to the old
+    /// diagonal) gives back the old loop exactly: the rewriting is the flip's own inverse, as a
+    /// homotopy-preserving rewriting must be. (That the class is kept is measured end to end in
+    /// `tests/compensation_flips.rs`.)
+    #[test]
+    fn loops_stay_closed_and_flips_undo() {
+        let mesh = shapes::torus(3.0, 1.0, 16, 8);
+        let lengths = mesh.edge_lengths();
+        let basis = HomologyBasis::new(&mesh, &lengths, &BasisOptions::default()).unwrap();
+        let mut tri = IntrinsicTriangulation::from_input(&mesh, &lengths).unwrap();
+        let mut loops: Vec<Vec<u32>> = basis
+            .handles()
+            .map(|g| {
+                g.dual_loop
+                    .halfedges()
+                    .iter()
+                    .map(|&h| 2 * mesh.edge(h).index() as u32 + u32::from(mesh.edge_halfedge(mesh.edge(h)) != h))
+                    .collect()
+            })
+            .collect();
+        assert!(loops.iter().all(|c| closed(&tri, c)));
+        let mut flipped = 0;
+        for step in 0..400usize {
+            let e = (step * 7919) % tri.num_edges();
+            if !tri.is_flippable(e) {
+                continue;
+            }
+            let before = loops.clone();
+            for c in &mut loops {
+                *c = through_flip(&tri, e, c).unwrap();
+            }
+            tri.flip_ptolemy(e);
+            flipped += 1;
+            assert!(loops.iter().all(|c| closed(&tri, c)), "after flipping {e}");
+            if step % 5 == 0 {
+                // Flip the same edge again: back to the old quad diagonal, and the old loops
+                // (up to where the cyclic sequence starts).
+                let mut again = loops.clone();
+                for c in &mut again {
+                    *c = through_flip(&tri, e, c).unwrap();
+                }
+                let mut undo = tri.clone();
+                assert!(undo.flip_ptolemy(e));
+                // Flipped twice, the diagonal is back with its halfedges' ids swapped.
+                let swap = |h: u32| if (h >> 1) as usize == e { h ^ 1 } else { h };
+                for (a, b) in again.iter().zip(&before) {
+                    let a: Vec<u32> = a.iter().map(|&h| swap(h)).collect();
+                    assert!(closed(&undo, &a.iter().map(|&h| swap(h)).collect::<Vec<_>>()));
+                    assert_eq!(a.len(), b.len(), "flip of {e} twice changed a loop's length");
+                    let k = (0..b.len()).find(|&k| b[k] == a[0]);
+                    assert!(k.is_some_and(|k| (0..a.len()).all(|i| a[i] == b[(k + i) % b.len()])));
+                }
+            }
+        }
+        assert!(flipped > 100);
+    }
+}
