@@ -7,8 +7,9 @@
 //! `F(λ) = (Θ_v − Θ̂_v for every vertex but one per component, hol(γ_i) − target_i) = 0` are
 //! solved by Newton's method for underdetermined systems: each step is the least-norm solution
 //! `δ = −Jᵀ (J Jᵀ)⁻¹ F` of the linearized constraints, so the lengths move as little as the
-//! constraints let them (in the log-length norm), with a backtracking line search on `‖F‖` that
-//! keeps every triangle valid. One vertex per component is left out because the angle sums of a
+//! constraints let them (in the log-length norm; each step from the current lengths, so the
+//! total change is small but not the exact minimum of `‖λ − λ₀‖`), with a backtracking line
+//! search on `‖F‖` that keeps every triangle valid. One vertex per component is left out because the angle sums of a
 //! component always add up to `π · #faces` (Gauss–Bonnet), which makes its row dependent; the
 //! targets are checked to add up to `2πχ` so that its equation holds too.
 //!
@@ -34,8 +35,9 @@
 //! 22 specs on the shared `rocker_arm_1250`, `eight_1536`, `genus3_3572`, `fertility_9k` and
 //! `amphora` (0.5–0.6 s on amphora's 20k faces); what still fails is a spec with very few cones
 //! (two on a torus or on `rocker_arm_1250`, five on `amphora`: the cones must move far and the
-//! iteration creeps (the cones must move half a period: the iteration creeps,
-//! [`CompensationError::NotConverged`] with its residual).
+//! iteration creeps, [`CompensationError::NotConverged`] with its residual). With flips the
+//! start may also be the input's own lengths (the cone angles are solved for too), where vertex
+//! scaling without flips has no solution.
 //!
 //! With the cone angles multiples of `2π/N`, the rotation of any loop modulo `2π/N` only depends
 //! on its homology class (two homologous loops differ by cones' curvatures), so compensating a
