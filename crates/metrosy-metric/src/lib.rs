@@ -84,7 +84,7 @@ mod solve;
 mod spec;
 
 pub use cetm::vertex_scaling;
-pub use delaunay::IntrinsicTriangulation;
+pub use delaunay::{ChordStart, IntrinsicTriangulation};
 pub use error::MetricError;
 pub use linear::linear_scaling;
 pub use metric::{ConeMetric, Convergence, InvalidTriangles, IterationRecord, Method, STALL_ACCEPTANCE, Triangulation};

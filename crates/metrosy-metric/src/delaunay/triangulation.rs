@@ -140,6 +140,29 @@ impl IntrinsicTriangulation {
     pub fn length(&self, e: usize, u: &[f64]) -> f64 {
         (0.5 * self.scaled_log_length(e, u)).exp()
     }
+    /// The halfedge after `h` in its face, counter-clockwise (halfedges of edge `e` are `2e` and
+    /// `2e + 1`, twins of each other).
+    pub fn next_halfedge(&self, h: u32) -> u32 {
+        self.next[h as usize]
+    }
+    /// The vertex halfedge `h` leaves.
+    pub fn halfedge_tail(&self, h: u32) -> usize {
+        self.tail[h as usize] as usize
+    }
+    /// The face of halfedge `h`, `None` on the boundary.
+    pub fn halfedge_face(&self, h: u32) -> Option<usize> {
+        let f = self.face[h as usize];
+        (f != NONE).then_some(f as usize)
+    }
+    /// Per input edge at vertex-scaling factors `u` (one per vertex): the length of its chord
+    /// (the straight segment its normal path develops to in the strip of intrinsic triangles it
+    /// crosses; this is its length in [`crate::ConeMetric::lengths`]) and how the chord leaves
+    /// its first and its second vertex (those of the input's `edge_vertices`). For locating
+    /// points of the input faces, whose sides are these chords, in the intrinsic triangulation.
+    pub fn input_chords(&self, u: &[f64]) -> Vec<(f64, [super::correspondence::ChordStart; 2])> {
+        let lengths: Vec<f64> = (0..self.num_edges()).map(|e| self.length(e, u)).collect();
+        self.correspondence.chord_ends(self, &lengths)
+    }
     /// Crossings of an input edge with an intrinsic edge (0 before any flip).
     pub fn crossings(&self) -> usize {
         self.correspondence.crossings()
@@ -339,5 +362,45 @@ impl IntrinsicTriangulation {
             }
         }
         Some(done)
+    }
+}
+
+/// Editing for metric optimisation in Penner coordinates (vertex-scaling triangulations: the
+/// coordinate of an edge is `2 log ℓ` at `u = 0`), as metrosy-remesh's metric compensation does:
+/// start on the input, change log lengths, flip by Ptolemy's relation (which keeps the decorated
+/// surface and tracks the input edges).
+impl IntrinsicTriangulation {
+    /// The input triangulation with the given lengths, or the first face that breaks the
+    /// triangle inequality.
+    pub fn from_input(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<Self, metrosy_mesh::GeometryError> {
+        metrosy_mesh::intrinsic::check_triangles(mesh, lengths)?;
+        Ok(Self::new(mesh, lengths))
+    }
+    /// `log ℓ_e` at `u = 0`.
+    pub fn log_length(&self, e: usize) -> f64 {
+        0.5 * self.coordinate[e]
+    }
+    /// Sets `log ℓ_e` at `u = 0`.
+    pub fn set_log_length(&mut self, e: usize, value: f64) {
+        self.coordinate[e] = 2.0 * value;
+    }
+    /// Whether interior edge `e` can be flipped (two distinct triangles, four distinct sides).
+    pub fn is_flippable(&self, e: usize) -> bool {
+        self.flippable(e)
+    }
+    /// The Delaunay test of edge `e` at factors `u` (`2 cos γ + 2 cos δ` of the corners
+    /// opposite it; negative when the edge is not Delaunay).
+    pub fn delaunay_test(&self, e: usize, u: &[f64]) -> f64 {
+        self.delaunay_value(e, u)
+    }
+    /// Flips edge `e` by Ptolemy's relation, if it [`IntrinsicTriangulation::is_flippable`];
+    /// the new diagonal keeps the id `e` (halfedge `2e` in the triangle that keeps `e`'s old
+    /// face id on the side of `tail(2e)`'s old position).
+    pub fn flip_ptolemy(&mut self, e: usize) -> bool {
+        if !self.flippable(e) {
+            return false;
+        }
+        self.flip_to(e, self.flipped_coordinate(e, FlipKind::Ptolemy));
+        true
     }
 }
