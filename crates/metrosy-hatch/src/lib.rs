@@ -30,6 +30,9 @@
 //! assert_eq!(hatching.image().width, 320);
 //! ```
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 pub mod curvature;
 pub mod families;
 mod hatching;

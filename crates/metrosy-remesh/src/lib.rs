@@ -3,5 +3,8 @@
 //! rotation group; [`locate`] says where a point of an intrinsic triangulation lies on the input
 //! surface.
 
+// Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
 pub mod compensation;
 pub mod locate;
