@@ -548,3 +548,29 @@ fn scratch_folders_are_removed_when_dropped() {
     };
     assert!(!path.exists(), "{} left behind", path.display());
 }
+
+#[test]
+fn auto_cones_write_their_spec_and_the_design_has_exactly_those() {
+    let Some(meshes) = meshes_dir() else { return };
+    let out = scratch("auto-cones");
+    let mesh = meshes.join("spot_low.obj");
+    let o =
+        metrosy(&["--quiet", "design", s(&mesh), "--auto-cones", "--n", "6", "--out", s(&out), "--size", "300x150"]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    assert_design_files(&out);
+    let spec_text = std::fs::read_to_string(out.join("spec.sings")).expect("spec.sings written");
+    assert!(spec_text.starts_with("6 "), "the spec's order: {spec_text:.20}");
+    let chosen = sings_set(&spec_text);
+    // Poincaré–Hopf on the genus-0 spot: Σ k = N χ = 12.
+    assert_eq!(chosen.iter().map(|s| s.1).sum::<i64>(), 12);
+    let measured = sings_set(&std::fs::read_to_string(out.join("singularities.sings")).unwrap());
+    assert_eq!(measured, chosen, "the design's singularities are not the chosen cones");
+    let report: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["auto_cones"]["strategy"], "smoothest_field");
+    assert_eq!(report["auto_cones"]["cones"].as_u64(), Some(chosen.len() as u64));
+    // A spec and --auto-cones together are refused before anything is written.
+    let both = scratch("auto-cones-both");
+    let o = metrosy(&["design", s(&mesh), "--auto-cones", "--spec", s(&mesh), "--out", s(&both)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!both.exists());
+}

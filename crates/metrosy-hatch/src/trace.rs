@@ -3,6 +3,7 @@
 //! the field's directions, with samples close enough together for the tests made along it.
 
 use metrosy_mesh::{FaceId, HalfedgeId, SurfaceMesh};
+use metrosy_rosy::streamlines::exit_side;
 use metrosy_rosy::{MetricView, RosyField};
 use nalgebra::{Point3, Vector2, Vector3};
 use std::f64::consts::FRAC_PI_2;
@@ -120,24 +121,7 @@ impl<'a> Surface<'a> {
             let base = self.field.angle(f);
             heading = base + ((heading - base) / sector).round() * sector;
             let d = Vector2::new(heading.cos(), heading.sin());
-            let mut best: Option<(f64, usize)> = None;
-            for i in 0..3 {
-                if Some(i) == entered {
-                    continue;
-                }
-                let (a, b) = (flat.corners[i], flat.corners[(i + 1) % 3]);
-                let e = b - a;
-                let denom = cross2(d, e);
-                if denom.abs() < 1e-300 {
-                    continue;
-                }
-                let t = cross2(a - q, e) / denom;
-                let s = cross2(a - q, d) / denom;
-                if t > -1e-12 && (-1e-9..=1.0 + 1e-9).contains(&s) && best.is_none_or(|(bt, _)| t < bt) {
-                    best = Some((t.max(0.0), i));
-                }
-            }
-            let Some((t_exit, i)) = best else { break };
+            let Some((t_exit, i)) = exit_side(&flat.corners, q, d, entered, -1e-12) else { break };
             if t_exit < 1e-9 * step {
                 stalled += 1;
             } else {

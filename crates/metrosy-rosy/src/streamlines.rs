@@ -138,6 +138,37 @@ fn cross2(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
+/// Where the ray `q + t·d` leaves the triangle `corners` (laid out in its plane): the least
+/// `t > min_t` at which it meets a side `i` (from corner `i` to `i + 1`, its ends included up to
+/// 1e-9 of the side), skipping the side `entered`, as `(max(t, 0), i)`. `None` when no side is
+/// ahead (a ray along a side, or a point outside the triangle).
+///
+/// Every tracer on a face-constant field steps from face to face this way (this module's and
+/// the hatching's).
+pub fn exit_side(
+    corners: &[Vector2<f64>; 3],
+    q: Vector2<f64>,
+    d: Vector2<f64>,
+    entered: Option<usize>,
+    min_t: f64,
+) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for i in (0..3).filter(|&i| Some(i) != entered) {
+        let (a, b) = (corners[i], corners[(i + 1) % 3]);
+        let e = b - a;
+        let denom = cross2(d, e);
+        if denom.abs() < 1e-300 {
+            continue;
+        }
+        let t = cross2(a - q, e) / denom;
+        let s = cross2(a - q, d) / denom;
+        if t > min_t && (-1e-9..=1.0 + 1e-9).contains(&s) && best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((t, i));
+        }
+    }
+    best.map(|(t, i)| (t.max(0.0), i))
+}
+
 /// Traces evenly spaced streamlines of `field`: lines follow the nearest of the N directions
 /// from face to face (transport by the embedding's connection), stop at the boundary, in the
 /// 1-ring of a singular vertex, near another line and at the maximal length.
@@ -265,24 +296,7 @@ impl Trace<'_> {
             let base = self.field.angle(f);
             theta = base + ((theta - base) / self.sector).round() * self.sector;
             let d = Vector2::new(theta.cos(), theta.sin());
-            let mut best: Option<(f64, usize)> = None;
-            for i in 0..3 {
-                if Some(i) == entered {
-                    continue;
-                }
-                let (a, b) = (flat.corners[i], flat.corners[(i + 1) % 3]);
-                let e = b - a;
-                let denom = cross2(d, e);
-                if denom.abs() < 1e-300 {
-                    continue;
-                }
-                let t = cross2(a - q, e) / denom;
-                let s = cross2(a - q, d) / denom;
-                if t > 1e-12 && (-1e-9..=1.0 + 1e-9).contains(&s) && best.is_none_or(|(bt, _)| t < bt) {
-                    best = Some((t, i));
-                }
-            }
-            let Some((t, i)) = best else { break };
+            let Some((t, i)) = exit_side(&flat.corners, q, d, entered, 1e-12) else { break };
             let exit = q + d * t;
             let p = flat.origin + flat.x * exit.x + flat.y * exit.y;
             if let Some(l) = last {
