@@ -2,7 +2,7 @@
 //! satisfy Poincaré–Hopf, the design from them is strictly exact (the tests' own index count),
 //! and its field is as smooth as the smoothest field they came from (the tests' own energy).
 
-use metrosy_rosy::cones::{ConeOptions, auto_cones};
+use metrosy_rosy::cones::{ConeOptions, ConeStrategy, auto_cones};
 use metrosy_rosy::{DesignOptions, design_with};
 use metrosy_tests::{CLOSED_MESHES, count, energy, load_shared_mesh};
 
@@ -36,6 +36,40 @@ fn automatic_cones_give_exact_fields_as_smooth_as_the_smoothest() {
                 if d.refinement.is_some() { ", refined" } else { "" }
             );
             assert!(e_design <= 1.01 * e_smooth, "{name} N = {n}: design {e_design} > 1.01 × smoothest {e_smooth}");
+        }
+    }
+}
+
+/// The low-distortion strategy: Poincaré–Hopf exactly (after rounding to 2π/N), a strictly exact
+/// design, the distortion bound reached, and fewer cones than the smoothest field's on every mesh
+/// (printed side by side: the measurement behind the strategies' uses).
+#[test]
+fn low_distortion_cones_are_few_and_give_exact_fields() {
+    for name in CLOSED_MESHES {
+        let Some(mesh) = load_shared_mesh(name) else { return };
+        let chi = mesh.euler_characteristic();
+        for n in [4u32, 6] {
+            let options = ConeOptions::for_order(n).with_strategy(ConeStrategy::LowDistortion);
+            let cones = auto_cones(&mesh, &options).expect("cones");
+            let sum: i64 = cones.singularities.iter().map(|s| i64::from(s.1)).sum();
+            assert_eq!(sum, i64::from(n) * chi, "{name} N = {n}: Poincaré–Hopf");
+            let d =
+                design_with(&mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
+            let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+            let mut got = count::singularities(on, &d.field.vectors(on).unwrap(), n);
+            let mut want = cones.singularities.clone();
+            got.sort();
+            want.sort();
+            assert_eq!(got, want, "{name} N = {n}: the design is not strictly exact");
+            let smoothest = auto_cones(&mesh, &ConeOptions::for_order(n)).expect("cones").singularities.len();
+            println!(
+                "{name} N = {n}: low distortion {} cones (|log scale| ≤ {:.2}), smoothest field {smoothest}{}",
+                cones.singularities.len(),
+                cones.max_log_scale,
+                if d.refinement.is_some() { ", refined" } else { "" }
+            );
+            assert!(cones.max_log_scale <= options.max_log_scale, "{name} N = {n}: distortion bound not reached");
+            assert!(cones.singularities.len() < smoothest, "{name} N = {n}: not fewer cones than the smoothest field");
         }
     }
 }

@@ -5,13 +5,22 @@ use crate::picture::{self, FieldLayer, PictureArgs};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
-use metrosy::rosy::cones::{AutoCones, ConeOptions, auto_cones};
+use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::design::{DesignReport, FieldObjective};
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// `--cones`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub(crate) enum ConeArg {
+    /// The singularities of the globally smoothest N-RoSy field.
+    Smoothest,
+    /// Few cones where the flat metric would otherwise distort most.
+    LowDistortion,
+}
 
 /// Arguments of `metrosy design`.
 #[derive(clap::Args)]
@@ -46,6 +55,10 @@ pub(crate) struct DesignArgs {
     /// The symmetry order N of --auto-cones.
     #[arg(long, default_value_t = 4, requires = "auto_cones")]
     n: u32,
+    /// How --auto-cones places the cones: the smoothest field's singularities, or few cones that
+    /// keep the flat metric's distortion low (for remeshing).
+    #[arg(long, value_enum, default_value = "smoothest", requires = "auto_cones")]
+    cones: ConeArg,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj. A folder of an earlier design is replaced whole (its
     /// `edited/` too), once the new design has succeeded; a folder holding anything else is
@@ -209,7 +222,11 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let (name, mesh, spec) = match (&args.mesh, &args.spec) {
         (Some(m), None) if args.auto_cones => {
             let (name, mesh) = input::load_mesh(m)?;
-            let auto = auto_cones(&mesh, &ConeOptions::for_order(args.n))
+            let strategy = match args.cones {
+                ConeArg::Smoothest => ConeStrategy::SmoothestField,
+                ConeArg::LowDistortion => ConeStrategy::LowDistortion,
+            };
+            let auto = auto_cones(&mesh, &ConeOptions::for_order(args.n).with_strategy(strategy))
                 .map_err(|e| CliError::input(format!("automatic cones: {e}")))?;
             let spec = auto.spec();
             cones = Some(auto);

@@ -74,6 +74,15 @@ fn without(
     (cones.iter().copied().filter(|&(v, _)| k[v] != 0).collect(), merged)
 }
 
+/// `cones` without every disjoint pair of `pairs` (nearest first), and how many were merged.
+pub(super) fn without_all(
+    mesh: &SurfaceMesh,
+    cones: &[(VertexId, i32)],
+    pairs: &[(usize, VertexId, VertexId)],
+) -> (Vec<(VertexId, i32)>, usize) {
+    without(mesh, cones, pairs, usize::MAX)
+}
+
 /// The most pairs (nearest first) whose merging keeps the least energy `Σ w_e ω_e²` of a field
 /// with the remaining cones at most `budget` (and its jumps under the margin), by bisection; the
 /// cones left and the pairs merged. With no merge within the budget, none.

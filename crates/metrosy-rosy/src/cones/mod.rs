@@ -24,6 +24,7 @@
 //! assert!(d.is_exact());
 //! ```
 
+mod distortion;
 mod merge;
 mod smoothest;
 
@@ -44,6 +45,10 @@ pub enum ConeStrategy {
     /// The singularities of the globally smoothest N-RoSy field (Knöppel et al. 2013).
     #[default]
     SmoothestField,
+    /// Cones where the flat metric's scaling would otherwise be largest (Ben-Chen et al. 2008,
+    /// greedy), until the log scale is at most [`ConeOptions::max_log_scale`]: few cones, small
+    /// distortion of the flat cone metric — for remeshing.
+    LowDistortion,
 }
 
 /// Options of [`auto_cones`].
@@ -56,11 +61,17 @@ pub struct ConeOptions {
     pub strategy: ConeStrategy,
     /// Opposite cones at most this many rings apart are merged away (0: none).
     pub merge_rings: usize,
+    /// [`ConeStrategy::LowDistortion`]: add cones until the flat metric's `|log scale|` is at
+    /// most this everywhere.
+    pub max_log_scale: f64,
+    /// [`ConeStrategy::LowDistortion`]: at most this many cones.
+    pub max_cones: usize,
 }
 
 impl ConeOptions {
     /// N = 4, the smoothest field's cones, pairs within 3 rings merged.
-    pub const DEFAULT: Self = Self { n: 4, strategy: ConeStrategy::SmoothestField, merge_rings: 3 };
+    pub const DEFAULT: Self =
+        Self { n: 4, strategy: ConeStrategy::SmoothestField, merge_rings: 3, max_log_scale: 1.0, max_cones: 400 };
 
     /// The default options for order `n`.
     pub fn for_order(n: u32) -> Self {
@@ -79,6 +90,16 @@ impl ConeOptions {
     /// Merging opposite cones at most `rings` apart.
     pub fn with_merge_rings(mut self, rings: usize) -> Self {
         self.merge_rings = rings;
+        self
+    }
+    /// With this distortion bound for [`ConeStrategy::LowDistortion`].
+    pub fn with_max_log_scale(mut self, bound: f64) -> Self {
+        self.max_log_scale = bound;
+        self
+    }
+    /// With at most this many cones for [`ConeStrategy::LowDistortion`].
+    pub fn with_max_cones(mut self, count: usize) -> Self {
+        self.max_cones = count;
         self
     }
 }
@@ -127,6 +148,9 @@ pub struct AutoCones {
     /// That field's Dirichlet energy ([`crate::energy`]): merging stops before the least-energy
     /// field with the remaining cones would exceed it.
     pub smoothest_energy: f64,
+    /// [`ConeStrategy::LowDistortion`]: the largest `|log scale|` of the flat metric with the
+    /// chosen cones before rounding (NaN for the other strategy).
+    pub max_log_scale: f64,
 }
 
 impl AutoCones {
@@ -138,6 +162,12 @@ impl AutoCones {
     /// What a report says of these cones: the strategy, counts, and why.
     pub fn summary(&self) -> ConeSummary {
         let why = match self.strategy {
+            ConeStrategy::LowDistortion => format!(
+                "cones where the flat metric's scaling was largest (Ben-Chen et al. 2008, greedy) until its |log \
+                 scale| was {:.3}, curvatures rounded to multiples of 2π/{} with Gauss–Bonnet kept, {} opposite pairs \
+                 merged away",
+                self.max_log_scale, self.n, self.merged_pairs
+            ),
             ConeStrategy::SmoothestField => format!(
                 "the singularities of the globally smoothest {}-RoSy field (Knöppel et al. 2013), {} opposite pairs \
                  merged away while the least-energy field with the rest stayed under that field's energy {:.4}",
@@ -179,6 +209,21 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         return Err(ConeError::ZeroOrder);
     }
     let view = MetricView::of_embedding(mesh)?;
+    if options.strategy == ConeStrategy::LowDistortion {
+        let (found, worst) =
+            distortion::low_distortion(mesh, &view, options.n, options.max_log_scale, options.max_cones)?;
+        let pairs = merge::opposite_pairs(mesh, &found, options.merge_rings);
+        let (singularities, merged_pairs) = merge::without_all(mesh, &found, &pairs);
+        return Ok(AutoCones {
+            n: options.n,
+            singularities,
+            strategy: options.strategy,
+            merged_pairs,
+            smoothest_energy: f64::NAN,
+            max_log_scale: worst,
+            field: None,
+        });
+    }
     let (field, _) = smoothest::smoothest_field(mesh, &view, options.n)?;
     let report = TopologyReport::new(mesh, &field, &view)?;
     let read: Vec<(VertexId, i32)> = report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
@@ -198,6 +243,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         strategy: options.strategy,
         merged_pairs,
         smoothest_energy: budget,
+        max_log_scale: f64::NAN,
         field: Some(field),
     })
 }
