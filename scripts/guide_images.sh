@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Redraws every picture of docs/GUIDE.md (docs/images/) with the commands the guide shows, from a
+# release build. Run from anywhere; the shared data is METROSY_SHARED or ../shared beside the
+# workspace. Look at every picture afterwards.
+#
+#   cargo build --release --bin metrosy && scripts/guide_images.sh
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+shared=${METROSY_SHARED:-$root/../shared}
+m="$root/target/release/metrosy --quiet"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+img="$root/docs/images"
+S="$shared/meshes"
+
+$m demo --out out --size 520x260 --spacing 0.035
+cp out/demo.png "$img/demo.png"
+
+printf '1 1\n8528 -2\n' > amphora_vector.sings
+$m design "$S/amphora.obj" --spec amphora_vector.sings --out out/amphora_vector \
+  --size 800x400 --spacing 0.03 --look-at 8528 --loops
+cp out/amphora_vector/field.png "$img/amphora_vector.png"
+printf '4 1\n8528 -8\n' > amphora_cross.sings
+$m design "$S/amphora.obj" --spec amphora_cross.sings --out out/amphora_cross \
+  --size 800x400 --spacing 0.03 --look-at 8528 --loops --refine
+cp out/amphora_cross/field.png "$img/amphora_cross.png"
+
+$m sample "$S/bunny.obj" --n 3 > bunny_3.sings
+$m design "$S/bunny.obj" --spec bunny_3.sings --out out/bunny_3 --size 720x360 --spacing 0.03 --view 0,0,-1
+cp out/bunny_3/field.png "$img/bunny_3.png"
+$m sample "$S/bunny.obj" --n 4 > bunny_4.sings
+$m design "$S/bunny.obj" --spec bunny_4.sings --out out/bunny_4 --size 800x400 --spacing 0.03 --view 0,0,-1
+cp out/bunny_4/field.png "$img/bunny_4.png"
+
+$m sample builtin:sphere --n 1 --k 2 > sphere_vector.sings
+$m design builtin:sphere --spec sphere_vector.sings --out out/sphere_vector --size 800x400 --spacing 0.03 --look-at 3
+cp out/sphere_vector/field.png "$img/sphere_vector.png"
+printf '1 1\n347 2\n' > spot_vector.sings
+$m design "$S/spot_low.obj" --spec spot_vector.sings --out out/spot_vector --size 800x400 --spacing 0.03 --view -1,0,0
+cp out/spot_vector/field.png "$img/spot_vector.png"
+
+printf '4 0\n' > none_4.sings
+$m design "$S/cat_head.obj" --spec none_4.sings --out out/cat_aligned --align-boundary \
+  --size 800x400 --spacing 0.03 --view 0,0,1
+cp out/cat_aligned/field.png "$img/cat_aligned.png"
+$m design "$S/cat_head.obj" --spec none_4.sings --out out/cat_free --size 800x400 --spacing 0.03 --view 0,0,1
+cp out/cat_free/field.png "$img/cat_free.png"
+
+$m design "$S/bunny.obj" --spec bunny_4.sings --out out/edit --size 800x400 --spacing 0.03 --view 0,0,-1
+cp out/edit/field.png "$img/edit_before.png"
+printf '{"orientation": [{"face": 1000, "direction": [1, 1, 0]}, {"face": 2500, "direction": [0, 1, 1]}]}' > edit.json
+$m edit out/edit --constraints edit.json --size 800x400 --spacing 0.03 --view 0,0,-1
+cp out/edit/edited/field.png "$img/edit_after.png"
+
+$m design "$S/fertility_9k.obj" --auto-cones --out out/auto --size 1200x600
+cp out/auto/field.png "$img/auto_cones_fertility.png"
+
+printf '4 5\n49438 2\n11 2\n27512 2\n17367 1\n21017 1\n' > venus_5.sings
+$m design "$S/venus_100k.obj" --spec venus_5.sings --refine --out out/venus
+$m hatch out/venus/mesh.obj out/venus/field.rawfield --out out/venus_hatch --size 1200x600 --view -1,0,0 --up 0,0,1
+cp out/venus_hatch/hatch.png "$img/hatch_venus.png"
+printf '4 6\n661 2\n207 2\n355 1\n188 1\n144 1\n466 1\n' > bimba_6.sings
+$m design "$S/bimba_1k.obj" --spec bimba_6.sings --out out/bimba6
+$m hatch "$S/bimba_1k.obj" out/bimba6/field.rawfield --out out/bimba_before --size 1200x600 --view 0,0,-1
+cp out/bimba_before/hatch.png "$img/hatch_bimba_before.png"
+$m hatch "$S/bimba_1k.obj" out/bimba6/field.rawfield --out out/bimba_after --size 1200x600 --view 0,0,-1 \
+  --follow-curvature
+cp out/bimba_after/hatch.png "$img/hatch_bimba_after.png"
+echo "redrawn: $(ls "$img" | wc -l) pictures in docs/images"
