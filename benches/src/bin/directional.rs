@@ -65,6 +65,8 @@ struct Row {
     ours_e: f64,
     near_e: f64,
     input_e: f64,
+    /// Where the default design is not exact: with refinement, (off, faces, ms).
+    refined: Option<(usize, usize, f64)>,
 }
 
 fn main() {
@@ -119,6 +121,12 @@ fn main() {
         }
         let (ours_d, input_d) = (our_design.expect("ran"), input_design.expect("ran"));
         let near = run(&spec, &defaults.clone().with_objective(FieldObjective::NearSource)).1;
+        let ours_off = off_spec(&mesh, &ours_d.field.vectors(&mesh).expect("field fits"), &spec);
+        let refined = (ours_off > 0).then(|| {
+            let (ms, d) = run(&spec, &defaults.clone().with_refine(true));
+            let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+            (off_spec(on, &d.field.vectors(on).expect("field fits"), &spec), on.num_faces(), ms)
+        });
         let vectors = |d: &Design| d.field.vectors(&mesh).expect("field fits");
         let e = |v: &[Vector3<f64>]| energy::dirichlet_energy(&mesh, v, spec.n);
         let row = Row {
@@ -128,11 +136,12 @@ fn main() {
             ours_ms: median(ours),
             input_ms: median(fast),
             theirs_off: off_spec(&mesh, &their_field, &spec),
-            ours_off: off_spec(&mesh, &vectors(&ours_d), &spec),
+            ours_off,
             theirs_e: e(&their_field),
             ours_e: e(&vectors(&ours_d)),
             near_e: e(&vectors(&near)),
             input_e: e(&vectors(&input_d)),
+            refined,
         };
         eprintln!(
             "{name}: Directional {:.1} ms, design {:.1} ms, input route {:.1} ms; E {:.1} / {:.1}",
@@ -182,6 +191,17 @@ fn write_section(rows: &[Row], reps: usize, names: &[String]) {
             exact(r.theirs_off),
             exact(r.ours_off)
         ));
+    }
+    for r in rows {
+        if let Some((off, faces, ms)) = r.refined {
+            md.push(String::new());
+            md.push(format!(
+                "{}: not exact by default (forced vertices, DESIGN §3.4a); with `DesignOptions::with_refine(true)`: \
+                 {} on {faces} faces, {ms:.1} ms (one run).",
+                r.name,
+                if off == 0 { "exact".to_string() } else { format!("still {off} off") }
+            ));
+        }
     }
     md.push(String::new());
     md.push("| mesh | Directional E | metrosy default E | ratio | near source E | input route E |".to_string());
