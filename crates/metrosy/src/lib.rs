@@ -53,11 +53,15 @@
 //! | [`metric`] | `metrosy-metric` | cone specs, linear scaling, exact vertex scaling, Ricci flow |
 //! | [`holonomy`] | `metrosy-holonomy` | connections, dual loops, homology basis, (general) holonomy |
 //! | [`rosy`] | `metrosy-rosy` | fields, compensation, topology report, the design pipeline |
+//! | `remesh` | `metrosy-remesh` | seamless layouts, quantization, quad / triangle remeshing (feature `remesh`) |
 
 pub use metrosy_holonomy as holonomy;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
 pub use metrosy_rosy as rosy;
+/// Remeshing by metric compensation (feature `remesh`).
+#[cfg(feature = "remesh")]
+pub use metrosy_remesh as remesh;
 
 pub use metrosy_rosy::{
     Design, DesignError, DesignOptions, DesignRefinement, DesignStatus, MetricSource, RosyField, RosySpec,

@@ -1,0 +1,121 @@
+//! [`RemeshError`]: why no remesh was made. Every variant names the element and the value.
+
+use crate::lattice::ConeNotInLattice;
+use metrosy_holonomy::BasisError;
+use metrosy_mesh::{FaceId, VertexId};
+use metrosy_metric::{MetricError, SpecError};
+use metrosy_sparse::SolverError;
+
+/// A failure of the remeshing pipeline.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RemeshError {
+    /// The spec does not fit the mesh.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// A cone's curvature is not a multiple of the lattice's rotation angle.
+    #[error(transparent)]
+    Cone(#[from] ConeNotInLattice),
+    /// Boundaries are not aligned by this crate yet: refused rather than trimmed.
+    #[error("the mesh has {loops} boundary loops; remeshing needs a closed surface (boundary alignment is not implemented)")]
+    Boundary {
+        /// Boundary loops of the input.
+        loops: usize,
+    },
+    /// The flat cone metric could not be solved on the input triangulation (no flips): the
+    /// intrinsic route (an intrinsic triangulation with flips, and locating its points on the
+    /// input surface) is needed.
+    #[error("the flat cone metric needs the intrinsic route (flips and point location): on the input triangulation {0}")]
+    IntrinsicRouteNeeded(MetricError),
+    /// The flat cone metric failed for another reason.
+    #[error("flat cone metric: {0}")]
+    Metric(MetricError),
+    /// The flat cone metric was found but misses the spec by more than the layout can take.
+    #[error("the flat cone metric misses its targets by {residual:e} (limit {limit:e})")]
+    MetricResidual {
+        /// `max |K̂ − K|`.
+        residual: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// Edge lengths that do not fit the triangulation or break the triangle inequality.
+    #[error("face {face} has lengths {lengths:?}, not a triangle")]
+    InvalidTriangle {
+        /// The face.
+        face: FaceId,
+        /// Its lengths.
+        lengths: [f64; 3],
+    },
+    /// The edge lengths given are not one per edge.
+    #[error("{got} edge lengths for a triangulation with {expected} edges")]
+    LengthCount {
+        /// Given.
+        got: usize,
+        /// Edges.
+        expected: usize,
+    },
+    /// Tree-cotree failed.
+    #[error(transparent)]
+    Basis(#[from] BasisError),
+    /// The developed corners of a vertex do not meet: the metric is not flat there although the
+    /// vertex is not a cut vertex.
+    #[error("the developed corners at {vertex} are {spread:e} apart: the metric is not flat there")]
+    NotFlat {
+        /// The vertex.
+        vertex: VertexId,
+        /// Largest distance between its corners in one chart.
+        spread: f64,
+    },
+    /// A seam arc's rotation is not a lattice rotation: the holonomy is not in `G_T`.
+    #[error(
+        "seam arc {arc} (from {from}) rotates by {angle} rad, {distance:e} from the nearest lattice rotation (tolerance {tolerance:e}): the metric needs compensation (Theorem 3.5)"
+    )]
+    RotationNotInLattice {
+        /// The arc's index.
+        arc: usize,
+        /// Its first vertex.
+        from: VertexId,
+        /// Its rotation.
+        angle: f64,
+        /// Distance to the nearest multiple of `2π/order`.
+        distance: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
+    /// Faces with non-positive signed area in a layout (the development or the quantized map).
+    #[error("{stage}: {} parameter triangles are flipped or degenerate, first {:?}", .faces.len(), .faces.first())]
+    FlippedTriangles {
+        /// Which layout.
+        stage: &'static str,
+        /// The faces, in increasing order.
+        faces: Vec<FaceId>,
+    },
+    /// A linear constraint of the quantization could not be eliminated with integer
+    /// coefficients (it is not unimodular in its integer unknowns).
+    #[error("quantization constraint {constraint} has no unit pivot among its integer unknowns")]
+    NonUnimodular {
+        /// The constraint's index.
+        constraint: usize,
+    },
+    /// Two linear constraints of the quantization contradict each other.
+    #[error("quantization constraint {constraint} contradicts the others by {residual:e}")]
+    InconsistentConstraints {
+        /// The constraint's index.
+        constraint: usize,
+        /// What is left of it.
+        residual: f64,
+    },
+    /// The sparse solver failed.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+    /// An option is out of range.
+    #[error("option {name} = {value} is out of range ({range})")]
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        range: &'static str,
+    },
+}

@@ -1,0 +1,44 @@
+//! Remeshing by metric compensation for metrosy (the paper's §3.5 "Tessellation", Theorem 3.5,
+//! and §5 "Remeshing"): a flat cone metric whose holonomy lies in a planar lattice's symmetry
+//! group `G_T` is developed into a seamless layout, quantized so that every transition is a
+//! lattice symmetry and every cone a lattice point, and the lattice is read back as a quad or
+//! triangle mesh whose only irregular vertices are the cones.
+//!
+//! The stages, one module each:
+//!
+//! | module | what |
+//! |---|---|
+//! | [`lattice`] | [`Lattice::Square`] / [`Lattice::Triangular`]: rotation groups, integer rotations, spec checks |
+//! | [`flat`] | the flat triangulation developed ([`FlatTriangulation`]) and the hook to 3D ([`SurfaceMap`]) |
+//! | [`cut`] | the cut graph through the cones and the handles, and its seam arcs |
+//! | [`layout`] | development into per-corner coordinates, transitions per arc |
+//! | [`constraints`] | exact elimination of the seamless constraints (integer pivots) |
+//! | [`quantize`] | integer translations and cone positions by greedy rounding with re-solves |
+//!
+//! ```
+//! use metrosy_mesh::{shapes, VertexId};
+//! use metrosy_remesh::{Lattice, flat::FlatTriangulation, cut::Cut, layout::{SeamlessLayout, LayoutOptions}};
+//!
+//! // The metric of a cube on a sphere: 8 cones of curvature π/2 (index 1/4).
+//! let sphere = shapes::icosphere(2);
+//! let cones: Vec<_> = [0, 3, 5, 7, 12, 20, 30, 40].iter().map(|&i| (VertexId(i), 1)).collect();
+//! let (spec, _) = Lattice::Square.spec_from_sings(&sphere, 4, &cones).unwrap();
+//! let flat = FlatTriangulation::on_input(&sphere, &spec, 1e-9).unwrap();
+//! let vs: Vec<_> = cones.iter().map(|c| c.0).collect();
+//! let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs).unwrap();
+//! let root = sphere.vertex_faces(vs[0]).next().unwrap();
+//! let layout = SeamlessLayout::new(&flat, cut, Lattice::Square, root, &LayoutOptions::default()).unwrap();
+//! assert!(layout.max_rotation_error() <= 1e-9);
+//! ```
+
+pub mod constraints;
+pub mod cut;
+mod error;
+pub mod flat;
+pub mod lattice;
+pub mod layout;
+pub mod quantize;
+
+pub use error::RemeshError;
+pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};
+pub use lattice::Lattice;
