@@ -1,0 +1,353 @@
+//! Quantization, the translational part of Theorem 3.5: scale the seamless layout by `s = 1/H`
+//! and find a layout `u` close to `s·u⁰` whose seam translations are lattice vectors and whose
+//! cones are lattice points (one cone pinned at the origin), by greedy rounding with re-solves
+//! (Bommes, Zimmer, Kobbelt 2009, "Mixed-integer quadrangulation").
+//!
+//! Unknowns, in lattice coordinates (`x = E y`): two reals per cut-mesh vertex, two integers per
+//! seam arc (its translation), and the cones' coordinates (integers). The transitions
+//! `y_left = M_r y_right + τ` are hard constraints, eliminated exactly ([`Elimination`]); the
+//! objective is the area-weighted Dirichlet energy of `u − s·u⁰` (per face, the cotangent form of
+//! the face, positive semi-definite even at obtuse angles). The normal matrix is analysed once;
+//! each rounding fixes variables by replacing their rows with identity rows in the same pattern,
+//! so every re-solve is a refactorization of the one analysis.
+//!
+//! After rounding, every parameter triangle is checked with the exact `orient2d`; flipped ones
+//! are reported as [`RemeshError::FlippedTriangles`], not repaired.
+
+use crate::RemeshError;
+use crate::constraints::{Elimination, Form};
+use crate::layout::{SeamlessLayout, flipped_faces, orient};
+use metrosy_mesh::nalgebra::{Point2, Vector2};
+use metrosy_mesh::{FaceData, FaceId, HalfedgeMesh, VertexId};
+use metrosy_sparse::SpdSolver;
+use std::collections::BTreeMap;
+
+/// Options of [`quantize`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct QuantizeOptions {
+    /// Target edge length `H` of the output, in the flat metric's units.
+    pub size: f64,
+    /// Variables within this distance of an integer are fixed together in one round.
+    pub batch_distance: f64,
+}
+
+impl QuantizeOptions {
+    /// Size 1, batch distance 1e-6.
+    pub const DEFAULT: Self = Self { size: 1.0, batch_distance: 1e-6 };
+    /// Sets [`QuantizeOptions::size`].
+    pub fn with_size(mut self, size: f64) -> Self {
+        self.size = size;
+        self
+    }
+    /// Sets [`QuantizeOptions::batch_distance`].
+    pub fn with_batch_distance(mut self, d: f64) -> Self {
+        self.batch_distance = d;
+        self
+    }
+}
+
+impl Default for QuantizeOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// An integer-grid map: the quantized layout.
+#[derive(Clone, Debug)]
+pub struct Quantized {
+    /// Position of every cut-mesh vertex, Cartesian, in units of `H` (lattice points are
+    /// `a e₁ + b e₂` for integers a, b).
+    pub copy_uv: Vec<Vector2<f64>>,
+    /// The same in lattice coordinates.
+    pub copy_lattice: Vec<Vector2<f64>>,
+    /// Per seam arc: its rotation (steps) and integer translation in lattice coordinates.
+    pub transitions: Vec<(i64, [i64; 2])>,
+    /// Largest distance of a rounded value (translation or cone coordinate) from its integer.
+    pub max_integer_error: f64,
+    /// Largest violation of a transition by the quantized layout (lattice coordinates).
+    pub max_transition_residual: f64,
+    /// Integer unknowns left after eliminating the constraints, and rounds of re-solves.
+    pub integer_unknowns: usize,
+    /// Re-solves made.
+    pub rounds: usize,
+    /// Dirichlet energy of `u − s·u⁰` after rounding, relative to that of `s·u⁰`.
+    pub relative_energy: f64,
+}
+
+impl Quantized {
+    /// Corner positions per face (Cartesian, units of `H`).
+    pub fn corners(&self, mesh: &HalfedgeMesh, layout: &SeamlessLayout) -> FaceData<[Point2<f64>; 3]> {
+        mesh.faces()
+            .map(|f| {
+                let [a, b, c] = mesh.face_halfedges(f).map(|h| Point2::from(self.copy_uv[layout.copy_of_corner[h.index()] as usize]));
+                [a, b, c]
+            })
+            .collect()
+    }
+}
+
+/// Quantizes `layout` of `mesh` (the flat triangulation's connectivity) with `cones` (the first is
+/// pinned at the origin).
+pub fn quantize(
+    mesh: &HalfedgeMesh,
+    layout: &SeamlessLayout,
+    cones: &[VertexId],
+    options: &QuantizeOptions,
+) -> Result<Quantized, RemeshError> {
+    if !(options.size.is_finite() && options.size > 0.0) {
+        return Err(RemeshError::Option { name: "size", value: options.size, range: "positive and finite" });
+    }
+    let lattice = layout.lattice;
+    let s = 1.0 / options.size;
+    let nc = layout.num_copies();
+    let na = layout.cut.arcs.len();
+    let y = |c: usize, k: usize| 2 * c + k;
+    let tau = |a: usize, k: usize| 2 * nc + 2 * a + k;
+    let mut integer = vec![false; 2 * nc + 2 * na];
+    integer[2 * nc..].iter_mut().for_each(|x| *x = true);
+    let mut is_cone = vec![false; mesh.num_vertices()];
+    for &c in cones {
+        is_cone[c.index()] = true;
+    }
+    for (c, v) in layout.copy_vertex.iter().enumerate() {
+        if is_cone[v.index()] {
+            integer[y(c, 0)] = true;
+            integer[y(c, 1)] = true;
+        }
+    }
+    let mut elim = Elimination::new(integer);
+    // The seamless constraints y_L − M y_R − τ = 0.
+    for (a, arc) in layout.cut.arcs.iter().enumerate() {
+        let m = lattice.rotation(layout.transitions[a].rotation);
+        for &h in &arc.halfedges {
+            let t = mesh.twin(h);
+            let copy = |x: metrosy_mesh::HalfedgeId| layout.copy_of_corner[x.index()] as usize;
+            for (l, r) in [(copy(h), copy(mesh.next(t))), (copy(mesh.next(h)), copy(t))] {
+                for k in 0..2 {
+                    let row = [
+                        (y(l, k), 1.0),
+                        (y(r, 0), -(m[k][0] as f64)),
+                        (y(r, 1), -(m[k][1] as f64)),
+                        (tau(a, k), -1.0),
+                    ];
+                    elim.add(&row, 0.0)?;
+                }
+            }
+        }
+    }
+    // The gauge: the first cone (or, without cones, the first copy) at the origin.
+    let pin = cones
+        .first()
+        .and_then(|&c| layout.copy_vertex.iter().position(|&v| v == c))
+        .unwrap_or(0);
+    for k in 0..2 {
+        elim.add(&[(y(pin, k), 1.0)], 0.0)?;
+    }
+
+    // Targets in lattice coordinates: g_c = s E⁻¹ (u⁰_c − u⁰_pin).
+    let einv = lattice.inverse_basis_matrix();
+    let e = lattice.basis_matrix();
+    let gram = e.transpose() * e;
+    let target: Vec<Vector2<f64>> =
+        layout.copy_uv.iter().map(|u| einv * ((u - layout.copy_uv[pin]) * s)).collect();
+
+    // Free variables and their index in the reduced system.
+    let free = elim.free();
+    let mut index = vec![usize::MAX; elim.len()];
+    for (i, &v) in free.iter().enumerate() {
+        index[v] = i;
+    }
+    let n = free.len();
+    let forms: Vec<[Form; 2]> = (0..nc).map(|c| [elim.form(y(c, 0)), elim.form(y(c, 1))]).collect();
+
+    // Normal equations of Σ_f Σ_edges w (d − d⁰)ᵀ G (d − d⁰), d = y_j − y_i.
+    let mut entries: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    let mut rhs = vec![0.0; n];
+    let mut base_energy = 0.0;
+    for i in 0..n {
+        entries.insert((i, i), 0.0);
+    }
+    for f in mesh.faces() {
+        let hs = mesh.face_halfedges(f);
+        let pts = layout.corners[f];
+        for (i, &h) in hs.iter().enumerate() {
+            // Edge from corner i to corner i+1, weight cot(angle at corner i+2) / 2.
+            let (pa, pb, pc) = (pts[i], pts[(i + 1) % 3], pts[(i + 2) % 3]);
+            let (u, v) = (pa - pc, pb - pc);
+            let cross = u.x * v.y - u.y * v.x;
+            let w = 0.5 * u.dot(&v) / cross;
+            let ci = layout.copy_of_corner[h.index()] as usize;
+            let cj = layout.copy_of_corner[mesh.next(h).index()] as usize;
+            let d0 = target[cj] - target[ci];
+            base_energy += w * d0.dot(&(gram * d0));
+            // d_k = form(cj,k) − form(ci,k): linear part and constant.
+            let d: [(Vec<(usize, f64)>, f64); 2] = [0, 1].map(|k| difference(&forms[cj][k], &forms[ci][k], &index));
+            for a in 0..2 {
+                for b in 0..2 {
+                    let g = w * gram[(a, b)];
+                    if g == 0.0 {
+                        continue;
+                    }
+                    for &(p, cp) in &d[a].0 {
+                        for &(q, cq) in &d[b].0 {
+                            *entries.entry((p, q)).or_insert(0.0) += g * cp * cq;
+                        }
+                        // −∂/∂z_p of the cross term: g c_p (d⁰_b − const_b).
+                        rhs[p] += g * cp * (d0[b] - d[b].1);
+                    }
+                }
+            }
+        }
+    }
+    // Compressed columns (BTreeMap order is row-major over (row, col); transpose to columns).
+    let mut by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    for (&(r, c), &v) in &entries {
+        by_col[c].push((r, v));
+    }
+    let mut col_ptr = vec![0usize];
+    let mut row_idx = Vec::new();
+    let mut values = Vec::new();
+    for col in &by_col {
+        for &(r, v) in col {
+            row_idx.push(r);
+            values.push(v);
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let mut solver = SpdSolver::from_columns(n, col_ptr.clone(), row_idx.clone(), &[])?;
+
+    let mut fixed: Vec<Option<f64>> = vec![None; n];
+    let integer_free: Vec<usize> = (0..n).filter(|&i| elim.is_integer_variable(free[i])).collect();
+    let mut rounds = 0;
+    let solution = loop {
+        let mut vals = values.clone();
+        let mut b = rhs.clone();
+        for col in 0..n {
+            for pos in col_ptr[col]..col_ptr[col + 1] {
+                let row = row_idx[pos];
+                match (fixed[row], fixed[col]) {
+                    (None, None) => {}
+                    (None, Some(x)) => {
+                        b[row] -= values[pos] * x;
+                        vals[pos] = 0.0;
+                    }
+                    _ => vals[pos] = if row == col { 1.0 } else { 0.0 },
+                }
+            }
+        }
+        for i in 0..n {
+            if let Some(x) = fixed[i] {
+                b[i] = x;
+            }
+        }
+        solver.factorize_values(&vals)?;
+        let z = solver.solve(&b)?;
+        rounds += 1;
+        let open: Vec<(usize, f64)> = integer_free
+            .iter()
+            .filter(|&&i| fixed[i].is_none())
+            .map(|&i| (i, (z[i] - z[i].round()).abs()))
+            .collect();
+        let Some(best) = open.iter().map(|o| o.1).min_by(f64::total_cmp) else { break z };
+        for &(i, d) in &open {
+            if d <= best.max(options.batch_distance) {
+                fixed[i] = Some(z[i].round());
+            }
+        }
+    };
+
+    // Every variable's value.
+    let mut x = vec![0.0; elim.len()];
+    for (i, &v) in free.iter().enumerate() {
+        x[v] = solution[i];
+    }
+    let value = |i: usize| elim.form(i).eval(&x);
+    let copy_lattice: Vec<Vector2<f64>> = (0..nc).map(|c| Vector2::new(value(y(c, 0)), value(y(c, 1)))).collect();
+    let copy_uv: Vec<Vector2<f64>> = copy_lattice.iter().map(|l| e * l).collect();
+    let mut max_integer_error = 0.0f64;
+    let mut transitions = Vec::with_capacity(na);
+    for a in 0..na {
+        let t = [value(tau(a, 0)), value(tau(a, 1))];
+        max_integer_error = max_integer_error.max((t[0] - t[0].round()).abs()).max((t[1] - t[1].round()).abs());
+        transitions.push((layout.transitions[a].rotation, [t[0].round() as i64, t[1].round() as i64]));
+    }
+    for (c, v) in layout.copy_vertex.iter().enumerate() {
+        if is_cone[v.index()] {
+            let l = copy_lattice[c];
+            max_integer_error = max_integer_error.max((l.x - l.x.round()).abs()).max((l.y - l.y.round()).abs());
+        }
+    }
+    let mut max_transition_residual = 0.0f64;
+    for (a, arc) in layout.cut.arcs.iter().enumerate() {
+        let m = lattice.rotation(transitions[a].0);
+        let t = Vector2::new(transitions[a].1[0] as f64, transitions[a].1[1] as f64);
+        for &h in &arc.halfedges {
+            let tw = mesh.twin(h);
+            let copy = |x: metrosy_mesh::HalfedgeId| layout.copy_of_corner[x.index()] as usize;
+            for (l, r) in [(copy(h), copy(mesh.next(tw))), (copy(mesh.next(h)), copy(tw))] {
+                let res = copy_lattice[l] - (crate::lattice::apply(m, copy_lattice[r]) + t);
+                max_transition_residual = max_transition_residual.max(res.abs().max());
+            }
+        }
+    }
+    let q = Quantized {
+        copy_uv,
+        copy_lattice,
+        transitions,
+        max_integer_error,
+        max_transition_residual,
+        integer_unknowns: integer_free.len(),
+        rounds,
+        relative_energy: 0.0,
+    };
+    let corners = q.corners(mesh, layout);
+    let energy = dirichlet(mesh, layout, &q, &target, &gram);
+    let flipped = flipped_faces(mesh, &corners);
+    if !flipped.is_empty() {
+        return Err(RemeshError::FlippedTriangles { stage: "quantization", faces: flipped });
+    }
+    debug_assert!(mesh.faces().all(|f: FaceId| orient(&corners[f]) > 0.0));
+    Ok(Quantized { relative_energy: if base_energy > 0.0 { energy / base_energy } else { 0.0 }, ..q })
+}
+
+/// `a − b` in reduced indices: linear terms and constant.
+fn difference(a: &Form, b: &Form, index: &[usize]) -> (Vec<(usize, f64)>, f64) {
+    let mut t: Vec<(usize, f64)> = a.terms.iter().map(|&(j, c)| (index[j as usize], c)).collect();
+    t.extend(b.terms.iter().map(|&(j, c)| (index[j as usize], -c)));
+    t.sort_unstable_by_key(|x| x.0);
+    let mut merged: Vec<(usize, f64)> = Vec::with_capacity(t.len());
+    for (j, c) in t {
+        match merged.last_mut() {
+            Some(last) if last.0 == j => last.1 += c,
+            _ => merged.push((j, c)),
+        }
+    }
+    merged.retain(|x| x.1 != 0.0);
+    (merged, a.constant - b.constant)
+}
+
+/// The Dirichlet energy of `u − s·u⁰` (lattice coordinates, Gram matrix `gram`).
+fn dirichlet(
+    mesh: &HalfedgeMesh,
+    layout: &SeamlessLayout,
+    q: &Quantized,
+    target: &[Vector2<f64>],
+    gram: &metrosy_mesh::nalgebra::Matrix2<f64>,
+) -> f64 {
+    let mut energy = 0.0;
+    for f in mesh.faces() {
+        let hs = mesh.face_halfedges(f);
+        let pts = layout.corners[f];
+        for (i, &h) in hs.iter().enumerate() {
+            let (pa, pb, pc) = (pts[i], pts[(i + 1) % 3], pts[(i + 2) % 3]);
+            let (u, v) = (pa - pc, pb - pc);
+            let w = 0.5 * u.dot(&v) / (u.x * v.y - u.y * v.x);
+            let ci = layout.copy_of_corner[h.index()] as usize;
+            let cj = layout.copy_of_corner[mesh.next(h).index()] as usize;
+            let d = (q.copy_lattice[cj] - q.copy_lattice[ci]) - (target[cj] - target[ci]);
+            energy += w * d.dot(&(gram * d));
+        }
+    }
+    energy
+}
