@@ -105,6 +105,15 @@ pub enum RemeshError {
         /// What is left of it.
         residual: f64,
     },
+    /// Extraction could not follow the quantized map (a degenerate or inconsistent parameter
+    /// triangulation near this face).
+    #[error("extraction failed in face {face}: {reason}")]
+    Extraction {
+        /// The face.
+        face: FaceId,
+        /// What went wrong.
+        reason: &'static str,
+    },
     /// The sparse solver failed.
     #[error(transparent)]
     Solver(#[from] SolverError),

@@ -32,6 +32,7 @@
 //! ```
 
 pub mod constraints;
+pub mod extract;
 pub mod cut;
 mod error;
 pub mod flat;

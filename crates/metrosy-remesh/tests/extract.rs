@@ -1,0 +1,112 @@
+//! Extraction on the regression shapes; counts made here from the output face list only.
+
+mod common;
+
+use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic, shapes};
+use metrosy_remesh::cut::Cut;
+use metrosy_remesh::extract::{ExtractOptions, PolyMesh, extract};
+use metrosy_remesh::layout::{LayoutOptions, SeamlessLayout};
+use metrosy_remesh::quantize::{QuantizeOptions, quantize};
+use metrosy_remesh::{FlatTriangulation, InputSurface, Lattice};
+use std::collections::{BTreeMap, HashMap};
+
+fn remesh(mesh: &SurfaceMesh, lattice: Lattice, cones: &[(VertexId, i32)], faces: f64) -> PolyMesh {
+    let (spec, _) = lattice.spec_from_sings(mesh, lattice.order(), cones).unwrap();
+    let flat = FlatTriangulation::on_input(mesh, &spec, 1e-9).unwrap();
+    let vs: Vec<_> = cones.iter().map(|c| c.0).collect();
+    let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs).unwrap();
+    let layout = SeamlessLayout::new(&flat, cut, lattice, FaceId(0), &LayoutOptions::default()).unwrap();
+    let area: f64 = intrinsic::face_areas(mesh, &flat.lengths).unwrap().as_slice().iter().sum();
+    let cell = match lattice {
+        Lattice::Square => 1.0,
+        Lattice::Triangular => 3f64.sqrt() / 4.0,
+    };
+    let h = (area / (faces * cell)).sqrt();
+    let q = quantize(mesh, &layout, &vs, &QuantizeOptions::default().with_size(h)).unwrap();
+    extract(mesh, &layout, &q, &vs, &InputSurface::new(mesh), &ExtractOptions::default()).unwrap()
+}
+
+/// Counts from the face list alone: V − E + F, edge uses (2 each: closed and manifold), the
+/// valence histogram (distinct neighbours), face sizes.
+struct Counts {
+    euler: i64,
+    valences: BTreeMap<usize, usize>,
+    sides: BTreeMap<usize, usize>,
+}
+
+fn count(p: &PolyMesh) -> Counts {
+    let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut sides = BTreeMap::new();
+    for f in &p.faces {
+        *sides.entry(f.len()).or_insert(0) += 1;
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            assert_ne!(a, b, "degenerate edge in a face");
+            *uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            *directed.entry((a, b)).or_insert(0) += 1;
+        }
+    }
+    assert!(uses.values().all(|&u| u == 2), "an edge is not used by exactly two faces");
+    assert!(directed.values().all(|&u| u == 1), "inconsistent orientation");
+    let mut nbrs: HashMap<u32, std::collections::BTreeSet<u32>> = HashMap::new();
+    for &(a, b) in uses.keys() {
+        nbrs.entry(a).or_default().insert(b);
+        nbrs.entry(b).or_default().insert(a);
+    }
+    let used_vertices = nbrs.len();
+    let mut valences = BTreeMap::new();
+    for n in nbrs.values() {
+        *valences.entry(n.len()).or_insert(0) += 1;
+    }
+    Counts { euler: used_vertices as i64 - uses.len() as i64 + p.faces.len() as i64, valences, sides }
+}
+
+#[test]
+fn flat_torus_gives_a_regular_grid() {
+    let t = shapes::torus(3.0, 1.0, 48, 16);
+    let p = remesh(&t, Lattice::Square, &[], 200.0);
+    let c = count(&p);
+    println!("torus: {:?} {:?}", c.valences, c.sides);
+    assert_eq!(c.euler, 0);
+    assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![4]);
+    assert_eq!(c.sides.keys().copied().collect::<Vec<_>>(), vec![4]);
+}
+
+#[test]
+fn eight_quarter_cones_give_a_subdivided_cube() {
+    let (m, cones) = common::cube_cones(3);
+    let spec: Vec<_> = cones.iter().map(|&v| (v, 1)).collect();
+    for faces in [96.0, 600.0] {
+        let p = remesh(&m, Lattice::Square, &spec, faces);
+        let c = count(&p);
+        println!("cube {faces}: {} faces, {:?} {:?}", p.faces.len(), c.valences, c.sides);
+        assert_eq!(c.euler, 2);
+        assert_eq!(c.sides.keys().copied().collect::<Vec<_>>(), vec![4]);
+        assert_eq!(c.valences.get(&3), Some(&8));
+        assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![3, 4]);
+    }
+}
+
+#[test]
+fn octahedron_and_icosahedron_cones_give_subdivided_polyhedra() {
+    let (m, cones) = common::octahedron_cones(3);
+    let spec: Vec<_> = cones.iter().map(|&v| (v, 2)).collect();
+    let p = remesh(&m, Lattice::Triangular, &spec, 200.0);
+    let c = count(&p);
+    println!("octahedron: {} faces, {:?} {:?}", p.faces.len(), c.valences, c.sides);
+    assert_eq!(c.euler, 2);
+    assert_eq!(c.sides.keys().copied().collect::<Vec<_>>(), vec![3]);
+    assert_eq!(c.valences.get(&4), Some(&6));
+    assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![4, 6]);
+
+    let (m, cones) = common::icosahedron_cones(3);
+    let spec: Vec<_> = cones.iter().map(|&v| (v, 1)).collect();
+    let p = remesh(&m, Lattice::Triangular, &spec, 320.0);
+    let c = count(&p);
+    println!("icosahedron: {} faces, {:?} {:?}", p.faces.len(), c.valences, c.sides);
+    assert_eq!(c.euler, 2);
+    assert_eq!(c.sides.keys().copied().collect::<Vec<_>>(), vec![3]);
+    assert_eq!(c.valences.get(&5), Some(&12));
+    assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![5, 6]);
+}
