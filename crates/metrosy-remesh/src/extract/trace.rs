@@ -158,6 +158,7 @@ pub fn trace(
     let mut f = port.face;
     let mut d = port.dir;
     let mut p = v(start);
+    let mut passed = None;
     let limit = 4 * mesh.num_faces() + 16;
     let fail = |face: FaceId| RemeshError::Extraction { face, reason: "a traced lattice segment is lost" };
     for _ in 0..limit {
@@ -172,8 +173,12 @@ pub fn trace(
         let hs = mesh.face_halfedges(f);
         let c = param.face(mesh, f);
         let s = [orient(p, q, c[0]), orient(p, q, c[1]), orient(p, q, c[2])];
-        // Through a vertex strictly ahead on the segment.
-        if let Some(i) = (0..3).find(|&i| s[i] == 0.0 && (c[i] - p).dot(&v(d)) > 0.0) {
+        // Through a vertex strictly ahead on the segment (not the one just passed, which is
+        // still ahead of the segment's start).
+        if let Some(i) =
+            (0..3).find(|&i| s[i] == 0.0 && (c[i] - p).dot(&v(d)) > 0.0 && Some(mesh.tail(hs[i])) != passed)
+        {
+            passed = Some(mesh.tail(hs[i]));
             let (c2, d2, map) = sector_of(mesh, param, hs[i], d).ok_or_else(|| fail(f))?;
             p = map.point(p);
             d = d2;
@@ -183,6 +188,7 @@ pub fn trace(
         // Out through the edge X → Y with X right of the segment and Y left of it.
         let Some(i) = (0..3).find(|&i| s[i] < 0.0 && s[(i + 1) % 3] > 0.0) else { return Err(fail(f)) };
         let h = hs[i];
+        passed = None;
         let t = mesh.twin(h);
         let g = mesh.face(t).ok_or_else(|| fail(f))?;
         let map = param.across[t.index()];
