@@ -31,6 +31,7 @@ mod metric_cmd;
 mod outputs;
 mod picture;
 mod progress;
+mod remesh_cmd;
 mod render_cmd;
 mod repair_cmd;
 mod sample;
@@ -70,6 +71,9 @@ enum Command {
     Check(check::CheckArgs),
     /// Print a `.sings` spec of well-spread singularities (farthest-point sampling).
     Sample(sample::SampleArgs),
+    /// Remesh into quads or triangles whose only irregular vertices are the spec's cones
+    /// (cones of curvature kπ/2 or kπ/3); writes remesh.obj, param.obj, report.json and remesh.png.
+    Remesh(remesh_cmd::RemeshArgs),
     /// Render a mesh, alone or with a field's streamlines and singularities, to PNG or SVG.
     Render(render_cmd::RenderArgs),
     /// Apply orientation and length constraints at chosen faces to a designed field (harmonic
@@ -122,6 +126,7 @@ fn main() -> ExitCode {
         Command::Metric(args) => metric_cmd::run(&args, quiet),
         Command::Check(args) => check::run(&args),
         Command::Render(args) => render_cmd::run(&args, quiet),
+        Command::Remesh(args) => remesh_cmd::run(&args, quiet),
         Command::Sample(args) => sample::run(&args),
         Command::Edit(args) => edit::run(&args, quiet),
         Command::Repair(args) => repair_cmd::run(&args, quiet),

@@ -14,6 +14,10 @@
 //! | [`layout`] | development into per-corner coordinates, transitions per arc |
 //! | [`constraints`] | exact elimination of the seamless constraints (integer pivots) |
 //! | [`quantize`] | integer translations and cone positions by greedy rounding with re-solves |
+//! | [`extract`] | lattice points, traced iso-lines and faces of the quantized map (QEx-like) |
+//! | [`measure`] | counts, valences, angle and edge-length errors, Hausdorff distance |
+//! | [`output`] | OBJ text of the remesh and of the parametrization |
+//! | [`pipeline`] | [`remesh`]: all of the above on the input triangulation |
 //!
 //! ```
 //! use metrosy_mesh::{shapes, VertexId};
@@ -38,8 +42,12 @@ mod error;
 pub mod flat;
 pub mod lattice;
 pub mod layout;
+pub mod measure;
+pub mod output;
+pub mod pipeline;
 pub mod quantize;
 
 pub use error::RemeshError;
 pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};
 pub use lattice::Lattice;
+pub use pipeline::{Remesh, RemeshOptions, Size, remesh};

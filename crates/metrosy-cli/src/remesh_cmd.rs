@@ -1,0 +1,178 @@
+//! `metrosy remesh`: a quad or triangle mesh whose only irregular vertices are the spec's cones
+//! (Theorem 3.5), with its parametrization, a report and a picture.
+
+use crate::{CliError, input, outputs::Outputs, spec};
+use metrosy::mesh::SurfaceMesh;
+use metrosy::mesh::nalgebra::Point3;
+use metrosy::remesh::{Lattice, RemeshError, RemeshOptions, Size, output, remesh};
+use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
+use std::collections::HashSet;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The lattice of `--lattice`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub(crate) enum LatticeArg {
+    /// Square lattice: quads, cones of curvature kπ/2 (a `.sings` with N = 4).
+    Quad,
+    /// Triangular lattice: triangles, cones of curvature kπ/3 (a `.sings` with N = 6).
+    Triangle,
+}
+
+/// Arguments of `metrosy remesh`.
+#[derive(clap::Args)]
+pub(crate) struct RemeshArgs {
+    /// The mesh (OBJ, OFF, PLY or builtin:NAME); closed.
+    mesh: String,
+    /// The cones: a `.sings` (index k/N is curvature 2πk/N) or a JSON spec.
+    #[arg(long)]
+    spec: PathBuf,
+    /// The lattice.
+    #[arg(long, value_enum, default_value = "quad")]
+    lattice: LatticeArg,
+    /// Target edge length, in the mesh's units.
+    #[arg(long, conflicts_with = "faces")]
+    size: Option<f64>,
+    /// Target number of faces instead of an edge length.
+    #[arg(long)]
+    faces: Option<usize>,
+    /// Output folder: remesh.obj, param.obj, report.json, remesh.png.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn failure(e: RemeshError) -> CliError {
+    let code = match e {
+        RemeshError::Spec(_) | RemeshError::Cone(_) | RemeshError::Boundary { .. } | RemeshError::Option { .. } => 2,
+        _ => 1,
+    };
+    CliError { message: format!("remesh: {e}"), code }
+}
+
+pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> {
+    let (_, mesh) = input::load_mesh(&args.mesh)?;
+    let sings = spec::read_sings(&args.spec, &mesh)?;
+    let lattice = match args.lattice {
+        LatticeArg::Quad => Lattice::Square,
+        LatticeArg::Triangle => Lattice::Triangular,
+    };
+    let (cone_spec, _) = lattice.spec_from_sings(&mesh, sings.n, &sings.singularities).map_err(failure)?;
+    let size = match (args.size, args.faces) {
+        (Some(h), _) => Size::Length(h),
+        (None, Some(n)) => Size::Faces(n),
+        (None, None) => Size::Faces(2000),
+    };
+    let r = remesh(&mesh, &cone_spec, &RemeshOptions::default().with_lattice(lattice).with_size(size)).map_err(failure)?;
+    let mut out = Outputs::default();
+    out.add("remesh.obj", output::remesh_obj(&r.mesh));
+    out.add("param.obj", output::param_obj(&mesh, &r.layout, &r.quantized));
+    out.add("report.json", serde_json::to_string_pretty(&report(&mesh, &r, lattice))?);
+    out.add("remesh.png", picture(&r)?);
+    out.commit(&args.out)?;
+    if !quiet {
+        let m = &r.measures;
+        outln!(
+            "remesh: {} faces, {} vertices, {} irregular ({} cones), χ = {}, angle error {:.2}° mean / {:.2}° p95, edge spread {:.3}, Hausdorff {:.4} of the diagonal",
+            m.faces,
+            m.vertices,
+            m.irregular_vertices,
+            r.cones.len(),
+            m.euler_characteristic,
+            m.angle_error_mean,
+            m.angle_error_p95,
+            m.edge_length_spread,
+            m.hausdorff()
+        );
+        outln!("wrote {}", args.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> serde_json::Value {
+    let m = &r.measures;
+    let hist = |h: &std::collections::BTreeMap<usize, usize>| {
+        serde_json::Value::Object(h.iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect())
+    };
+    // The valence each cone's output vertex has, counted from the faces.
+    let mut neighbours: std::collections::HashMap<u32, HashSet<u32>> = std::collections::HashMap::new();
+    for f in &r.mesh.faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            neighbours.entry(a).or_default().insert(b);
+            neighbours.entry(b).or_default().insert(a);
+        }
+    }
+    let cones: Vec<serde_json::Value> = r
+        .cones
+        .iter()
+        .map(|&(v, k)| {
+            let out = r.mesh.on_vertex.iter().position(|&w| w == Some(v));
+            serde_json::json!({
+                "vertex": v.0,
+                "k": k,
+                "expected_valence": lattice.cone_valence(k),
+                "valence": out.and_then(|o| neighbours.get(&(o as u32)).map(HashSet::len)),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "input": { "vertices": mesh.num_vertices(), "faces": mesh.num_faces(), "euler_characteristic": mesh.euler_characteristic() },
+        "lattice": format!("{lattice:?}"),
+        "size": r.size,
+        "output": {
+            "vertices": m.vertices, "edges": m.edges, "faces": m.faces,
+            "euler_characteristic": m.euler_characteristic,
+            "face_sides": hist(&m.face_sides), "valences": hist(&m.valences),
+            "irregular_vertices": m.irregular_vertices,
+            "non_manifold_edges": m.non_manifold_edges, "misoriented_edges": m.misoriented_edges,
+        },
+        "cones": cones,
+        "geometry": {
+            "angle_error_mean_deg": m.angle_error_mean, "angle_error_p95_deg": m.angle_error_p95,
+            "edge_length_spread_rms": m.edge_length_spread,
+            "hausdorff_to_input": m.hausdorff_to_input, "hausdorff_from_input": m.hausdorff_from_input,
+            "hausdorff": m.hausdorff(),
+        },
+        "residuals": {
+            "metric_max_curvature_error": r.flat.max_residual,
+            "layout_max_rotation_error": r.layout.max_rotation_error(),
+            "layout_max_transition_residual": r.layout.max_transition_residual(),
+            "quantized_max_integer_error": r.quantized.max_integer_error,
+            "quantized_max_transition_residual": r.quantized.max_transition_residual,
+            "quantized_relative_energy": r.quantized.relative_energy,
+        },
+        "quantization": { "integer_unknowns": r.quantized.integer_unknowns, "solves": r.quantized.rounds, "seam_arcs": r.layout.cut.arcs.len() },
+        "timings_s": {
+            "metric": r.timings.metric, "layout": r.timings.layout, "quantize": r.timings.quantize,
+            "extract": r.timings.extract, "measure": r.timings.measure,
+        },
+    })
+}
+
+/// The remesh, shaded, with its edges drawn and its cones marked.
+fn picture(r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, CliError> {
+    let tris: Vec<[u32; 3]> =
+        r.mesh.faces.iter().flat_map(|f| (1..f.len().saturating_sub(1)).map(move |i| [f[0], f[i], f[i + 1]])).collect();
+    let surface = SurfaceMesh::new(r.mesh.positions.clone(), tris)
+        .map_err(|e| CliError { message: format!("remesh: the output is not a valid surface to draw: {e}"), code: 1 })?;
+    let mut scene = Scene::new(&surface);
+    let mut seen = HashSet::new();
+    for f in &r.mesh.faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            if seen.insert((a.min(b), a.max(b))) {
+                let points: Vec<Point3<f64>> = vec![r.mesh.positions[a as usize], r.mesh.positions[b as usize]];
+                scene = scene.with_polyline(Polyline { points, color: Rgba::rgb(30, 30, 40), width: 1.2, closed: false });
+            }
+        }
+    }
+    for (i, v) in r.mesh.on_vertex.iter().enumerate() {
+        if let Some(k) = v.and_then(|v| r.cones.iter().find(|c| c.0 == v).map(|c| c.1)) {
+            let color = if k > 0 { Rgba::rgb(220, 40, 40) } else { Rgba::rgb(40, 80, 220) };
+            scene = scene.with_marker(Marker { position: r.mesh.positions[i], color, radius: 6.0 });
+        }
+    }
+    let image = render(&scene, &RenderOptions::default().with_size(1600, 800))
+        .map_err(|e| CliError::input(format!("cannot render: {e}")))?;
+    image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))
+}

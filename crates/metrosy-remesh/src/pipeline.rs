@@ -1,0 +1,190 @@
+//! The whole remeshing pipeline on the input triangulation: flat cone metric (no flips), cut,
+//! seamless layout, quantization, extraction, measures.
+
+use crate::cut::Cut;
+use crate::extract::{ExtractOptions, PolyMesh, extract};
+use crate::flat::{FlatTriangulation, InputSurface};
+use crate::lattice::Lattice;
+use crate::layout::{LayoutOptions, SeamlessLayout};
+use crate::quantize::{QuantizeOptions, Quantized, quantize};
+use crate::{RemeshError, measure};
+use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic};
+use metrosy_metric::ConeSpec;
+use std::time::Instant;
+
+/// The target edge length of the output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Size {
+    /// Edge length `H`, in the input's units (the flat metric is scaled to the input's area).
+    Length(f64),
+    /// About this many output faces.
+    Faces(usize),
+}
+
+/// Options of [`remesh`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RemeshOptions {
+    /// The lattice.
+    pub lattice: Lattice,
+    /// The output's size.
+    pub size: Size,
+    /// Largest `max |K̂ − K|` of the flat metric accepted.
+    pub metric_limit: f64,
+    /// Layout options.
+    pub layout: LayoutOptions,
+    /// Quantization options (its size is set from [`RemeshOptions::size`]).
+    pub quantize: QuantizeOptions,
+    /// Extraction options.
+    pub extract: ExtractOptions,
+    /// Samples per side of the Hausdorff distance.
+    pub hausdorff_samples: usize,
+}
+
+impl RemeshOptions {
+    /// Quads, about 1000 faces, metric within 1e-9, 20000 Hausdorff samples.
+    pub const DEFAULT: Self = Self {
+        lattice: Lattice::Square,
+        size: Size::Faces(1000),
+        metric_limit: 1e-9,
+        layout: LayoutOptions::DEFAULT,
+        quantize: QuantizeOptions::DEFAULT,
+        extract: ExtractOptions::DEFAULT,
+        hausdorff_samples: 20000,
+    };
+    /// Sets [`RemeshOptions::lattice`].
+    pub fn with_lattice(mut self, lattice: Lattice) -> Self {
+        self.lattice = lattice;
+        self
+    }
+    /// Sets [`RemeshOptions::size`].
+    pub fn with_size(mut self, size: Size) -> Self {
+        self.size = size;
+        self
+    }
+    /// Sets [`RemeshOptions::metric_limit`].
+    pub fn with_metric_limit(mut self, limit: f64) -> Self {
+        self.metric_limit = limit;
+        self
+    }
+    /// Sets [`RemeshOptions::layout`].
+    pub fn with_layout(mut self, layout: LayoutOptions) -> Self {
+        self.layout = layout;
+        self
+    }
+    /// Sets [`RemeshOptions::quantize`].
+    pub fn with_quantize(mut self, quantize: QuantizeOptions) -> Self {
+        self.quantize = quantize;
+        self
+    }
+    /// Sets [`RemeshOptions::extract`].
+    pub fn with_extract(mut self, extract: ExtractOptions) -> Self {
+        self.extract = extract;
+        self
+    }
+    /// Sets [`RemeshOptions::hausdorff_samples`].
+    pub fn with_hausdorff_samples(mut self, n: usize) -> Self {
+        self.hausdorff_samples = n;
+        self
+    }
+}
+
+impl Default for RemeshOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Seconds spent in each stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Flat cone metric.
+    pub metric: f64,
+    /// Cut and layout.
+    pub layout: f64,
+    /// Quantization.
+    pub quantize: f64,
+    /// Extraction.
+    pub extract: f64,
+    /// Measures.
+    pub measure: f64,
+}
+
+/// A remesh and everything that made it.
+#[derive(Clone, Debug)]
+pub struct Remesh {
+    /// The cones `(v, k)`, curvature `k · 2π/order`.
+    pub cones: Vec<(VertexId, i32)>,
+    /// The flat triangulation (the input's, scaled to the input's area).
+    pub flat: FlatTriangulation,
+    /// The seamless layout.
+    pub layout: SeamlessLayout,
+    /// The integer-grid map.
+    pub quantized: Quantized,
+    /// The output mesh.
+    pub mesh: PolyMesh,
+    /// The edge length `H` used (flat metric units = input units).
+    pub size: f64,
+    /// Measures of the output.
+    pub measures: measure::Measures,
+    /// Timings.
+    pub timings: Timings,
+}
+
+/// Remeshes `mesh` with the cones of `spec` on `options.lattice`.
+pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> Result<Remesh, RemeshError> {
+    let loops = mesh.num_boundary_loops();
+    if loops > 0 {
+        return Err(RemeshError::Boundary { loops });
+    }
+    let lattice = options.lattice;
+    let cones = lattice.check_spec(spec)?;
+    let t0 = Instant::now();
+    let mut flat = FlatTriangulation::on_input(mesh, spec, options.metric_limit)?;
+    // Scale the flat metric to the input's area, so that H is in the input's units.
+    let input_area: f64 = area(mesh, &mesh.edge_lengths())?;
+    let flat_area = area(mesh, &flat.lengths)?;
+    let sigma = (input_area / flat_area).sqrt();
+    flat.lengths.as_mut_slice().iter_mut().for_each(|l| *l *= sigma);
+    let t1 = Instant::now();
+    let vs: Vec<VertexId> = cones.iter().map(|c| c.0).collect();
+    let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs)?;
+    let root = vs.first().and_then(|&v| mesh.vertex_faces(v).next()).unwrap_or(FaceId(0));
+    let layout = SeamlessLayout::new(&flat, cut, lattice, root, &options.layout)?;
+    let t2 = Instant::now();
+    let cell = match lattice {
+        Lattice::Square => 1.0,
+        Lattice::Triangular => 3f64.sqrt() / 4.0,
+    };
+    let size = match options.size {
+        Size::Length(h) => h,
+        Size::Faces(n) => (input_area / (n.max(1) as f64 * cell)).sqrt(),
+    };
+    if !(size.is_finite() && size > 0.0) {
+        return Err(RemeshError::Option { name: "size", value: size, range: "positive and finite" });
+    }
+    let quantized = quantize(&flat.connectivity, &layout, &vs, &options.quantize.with_size(size))?;
+    let t3 = Instant::now();
+    let surface = InputSurface::new(mesh);
+    let poly = extract(&flat.connectivity, &layout, &quantized, &vs, &surface, &options.extract)?;
+    let t4 = Instant::now();
+    let measures = measure::measure(mesh, &poly, lattice, size, options.hausdorff_samples);
+    let t5 = Instant::now();
+    let secs = |a: Instant, b: Instant| (b - a).as_secs_f64();
+    let timings = Timings {
+        metric: secs(t0, t1),
+        layout: secs(t1, t2),
+        quantize: secs(t2, t3),
+        extract: secs(t3, t4),
+        measure: secs(t4, t5),
+    };
+    Ok(Remesh { cones, flat, layout, quantized, mesh: poly, size, measures, timings })
+}
+
+fn area(mesh: &SurfaceMesh, lengths: &metrosy_mesh::EdgeData<f64>) -> Result<f64, RemeshError> {
+    let a = intrinsic::face_areas(mesh, lengths).map_err(|e| match e {
+        metrosy_mesh::GeometryError::Triangle(t) => RemeshError::InvalidTriangle { face: t.face, lengths: t.lengths },
+        _ => RemeshError::LengthCount { got: lengths.len(), expected: mesh.num_edges() },
+    })?;
+    Ok(a.as_slice().iter().sum())
+}
