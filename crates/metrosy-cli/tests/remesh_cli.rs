@@ -1,0 +1,94 @@
+//! `metrosy remesh`: files written, the OBJ's counts (made here from its lines), exit code 2 on
+//! a spec whose cones are not lattice angles.
+
+use std::collections::{HashMap, HashSet};
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn metrosy(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
+}
+
+struct Scratch(PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn scratch(name: &str) -> Scratch {
+    let d = std::env::temp_dir().join(format!("metrosy-remesh-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    Scratch(d)
+}
+
+#[test]
+fn cube_spec_on_the_sphere_gives_eight_valence_three_vertices() {
+    let dir = scratch("cube");
+    let sings = metrosy(&["sample", "builtin:sphere", "--n", "4"]);
+    assert!(sings.status.success());
+    let spec = dir.0.join("cube.sings");
+    std::fs::write(&spec, &sings.stdout).unwrap();
+    let out = dir.0.join("out");
+    let o = metrosy(&[
+        "remesh",
+        "builtin:sphere",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--lattice",
+        "quad",
+        "--faces",
+        "300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["remesh.obj", "param.obj", "report.json", "remesh.png"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let obj = std::fs::read_to_string(out.join("remesh.obj")).unwrap();
+    let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
+    let faces: Vec<Vec<usize>> = obj
+        .lines()
+        .filter(|l| l.starts_with("f "))
+        .map(|l| l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect())
+        .collect();
+    assert!(faces.iter().all(|f| f.len() == 4));
+    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
+    let mut edges = HashSet::new();
+    for f in &faces {
+        for i in 0..4 {
+            let (a, b) = (f[i], f[(i + 1) % 4]);
+            edges.insert((a.min(b), a.max(b)));
+            nbrs.entry(a).or_default().insert(b);
+            nbrs.entry(b).or_default().insert(a);
+        }
+    }
+    assert_eq!(nbrs.len(), nv);
+    assert_eq!(nv as i64 - edges.len() as i64 + faces.len() as i64, 2);
+    let three = nbrs.values().filter(|n| n.len() == 3).count();
+    let four = nbrs.values().filter(|n| n.len() == 4).count();
+    assert_eq!((three, four), (8, nv - 8));
+    // param.obj: one vt per cut-mesh vertex, each face with three v/vt corners.
+    let param = std::fs::read_to_string(out.join("param.obj")).unwrap();
+    assert!(param.lines().filter(|l| l.starts_with("f ")).all(|l| l.split_whitespace().skip(1).all(|c| c.contains('/'))));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["output"]["irregular_vertices"], 8);
+}
+
+#[test]
+fn off_lattice_cones_exit_with_code_two_naming_the_vertex() {
+    let dir = scratch("bad");
+    let spec = dir.0.join("six.sings");
+    // 12 cones of index 1/6 (curvature π/3): fine for triangles, not for quads.
+    let body: String = (0..12).map(|i| format!("{i} 1\n")).collect();
+    std::fs::write(&spec, format!("6 12\n{body}")).unwrap();
+    let out = dir.0.join("out");
+    let o = metrosy(&["remesh", "builtin:sphere", "--spec", spec.to_str().unwrap(), "--lattice", "quad", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("vertex 0") && err.contains("π/2"), "{err}");
+    assert!(!out.exists());
+}
