@@ -62,7 +62,8 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         (None, Some(n)) => Size::Faces(n),
         (None, None) => Size::Faces(2000),
     };
-    let r = remesh(&mesh, &cone_spec, &RemeshOptions::default().with_lattice(lattice).with_size(size)).map_err(failure)?;
+    let r =
+        remesh(&mesh, &cone_spec, &RemeshOptions::default().with_lattice(lattice).with_size(size)).map_err(failure)?;
     let mut out = Outputs::default();
     out.add("remesh.obj", output::remesh_obj(&r.mesh));
     out.add("param.obj", output::param_obj(&mesh, &r.layout, &r.quantized));
@@ -153,8 +154,10 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
 fn picture(r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, CliError> {
     let tris: Vec<[u32; 3]> =
         r.mesh.faces.iter().flat_map(|f| (1..f.len().saturating_sub(1)).map(move |i| [f[0], f[i], f[i + 1]])).collect();
-    let surface = SurfaceMesh::new(r.mesh.positions.clone(), tris)
-        .map_err(|e| CliError { message: format!("remesh: the output is not a valid surface to draw: {e}"), code: 1 })?;
+    let surface = SurfaceMesh::new(r.mesh.positions.clone(), tris).map_err(|e| CliError {
+        message: format!("remesh: the output is not a valid surface to draw: {e}"),
+        code: 1,
+    })?;
     let mut scene = Scene::new(&surface);
     let mut seen = HashSet::new();
     for f in &r.mesh.faces {
@@ -162,7 +165,8 @@ fn picture(r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, CliError> {
             let (a, b) = (f[i], f[(i + 1) % f.len()]);
             if seen.insert((a.min(b), a.max(b))) {
                 let points: Vec<Point3<f64>> = vec![r.mesh.positions[a as usize], r.mesh.positions[b as usize]];
-                scene = scene.with_polyline(Polyline { points, color: Rgba::rgb(30, 30, 40), width: 1.2, closed: false });
+                scene =
+                    scene.with_polyline(Polyline { points, color: Rgba::rgb(30, 30, 40), width: 1.2, closed: false });
             }
         }
     }

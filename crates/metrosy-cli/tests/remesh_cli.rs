@@ -73,8 +73,11 @@ fn cube_spec_on_the_sphere_gives_eight_valence_three_vertices() {
     assert_eq!((three, four), (8, nv - 8));
     // param.obj: one vt per cut-mesh vertex, each face with three v/vt corners.
     let param = std::fs::read_to_string(out.join("param.obj")).unwrap();
-    assert!(param.lines().filter(|l| l.starts_with("f ")).all(|l| l.split_whitespace().skip(1).all(|c| c.contains('/'))));
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert!(
+        param.lines().filter(|l| l.starts_with("f ")).all(|l| l.split_whitespace().skip(1).all(|c| c.contains('/')))
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["output"]["irregular_vertices"], 8);
 }
 
@@ -86,7 +89,16 @@ fn off_lattice_cones_exit_with_code_two_naming_the_vertex() {
     let body: String = (0..12).map(|i| format!("{i} 1\n")).collect();
     std::fs::write(&spec, format!("6 12\n{body}")).unwrap();
     let out = dir.0.join("out");
-    let o = metrosy(&["remesh", "builtin:sphere", "--spec", spec.to_str().unwrap(), "--lattice", "quad", "--out", out.to_str().unwrap()]);
+    let o = metrosy(&[
+        "remesh",
+        "builtin:sphere",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--lattice",
+        "quad",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("vertex 0") && err.contains("π/2"), "{err}");

@@ -118,13 +118,12 @@ impl Elimination {
             };
         }
         // The first real variable of largest coefficient (ties: the lowest index).
-        let real = form
-            .terms
-            .iter()
-            .filter(|t| !self.integer[t.0 as usize])
-            .fold(None, |best: Option<(u32, f64)>, &t| match best {
-                Some(b) if b.1.abs() >= t.1.abs() => Some(b),
-                _ => Some(t),
+        let real =
+            form.terms.iter().filter(|t| !self.integer[t.0 as usize]).fold(None, |best: Option<(u32, f64)>, &t| {
+                match best {
+                    Some(b) if b.1.abs() >= t.1.abs() => Some(b),
+                    _ => Some(t),
+                }
             });
         let mut form = form;
         let pivot = match real {
@@ -140,7 +139,10 @@ impl Elimination {
                 if g > 1 {
                     let k = form.constant / g as f64;
                     if !is_integer(k) {
-                        return Err(RemeshError::InconsistentConstraints { constraint: index, residual: form.constant });
+                        return Err(RemeshError::InconsistentConstraints {
+                            constraint: index,
+                            residual: form.constant,
+                        });
                     }
                     form.terms.iter_mut().for_each(|t| t.1 = (t.1 / g as f64).round());
                     form.constant = k.round();
@@ -169,7 +171,8 @@ impl Elimination {
             row.remove(pos);
             let mut g = self.expand(&row, f.constant);
             // Add c · expr.
-            let extra = Form { terms: expr.terms.iter().map(|&(j, a)| (j, a * c)).collect(), constant: expr.constant * c };
+            let extra =
+                Form { terms: expr.terms.iter().map(|&(j, a)| (j, a * c)).collect(), constant: expr.constant * c };
             g = add_forms(&g, &extra);
             for &(j, _) in &g.terms {
                 self.users[j as usize].push(u);
@@ -233,9 +236,13 @@ mod tests {
         // Redundant now, and a contradiction.
         assert_eq!(e.add(&[(2, 1.0), (3, -1.0)], 2.0).unwrap(), None);
         assert!(matches!(e.add(&[(2, 1.0), (3, -1.0)], 3.0), Err(RemeshError::InconsistentConstraints { .. })));
-        // 2 t = 1 has no unit pivot.
-        let mut f = Elimination::new(vec![true]);
-        assert!(matches!(f.add(&[(0, 2.0)], 1.0), Err(RemeshError::NonUnimodular { .. })));
+        // 2 t = 1 has no integer solution; 2 t + 3 u = 1 has no unit pivot.
+        let mut f = Elimination::new(vec![true, true]);
+        assert!(matches!(f.add(&[(0, 2.0)], 1.0), Err(RemeshError::InconsistentConstraints { .. })));
+        assert!(matches!(f.add(&[(0, 2.0), (1, 3.0)], 1.0), Err(RemeshError::NonUnimodular { .. })));
+        // 2 t = 4 is t = 2.
+        assert_eq!(f.add(&[(0, 2.0)], 4.0).unwrap(), Some(0));
+        assert_eq!(f.form(0).eval(&[0.0, 0.0]), 2.0);
         // Values: the free integer = 5 gives the others.
         let free = e.free();
         assert_eq!(free.len(), 1);

@@ -17,7 +17,9 @@ pub enum RemeshError {
     #[error(transparent)]
     Cone(#[from] ConeNotInLattice),
     /// Boundaries are not aligned by this crate yet: refused rather than trimmed.
-    #[error("the mesh has {loops} boundary loops; remeshing needs a closed surface (boundary alignment is not implemented)")]
+    #[error(
+        "the mesh has {loops} boundary loops; remeshing needs a closed surface (boundary alignment is not implemented)"
+    )]
     Boundary {
         /// Boundary loops of the input.
         loops: usize,
@@ -25,7 +27,9 @@ pub enum RemeshError {
     /// The flat cone metric could not be solved on the input triangulation (no flips): the
     /// intrinsic route (an intrinsic triangulation with flips, and locating its points on the
     /// input surface) is needed.
-    #[error("the flat cone metric needs the intrinsic route (flips and point location): on the input triangulation {0}")]
+    #[error(
+        "the flat cone metric needs the intrinsic route (flips and point location): on the input triangulation {0}"
+    )]
     IntrinsicRouteNeeded(MetricError),
     /// The flat cone metric failed for another reason.
     #[error("flat cone metric: {0}")]

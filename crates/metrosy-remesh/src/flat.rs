@@ -92,7 +92,7 @@ impl FlatTriangulation {
                 iterations: metric.iterations,
             }));
         }
-        if !(metric.max_residual <= limit) {
+        if metric.max_residual.is_nan() || metric.max_residual > limit {
             return Err(RemeshError::MetricResidual { residual: metric.max_residual, limit });
         }
         match Self::new(mesh.connectivity().clone(), metric.lengths, metric.max_residual) {

@@ -22,7 +22,9 @@ pub type IntMatrix = [[i64; 2]; 2];
 
 /// A cone of the spec whose curvature is not a multiple of the lattice's rotation angle.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{vertex} has curvature {value} = {ratio}·({name}), not an integer multiple: the {lattice:?} lattice needs cones of curvature a multiple of {name}")]
+#[error(
+    "{vertex} has curvature {value} = {ratio}·({name}), not an integer multiple: the {lattice:?} lattice needs cones of curvature a multiple of {name}"
+)]
 pub struct ConeNotInLattice {
     /// The vertex.
     pub vertex: VertexId,
@@ -117,10 +119,7 @@ impl Lattice {
         let q = angle / self.angle();
         let r = q.round();
         let dist = ((q - r) * self.angle()).abs();
-        (
-            (r as i64).rem_euclid(i64::from(self.order())),
-            if dist.is_finite() { dist } else { f64::INFINITY },
-        )
+        ((r as i64).rem_euclid(i64::from(self.order())), if dist.is_finite() { dist } else { f64::INFINITY })
     }
 
     /// Checks that every cone of `spec` has curvature `k · (2π/order)`, within `1e-9`, and returns

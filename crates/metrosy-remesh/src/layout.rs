@@ -113,7 +113,7 @@ impl SeamlessLayout {
                 copy_uv[c] = p;
             } else {
                 let spread = (copy_uv[c] - p).norm();
-                if !(spread <= options.flatness_tolerance * diameter) {
+                if spread.is_nan() || spread > options.flatness_tolerance * diameter {
                     return Err(RemeshError::NotFlat { vertex: copy_vertex[c], spread });
                 }
             }
@@ -128,7 +128,7 @@ impl SeamlessLayout {
             let (dp, dq) = (pb - pa, qb - qa);
             let angle = (dq.x * dp.y - dq.y * dp.x).atan2(dq.dot(&dp));
             let (rotation, rotation_error) = lattice.nearest_rotation(angle);
-            if !(rotation_error <= options.rotation_tolerance) {
+            if rotation_error.is_nan() || rotation_error > options.rotation_tolerance {
                 return Err(RemeshError::RotationNotInLattice {
                     arc: i,
                     from: mesh.tail(h0),
@@ -211,7 +211,11 @@ pub fn orient(c: &FaceLayout) -> f64 {
     robust::orient2d(p(&c[0]), p(&c[1]), p(&c[2]))
 }
 
-fn check_orientation(mesh: &HalfedgeMesh, corners: &FaceData<FaceLayout>, stage: &'static str) -> Result<(), RemeshError> {
+fn check_orientation(
+    mesh: &HalfedgeMesh,
+    corners: &FaceData<FaceLayout>,
+    stage: &'static str,
+) -> Result<(), RemeshError> {
     let faces = flipped_faces(mesh, corners);
     if faces.is_empty() { Ok(()) } else { Err(RemeshError::FlippedTriangles { stage, faces }) }
 }
@@ -246,13 +250,13 @@ fn copies(mesh: &HalfedgeMesh, cut: &Cut) -> (Vec<u32>, Vec<VertexId>) {
     let mut id = vec![u32::MAX; n];
     let mut copy_vertex = Vec::new();
     let mut copy_of_corner = vec![0u32; n];
-    for h in 0..n {
+    for (h, copy) in copy_of_corner.iter_mut().enumerate() {
         let r = find(&mut parent, h as u32) as usize;
         if id[r] == u32::MAX {
             id[r] = copy_vertex.len() as u32;
             copy_vertex.push(mesh.tail(HalfedgeId::new(h)));
         }
-        copy_of_corner[h] = id[r];
+        *copy = id[r];
     }
     (copy_of_corner, copy_vertex)
 }

@@ -36,9 +36,9 @@
 //! ```
 
 pub mod constraints;
-pub mod extract;
 pub mod cut;
 mod error;
+pub mod extract;
 pub mod flat;
 pub mod lattice;
 pub mod layout;

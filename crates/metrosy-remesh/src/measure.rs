@@ -115,8 +115,10 @@ pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, sa
     if diagonal > 0.0 && !output_tris.is_empty() {
         let to_input = Grid::new(&input_tris);
         let to_output = Grid::new(&output_tris);
-        m.hausdorff_to_input = sample(&output_tris, samples).iter().map(|p| to_input.distance(p)).fold(0.0, f64::max) / diagonal;
-        m.hausdorff_from_input = sample(&input_tris, samples).iter().map(|p| to_output.distance(p)).fold(0.0, f64::max) / diagonal;
+        m.hausdorff_to_input =
+            sample(&output_tris, samples).iter().map(|p| to_input.distance(p)).fold(0.0, f64::max) / diagonal;
+        m.hausdorff_from_input =
+            sample(&input_tris, samples).iter().map(|p| to_output.distance(p)).fold(0.0, f64::max) / diagonal;
     }
     m
 }
@@ -171,8 +173,9 @@ impl<'a> Grid<'a> {
         let (lo, hi) = bbox(tris.iter().flatten());
         let ext = hi - lo;
         // About one triangle per cell on average, by the mean edge length.
-        let mean: f64 = tris.iter().map(|t| (t[1] - t[0]).norm() + (t[2] - t[1]).norm() + (t[0] - t[2]).norm()).sum::<f64>()
-            / (3 * tris.len().max(1)) as f64;
+        let mean: f64 =
+            tris.iter().map(|t| (t[1] - t[0]).norm() + (t[2] - t[1]).norm() + (t[0] - t[2]).norm()).sum::<f64>()
+                / (3 * tris.len().max(1)) as f64;
         let cell = mean.max(ext.max() / 256.0).max(f64::MIN_POSITIVE);
         let dims = [0, 1, 2].map(|i| ((ext[i] / cell) as usize + 1).min(1 << 12));
         let mut cells: HashMap<[usize; 3], Vec<u32>> = HashMap::new();
@@ -279,6 +282,8 @@ mod tests {
         assert!((point_triangle(&Point3::new(0.5, -2.0, 0.0), &t) - 2.0).abs() < 1e-12);
         let tris = vec![t];
         let g = Grid::new(&tris);
-        assert!((g.distance(&Point3::new(5.0, 0.5, 0.0)) - 4.0).abs() < 1e-12);
+        // Outside the grid: nearest is the corner (1, 0, 0).
+        assert!((g.distance(&Point3::new(5.0, 0.0, 0.0)) - 4.0).abs() < 1e-12);
+        assert!((g.distance(&Point3::new(0.25, 0.25, -2.0)) - 2.0).abs() < 1e-12);
     }
 }

@@ -80,7 +80,9 @@ impl Quantized {
     pub fn corners(&self, mesh: &HalfedgeMesh, layout: &SeamlessLayout) -> FaceData<[Point2<f64>; 3]> {
         mesh.faces()
             .map(|f| {
-                let [a, b, c] = mesh.face_halfedges(f).map(|h| Point2::from(self.copy_uv[layout.copy_of_corner[h.index()] as usize]));
+                let [a, b, c] = mesh
+                    .face_halfedges(f)
+                    .map(|h| Point2::from(self.copy_uv[layout.copy_of_corner[h.index()] as usize]));
                 [a, b, c]
             })
             .collect()
@@ -124,23 +126,16 @@ pub fn quantize(
             let t = mesh.twin(h);
             let copy = |x: metrosy_mesh::HalfedgeId| layout.copy_of_corner[x.index()] as usize;
             for (l, r) in [(copy(h), copy(mesh.next(t))), (copy(mesh.next(h)), copy(t))] {
-                for k in 0..2 {
-                    let row = [
-                        (y(l, k), 1.0),
-                        (y(r, 0), -(m[k][0] as f64)),
-                        (y(r, 1), -(m[k][1] as f64)),
-                        (tau(a, k), -1.0),
-                    ];
+                for (k, mk) in m.iter().enumerate() {
+                    let row =
+                        [(y(l, k), 1.0), (y(r, 0), -(mk[0] as f64)), (y(r, 1), -(mk[1] as f64)), (tau(a, k), -1.0)];
                     elim.add(&row, 0.0)?;
                 }
             }
         }
     }
     // The gauge: the first cone (or, without cones, the first copy) at the origin.
-    let pin = cones
-        .first()
-        .and_then(|&c| layout.copy_vertex.iter().position(|&v| v == c))
-        .unwrap_or(0);
+    let pin = cones.first().and_then(|&c| layout.copy_vertex.iter().position(|&v| v == c)).unwrap_or(0);
     for k in 0..2 {
         elim.add(&[(y(pin, k), 1.0)], 0.0)?;
     }
@@ -149,8 +144,7 @@ pub fn quantize(
     let einv = lattice.inverse_basis_matrix();
     let e = lattice.basis_matrix();
     let gram = e.transpose() * e;
-    let target: Vec<Vector2<f64>> =
-        layout.copy_uv.iter().map(|u| einv * ((u - layout.copy_uv[pin]) * s)).collect();
+    let target: Vec<Vector2<f64>> = layout.copy_uv.iter().map(|u| einv * ((u - layout.copy_uv[pin]) * s)).collect();
 
     // Free variables and their index in the reduced system.
     let free = elim.free();
@@ -244,11 +238,8 @@ pub fn quantize(
         solver.factorize_values(&vals)?;
         let z = solver.solve(&b)?;
         rounds += 1;
-        let open: Vec<(usize, f64)> = integer_free
-            .iter()
-            .filter(|&&i| fixed[i].is_none())
-            .map(|&i| (i, (z[i] - z[i].round()).abs()))
-            .collect();
+        let open: Vec<(usize, f64)> =
+            integer_free.iter().filter(|&&i| fixed[i].is_none()).map(|&i| (i, (z[i] - z[i].round()).abs())).collect();
         let Some(best) = open.iter().map(|o| o.1).min_by(f64::total_cmp) else { break z };
         for &(i, d) in &open {
             if d <= best.max(options.batch_distance) {

@@ -53,7 +53,10 @@ fn cube_and_torus_quantize_on_the_square_lattice() {
     for faces in [54.0, 96.0, 150.0, 600.0] {
         let (l, q) = run(&m, Lattice::Square, &cones, faces);
         check(&m, &l, &q, &c);
-        println!("cube {faces}: {} integer unknowns, {} rounds, energy {:.3}", q.integer_unknowns, q.rounds, q.relative_energy);
+        println!(
+            "cube {faces}: {} integer unknowns, {} rounds, energy {:.3}",
+            q.integer_unknowns, q.rounds, q.relative_energy
+        );
     }
     let t = shapes::torus(3.0, 1.0, 48, 16);
     let (l, q) = run(&t, Lattice::Square, &[], 200.0);

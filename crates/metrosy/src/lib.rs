@@ -58,10 +58,10 @@
 pub use metrosy_holonomy as holonomy;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
-pub use metrosy_rosy as rosy;
 /// Remeshing by metric compensation (feature `remesh`).
 #[cfg(feature = "remesh")]
 pub use metrosy_remesh as remesh;
+pub use metrosy_rosy as rosy;
 
 pub use metrosy_rosy::{
     Design, DesignError, DesignOptions, DesignRefinement, DesignStatus, MetricSource, RosyField, RosySpec,

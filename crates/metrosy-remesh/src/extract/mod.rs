@@ -1,7 +1,7 @@
 //! Extraction of the polygon mesh from the quantized map (after Ebke, Bommes, Chen, Kobbelt 2013,
 //! "QEx: robust quad mesh extraction"): snap to a dyadic grid so the transitions are exact
 //! ([`snap`]), find the lattice points, each assigned to one vertex, edge or face ([`points`]),
-//! trace every port's unit segment to the point it reaches ([`trace`]), and walk the faces: from
+//! trace every port's unit segment to the point it reaches ([`mod@trace`]), and walk the faces: from
 //! a segment arriving at a point through its port `r`, the face continues through the port just
 //! clockwise of `r`. Vertices are shared across seams by construction (a point has one location),
 //! and since every segment joins two lattice points there is no T-junction.
@@ -123,15 +123,18 @@ pub fn extract(
     let mut opposite = vec![u32::MAX; all.len()];
     for (k, (i, port)) in all.iter().enumerate() {
         let arrival = trace(mesh, &param, &points, *port, start_in(*i, port))?;
-        let o = id.get(&(arrival.point, arrival.port)).copied().ok_or(RemeshError::Extraction {
-            face: port.face,
-            reason: "a traced segment arrives through no port",
-        })?;
+        let o = id
+            .get(&(arrival.point, arrival.port))
+            .copied()
+            .ok_or(RemeshError::Extraction { face: port.face, reason: "a traced segment arrives through no port" })?;
         opposite[k] = o;
     }
     for (k, &o) in opposite.iter().enumerate() {
         if opposite[o as usize] != k as u32 {
-            return Err(RemeshError::Extraction { face: all[k].1.face, reason: "two segments arrive through one port" });
+            return Err(RemeshError::Extraction {
+                face: all[k].1.face,
+                reason: "two segments arrive through one port",
+            });
         }
     }
     // Faces: after arriving at a point through port r, continue with the port clockwise of r.
@@ -170,7 +173,8 @@ pub fn extract(
                 (f, barycentric(&param.face(mesh, f), p.point), None)
             }
             Location::Vertex { vertex, corner } => {
-                let f = mesh.face(corner).ok_or(RemeshError::Extraction { face: FaceId(0), reason: "boundary corner" })?;
+                let f =
+                    mesh.face(corner).ok_or(RemeshError::Extraction { face: FaceId(0), reason: "boundary corner" })?;
                 let mut b = [0.0; 3];
                 b[corner.index() % 3] = 1.0;
                 (f, b, Some(vertex))

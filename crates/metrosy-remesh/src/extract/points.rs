@@ -141,7 +141,13 @@ pub fn locate(mesh: &HalfedgeMesh, param: &ExactParam, f: FaceId, p: [i64; 2]) -
 
 /// The coordinates, in the chart of the location's face, of `p` given in the chart of `f`
 /// (`f` one of the faces at the location).
-pub fn to_location_chart(mesh: &HalfedgeMesh, param: &ExactParam, location: Location, f: FaceId, p: [i64; 2]) -> [i64; 2] {
+pub fn to_location_chart(
+    mesh: &HalfedgeMesh,
+    param: &ExactParam,
+    location: Location,
+    f: FaceId,
+    p: [i64; 2],
+) -> [i64; 2] {
     match location {
         Location::Edge(h) if mesh.face(h) != Some(f) => {
             let m = param.across[h.index()];

@@ -76,7 +76,13 @@ pub fn sector_of(
 
 /// The port at a lattice point of `location` for direction `d` into the closed face `f`
 /// (chart of `f`).
-pub fn canonical_port(mesh: &HalfedgeMesh, param: &ExactParam, location: Location, f: FaceId, d: [i64; 2]) -> Option<Port> {
+pub fn canonical_port(
+    mesh: &HalfedgeMesh,
+    param: &ExactParam,
+    location: Location,
+    f: FaceId,
+    d: [i64; 2],
+) -> Option<Port> {
     match location {
         Location::Face(_) => Some(Port { face: f, dir: d }),
         Location::Edge(h) => {
@@ -113,8 +119,7 @@ pub fn ports(mesh: &HalfedgeMesh, param: &ExactParam, location: Location) -> Vec
             let mut out = Vec::new();
             let start = corner;
             let mut c = corner;
-            loop {
-                let Some(f) = mesh.face(c) else { break };
+            while let Some(f) = mesh.face(c) {
                 let p = param.corner[c.index()];
                 let a = param.corner[mesh.next(c).index()] - p;
                 let mut here: Vec<(f64, [i64; 2])> = dirs
