@@ -50,4 +50,4 @@ pub mod quantize;
 pub use error::RemeshError;
 pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};
 pub use lattice::Lattice;
-pub use pipeline::{Remesh, RemeshOptions, Size, remesh};
+pub use pipeline::{Remesh, RemeshOptions, Size, remesh, remesh_flat};

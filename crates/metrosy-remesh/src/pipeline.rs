@@ -3,7 +3,7 @@
 
 use crate::cut::Cut;
 use crate::extract::{ExtractOptions, PolyMesh, extract};
-use crate::flat::{FlatTriangulation, InputSurface};
+use crate::flat::{FlatTriangulation, InputSurface, SurfaceMap};
 use crate::lattice::Lattice;
 use crate::layout::{LayoutOptions, SeamlessLayout};
 use crate::quantize::{QuantizeOptions, Quantized, quantize};
@@ -98,7 +98,7 @@ impl Default for RemeshOptions {
 /// Seconds spent in each stage.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// Flat cone metric.
+    /// Flat cone metric (and its scaling to the input's area).
     pub metric: f64,
     /// Cut and layout.
     pub layout: f64,
@@ -131,25 +131,45 @@ pub struct Remesh {
     pub timings: Timings,
 }
 
-/// Remeshes `mesh` with the cones of `spec` on `options.lattice`.
+/// Remeshes `mesh` with the cones of `spec` on `options.lattice`, with the flat cone metric solved
+/// on the input triangulation ([`FlatTriangulation::on_input`]) and the output placed by
+/// barycentric interpolation on the input faces ([`InputSurface`]).
 pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> Result<Remesh, RemeshError> {
     let loops = mesh.num_boundary_loops();
     if loops > 0 {
         return Err(RemeshError::Boundary { loops });
     }
-    let lattice = options.lattice;
-    let cones = lattice.check_spec(spec)?;
+    let cones = options.lattice.check_spec(spec)?;
     let t0 = Instant::now();
-    let mut flat = FlatTriangulation::on_input(mesh, spec, options.metric_limit)?;
-    // Scale the flat metric to the input's area, so that H is in the input's units.
-    let input_area: f64 = area(mesh, &mesh.edge_lengths())?;
-    let flat_area = area(mesh, &flat.lengths)?;
+    let flat = FlatTriangulation::on_input(mesh, spec, options.metric_limit)?;
+    let metric = t0.elapsed().as_secs_f64();
+    let mut r = remesh_flat(mesh, flat, &InputSurface::new(mesh), &cones, options)?;
+    r.timings.metric += metric;
+    Ok(r)
+}
+
+/// Remeshes from a given flat triangulation (the input's, or an intrinsic one with a compensated
+/// metric), its points put on the surface by `surface`; `cones` are `(v, k)` of curvature
+/// `k · 2π/order`, vertices of `flat` (which shares the input's vertices). The flat metric is
+/// scaled to the input's area first, so that the size is in the input's units.
+pub fn remesh_flat(
+    mesh: &SurfaceMesh,
+    mut flat: FlatTriangulation,
+    surface: &dyn SurfaceMap,
+    cones: &[(VertexId, i32)],
+    options: &RemeshOptions,
+) -> Result<Remesh, RemeshError> {
+    let lattice = options.lattice;
+    let cones = cones.to_vec();
+    let t0 = Instant::now();
+    let input_area: f64 = area(mesh.connectivity(), &mesh.edge_lengths())?;
+    let flat_area = area(&flat.connectivity, &flat.lengths)?;
     let sigma = (input_area / flat_area).sqrt();
     flat.lengths.as_mut_slice().iter_mut().for_each(|l| *l *= sigma);
     let t1 = Instant::now();
     let vs: Vec<VertexId> = cones.iter().map(|c| c.0).collect();
     let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs)?;
-    let root = vs.first().and_then(|&v| mesh.vertex_faces(v).next()).unwrap_or(FaceId(0));
+    let root = vs.first().and_then(|&v| flat.connectivity.vertex_faces(v).next()).unwrap_or(FaceId(0));
     let layout = SeamlessLayout::new(&flat, cut, lattice, root, &options.layout)?;
     let t2 = Instant::now();
     let cell = match lattice {
@@ -165,8 +185,7 @@ pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> R
     }
     let quantized = quantize(&flat.connectivity, &layout, &vs, &options.quantize.with_size(size))?;
     let t3 = Instant::now();
-    let surface = InputSurface::new(mesh);
-    let poly = extract(&flat.connectivity, &layout, &quantized, &vs, &surface, &options.extract)?;
+    let poly = extract(&flat.connectivity, &layout, &quantized, &vs, surface, &options.extract)?;
     let t4 = Instant::now();
     let measures = measure::measure(mesh, &poly, lattice, size, options.hausdorff_samples);
     let t5 = Instant::now();
@@ -181,7 +200,7 @@ pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> R
     Ok(Remesh { cones, flat, layout, quantized, mesh: poly, size, measures, timings })
 }
 
-fn area(mesh: &SurfaceMesh, lengths: &metrosy_mesh::EdgeData<f64>) -> Result<f64, RemeshError> {
+fn area(mesh: &metrosy_mesh::HalfedgeMesh, lengths: &metrosy_mesh::EdgeData<f64>) -> Result<f64, RemeshError> {
     let a = intrinsic::face_areas(mesh, lengths).map_err(|e| match e {
         metrosy_mesh::GeometryError::Triangle(t) => RemeshError::InvalidTriangle { face: t.face, lengths: t.lengths },
         _ => RemeshError::LengthCount { got: lengths.len(), expected: mesh.num_edges() },

@@ -101,3 +101,17 @@ fn off_lattice_cones_are_refused_naming_the_vertex() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn handle_rotations_off_the_lattice_are_refused_until_compensated() {
+    // A torus with a +1/4, −1/4 pair: the flat cone metric's handle loops rotate by angles that
+    // are not multiples of π/2 (no metric compensation yet), and the layout says which arc.
+    let t = shapes::torus(3.0, 1.0, 48, 16);
+    let (spec, _) = Lattice::Square.spec_from_sings(&t, 4, &[(VertexId(5), 1), (VertexId(300), -1)]).unwrap();
+    let options = metrosy_remesh::RemeshOptions::default();
+    match metrosy_remesh::remesh(&t, &spec, &options) {
+        Err(RemeshError::RotationNotInLattice { distance, tolerance, .. }) => assert!(distance > tolerance),
+        Err(RemeshError::IntrinsicRouteNeeded(_)) => println!("the no-flip metric fails first"),
+        other => panic!("{:?}", other.map(|r| r.measures)),
+    }
+}
