@@ -68,7 +68,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     out.add("remesh.obj", output::remesh_obj(&r.mesh));
     out.add("param.obj", output::param_obj(&mesh, &r.layout, &r.quantized));
     out.add("report.json", serde_json::to_string_pretty(&report(&mesh, &r, lattice))?);
-    out.add("remesh.png", picture(&r)?);
+    out.add("remesh.png", picture(&mesh, &r)?);
     out.commit(&args.out)?;
     if !quiet {
         let m = &r.measures;
@@ -142,7 +142,7 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
             "quantized_max_transition_residual": r.quantized.max_transition_residual,
             "quantized_relative_energy": r.quantized.relative_energy,
         },
-        "quantization": { "integer_unknowns": r.quantized.integer_unknowns, "solves": r.quantized.rounds, "seam_arcs": r.layout.cut.arcs.len() },
+        "quantization": { "integer_unknowns": r.quantized.integer_unknowns, "solves": r.quantized.rounds, "stiffening_rounds": r.quantized.stiffening, "seam_arcs": r.layout.cut.arcs.len() },
         "timings_s": {
             "metric": r.timings.metric, "layout": r.timings.layout, "quantize": r.timings.quantize,
             "extract": r.timings.extract, "measure": r.timings.measure,
@@ -150,15 +150,13 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
     })
 }
 
-/// The remesh, shaded, with its edges drawn and its cones marked.
-fn picture(r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, CliError> {
+/// The remesh, shaded, with its edges drawn and its cones marked (over the input surface when the
+/// remesh's fan triangulation is not a valid mesh to shade).
+fn picture(input: &SurfaceMesh, r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, CliError> {
     let tris: Vec<[u32; 3]> =
         r.mesh.faces.iter().flat_map(|f| (1..f.len().saturating_sub(1)).map(move |i| [f[0], f[i], f[i + 1]])).collect();
-    let surface = SurfaceMesh::new(r.mesh.positions.clone(), tris).map_err(|e| CliError {
-        message: format!("remesh: the output is not a valid surface to draw: {e}"),
-        code: 1,
-    })?;
-    let mut scene = Scene::new(&surface);
+    let own = SurfaceMesh::new(r.mesh.positions.clone(), tris).ok();
+    let mut scene = Scene::new(own.as_ref().unwrap_or(input));
     let mut seen = HashSet::new();
     for f in &r.mesh.faces {
         for i in 0..f.len() {

@@ -12,6 +12,9 @@ use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic};
 use metrosy_metric::ConeSpec;
 use std::time::Instant;
 
+/// The largest number of output faces a size may ask for.
+const MAX_FACES: f64 = 1e8;
+
 /// The target edge length of the output.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Size {
@@ -182,6 +185,14 @@ pub fn remesh_flat(
     };
     if !(size.is_finite() && size > 0.0) {
         return Err(RemeshError::Option { name: "size", value: size, range: "positive and finite" });
+    }
+    // The output has about area / (H² · cell) faces; refuse sizes that would not fit in memory.
+    if input_area / (size * size * cell) > MAX_FACES {
+        return Err(RemeshError::Option {
+            name: "size",
+            value: size,
+            range: "large enough for at most 1e8 output faces",
+        });
     }
     let quantized = quantize(&flat.connectivity, &layout, &vs, &options.quantize.with_size(size))?;
     let t3 = Instant::now();

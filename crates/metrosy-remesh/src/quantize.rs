@@ -30,14 +30,21 @@ pub struct QuantizeOptions {
     pub size: f64,
     /// Variables within this distance of an integer are fixed together in one round.
     pub batch_distance: f64,
+    /// Stiffening rounds after rounding while some parameter triangle is flipped (0: none).
+    pub stiffening: usize,
 }
 
 impl QuantizeOptions {
-    /// Size 1, batch distance 1e-6.
-    pub const DEFAULT: Self = Self { size: 1.0, batch_distance: 1e-6 };
+    /// Size 1, batch distance 1e-6, 30 stiffening rounds.
+    pub const DEFAULT: Self = Self { size: 1.0, batch_distance: 1e-6, stiffening: 30 };
     /// Sets [`QuantizeOptions::size`].
     pub fn with_size(mut self, size: f64) -> Self {
         self.size = size;
+        self
+    }
+    /// Sets [`QuantizeOptions::stiffening`].
+    pub fn with_stiffening(mut self, rounds: usize) -> Self {
+        self.stiffening = rounds;
         self
     }
     /// Sets [`QuantizeOptions::batch_distance`].
@@ -71,6 +78,8 @@ pub struct Quantized {
     pub integer_unknowns: usize,
     /// Re-solves made.
     pub rounds: usize,
+    /// Stiffening rounds made after rounding.
+    pub stiffening: usize,
     /// Dirichlet energy of `u − s·u⁰` after rounding, relative to that of `s·u⁰`.
     pub relative_energy: f64,
 }
@@ -155,13 +164,9 @@ pub fn quantize(
     let n = free.len();
     let forms: Vec<[Form; 2]> = (0..nc).map(|c| [elim.form(y(c, 0)), elim.form(y(c, 1))]).collect();
 
-    // Normal equations of Σ_f Σ_edges w (d − d⁰)ᵀ G (d − d⁰), d = y_j − y_i.
-    let mut entries: BTreeMap<(usize, usize), f64> = BTreeMap::new();
-    let mut rhs = vec![0.0; n];
+    // Per face and edge: its cotangent weight, the target difference and the difference's form.
+    let mut edges: Vec<(FaceId, f64, Vector2<f64>, [Diff; 2])> = Vec::with_capacity(3 * mesh.num_faces());
     let mut base_energy = 0.0;
-    for i in 0..n {
-        entries.insert((i, i), 0.0);
-    }
     for f in mesh.faces() {
         let hs = mesh.face_halfedges(f);
         let pts = layout.corners[f];
@@ -169,54 +174,26 @@ pub fn quantize(
             // Edge from corner i to corner i+1, weight cot(angle at corner i+2) / 2.
             let (pa, pb, pc) = (pts[i], pts[(i + 1) % 3], pts[(i + 2) % 3]);
             let (u, v) = (pa - pc, pb - pc);
-            let cross = u.x * v.y - u.y * v.x;
-            let w = 0.5 * u.dot(&v) / cross;
+            let w = 0.5 * u.dot(&v) / (u.x * v.y - u.y * v.x);
             let ci = layout.copy_of_corner[h.index()] as usize;
             let cj = layout.copy_of_corner[mesh.next(h).index()] as usize;
             let d0 = target[cj] - target[ci];
             base_energy += w * d0.dot(&(gram * d0));
-            // d_k = form(cj,k) − form(ci,k): linear part and constant.
-            let d: [(Vec<(usize, f64)>, f64); 2] = [0, 1].map(|k| difference(&forms[cj][k], &forms[ci][k], &index));
-            for a in 0..2 {
-                for b in 0..2 {
-                    let g = w * gram[(a, b)];
-                    if g == 0.0 {
-                        continue;
-                    }
-                    for &(p, cp) in &d[a].0 {
-                        for &(q, cq) in &d[b].0 {
-                            *entries.entry((p, q)).or_insert(0.0) += g * cp * cq;
-                        }
-                        // −∂/∂z_p of the cross term: g c_p (d⁰_b − const_b).
-                        rhs[p] += g * cp * (d0[b] - d[b].1);
-                    }
-                }
-            }
+            let d = [0, 1].map(|k| difference(&forms[cj][k], &forms[ci][k], &index));
+            edges.push((f, w, d0, d));
         }
     }
-    // Compressed columns (BTreeMap order is row-major over (row, col); transpose to columns).
-    let mut by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-    for (&(r, c), &v) in &entries {
-        by_col[c].push((r, v));
-    }
-    let mut col_ptr = vec![0usize];
-    let mut row_idx = Vec::new();
-    let mut values = Vec::new();
-    for col in &by_col {
-        for &(r, v) in col {
-            row_idx.push(r);
-            values.push(v);
-        }
-        col_ptr.push(row_idx.len());
-    }
+    let mut face_weight = vec![1.0; mesh.num_faces()];
+    let (pattern, mut values, mut rhs) = assemble(n, &edges, &face_weight, &gram);
+    let (col_ptr, row_idx) = pattern;
     let mut solver = SpdSolver::from_columns(n, col_ptr.clone(), row_idx.clone(), &[])?;
 
     let mut fixed: Vec<Option<f64>> = vec![None; n];
     let integer_free: Vec<usize> = (0..n).filter(|&i| elim.is_integer_variable(free[i])).collect();
     let mut rounds = 0;
-    let solution = loop {
-        let mut vals = values.clone();
-        let mut b = rhs.clone();
+    let mut solve = |values: &[f64], rhs: &[f64], fixed: &[Option<f64>]| -> Result<Vec<f64>, RemeshError> {
+        let mut vals = values.to_vec();
+        let mut b = rhs.to_vec();
         for col in 0..n {
             for pos in col_ptr[col]..col_ptr[col + 1] {
                 let row = row_idx[pos];
@@ -236,7 +213,10 @@ pub fn quantize(
             }
         }
         solver.factorize_values(&vals)?;
-        let z = solver.solve(&b)?;
+        Ok(solver.solve(&b)?)
+    };
+    let mut solution = loop {
+        let z = solve(&values, &rhs, &fixed)?;
         rounds += 1;
         let open: Vec<(usize, f64)> =
             integer_free.iter().filter(|&&i| fixed[i].is_none()).map(|&i| (i, (z[i] - z[i].round()).abs())).collect();
@@ -247,6 +227,42 @@ pub fn quantize(
             }
         }
     };
+    // Stiffening (Bommes et al. 2009, §5): with the integers kept, raise the weight of flipped
+    // faces and their neighbours and re-solve the reals, until no face is flipped or the rounds
+    // run out (then the flips are reported).
+    let mut stiffening = 0;
+    loop {
+        let lattice_of = |z: &[f64]| -> Vec<Vector2<f64>> {
+            let mut x = vec![0.0; elim.len()];
+            for (i, &v) in free.iter().enumerate() {
+                x[v] = z[i];
+            }
+            forms.iter().map(|[a, b]| Vector2::new(a.eval(&x), b.eval(&x))).collect()
+        };
+        let uv: Vec<Vector2<f64>> = lattice_of(&solution).iter().map(|l| e * l).collect();
+        let flipped: Vec<FaceId> = mesh
+            .faces()
+            .filter(|&f| {
+                let c = mesh.face_halfedges(f).map(|h| Point2::from(uv[layout.copy_of_corner[h.index()] as usize]));
+                orient(&c) <= 0.0
+            })
+            .collect();
+        if flipped.is_empty() || stiffening >= options.stiffening {
+            break;
+        }
+        stiffening += 1;
+        for &f in &flipped {
+            face_weight[f.index()] *= 4.0;
+            for h in mesh.face_halfedges(f) {
+                if let Some(g) = mesh.opposite_face(h) {
+                    face_weight[g.index()] *= 2.0;
+                }
+            }
+        }
+        (_, values, rhs) = assemble(n, &edges, &face_weight, &gram);
+        solution = solve(&values, &rhs, &fixed)?;
+        rounds += 1;
+    }
 
     // Every variable's value.
     let mut x = vec![0.0; elim.len()];
@@ -290,6 +306,7 @@ pub fn quantize(
         max_transition_residual,
         integer_unknowns: integer_free.len(),
         rounds,
+        stiffening,
         relative_energy: 0.0,
     };
     let corners = q.corners(mesh, layout);
@@ -300,6 +317,59 @@ pub fn quantize(
     }
     debug_assert!(mesh.faces().all(|f: FaceId| orient(&corners[f]) > 0.0));
     Ok(Quantized { relative_energy: if base_energy > 0.0 { energy / base_energy } else { 0.0 }, ..q })
+}
+
+/// A difference `y_j − y_i` (one coordinate) as reduced-index terms and a constant.
+type Diff = (Vec<(usize, f64)>, f64);
+
+/// The compressed columns (pattern) and values of the normal matrix of
+/// `Σ_f weight_f Σ_edges w (d − d⁰)ᵀ G (d − d⁰)` over `n` unknowns, and its right-hand side. The
+/// pattern depends on the edges only, so every call with other weights gives the same one.
+fn assemble(
+    n: usize,
+    edges: &[(FaceId, f64, Vector2<f64>, [Diff; 2])],
+    face_weight: &[f64],
+    gram: &metrosy_mesh::nalgebra::Matrix2<f64>,
+) -> ((Vec<usize>, Vec<usize>), Vec<f64>, Vec<f64>) {
+    let mut entries: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    let mut rhs = vec![0.0; n];
+    for i in 0..n {
+        entries.insert((i, i), 0.0);
+    }
+    for (f, w, d0, d) in edges {
+        let w = w * face_weight[f.index()];
+        for a in 0..2 {
+            for b in 0..2 {
+                let g = w * gram[(a, b)];
+                if gram[(a, b)] == 0.0 {
+                    continue;
+                }
+                for &(p, cp) in &d[a].0 {
+                    for &(q, cq) in &d[b].0 {
+                        *entries.entry((p, q)).or_insert(0.0) += g * cp * cq;
+                    }
+                    // −∂/∂z_p of the cross term: g c_p (d⁰_b − const_b).
+                    rhs[p] += g * cp * (d0[b] - d[b].1);
+                }
+            }
+        }
+    }
+    // Compressed columns (BTreeMap order is row-major over (row, col); transpose to columns).
+    let mut by_col: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    for (&(r, c), &v) in &entries {
+        by_col[c].push((r, v));
+    }
+    let mut col_ptr = vec![0usize];
+    let mut row_idx = Vec::new();
+    let mut values = Vec::new();
+    for col in &by_col {
+        for &(r, v) in col {
+            row_idx.push(r);
+            values.push(v);
+        }
+        col_ptr.push(row_idx.len());
+    }
+    ((col_ptr, row_idx), values, rhs)
 }
 
 /// `a − b` in reduced indices: linear terms and constant.

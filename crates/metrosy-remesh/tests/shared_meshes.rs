@@ -2,6 +2,7 @@
 //! quads, 12 of index 1/6 for triangles) at two sizes. Counts are made here from the face list.
 
 use metrosy_mesh::{SurfaceMesh, VertexId, io, sampling};
+use metrosy_remesh::quantize::QuantizeOptions;
 use metrosy_remesh::{Lattice, RemeshError, RemeshOptions, Size, remesh};
 use std::collections::{HashMap, HashSet};
 
@@ -49,30 +50,52 @@ fn spot_low_quads_and_triangles_at_two_sizes() {
     let mesh = io::load(path).unwrap();
     for lattice in [Lattice::Square, Lattice::Triangular] {
         let s = spec(&mesh, lattice);
-        // At 1000 triangles the greedy rounding flips one parameter triangle on this spec and is
-        // refused (docs/REMESH.md); the non-collapsing quantization is not implemented.
-        let sizes = match lattice {
-            Lattice::Square => [1000, 4000],
-            Lattice::Triangular => [2000, 5000],
-        };
-        for faces in sizes {
+        for faces in [1000, 4000] {
             let options = RemeshOptions::default().with_lattice(lattice).with_size(Size::Faces(faces));
             let r = remesh(&mesh, &s, &options).unwrap_or_else(|e| panic!("{lattice:?} {faces}: {e}"));
             check(&mesh, &r, lattice);
             let m = &r.measures;
             println!(
-                "spot_low {lattice:?} {faces}: F = {}, V = {}, angle {:.2}/{:.2}°, spread {:.3}, Hausdorff {:.4}, {:.2} s",
+                "spot_low {lattice:?} {faces}: F = {}, V = {}, angle {:.2}/{:.2}°, spread {:.3}, Hausdorff {:.4}, {} stiffening, {:.2} s",
                 m.faces,
                 m.vertices,
                 m.angle_error_mean,
                 m.angle_error_p95,
                 m.edge_length_spread,
                 m.hausdorff(),
+                r.quantized.stiffening,
                 r.timings.metric + r.timings.layout + r.timings.quantize + r.timings.extract
             );
             assert!(m.hausdorff() < 0.2, "{}", m.hausdorff());
+            assert!(r.quantized.max_integer_error < 1e-9 && r.quantized.max_transition_residual < 1e-9);
         }
     }
+}
+
+#[test]
+fn bunny_quads_are_refused_by_rounding_alone_and_made_by_stiffening() {
+    let Some(path) = metrosy_testkit::mesh_file("bunny.obj") else { return };
+    let mesh = io::load(path).unwrap();
+    let s = spec(&mesh, Lattice::Square);
+    let options = RemeshOptions::default().with_size(Size::Faces(2000));
+    // Greedy rounding alone folds parameter triangles here; they are reported, not hidden.
+    let plain = options.with_quantize(QuantizeOptions::default().with_stiffening(0));
+    match remesh(&mesh, &s, &plain) {
+        Err(RemeshError::FlippedTriangles { stage, faces }) => {
+            assert_eq!(stage, "quantization");
+            assert!(!faces.is_empty());
+        }
+        other => panic!("{:?}", other.map(|r| r.measures)),
+    }
+    let r = remesh(&mesh, &s, &options).unwrap();
+    assert!(r.quantized.stiffening > 0);
+    check(&mesh, &r, Lattice::Square);
+    println!(
+        "bunny: {} faces, {} stiffening rounds, Hausdorff {:.4}",
+        r.measures.faces,
+        r.quantized.stiffening,
+        r.measures.hausdorff()
+    );
 }
 
 #[test]
