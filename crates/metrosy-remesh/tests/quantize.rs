@@ -50,7 +50,7 @@ fn check(mesh: &SurfaceMesh, layout: &SeamlessLayout, q: &Quantized, cones: &[Ve
 fn cube_and_torus_quantize_on_the_square_lattice() {
     let (m, c) = common::cube_cones(3);
     let cones: Vec<_> = c.iter().map(|&v| (v, 1)).collect();
-    for faces in [54.0, 96.0, 150.0, 600.0] {
+    for faces in [24.0, 54.0, 96.0, 150.0, 600.0] {
         let (l, q) = run(&m, Lattice::Square, &cones, faces);
         check(&m, &l, &q, &c);
         println!(
