@@ -319,6 +319,9 @@ pub fn quantize(
     Ok(Quantized { relative_energy: if base_energy > 0.0 { energy / base_energy } else { 0.0 }, ..q })
 }
 
+/// Compressed columns of a symmetric pattern: column pointers and row indices.
+type Pattern = (Vec<usize>, Vec<usize>);
+
 /// A difference `y_j − y_i` (one coordinate) as reduced-index terms and a constant.
 type Diff = (Vec<(usize, f64)>, f64);
 
@@ -330,7 +333,7 @@ fn assemble(
     edges: &[(FaceId, f64, Vector2<f64>, [Diff; 2])],
     face_weight: &[f64],
     gram: &metrosy_mesh::nalgebra::Matrix2<f64>,
-) -> ((Vec<usize>, Vec<usize>), Vec<f64>, Vec<f64>) {
+) -> (Pattern, Vec<f64>, Vec<f64>) {
     let mut entries: BTreeMap<(usize, usize), f64> = BTreeMap::new();
     let mut rhs = vec![0.0; n];
     for i in 0..n {
