@@ -99,6 +99,18 @@ fn bunny_quads_are_refused_by_rounding_alone_and_made_by_stiffening() {
 }
 
 #[test]
+fn rocker_arm_without_cones_is_a_regular_grid() {
+    // Genus 1 and no cones: the flat metric's handle loops do not rotate, so no compensation is
+    // needed and every vertex is regular.
+    let Some(path) = metrosy_testkit::mesh_file("rocker_arm_1250.obj") else { return };
+    let mesh = io::load(path).unwrap();
+    let s = metrosy_metric::ConeSpec::from_cones(&mesh, &[], 4).unwrap();
+    let r = remesh(&mesh, &s, &RemeshOptions::default().with_size(Size::Faces(2000))).unwrap();
+    check(&mesh, &r, Lattice::Square);
+    assert_eq!(r.measures.valences.keys().copied().collect::<Vec<_>>(), vec![4]);
+}
+
+#[test]
 fn bimba_needs_the_intrinsic_route_and_says_so() {
     let Some(path) = metrosy_testkit::mesh_file("bimba_1k.obj") else { return };
     let mesh = io::load(path).unwrap();
