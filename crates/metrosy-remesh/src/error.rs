@@ -118,6 +118,12 @@ pub enum RemeshError {
         /// What went wrong.
         reason: &'static str,
     },
+    /// The quantization's integer problem is degenerate.
+    #[error("quantization: {reason}")]
+    Quantization {
+        /// What is wrong.
+        reason: &'static str,
+    },
     /// The sparse solver failed.
     #[error(transparent)]
     Solver(#[from] SolverError),

@@ -7,17 +7,21 @@
 //! seam arc (its translation), and the cones' coordinates (integers). The transitions
 //! `y_left = M_r y_right + τ` are hard constraints, eliminated exactly ([`Elimination`]); the
 //! objective is the area-weighted Dirichlet energy of `u − s·u⁰` (per face, the cotangent form of
-//! the face, positive semi-definite even at obtuse angles). The normal matrix is analysed once;
-//! each rounding fixes variables by replacing their rows with identity rows in the same pattern,
-//! so every re-solve is a refactorization of the one analysis.
+//! the face, positive semi-definite even at obtuse angles). The normal matrix is analysed and
+//! factorized once with the K free integers pinned; K + 1 solves give the reals as an affine
+//! function of the integers, so each rounding step (fix the integer nearest to an integer,
+//! re-solve the others) is a dense solve of the K × K Schur complement, not a sparse one.
 //!
-//! After rounding, every parameter triangle is checked with the exact `orient2d`; flipped ones
-//! are reported as [`RemeshError::FlippedTriangles`], not repaired.
+//! If parameter triangles are flipped after rounding, stiffening (Bommes et al. 2009) raises the
+//! weights of the flipped faces and their neighbours and re-solves the reals with the integers
+//! kept (a refactorization of the same pattern), up to [`QuantizeOptions::stiffening`] rounds.
+//! Then every parameter triangle is checked with the exact `orient2d`; flipped ones are reported
+//! as [`RemeshError::FlippedTriangles`], not repaired.
 
 use crate::RemeshError;
 use crate::constraints::{Elimination, Form};
 use crate::layout::{SeamlessLayout, flipped_faces, orient};
-use metrosy_mesh::nalgebra::{Point2, Vector2};
+use metrosy_mesh::nalgebra::{DMatrix, DVector, Point2, Vector2};
 use metrosy_mesh::{FaceData, FaceId, HalfedgeMesh, VertexId};
 use metrosy_sparse::SpdSolver;
 use std::collections::BTreeMap;
@@ -74,9 +78,9 @@ pub struct Quantized {
     pub max_integer_error: f64,
     /// Largest violation of a transition by the quantized layout (lattice coordinates).
     pub max_transition_residual: f64,
-    /// Integer unknowns left after eliminating the constraints, and rounds of re-solves.
+    /// Integer unknowns left after eliminating the constraints.
     pub integer_unknowns: usize,
-    /// Re-solves made.
+    /// Greedy rounding steps (each a solve of the integers' Schur complement).
     pub rounds: usize,
     /// Stiffening rounds made after rounding.
     pub stiffening: usize,
@@ -186,47 +190,89 @@ pub fn quantize(
     let mut face_weight = vec![1.0; mesh.num_faces()];
     let (pattern, mut values, mut rhs) = assemble(n, &edges, &face_weight, &gram);
     let (col_ptr, row_idx) = pattern;
-    let mut solver = SpdSolver::from_columns(n, col_ptr.clone(), row_idx.clone(), &[])?;
-
-    let mut fixed: Vec<Option<f64>> = vec![None; n];
+    // The reals are eliminated for the integers: one factorization of the real block (the free
+    // integers pinned), K + 1 solves, then greedy rounding on the K × K Schur complement
+    // S v = c, which is the same minimization restricted to the integers.
     let integer_free: Vec<usize> = (0..n).filter(|&i| elim.is_integer_variable(free[i])).collect();
-    let mut rounds = 0;
-    let mut solve = |values: &[f64], rhs: &[f64], fixed: &[Option<f64>]| -> Result<Vec<f64>, RemeshError> {
-        let mut vals = values.to_vec();
-        let mut b = rhs.to_vec();
+    let k = integer_free.len();
+    let mut solver = SpdSolver::from_columns(n, col_ptr.clone(), row_idx.clone(), &integer_free)?;
+    solver.factorize_values(&values)?;
+    let zeros = vec![0.0; n];
+    let x0 = solver.solve_with_pinned(&rhs, &zeros)?;
+    let units: Vec<Vec<f64>> = integer_free
+        .iter()
+        .map(|&i| {
+            let mut u = vec![0.0; n];
+            u[i] = 1.0;
+            u
+        })
+        .collect();
+    let unit_refs: Vec<&[f64]> = units.iter().map(Vec::as_slice).collect();
+    let zero_refs: Vec<&[f64]> = vec![zeros.as_slice(); k];
+    let columns = solver.solve_many_with_pinned(&zero_refs, &unit_refs)?;
+    let matvec = |values: &[f64], x: &[f64]| -> Vec<f64> {
+        let mut y = vec![0.0; n];
         for col in 0..n {
             for pos in col_ptr[col]..col_ptr[col + 1] {
-                let row = row_idx[pos];
-                match (fixed[row], fixed[col]) {
-                    (None, None) => {}
-                    (None, Some(x)) => {
-                        b[row] -= values[pos] * x;
-                        vals[pos] = 0.0;
-                    }
-                    _ => vals[pos] = if row == col { 1.0 } else { 0.0 },
+                y[row_idx[pos]] += values[pos] * x[col];
+            }
+        }
+        y
+    };
+    let hx0 = matvec(&values, &x0);
+    let mut schur = DMatrix::<f64>::zeros(k, k);
+    for (c, col) in columns.iter().enumerate() {
+        let hz = matvec(&values, col);
+        for (r, &i) in integer_free.iter().enumerate() {
+            schur[(r, c)] = hz[i];
+        }
+    }
+    let c: Vec<f64> = integer_free.iter().map(|&i| rhs[i] - hx0[i]).collect();
+    let mut fixed: Vec<Option<f64>> = vec![None; k];
+    let mut rounds = 0;
+    let v: Vec<f64> = loop {
+        let open: Vec<usize> = (0..k).filter(|&j| fixed[j].is_none()).collect();
+        let mut cur: Vec<f64> = fixed.iter().map(|x| x.unwrap_or(0.0)).collect();
+        if !open.is_empty() {
+            let m = open.len();
+            let mut a = DMatrix::<f64>::zeros(m, m);
+            let mut r = DVector::<f64>::zeros(m);
+            for (p, &j) in open.iter().enumerate() {
+                r[p] = c[j] - (0..k).filter_map(|l| fixed[l].map(|x| schur[(j, l)] * x)).sum::<f64>();
+                for (q, &l) in open.iter().enumerate() {
+                    a[(p, q)] = schur[(j, l)];
                 }
             }
-        }
-        for i in 0..n {
-            if let Some(x) = fixed[i] {
-                b[i] = x;
+            let sol = a
+                .cholesky()
+                .ok_or(RemeshError::Quantization {
+                    reason: "the integer unknowns' Schur complement is not positive definite",
+                })?
+                .solve(&r);
+            for (p, &j) in open.iter().enumerate() {
+                cur[j] = sol[p];
             }
         }
-        solver.factorize_values(&vals)?;
-        Ok(solver.solve(&b)?)
-    };
-    let mut solution = loop {
-        let z = solve(&values, &rhs, &fixed)?;
         rounds += 1;
-        let open: Vec<(usize, f64)> =
-            integer_free.iter().filter(|&&i| fixed[i].is_none()).map(|&i| (i, (z[i] - z[i].round()).abs())).collect();
-        let Some(best) = open.iter().map(|o| o.1).min_by(f64::total_cmp) else { break z };
-        for &(i, d) in &open {
-            if d <= best.max(options.batch_distance) {
-                fixed[i] = Some(z[i].round());
+        let Some(best) = open.iter().map(|&j| (cur[j] - cur[j].round()).abs()).min_by(f64::total_cmp) else {
+            break cur;
+        };
+        for &j in &open {
+            if (cur[j] - cur[j].round()).abs() <= best.max(options.batch_distance) {
+                fixed[j] = Some(cur[j].round());
             }
         }
     };
+    // z = x0 + Σ v_k z⁽ᵏ⁾, with the integers exactly v.
+    let mut pinned_values = vec![0.0; n];
+    let mut solution = x0;
+    for (j, col) in columns.iter().enumerate() {
+        if v[j] != 0.0 {
+            solution.iter_mut().zip(col).for_each(|(s, &x)| *s += v[j] * x);
+        }
+        solution[integer_free[j]] = v[j];
+        pinned_values[integer_free[j]] = v[j];
+    }
     // Stiffening (Bommes et al. 2009, §5): with the integers kept, raise the weight of flipped
     // faces and their neighbours and re-solve the reals, until no face is flipped or the rounds
     // run out (then the flips are reported).
@@ -260,8 +306,8 @@ pub fn quantize(
             }
         }
         (_, values, rhs) = assemble(n, &edges, &face_weight, &gram);
-        solution = solve(&values, &rhs, &fixed)?;
-        rounds += 1;
+        solver.factorize_values(&values)?;
+        solution = solver.solve_with_pinned(&rhs, &pinned_values)?;
     }
 
     // Every variable's value.
