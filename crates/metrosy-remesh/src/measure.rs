@@ -51,7 +51,7 @@ impl Measures {
 }
 
 /// Measures `out` against `input`, with target edge length `h` and `samples` points per side for
-/// the Hausdorff distance.
+/// the Hausdorff distance (0: not measured, left at 0).
 pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, samples: usize) -> Measures {
     let mut m = Measures { faces: out.faces.len(), ..Measures::default() };
     let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
@@ -112,7 +112,7 @@ pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, sa
         .collect();
     let (lo, hi) = bbox(input_tris.iter().flatten());
     let diagonal = (hi - lo).norm();
-    if diagonal > 0.0 && !output_tris.is_empty() {
+    if samples > 0 && diagonal > 0.0 && !output_tris.is_empty() {
         let to_input = Grid::new(&input_tris);
         let to_output = Grid::new(&output_tris);
         m.hausdorff_to_input =

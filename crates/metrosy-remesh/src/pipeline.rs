@@ -40,7 +40,7 @@ pub struct RemeshOptions {
     pub quantize: QuantizeOptions,
     /// Extraction options.
     pub extract: ExtractOptions,
-    /// Samples per side of the Hausdorff distance.
+    /// Samples per side of the Hausdorff distance (0: not measured).
     pub hausdorff_samples: usize,
 }
 
