@@ -43,7 +43,11 @@ pub(crate) struct RemeshArgs {
 
 fn failure(e: RemeshError) -> CliError {
     let code = match e {
-        RemeshError::Spec(_) | RemeshError::Cone(_) | RemeshError::Boundary { .. } | RemeshError::Option { .. } => 2,
+        RemeshError::Spec(_)
+        | RemeshError::Cone(_)
+        | RemeshError::Boundary { .. }
+        | RemeshError::Components { .. }
+        | RemeshError::Option { .. } => 2,
         _ => 1,
     };
     CliError { message: format!("remesh: {e}"), code }

@@ -24,6 +24,12 @@ pub enum RemeshError {
         /// Boundary loops of the input.
         loops: usize,
     },
+    /// The surface has several components: each needs its own layout (not implemented).
+    #[error("the mesh has {count} components; remeshing takes one closed surface")]
+    Components {
+        /// Components of the input.
+        count: usize,
+    },
     /// The flat cone metric could not be solved on the input triangulation (no flips): the
     /// intrinsic route (an intrinsic triangulation with flips, and locating its points on the
     /// input surface) is needed.

@@ -138,10 +138,7 @@ pub struct Remesh {
 /// on the input triangulation ([`FlatTriangulation::on_input`]) and the output placed by
 /// barycentric interpolation on the input faces ([`InputSurface`]).
 pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> Result<Remesh, RemeshError> {
-    let loops = mesh.num_boundary_loops();
-    if loops > 0 {
-        return Err(RemeshError::Boundary { loops });
-    }
+    check_surface(mesh.connectivity())?;
     let cones = options.lattice.check_spec(spec)?;
     let t0 = Instant::now();
     let flat = FlatTriangulation::on_input(mesh, spec, options.metric_limit)?;
@@ -162,6 +159,8 @@ pub fn remesh_flat(
     cones: &[(VertexId, i32)],
     options: &RemeshOptions,
 ) -> Result<Remesh, RemeshError> {
+    check_surface(mesh.connectivity())?;
+    check_surface(&flat.connectivity)?;
     let lattice = options.lattice;
     let cones = cones.to_vec();
     let t0 = Instant::now();
@@ -209,6 +208,19 @@ pub fn remesh_flat(
         measure: secs(t4, t5),
     };
     Ok(Remesh { cones, flat, layout, quantized, mesh: poly, size, measures, timings })
+}
+
+/// One closed component: boundaries and several components are refused, not trimmed.
+fn check_surface(mesh: &metrosy_mesh::HalfedgeMesh) -> Result<(), RemeshError> {
+    let loops = mesh.num_boundary_loops();
+    if loops > 0 {
+        return Err(RemeshError::Boundary { loops });
+    }
+    let count = mesh.components().components.len();
+    if count != 1 {
+        return Err(RemeshError::Components { count });
+    }
+    Ok(())
 }
 
 fn area(mesh: &metrosy_mesh::HalfedgeMesh, lengths: &metrosy_mesh::EdgeData<f64>) -> Result<f64, RemeshError> {

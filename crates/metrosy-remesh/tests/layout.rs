@@ -115,3 +115,26 @@ fn handle_rotations_off_the_lattice_are_refused_until_compensated() {
         other => panic!("{:?}", other.map(|r| r.measures)),
     }
 }
+
+#[test]
+fn boundaries_and_several_components_are_refused() {
+    let square = shapes::rectangle(6, 6);
+    let spec = metrosy_metric::ConeSpec::from_cones(&square, &[], 4).unwrap();
+    match metrosy_remesh::remesh(&square, &spec, &metrosy_remesh::RemeshOptions::default()) {
+        Err(RemeshError::Boundary { loops }) => assert_eq!(loops, 1),
+        other => panic!("{:?}", other.map(|r| r.measures)),
+    }
+    // Two tori side by side.
+    let a = shapes::torus(3.0, 1.0, 24, 8);
+    let mut positions: Vec<_> = a.positions().as_slice().to_vec();
+    let mut tris = a.triangles();
+    let off = positions.len() as u32;
+    positions.extend(a.positions().as_slice().iter().map(|p| p + metrosy_mesh::nalgebra::Vector3::new(10.0, 0.0, 0.0)));
+    tris.extend(a.triangles().iter().map(|t| t.map(|i| i + off)));
+    let two = metrosy_mesh::SurfaceMesh::new(positions, tris).unwrap();
+    let spec = metrosy_metric::ConeSpec::from_cones(&two, &[], 4).unwrap();
+    match metrosy_remesh::remesh(&two, &spec, &metrosy_remesh::RemeshOptions::default()) {
+        Err(RemeshError::Components { count }) => assert_eq!(count, 2),
+        other => panic!("{:?}", other.map(|r| r.measures)),
+    }
+}
