@@ -110,3 +110,33 @@ fn octahedron_and_icosahedron_cones_give_subdivided_polyhedra() {
     assert_eq!(c.valences.get(&5), Some(&12));
     assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![5, 6]);
 }
+
+/// A surface map that is not the input's: the plug-in point of an intrinsic triangulation's
+/// point location.
+struct Shifted<'a>(InputSurface<'a>);
+
+impl metrosy_remesh::SurfaceMap for Shifted<'_> {
+    fn position(&self, face: FaceId, bary: [f64; 3]) -> metrosy_mesh::nalgebra::Point3<f64> {
+        self.0.position(face, bary) + metrosy_mesh::nalgebra::Vector3::new(0.0, 0.0, 5.0)
+    }
+}
+
+#[test]
+fn remesh_flat_places_points_through_the_given_surface_map() {
+    use metrosy_remesh::SurfaceMap as _;
+    let (m, cones) = common::cube_cones(3);
+    let spec: Vec<_> = cones.iter().map(|&v| (v, 1)).collect();
+    let (cone_spec, _) = Lattice::Square.spec_from_sings(&m, 4, &spec).unwrap();
+    let flat = FlatTriangulation::on_input(&m, &cone_spec, 1e-9).unwrap();
+    let options =
+        metrosy_remesh::RemeshOptions::default().with_size(metrosy_remesh::Size::Faces(150)).with_hausdorff_samples(0);
+    let map = Shifted(InputSurface::new(&m));
+    let r = metrosy_remesh::remesh_flat(&m, flat, &map, &spec, &options).unwrap();
+    let c = count(&r.mesh);
+    assert_eq!(c.valences.get(&3), Some(&8));
+    for (p, &(f, b)) in r.mesh.positions.iter().zip(&r.mesh.locations) {
+        assert!((p - map.position(f, b)).norm() < 1e-12);
+        assert!((p.z - InputSurface::new(&m).position(f, b).z - 5.0).abs() < 1e-12);
+        assert!(b.iter().all(|&x| x >= -1e-12) && (b.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+}
