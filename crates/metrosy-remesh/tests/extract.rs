@@ -140,3 +140,35 @@ fn remesh_flat_places_points_through_the_given_surface_map() {
         assert!(b.iter().all(|&x| x >= -1e-12) && (b.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     }
 }
+
+#[test]
+fn negative_cones_get_valence_five_on_quads_and_seven_on_triangles() {
+    // Ten cones of +π/2 and two of −π/2 (Σ = 4π): valence 3 at the ten, 5 at the two.
+    let (m, ico) = common::icosahedron_cones(3);
+    let spec: Vec<_> = ico.iter().enumerate().map(|(i, &v)| (v, if i < 2 { -1 } else { 1 })).collect();
+    let p = remesh(&m, Lattice::Square, &spec, 800.0);
+    let c = count(&p);
+    println!("quads ±: {} faces, {:?}", p.faces.len(), c.valences);
+    assert_eq!(c.euler, 2);
+    assert_eq!(c.valences.get(&3), Some(&10));
+    assert_eq!(c.valences.get(&5), Some(&2));
+    assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![3, 4, 5]);
+    // Triangles: thirteen cones of +π/3 and one of −π/3 (Σ k = 12): valence 5 at the thirteen, 7 at
+    // the one.
+    let (m, ico) = common::icosahedron_cones(3);
+    let extra = common::nearest_vertices(
+        &m,
+        &[metrosy_mesh::nalgebra::Vector3::new(0.3, 0.2, 1.0), metrosy_mesh::nalgebra::Vector3::new(-0.4, 0.9, -0.3)],
+    );
+    let mut spec: Vec<_> = ico.iter().map(|&v| (v, 1)).collect();
+    assert!(extra.iter().all(|v| !ico.contains(v)) && extra[0] != extra[1]);
+    spec.push((extra[0], 1));
+    spec.push((extra[1], -1));
+    let p = remesh(&m, Lattice::Triangular, &spec, 1000.0);
+    let c = count(&p);
+    println!("triangles ±: {} faces, {:?}", p.faces.len(), c.valences);
+    assert_eq!(c.euler, 2);
+    assert_eq!(c.valences.get(&5), Some(&13));
+    assert_eq!(c.valences.get(&7), Some(&1));
+    assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![5, 6, 7]);
+}
