@@ -54,6 +54,7 @@
 //! | [`holonomy`] | `metrosy-holonomy` | connections, dual loops, homology basis, (general) holonomy |
 //! | [`rosy`] | `metrosy-rosy` | fields, compensation, topology report, the design pipeline |
 //! | `hatch` (feature `hatch`) | `metrosy-hatch` | pen-and-ink hatching along a cross field (§5, Figs. 14–15) |
+//! | `remesh` (feature `remesh`) | `metrosy-remesh` | seamless layouts, quantization, quad / triangle remeshing (Theorem 3.5), metric compensation, the intrinsic locator |
 
 // Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
 #![cfg_attr(not(test), warn(unused_crate_dependencies))]
@@ -63,6 +64,9 @@ pub use metrosy_hatch as hatch;
 pub use metrosy_holonomy as holonomy;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
+/// Remeshing by metric compensation (feature `remesh`).
+#[cfg(feature = "remesh")]
+pub use metrosy_remesh as remesh;
 pub use metrosy_rosy as rosy;
 
 pub use metrosy_rosy::design::{DesignRefinement, DesignReport};
