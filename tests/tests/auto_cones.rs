@@ -50,7 +50,8 @@ fn low_distortion_cones_are_few_and_give_exact_fields() {
         let chi = mesh.euler_characteristic();
         // N = 4 only: the lattice of quad remeshing, and the same greedy cones at N = 6 (measured: the same
         // counts but on spot, bimba and bunny, ±1) at twice the suite's time.
-        for n in [4u32] {
+        {
+            let n = 4u32;
             let options = ConeOptions::for_order(n).with_strategy(ConeStrategy::LowDistortion);
             let cones = auto_cones(&mesh, &options).expect("cones");
             let sum: i64 = cones.singularities.iter().map(|s| i64::from(s.1)).sum();
