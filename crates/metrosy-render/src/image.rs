@@ -26,6 +26,10 @@ impl Image {
         let mut enc = png::Encoder::new(out, self.width, self.height);
         enc.set_color(png::ColorType::Rgba);
         enc.set_depth(png::BitDepth::Eight);
+        // The fast level: on amphora's 1600×800 field picture (`metrosy design`, 2 loaded cores)
+        // the file is 14% larger (983 kB against 866 kB) and the whole process 0.45 s shorter
+        // (1.67 s against 2.12 s, medians of 3).
+        enc.set_compression(png::Compression::Fast);
         let mut writer = enc.write_header().map_err(|e| RenderError::Encode(e.to_string()))?;
         writer.write_image_data(&self.rgba).map_err(|e| RenderError::Encode(e.to_string()))?;
         writer.finish().map_err(|e| RenderError::Encode(e.to_string()))

@@ -115,7 +115,16 @@ impl Frame {
         let light: Vec<f32> = normals.iter().map(|n| shade(n, &fwd, &up)).collect();
         let screen: Vec<[f64; 3]> = mesh.positions().as_slice().iter().map(|p| proj.project(p)).collect();
         let mut visible = vec![false; mesh.num_faces()];
+        // On a closed surface a face turned away from the view lies behind the front ones, so it
+        // is skipped (half the work). Which side is the front follows each component's
+        // orientation (the sign of its enclosed volume); with boundary the back is visible.
+        let facing = front_sides(mesh);
         for f in mesh.faces() {
+            if let Some(side) = facing.as_ref()
+                && side[f.index()] * mesh.face_area_vector(f).dot(&fwd) > 0.0
+            {
+                continue;
+            }
             let vs = mesh.face_vertices(f).map(|v| v.index());
             let [a, b, c] = vs.map(|i| screen[i]);
             let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
@@ -271,4 +280,25 @@ impl Frame {
         }
         (w, h, out)
     }
+}
+
+/// Per face `+1` or `−1`: the sign that makes `side · (n · forward)` negative on the faces seen
+/// from the front, from the orientation of the face's component (its signed volume); `None` on a
+/// surface with boundary or a component enclosing no volume, where back faces can show.
+fn front_sides(mesh: &SurfaceMesh) -> Option<Vec<f64>> {
+    if mesh.num_boundary_halfedges() > 0 {
+        return None;
+    }
+    let comps = mesh.components();
+    let mut volume = vec![0.0f64; comps.components.len()];
+    for f in mesh.faces() {
+        let [a, b, c] = mesh.face_vertices(f).map(|v| mesh.position(v).coords);
+        volume[comps.face_component[f] as usize] += a.dot(&b.cross(&c));
+    }
+    if volume.iter().any(|v| !v.is_normal()) {
+        return None;
+    }
+    // `forward` is the viewing direction, into the scene: an outward face is seen when n · forward
+    // < 0 (amphora.obj, whose faces turn inwards, is the check the other way round).
+    Some(mesh.faces().map(|f| volume[comps.face_component[f] as usize].signum()).collect())
 }
