@@ -118,9 +118,9 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
         }
     }
     for (label, spec, d) in [("eight", eight, eight_design), ("single", single, single_design)] {
-        let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture, None)?;
+        let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture, None, true)?;
         all_exact &= r.status == metrosy::rosy::DesignStatus::Exact;
-        images.push(r.image.clone());
+        images.extend(r.image.clone());
         rendered.push((label, d, r));
     }
     // Written only once both designs are done.

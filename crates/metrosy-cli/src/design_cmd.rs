@@ -65,6 +65,10 @@ pub(crate) struct DesignArgs {
     /// refused before the design starts.
     #[arg(long)]
     out: PathBuf,
+    /// Write no pictures (field.png, field.svg, streamlines.obj): the field, its singularities and
+    /// the report only, for batch use.
+    #[arg(long, conflicts_with = "hatch")]
+    no_pictures: bool,
     /// Print the report JSON to stdout.
     #[arg(long)]
     json: bool,
@@ -89,7 +93,8 @@ struct FaceMapJson {
 /// Everything a design writes, in memory; and the picture.
 pub(crate) struct Rendered {
     pub outputs: Outputs,
-    pub image: Image,
+    /// The picture, unless pictures were turned off.
+    pub image: Option<Image>,
     pub report_json: String,
     pub status: DesignStatus,
     pub problems: Vec<String>,
@@ -104,6 +109,7 @@ pub(crate) fn render_design(
     d: &Design,
     args: &PictureArgs,
     cones: Option<&AutoCones>,
+    pictures: bool,
 ) -> Result<Rendered, CliError> {
     let mesh = d.refinement.as_ref().map_or(input, |r| r.mesh());
     let singularities: Vec<(VertexId, i32)> = d.report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
@@ -112,11 +118,19 @@ pub(crate) fn render_design(
         singularities: singularities.clone(),
         loops: d.loops.iter().map(|l| &l.dual_loop).collect(),
     };
-    let (scene, streamlines) = picture::scene(mesh, Some(&layer), args)?;
-    let (image, png) = picture::png(&scene, args)?;
-    let svg = picture::svg(&scene, args)?;
+    let drawn = if pictures {
+        let (scene, streamlines) = picture::scene(mesh, Some(&layer), args)?;
+        let (image, png) = picture::png(&scene, args)?;
+        let svg = picture::svg(&scene, args)?;
+        Some((image, png, svg, streamlines))
+    } else {
+        None
+    };
     let status = d.status();
-    let mut report = DesignReport::new(name, input, spec, d).with_streamlines(streamlines.len());
+    let mut report = DesignReport::new(name, input, spec, d);
+    if let Some((_, _, _, streamlines)) = &drawn {
+        report = report.with_streamlines(streamlines.len());
+    }
     if let Some(c) = cones {
         report = report.with_auto_cones(c.summary());
     }
@@ -128,12 +142,15 @@ pub(crate) fn render_design(
     outputs.add("field.rawfield", rawfield);
     outputs.add("singularities.sings", io::format_sings(d.field.n(), &singularities));
     outputs.add("report.json", report_json.clone());
-    outputs.add("field.png", png);
-    outputs.add("field.svg", svg);
+    let image = drawn.map(|(image, png, svg, streamlines)| {
+        outputs.add("field.png", png);
+        outputs.add("field.svg", svg);
+        outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
+        image
+    });
     if let Some(c) = cones {
         outputs.add("spec.sings", io::format_sings(c.n, &c.singularities));
     }
-    outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
     if let Some(r) = &d.refinement {
         let mut obj = Vec::new();
         metrosy::mesh::io::write_obj(&mut obj, mesh.positions().as_slice(), &mesh.triangles())
@@ -257,7 +274,7 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
     let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
     let d = run_design(&mesh, &spec, &options, quiet)?;
-    let mut r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref())?;
+    let mut r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref(), !args.no_pictures)?;
     if args.hatch {
         let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
         let line = crate::hatch_cmd::hatch_files(on, &d.field, &args.hatch_style, &args.picture, None, &mut r.outputs)?;

@@ -574,3 +574,28 @@ fn auto_cones_write_their_spec_and_the_design_has_exactly_those() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(!both.exists());
 }
+
+#[test]
+fn no_pictures_writes_the_field_and_report_only() {
+    let Some(meshes) = meshes_dir() else { return };
+    let Some(spec) = shared_file("specs/bimba_1k_corners.sings") else { return };
+    let out = scratch("no-pictures");
+    let o = metrosy(&[
+        "--quiet",
+        "design",
+        s(&meshes.join("bimba_1k.obj")),
+        "--spec",
+        s(&spec),
+        "--out",
+        s(&out),
+        "--no-pictures",
+    ]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    let mut names: Vec<String> =
+        std::fs::read_dir(&*out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert_eq!(names, ["field.rawfield", "report.json", "singularities.sings"]);
+    let report: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["exact"], Value::Bool(true));
+    assert!(report.get("streamlines").is_none(), "no streamlines were drawn");
+}
