@@ -80,23 +80,21 @@ fn assert_design_files(dir: &Path) {
     assert!(leftovers.is_empty(), "temporary files left behind: {leftovers:?}");
 }
 
+/// `metrosy --quiet design` of bimba_1k with the shared corner spec into `out`, with `extra`
+/// options; the meshes folder and the spec, or `None` (said by the helpers) without shared data.
+fn design_bimba_corners(out: &Path, extra: &[&str]) -> Option<(Output, PathBuf, PathBuf)> {
+    let meshes = meshes_dir()?;
+    let spec = shared_file("specs/bimba_1k_corners.sings")?;
+    let mesh = meshes.join("bimba_1k.obj");
+    let mut args = vec!["--quiet", "design", s(&mesh), "--spec", s(&spec), "--out", s(out)];
+    args.extend_from_slice(extra);
+    Some((metrosy(&args), meshes, spec))
+}
+
 #[test]
 fn bimba_corners_design_is_exact_and_writes_every_file() {
-    let Some(meshes) = meshes_dir() else { return };
-    let Some(spec) = shared_file("specs/bimba_1k_corners.sings") else { return };
     let out = scratch("bimba");
-    let o = metrosy(&[
-        "--quiet",
-        "design",
-        s(&meshes.join("bimba_1k.obj")),
-        "--spec",
-        s(&spec),
-        "--out",
-        s(&out),
-        "--json",
-        "--size",
-        "400x200",
-    ]);
+    let Some((o, meshes, spec)) = design_bimba_corners(&out, &["--json", "--size", "400x200"]) else { return };
     assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
     // bimba's cone metric falls back to the input metric: under --quiet even that note is silent.
     assert_eq!(stderr(&o), "", "--quiet prints nothing for an exact design");
@@ -577,19 +575,8 @@ fn auto_cones_write_their_spec_and_the_design_has_exactly_those() {
 
 #[test]
 fn no_pictures_writes_the_field_and_report_only() {
-    let Some(meshes) = meshes_dir() else { return };
-    let Some(spec) = shared_file("specs/bimba_1k_corners.sings") else { return };
     let out = scratch("no-pictures");
-    let o = metrosy(&[
-        "--quiet",
-        "design",
-        s(&meshes.join("bimba_1k.obj")),
-        "--spec",
-        s(&spec),
-        "--out",
-        s(&out),
-        "--no-pictures",
-    ]);
+    let Some((o, _, _)) = design_bimba_corners(&out, &["--no-pictures"]) else { return };
     assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
     let mut names: Vec<String> =
         std::fs::read_dir(&*out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
