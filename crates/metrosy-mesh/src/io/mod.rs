@@ -24,11 +24,13 @@ mod fan;
 pub mod obj;
 pub mod off;
 pub mod ply;
+pub mod polygons;
 mod text;
 mod write;
 
 pub use error::{IoError, ParseError, ParseErrorKind};
 pub use ply::PlyEncoding;
+pub use polygons::{PolygonSoup, parse_polygons, read_polygons};
 pub use write::{save, write_obj, write_off, write_ply};
 
 use crate::mesh::SurfaceMesh;

@@ -1,0 +1,86 @@
+//! A knot on a polygon mesh, from the walls to the swept strands: the pipeline of this crate.
+
+use crate::chart::{ChartSource, FaceChart};
+use crate::clearance::{Clearance, measure};
+use crate::curve::{Layout, StrandCurve};
+use crate::options::{KnotOptions, OptionsError};
+use crate::polygon::PolygonMesh;
+use crate::strands::Strands;
+use crate::sweep::{SweptMesh, sweep};
+use crate::walls::{WallError, WallRule, Walls};
+use crate::weave::{Weave, WeaveCheck};
+use metrosy_mesh::FaceId;
+
+/// Why a knot cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KnotError {
+    /// Bad options.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// Bad walls.
+    #[error(transparent)]
+    Walls(#[from] WallError),
+    /// A face without a chart (zero area, or a zero-length edge).
+    #[error("face {0:?} is degenerate: it has no chart")]
+    DegenerateFace(FaceId),
+}
+
+/// A woven knot on a polygon mesh.
+#[derive(Clone, Debug)]
+pub struct Knot {
+    /// Which edges are walls.
+    pub walls: Walls,
+    /// The strands (medial-graph cycles).
+    pub strands: Strands,
+    /// Over and under at every crossing.
+    pub weave: Weave,
+    /// The independent check of the weave.
+    pub weave_check: WeaveCheck,
+    /// Each strand's centre line.
+    pub curves: Vec<StrandCurve>,
+    /// The tubes or ribbons.
+    pub swept: SweptMesh,
+    /// Measured centre-line clearances.
+    pub clearance: Clearance,
+    /// The unit of the options' lengths: the mesh's mean edge length.
+    pub unit: f64,
+    /// The options used.
+    pub options: KnotOptions,
+}
+
+impl Knot {
+    /// Builds the knot: walls, strands, weave, curves in `charts`, swept cross-sections.
+    pub fn build(
+        mesh: &PolygonMesh,
+        walls: &WallRule,
+        charts: &dyn ChartSource,
+        options: &KnotOptions,
+    ) -> Result<Self, KnotError> {
+        options.check()?;
+        let walls = Walls::new(mesh, walls)?;
+        let charts: Vec<FaceChart> =
+            mesh.faces().map(|f| charts.chart(mesh, f).ok_or(KnotError::DegenerateFace(f))).collect::<Result<_, _>>()?;
+        let strands = Strands::trace(mesh, &walls);
+        let weave = Weave::assign(&strands);
+        let weave_check = weave.check(&strands);
+        let unit = mesh.mean_edge_length();
+        let layout =
+            Layout { mesh, charts: &charts, walls: &walls, offset: options.offset * unit, inset: options.wall_inset };
+        let curves = layout.curves(&strands, &weave);
+        let width = options.width * unit;
+        let swept = sweep(&curves, options.samples, options.style, width, options.sides, options.ribbon_thickness);
+        let clearance = measure(&strands, &curves, options.samples, 2.0 * width);
+        Ok(Self { walls, strands, weave, weave_check, curves, swept, clearance, unit, options: options.clone() })
+    }
+
+    /// Number of strands.
+    pub fn num_strands(&self) -> usize {
+        self.strands.len()
+    }
+
+    /// The largest tangent jump at a station over all strands (radians).
+    pub fn max_tangent_jump(&self) -> f64 {
+        self.curves.iter().map(StrandCurve::max_tangent_jump).fold(0.0, f64::max)
+    }
+}

@@ -1,0 +1,261 @@
+//! Strand counts, weave and geometry of knots on quad grids, tori and subdivided cubes, each
+//! count checked against a rule computed here: gcd formulas, and a union-find over medial
+//! half-segments that knows nothing of the crate's halfedges and ports.
+
+use metrosy_knot::chart::FacePlanes;
+use metrosy_knot::walls::WallRule;
+use metrosy_knot::{Knot, KnotOptions, PolygonMesh, Style, shapes};
+use std::collections::HashMap;
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
+struct UnionFind(Vec<usize>);
+impl UnionFind {
+    fn find(&mut self, x: usize) -> usize {
+        let mut r = x;
+        while self.0[r] != r {
+            r = self.0[r];
+        }
+        let mut y = x;
+        while self.0[y] != r {
+            let next = self.0[y];
+            self.0[y] = r;
+            y = next;
+        }
+        r
+    }
+    fn union(&mut self, a: usize, b: usize) {
+        let (a, b) = (self.find(a), self.find(b));
+        self.0[a] = b;
+    }
+}
+
+/// Strands by union-find over half-segments: the corner at vertex `v` of face `f` has one half
+/// touching each of its two edges; a half is named (face, corner vertex, the edge's other end).
+/// At a crossing edge {a, b}, the half of f at a joins the half of g at b (straight on through
+/// the crossing); at a wall it joins the half of f at b (turning back in f).
+fn union_find_strands(polygons: &[Vec<u32>], is_wall: impl Fn(u32, u32) -> bool) -> usize {
+    let mut half: HashMap<(usize, u32, u32), usize> = HashMap::new();
+    let mut edge_faces: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    let mut pairs = Vec::new();
+    for (f, poly) in polygons.iter().enumerate() {
+        let n = poly.len();
+        for i in 0..n {
+            let (prev, v, next) = (poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]);
+            let ids = half.len();
+            let a = *half.entry((f, v, prev)).or_insert(ids);
+            let ids = half.len();
+            let b = *half.entry((f, v, next)).or_insert(ids);
+            pairs.push((a, b));
+            edge_faces.entry((v.min(next), v.max(next))).or_default().push(f);
+        }
+    }
+    let mut uf = UnionFind((0..half.len()).collect());
+    for (a, b) in pairs {
+        uf.union(a, b);
+    }
+    for (&(a, b), faces) in &edge_faces {
+        let h = |f: usize, at: u32, other: u32| half[&(f, at, other)];
+        match faces[..] {
+            [f, g] if !is_wall(a, b) => {
+                uf.union(h(f, a, b), h(g, b, a));
+                uf.union(h(f, b, a), h(g, a, b));
+            }
+            _ => {
+                for &f in faces {
+                    uf.union(h(f, a, b), h(f, b, a));
+                }
+            }
+        }
+    }
+    (0..half.len()).filter(|&x| uf.find(x) == x).count()
+}
+
+fn knot(mesh: &PolygonMesh, rule: &WallRule, options: &KnotOptions) -> Knot {
+    Knot::build(mesh, rule, &FacePlanes, options).unwrap()
+}
+
+/// The union-find count with the knot's own walls (read as vertex pairs).
+fn independent_count(mesh: &PolygonMesh, knot: &Knot) -> usize {
+    let walls: std::collections::HashSet<(u32, u32)> = mesh
+        .edges()
+        .filter(|&e| knot.walls.is_wall(e))
+        .map(|e| {
+            let [a, b] = mesh.edge_vertices(e);
+            (a.0.min(b.0), a.0.max(b.0))
+        })
+        .collect();
+    union_find_strands(&mesh.polygons(), |a, b| walls.contains(&(a.min(b), a.max(b))))
+}
+
+/// Alternation and one-over-one-under, counted here from the weave's table and the crossings'
+/// edges.
+fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
+    let mut faults = 0;
+    let mut at_edge: HashMap<u32, Vec<bool>> = HashMap::new();
+    for (s, over) in knot.weave.over.iter().enumerate() {
+        faults += (0..over.len()).filter(|&c| over[c] == over[(c + 1) % over.len()]).count();
+        for (c, &o) in over.iter().enumerate() {
+            at_edge.entry(knot.strands.crossing_edge(mesh, s, c).0).or_default().push(o);
+        }
+    }
+    let crossings = mesh.edges().filter(|&e| !knot.walls.is_wall(e)).count();
+    faults += crossings.abs_diff(at_edge.len());
+    faults + at_edge.values().filter(|v| v.len() != 2 || v[0] == v[1]).count()
+}
+
+#[test]
+fn planar_plaits_bordered_by_walls_have_gcd_strands() {
+    for p in 1..=7 {
+        for q in 1..=7 {
+            let mesh = shapes::plane_grid(p, q).unwrap();
+            let k = knot(&mesh, &WallRule::None, &KnotOptions::default());
+            assert_eq!(k.num_strands(), gcd(p, q), "{p}×{q} plait");
+            assert_eq!(k.num_strands(), independent_count(&mesh, &k), "{p}×{q}");
+            assert_eq!(weave_faults(&mesh, &k), 0, "{p}×{q}");
+            assert_eq!(k.weave.conflicts, 0);
+        }
+    }
+}
+
+#[test]
+fn torus_grids_with_every_edge_a_crossing_have_twice_gcd_strands() {
+    for p in 3..=9 {
+        for q in 3..=9 {
+            let mesh = shapes::torus_grid(p, q, 3.0, 1.0).unwrap();
+            let k = knot(&mesh, &WallRule::None, &KnotOptions::default());
+            assert_eq!(k.walls.count(), 0);
+            assert_eq!(k.num_strands(), 2 * gcd(p, q), "{p}×{q} torus");
+            assert_eq!(k.num_strands(), independent_count(&mesh, &k), "{p}×{q}");
+            assert_eq!(weave_faults(&mesh, &k), 0, "{p}×{q}");
+        }
+    }
+}
+
+#[test]
+fn cubes_and_walls_match_the_independent_count_and_weave() {
+    let mut lines = Vec::new();
+    let meshes: Vec<(String, PolygonMesh)> = (1..=6)
+        .map(|n| (format!("cube {n}"), shapes::subdivided_cube(n).unwrap()))
+        .chain([(5, 7), (6, 6), (8, 12)].map(|(p, q)| (format!("torus {p}×{q}"), shapes::torus_grid(p, q, 3.0, 1.0).unwrap())))
+        .chain([(5, 8)].map(|(p, q)| (format!("plait {p}×{q}"), shapes::plane_grid(p, q).unwrap())))
+        .collect();
+    for (name, mesh) in &meshes {
+        for rule in [WallRule::None, WallRule::EveryKth(2), WallRule::EveryKth(3), WallRule::EveryKth(7)] {
+            let k = knot(mesh, &rule, &KnotOptions::default());
+            let independent = independent_count(mesh, &k);
+            assert_eq!(k.num_strands(), independent, "{name} {rule:?}");
+            // Walls are smoothings that keep the medial graph's checkerboard: still alternating.
+            assert_eq!(weave_faults(mesh, &k), 0, "{name} {rule:?}");
+            assert!(k.weave_check.is_woven() && k.weave.conflicts == 0);
+            lines.push(format!("{name:>12} {rule:?}: {} strands (independent {independent}), {} walls", k.num_strands(), k.walls.count()));
+        }
+    }
+    println!("{}", lines.join("\n"));
+}
+
+/// Edge uses of a triangle set: every undirected edge twice, once each way; Euler characteristic
+/// 0 (a torus); positive signed volume (outward).
+fn closed_manifold_torus(positions: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> Result<(), String> {
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut volume = 0.0;
+    for t in triangles {
+        for i in 0..3 {
+            *directed.entry((t[i], t[(i + 1) % 3])).or_default() += 1;
+        }
+        let [a, b, c] = t.map(|v| positions[v as usize].coords);
+        volume += a.dot(&b.cross(&c)) / 6.0;
+    }
+    for (&(a, b), &n) in &directed {
+        if n != 1 || directed.get(&(b, a)) != Some(&1) {
+            return Err(format!("edge {a}–{b} used {n} times this way, {:?} the other", directed.get(&(b, a))));
+        }
+    }
+    let mut vertices: Vec<u32> = triangles.iter().flatten().copied().collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let chi = vertices.len() as i64 - (directed.len() / 2) as i64 + triangles.len() as i64;
+    if chi != 0 {
+        return Err(format!("Euler characteristic {chi}"));
+    }
+    if volume <= 0.0 {
+        return Err(format!("signed volume {volume}"));
+    }
+    Ok(())
+}
+
+/// Smallest distance between samples near a crossing's midpoint that belong to different
+/// stretches of curve (different strands, or one strand's samples far apart along it).
+fn crossing_clearance(mesh: &PolygonMesh, k: &Knot, per: usize) -> f64 {
+    let samples: Vec<Vec<nalgebra::Point3<f64>>> = k.curves.iter().map(|c| c.samples(per)).collect();
+    let radius = 0.3 * k.unit;
+    let mut min = f64::INFINITY;
+    for e in mesh.edges().filter(|&e| !k.walls.is_wall(e)) {
+        let m = mesh.midpoint(e);
+        let near: Vec<(usize, usize, nalgebra::Point3<f64>)> = samples
+            .iter()
+            .enumerate()
+            .flat_map(|(s, pts)| pts.iter().enumerate().filter(|(_, p)| (*p - m).norm() < radius).map(move |(i, p)| (s, i, *p)))
+            .collect();
+        for (s, i, p) in &near {
+            for (t, j, q) in &near {
+                let n = samples[*s].len();
+                let far = s != t || i.abs_diff(*j).min(n - i.abs_diff(*j)) > per;
+                if far {
+                    min = min.min((p - q).norm());
+                }
+            }
+        }
+    }
+    min
+}
+
+#[test]
+fn tubes_and_ribbons_are_closed_clear_and_smooth() {
+    let cases = [
+        ("cube 4", shapes::subdivided_cube(4).unwrap(), WallRule::None),
+        ("cube 3 walls/5", shapes::subdivided_cube(3).unwrap(), WallRule::EveryKth(5)),
+        ("torus 12×6", shapes::torus_grid(12, 6, 3.0, 1.0).unwrap(), WallRule::None),
+        ("plait 4×6", shapes::plane_grid(4, 6).unwrap(), WallRule::EveryKth(4)),
+    ];
+    for (name, mesh, rule) in &cases {
+        for style in [Style::Tube, Style::Ribbon] {
+            let options = KnotOptions::default().with_style(style);
+            let k = knot(mesh, rule, &options);
+            for (s, range) in k.swept.groups.iter().enumerate() {
+                closed_manifold_torus(&k.swept.positions, &k.swept.triangles[range.clone()])
+                    .unwrap_or_else(|e| panic!("{name} {style:?} strand {s}: {e}"));
+            }
+            let width = options.width * k.unit;
+            let offset = options.offset * k.unit;
+            let at_crossings = crossing_clearance(mesh, &k, 48);
+            assert!(at_crossings >= width, "{name}: crossing clearance {at_crossings} < diameter {width}");
+            assert!(k.clearance.crossing_min >= width && k.clearance.other_min >= width - 1e-9, "{name}: {:?}", k.clearance);
+            // Smooth: the analytic derivatives agree at every station, and so do finite differences.
+            let jump = k.max_tangent_jump();
+            assert!(jump <= 1e-6, "{name}: tangent jump {jump}");
+            let eps = 1e-6;
+            let mut fd = 0.0f64;
+            for c in &k.curves {
+                let n = c.segments.len();
+                for i in 0..n {
+                    let (a, b) = (&c.segments[i], &c.segments[(i + 1) % n]);
+                    let before = a.point(1.0) - a.point(1.0 - eps);
+                    let after = b.point(eps) - b.point(0.0);
+                    assert!((a.point(1.0) - b.point(0.0)).norm() < 1e-12, "{name}: curve not continuous");
+                    fd = fd.max(before.angle(&after));
+                }
+            }
+            assert!(fd < 1e-4, "{name}: finite-difference tangent jump {fd}");
+            println!(
+                "{name:>15} {style:?}: {} strands, crossing clearance {at_crossings:.4} (2·offset {:.4}, diameter {width:.4}), other {:.4}, tangent jump {jump:.1e} (fd {fd:.1e}), {} triangles",
+                k.num_strands(),
+                2.0 * offset,
+                k.clearance.other_min,
+                k.swept.triangles.len()
+            );
+        }
+    }
+}
