@@ -30,6 +30,7 @@ mod edit;
 mod hatch_cmd;
 mod info;
 mod input;
+mod knot_cmd;
 mod loops;
 mod metric_cmd;
 mod outputs;
@@ -79,6 +80,9 @@ enum Command {
     /// A pen-and-ink illustration of a mesh along a cross field (the paper's Figs. 14–15):
     /// hatches whose density follows the shading, silhouettes, to SVG (one path per stroke) and PNG.
     Hatch(hatch_cmd::HatchArgs),
+    /// A woven Celtic knot on a polygon mesh (quads, triangles, mixed): strands by the medial-graph
+    /// rule, alternating over and under, swept into tubes or ribbons; OBJ, PNG, SVG and JSON.
+    Knot(knot_cmd::KnotArgs),
     /// Apply orientation and length constraints at chosen faces to a designed field (harmonic
     /// interpolation; the topology does not change).
     Edit(edit::EditArgs),
@@ -132,6 +136,7 @@ fn main() -> ExitCode {
         Command::Sample(args) => sample::run(&args),
         Command::Edit(args) => edit::run(&args, quiet),
         Command::Hatch(args) => hatch_cmd::run(&args, quiet),
+        Command::Knot(args) => knot_cmd::run(&args, quiet),
         Command::Repair(args) => repair_cmd::run(&args, quiet),
         Command::Completions(args) => completions::run(&args),
     };

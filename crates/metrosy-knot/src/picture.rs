@@ -31,7 +31,8 @@ pub fn surface(mesh: &PolygonMesh) -> Result<SurfaceMesh, MeshError> {
 pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a> {
     let per = knot.options.samples;
     let width = knot.options.width * knot.unit;
-    let lift = knot.options.offset * knot.unit + width;
+    // Just above the surface where a strand is lowest (an under crossing, cut out anyway).
+    let lift = knot.options.offset * knot.unit + 0.15 * width;
     let mut scene = Scene::new(surface);
     for (s, curve) in knot.curves.iter().enumerate() {
         let mut points: Vec<Point3<f64>> = Vec::new();
@@ -52,7 +53,7 @@ pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a
             let centre = k * per;
             for dir in [1isize, -1] {
                 let (mut at, mut run) = (centre, 0.0);
-                while run < 1.2 * width {
+                while run < 0.9 * width {
                     keep[at] = false;
                     let next = (at as isize + dir).rem_euclid(n as isize) as usize;
                     run += (points[next] - points[at]).norm();

@@ -54,12 +54,15 @@
 //! | [`holonomy`] | `metrosy-holonomy` | connections, dual loops, homology basis, (general) holonomy |
 //! | [`rosy`] | `metrosy-rosy` | fields, compensation, topology report, the design pipeline |
 //! | `hatch` (feature `hatch`) | `metrosy-hatch` | pen-and-ink hatching along a cross field (§5, Figs. 14–15) |
+//! | `knot` (feature `knot`) | `metrosy-knot` | Celtic knots on polygon meshes (§5, Figs. 1, 12, 13, 16) |
 
 // Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
 #![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 #[cfg(feature = "hatch")]
 pub use metrosy_hatch as hatch;
+#[cfg(feature = "knot")]
+pub use metrosy_knot as knot;
 pub use metrosy_holonomy as holonomy;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
