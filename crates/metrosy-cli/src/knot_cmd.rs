@@ -186,7 +186,7 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
     files.commit(&args.out)?;
     if !quiet {
         outln!(
-            "knot: {} strands, {} crossings, {} walls, weave {} ({} conflicts); clearance at crossings {:.4} (diameter {:.4}); written to {}",
+            "knot: {} strands, {} crossings, {} walls, weave {} ({} conflicts); clearance at crossings {:.4} (diameter {:.4}; {} crossings closer); written to {}",
             report.num_strands,
             mesh.num_edges() - report.walls,
             report.walls,
@@ -194,6 +194,7 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
             report.weave_conflicts,
             report.clearance.crossing_min,
             report.width,
+            report.clearance.crossings_below_diameter,
             args.out.display()
         );
     }

@@ -12,6 +12,8 @@ pub struct Clearance {
     /// The smallest, over crossings, of the distance between its two passes (the two segments
     /// either side of the crossing, on each strand). Infinite without crossings.
     pub crossing_min: f64,
+    /// Crossings whose two passes come closer than the tube diameter.
+    pub crossings_below_diameter: usize,
     /// The smallest distance between samples of different strands, or of one strand more than
     /// two segments apart along it, found within `radius`; infinite when none is that close.
     pub other_min: f64,
@@ -23,8 +25,9 @@ fn min_distance(a: &[Point3<f64>], b: &[Point3<f64>]) -> f64 {
     a.iter().flat_map(|p| b.iter().map(move |q| (p - q).norm())).fold(f64::INFINITY, f64::min)
 }
 
-/// Measures the clearances with `per` samples per segment.
-pub(crate) fn measure(strands: &Strands, curves: &[StrandCurve], per: usize, radius: f64) -> Clearance {
+/// Measures the clearances with `per` samples per segment, the search radius twice the diameter.
+pub(crate) fn measure(strands: &Strands, curves: &[StrandCurve], per: usize, diameter: f64) -> Clearance {
+    let radius = 2.0 * diameter;
     let around = |s: usize, c: usize| -> Vec<Point3<f64>> {
         let segs = &curves[s].segments;
         let k = strands.strands[s].crossings[c];
@@ -36,9 +39,12 @@ pub(crate) fn measure(strands: &Strands, curves: &[StrandCurve], per: usize, rad
         }).collect()
     };
     let mut crossing_min = f64::INFINITY;
+    let mut crossings_below_diameter = 0;
     for pair in &strands.passes {
         if let [(s0, c0), (s1, c1)] = pair[..] {
-            crossing_min = crossing_min.min(min_distance(&around(s0, c0), &around(s1, c1)));
+            let d = min_distance(&around(s0, c0), &around(s1, c1));
+            crossings_below_diameter += usize::from(d < diameter);
+            crossing_min = crossing_min.min(d);
         }
     }
     // Spatial hash of all samples, cells of the search radius.
@@ -80,5 +86,5 @@ pub(crate) fn measure(strands: &Strands, curves: &[StrandCurve], per: usize, rad
             }
         }
     }
-    Clearance { crossing_min, other_min, radius }
+    Clearance { crossing_min, crossings_below_diameter, other_min, radius }
 }

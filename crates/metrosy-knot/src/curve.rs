@@ -1,5 +1,7 @@
 //! The strands' centre lines: cubic Hermite curves through the stations where a strand meets an
-//! edge — the edge's midpoint at a crossing (tangent at 45° to the edge in each face's chart),
+//! edge — the edge's midpoint at a crossing (tangent bisecting the chords to the neighbouring
+//! stations: 45° to the edge on square quads; the 45° directions of the two faces' charts where
+//! the chords fold back),
 //! a point set into the face at a wall (tangent along the edge) — lifted from the charts to
 //! space, and raised or lowered along the surface normal at crossings, over or under.
 //!
@@ -39,9 +41,13 @@ pub struct Segment {
     pub speed: f64,
 }
 
-/// The smoothstep `3t² − 2t³` and its derivative: the blend of heights and normals.
+/// The blend of heights and normals from one station to the next, and its derivative: the
+/// quintic smootherstep `6t⁵ − 15t⁴ + 10t³`, flat to second order at both ends, so that a strand
+/// keeps its height near a crossing (with a cubic blend the height drops quadratically and the
+/// two strands of a crossing on a short segment come closer than twice the offset).
 fn blend(t: f64) -> (f64, f64) {
-    (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t))
+    let t2 = t * t;
+    (t2 * t * (t * (6.0 * t - 15.0) + 10.0), 30.0 * t2 * (t - 1.0) * (t - 1.0))
 }
 
 impl Segment {
@@ -154,8 +160,14 @@ impl Layout<'_> {
                 let [a, b] = [mesh.origin(h), mesh.target(h)];
                 let len = (mesh.position(b) - mesh.position(a)).norm();
                 let along = if port.side == Side::Origin { d } else { -d };
+                // Into the face by a fraction of the edge, but never as far as the corner segment
+                // opposite (in a flat triangle that one runs close to the edge): twice the
+                // distance to the centroid is the edge length on a square, 2/3 of the height on
+                // a triangle.
+                let corner = chart.corners[mesh.corner_index(h)];
+                let depth = 2.0 * (-inward.dot(&corner.coords)).max(0.0);
                 Station {
-                    point: mid + chart.lift_vector(&inward) * (self.inset * len),
+                    point: mid + chart.lift_vector(&inward) * (self.inset * len.min(depth)),
                     tangent: chart.lift_vector(&along),
                     normal: chart.normal,
                     height: 0.0,
@@ -185,6 +197,26 @@ impl Layout<'_> {
                     })
                     .collect();
                 let n = stations.len();
+                let mut stations = stations;
+                // At a crossing the tangent bisects the chords to the stations before and after
+                // (Catmull–Rom on the surface): on a square grid exactly the 45° diagonal, and it
+                // follows the element's shape on triangles and skewed quads, where a fixed 45°
+                // would overshoot. The 45° direction stays where the chords fold back.
+                for k in 0..n {
+                    if stations[k].height == 0.0 && self.walls.is_wall(self.mesh.edge(strand.ports[k].halfedge)) {
+                        continue;
+                    }
+                    let p = stations[k].point;
+                    let before = (p - stations[(k + n - 1) % n].point).try_normalize(1e-300);
+                    let after = (stations[(k + 1) % n].point - p).try_normalize(1e-300);
+                    let normal = stations[k].normal;
+                    if let (Some(b), Some(a)) = (before, after) {
+                        let t = a + b;
+                        if let Some(t) = (t - normal * normal.dot(&t)).try_normalize(1e-6) {
+                            stations[k].tangent = t;
+                        }
+                    }
+                }
                 let segments = (0..n)
                     .map(|k| {
                         let (from, to) = (stations[k], stations[(k + 1) % n]);

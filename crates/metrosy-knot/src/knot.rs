@@ -70,7 +70,7 @@ impl Knot {
         let curves = layout.curves(&strands, &weave);
         let width = options.width * unit;
         let swept = sweep(&curves, options.samples, options.style, width, options.sides, options.ribbon_thickness);
-        let clearance = measure(&strands, &curves, options.samples, 2.0 * width);
+        let clearance = measure(&strands, &curves, options.samples, width);
         Ok(Self { walls, strands, weave, weave_check, curves, swept, clearance, unit, options: options.clone() })
     }
 
