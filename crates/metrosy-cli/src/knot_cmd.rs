@@ -1,9 +1,9 @@
 //! `metrosy knot`: a woven Celtic knot on a polygon mesh (the paper's §5, Figs. 1, 12, 13, 16):
 //! tubes or ribbons to OBJ, a picture to PNG and SVG, the strands to JSON.
 
+use crate::CliError;
 use crate::outputs::Outputs;
 use crate::picture;
-use crate::CliError;
 use metrosy::knot::chart::FacePlanes;
 use metrosy::knot::report::KnotReport;
 use metrosy::knot::walls::{WallRule, Walls, parse_wall_list};
@@ -102,7 +102,9 @@ fn builtin(name: &str) -> Option<PolygonMesh> {
 fn load(spec: &str) -> Result<PolygonMesh, CliError> {
     if let Some(name) = spec.strip_prefix("builtin:") {
         return builtin(name).ok_or_else(|| {
-            CliError::input(format!("unknown built-in polygon mesh '{name}' (cube-N, torus-PxQ with P, Q ≥ 3, plait-PxQ)"))
+            CliError::input(format!(
+                "unknown built-in polygon mesh '{name}' (cube-N, torus-PxQ with P, Q ≥ 3, plait-PxQ)"
+            ))
         });
     }
     let soup = read_polygons(spec)?;
@@ -120,7 +122,8 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let boundary = mesh.edges().filter(|&e| mesh.is_boundary_edge(e)).count();
     let mut listed = match &args.wall_file {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+            let text =
+                std::fs::read_to_string(path).map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
             parse_wall_list(&text).map_err(|e| CliError::input(format!("{}: {e}", path.display())))?
         }
         None => Vec::new(),

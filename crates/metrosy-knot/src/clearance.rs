@@ -33,10 +33,12 @@ pub(crate) fn measure(strands: &Strands, curves: &[StrandCurve], per: usize, dia
         let k = strands.strands[s].crossings[c];
         let prev = &segs[(k + segs.len() - 1) % segs.len()];
         let next = &segs[k];
-        (0..=per).flat_map(|i| {
-            let t = i as f64 / per as f64;
-            [prev.point(t), next.point(t)]
-        }).collect()
+        (0..=per)
+            .flat_map(|i| {
+                let t = i as f64 / per as f64;
+                [prev.point(t), next.point(t)]
+            })
+            .collect()
     };
     let mut crossing_min = f64::INFINITY;
     let mut crossings_below_diameter = 0;

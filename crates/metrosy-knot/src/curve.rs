@@ -1,14 +1,13 @@
 //! The strands' centre lines: cubic Hermite curves through the stations where a strand meets an
-//! edge — the edge's midpoint at a crossing (tangent bisecting the chords to the neighbouring
-//! stations: 45° to the edge on square quads; the 45° directions of the two faces' charts where
-//! the chords fold back),
-//! a point set into the face at a wall (tangent along the edge) — lifted from the charts to
-//! space, and raised or lowered along the surface normal at crossings, over or under.
+//! edge, lifted from the charts to space and raised or lowered along the surface normal at
+//! crossings, over or under. A station is the edge's midpoint at a crossing, its tangent
+//! bisecting the chords to the neighbouring stations (the 45° diagonal on square quads; where the
+//! chords fold back, the mean of the two faces' lifted 45° directions), or a point set into the
+//! face at a wall, its tangent along the edge.
 //!
-//! Tangent continuity: at a crossing the two faces' lifted 45° directions (one in each face's
-//! plane) are averaged into the one tangent both segments use, and the height and normal
-//! blends have zero slope at the ends, so that the curve's derivative at a station is exactly
-//! its station tangent from either side.
+//! Tangent continuity: each station has one tangent, which the segments on both sides use, and
+//! the height and normal blends have zero slope at the ends, so that the curve's derivative at a
+//! station is its station tangent from either side.
 
 use crate::chart::FaceChart;
 use crate::polygon::PolygonMesh;
@@ -55,11 +54,12 @@ impl Segment {
         let (p0, p1) = (self.from.point.coords, self.to.point.coords);
         let (m0, m1) = (self.from.tangent * self.speed, self.to.tangent * self.speed);
         let (t2, t3) = (t * t, t * t * t);
-        let p = p0 * (2.0 * t3 - 3.0 * t2 + 1.0)
-            + m0 * (t3 - 2.0 * t2 + t)
-            + p1 * (-2.0 * t3 + 3.0 * t2)
-            + m1 * (t3 - t2);
-        let d = p0 * (6.0 * t2 - 6.0 * t) + m0 * (3.0 * t2 - 4.0 * t + 1.0) + p1 * (6.0 * t - 6.0 * t2) + m1 * (3.0 * t2 - 2.0 * t);
+        let p =
+            p0 * (2.0 * t3 - 3.0 * t2 + 1.0) + m0 * (t3 - 2.0 * t2 + t) + p1 * (-2.0 * t3 + 3.0 * t2) + m1 * (t3 - t2);
+        let d = p0 * (6.0 * t2 - 6.0 * t)
+            + m0 * (3.0 * t2 - 4.0 * t + 1.0)
+            + p1 * (6.0 * t - 6.0 * t2)
+            + m1 * (3.0 * t2 - 2.0 * t);
         (p, d)
     }
     /// The blended unit normal at `t` and its derivative.
@@ -150,9 +150,15 @@ impl Layout<'_> {
                 // The same strand walked backwards arrives at the twin through the corner at the
                 // same end (the corner across): it leaves the other face the opposite way.
                 let back = Port { halfedge: t, side: port.side };
-                let tangent = (self.outgoing(port) - self.outgoing(back)).normalize();
-                let normal = (chart.normal + self.charts[mesh.face(t).index()].normal).normalize();
-                let tangent = (tangent - normal * normal.dot(&tangent)).normalize();
+                let other = self.charts[mesh.face(t).index()].normal;
+                // Two faces folded flat onto each other have no mean normal: take this face's.
+                let normal = (chart.normal + other).try_normalize(1e-9).unwrap_or(chart.normal);
+                let along = self.mesh.position(mesh.target(h)) - self.mesh.position(mesh.origin(h));
+                let tangent = self.outgoing(port) - self.outgoing(back);
+                let tangent = (tangent - normal * normal.dot(&tangent))
+                    .try_normalize(1e-9)
+                    .or_else(|| along.try_normalize(1e-300))
+                    .unwrap_or_else(Vector3::x);
                 Station { point: mid, tangent, normal, height }
             }
             _ => {

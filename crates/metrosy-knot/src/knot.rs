@@ -59,8 +59,10 @@ impl Knot {
     ) -> Result<Self, KnotError> {
         options.check()?;
         let walls = Walls::new(mesh, walls)?;
-        let charts: Vec<FaceChart> =
-            mesh.faces().map(|f| charts.chart(mesh, f).ok_or(KnotError::DegenerateFace(f))).collect::<Result<_, _>>()?;
+        let charts: Vec<FaceChart> = mesh
+            .faces()
+            .map(|f| charts.chart(mesh, f).ok_or(KnotError::DegenerateFace(f)))
+            .collect::<Result<_, _>>()?;
         let strands = Strands::trace(mesh, &walls);
         let weave = Weave::assign(&strands);
         let weave_check = weave.check(&strands);

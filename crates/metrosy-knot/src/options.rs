@@ -113,7 +113,9 @@ impl KnotOptions {
 
     /// Checks every value.
     pub fn check(&self) -> Result<(), OptionsError> {
-        let range = |what, value: f64, ok: bool, range| if ok { Ok(()) } else { Err(OptionsError::OutOfRange { what, value, range }) };
+        let range = |what, value: f64, ok: bool, range| {
+            if ok { Ok(()) } else { Err(OptionsError::OutOfRange { what, value, range }) }
+        };
         range("width", self.width, self.width > 0.0 && self.width < 1.0, "0 < width < 1")?;
         range("offset", self.offset, self.offset.is_finite() && self.offset < 1.0, "offset < 1")?;
         range("samples", self.samples as f64, (2..=1000).contains(&self.samples), "2 … 1000")?;

@@ -67,7 +67,12 @@ pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a
         let colour = PALETTE[s % PALETTE.len()];
         for (piece, closed) in pieces(&points, &keep) {
             scene = scene
-                .with_polyline(Polyline { points: piece.clone(), color: Rgba::rgb(30, 30, 30), width: pixels + 2.5, closed })
+                .with_polyline(Polyline {
+                    points: piece.clone(),
+                    color: Rgba::rgb(30, 30, 30),
+                    width: pixels + 2.5,
+                    closed,
+                })
                 .with_polyline(Polyline { points: piece, color: colour, width: pixels, closed });
         }
     }

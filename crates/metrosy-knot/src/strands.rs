@@ -100,8 +100,7 @@ impl Strands {
                     owner[r] = id;
                 }
             }
-            let crossings =
-                (0..ports.len()).filter(|&k| !walls.is_wall(mesh.edge(ports[k].halfedge))).collect();
+            let crossings = (0..ports.len()).filter(|&k| !walls.is_wall(mesh.edge(ports[k].halfedge))).collect();
             strands.push(Strand { ports, crossings });
         }
         let mut passes = vec![Vec::new(); mesh.num_edges()];

@@ -54,7 +54,9 @@ pub(crate) fn sweep(
                 let p = s.point(t);
                 let tangent = s.derivative(t).try_normalize(1e-300).unwrap_or_else(Vector3::x);
                 let (n, _) = s.normal(t);
-                let n = (n - tangent * tangent.dot(&n)).try_normalize(1e-300).unwrap_or_else(|| tangent.cross(&Vector3::z()).normalize());
+                let n = (n - tangent * tangent.dot(&n))
+                    .try_normalize(1e-300)
+                    .unwrap_or_else(|| tangent.cross(&Vector3::z()).normalize());
                 let b = tangent.cross(&n);
                 out.positions.extend(ring.iter().map(|&(x, y)| p + n * x + b * y));
             }

@@ -139,7 +139,10 @@ fn cubes_and_walls_match_the_independent_count_and_weave() {
     let mut lines = Vec::new();
     let meshes: Vec<(String, PolygonMesh)> = (1..=6)
         .map(|n| (format!("cube {n}"), shapes::subdivided_cube(n).unwrap()))
-        .chain([(5, 7), (6, 6), (8, 12)].map(|(p, q)| (format!("torus {p}×{q}"), shapes::torus_grid(p, q, 3.0, 1.0).unwrap())))
+        .chain(
+            [(5, 7), (6, 6), (8, 12)]
+                .map(|(p, q)| (format!("torus {p}×{q}"), shapes::torus_grid(p, q, 3.0, 1.0).unwrap())),
+        )
         .chain([(5, 8)].map(|(p, q)| (format!("plait {p}×{q}"), shapes::plane_grid(p, q).unwrap())))
         .collect();
     for (name, mesh) in &meshes {
@@ -150,7 +153,11 @@ fn cubes_and_walls_match_the_independent_count_and_weave() {
             // Walls are smoothings that keep the medial graph's checkerboard: still alternating.
             assert_eq!(weave_faults(mesh, &k), 0, "{name} {rule:?}");
             assert!(k.weave_check.is_woven() && k.weave.conflicts == 0);
-            lines.push(format!("{name:>12} {rule:?}: {} strands (independent {independent}), {} walls", k.num_strands(), k.walls.count()));
+            lines.push(format!(
+                "{name:>12} {rule:?}: {} strands (independent {independent}), {} walls",
+                k.num_strands(),
+                k.walls.count()
+            ));
         }
     }
     println!("{}", lines.join("\n"));
@@ -197,7 +204,9 @@ fn crossing_clearance(mesh: &PolygonMesh, k: &Knot, per: usize) -> f64 {
         let near: Vec<(usize, usize, nalgebra::Point3<f64>)> = samples
             .iter()
             .enumerate()
-            .flat_map(|(s, pts)| pts.iter().enumerate().filter(|(_, p)| (*p - m).norm() < radius).map(move |(i, p)| (s, i, *p)))
+            .flat_map(|(s, pts)| {
+                pts.iter().enumerate().filter(|(_, p)| (*p - m).norm() < radius).map(move |(i, p)| (s, i, *p))
+            })
             .collect();
         for (s, i, p) in &near {
             for (t, j, q) in &near {
@@ -232,7 +241,15 @@ fn tubes_and_ribbons_are_closed_clear_and_smooth() {
             let offset = options.offset * k.unit;
             let at_crossings = crossing_clearance(mesh, &k, 48);
             assert!(at_crossings >= width, "{name}: crossing clearance {at_crossings} < diameter {width}");
-            assert!(k.clearance.crossing_min >= width && k.clearance.other_min >= width - 1e-9, "{name}: {:?}", k.clearance);
+            assert!(
+                at_crossings >= 2.0 * offset - 0.01 * k.unit,
+                "{name}: crossing clearance {at_crossings} < 2·offset"
+            );
+            assert!(
+                k.clearance.crossing_min >= width && k.clearance.other_min >= width - 1e-9,
+                "{name}: {:?}",
+                k.clearance
+            );
             // Smooth: the analytic derivatives agree at every station, and so do finite differences.
             let jump = k.max_tangent_jump();
             assert!(jump <= 1e-6, "{name}: tangent jump {jump}");

@@ -61,9 +61,9 @@
 
 #[cfg(feature = "hatch")]
 pub use metrosy_hatch as hatch;
+pub use metrosy_holonomy as holonomy;
 #[cfg(feature = "knot")]
 pub use metrosy_knot as knot;
-pub use metrosy_holonomy as holonomy;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
 pub use metrosy_rosy as rosy;

@@ -35,7 +35,12 @@ pub fn parse_polygons(bytes: &[u8], format: Format) -> Result<PolygonSoup, Parse
         Format::PlyAscii | Format::PlyBinaryLittleEndian | Format::PlyBinaryBigEndian => {
             let polygons_triangulated = source.polygons_triangulated;
             let faces = source.triangles.iter().map(|t| t.to_vec()).collect();
-            return Ok(PolygonSoup { positions: source.positions, faces, polygons_triangulated, format: source.format });
+            return Ok(PolygonSoup {
+                positions: source.positions,
+                faces,
+                polygons_triangulated,
+                format: source.format,
+            });
         }
     };
     Ok(PolygonSoup { positions: source.positions, faces, polygons_triangulated: 0, format: source.format })
