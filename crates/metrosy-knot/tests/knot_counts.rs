@@ -106,6 +106,35 @@ fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
     faults + at_edge.values().filter(|v| v.len() != 2 || v[0] == v[1]).count()
 }
 
+/// A triangle mesh as a polygon mesh.
+fn triangles(m: &metrosy_mesh::SurfaceMesh) -> PolygonMesh {
+    let faces: Vec<Vec<u32>> = m.triangles().iter().map(|t| t.to_vec()).collect();
+    PolygonMesh::new(m.positions().as_slice().to_vec(), &faces).unwrap()
+}
+
+/// A 4 × 3 grid with one square split into two triangles and two squares merged into a hexagon.
+fn mixed() -> PolygonMesh {
+    let id = |i: u32, j: u32| j * 5 + i;
+    let positions =
+        (0..4).flat_map(|j| (0..5).map(move |i| nalgebra::Point3::new(f64::from(i), f64::from(j), 0.0))).collect();
+    let mut faces = Vec::new();
+    for j in 0..3 {
+        for i in 0..4 {
+            let quad = vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+            match (i, j) {
+                (1, 1) => {
+                    faces.push(vec![quad[0], quad[1], quad[2]]);
+                    faces.push(vec![quad[0], quad[2], quad[3]]);
+                }
+                (2, 0) => faces.push(vec![id(2, 0), id(3, 0), id(4, 0), id(4, 1), id(3, 1), id(2, 1)]),
+                (3, 0) => {}
+                _ => faces.push(quad),
+            }
+        }
+    }
+    PolygonMesh::new(positions, &faces).unwrap()
+}
+
 #[test]
 fn planar_plaits_bordered_by_walls_have_gcd_strands() {
     for p in 1..=7 {
@@ -144,6 +173,14 @@ fn cubes_and_walls_match_the_independent_count_and_weave() {
                 .map(|(p, q)| (format!("torus {p}×{q}"), shapes::torus_grid(p, q, 3.0, 1.0).unwrap())),
         )
         .chain([(5, 8)].map(|(p, q)| (format!("plait {p}×{q}"), shapes::plane_grid(p, q).unwrap())))
+        .chain(
+            [
+                ("triangle torus", metrosy_mesh::shapes::torus(3.0, 1.0, 12, 7)),
+                ("icosphere", metrosy_mesh::shapes::icosphere(2)),
+            ]
+            .map(|(name, m)| (name.to_string(), triangles(&m))),
+        )
+        .chain([("mixed".to_string(), mixed())])
         .collect();
     for (name, mesh) in &meshes {
         for rule in [WallRule::None, WallRule::EveryKth(2), WallRule::EveryKth(3), WallRule::EveryKth(7)] {
@@ -228,6 +265,8 @@ fn tubes_and_ribbons_are_closed_clear_and_smooth() {
         ("cube 3 walls/5", shapes::subdivided_cube(3).unwrap(), WallRule::EveryKth(5)),
         ("torus 12×6", shapes::torus_grid(12, 6, 3.0, 1.0).unwrap(), WallRule::None),
         ("plait 4×6", shapes::plane_grid(4, 6).unwrap(), WallRule::EveryKth(4)),
+        ("icosphere", triangles(&metrosy_mesh::shapes::icosphere(2)), WallRule::None),
+        ("mixed", mixed(), WallRule::None),
     ];
     for (name, mesh, rule) in &cases {
         for style in [Style::Tube, Style::Ribbon] {
@@ -241,8 +280,11 @@ fn tubes_and_ribbons_are_closed_clear_and_smooth() {
             let offset = options.offset * k.unit;
             let at_crossings = crossing_clearance(mesh, &k, 48);
             assert!(at_crossings >= width, "{name}: crossing clearance {at_crossings} < diameter {width}");
+            // On square quads the strands cross at right angles and keep 2·offset apart; on
+            // triangles they cross obliquely and come somewhat closer (still beyond the diameter).
+            let quads = mesh.faces().all(|f| mesh.face_vertices(f).len() == 4);
             assert!(
-                at_crossings >= 2.0 * offset - 0.01 * k.unit,
+                !quads || at_crossings >= 2.0 * offset - 0.01 * k.unit,
                 "{name}: crossing clearance {at_crossings} < 2·offset"
             );
             assert!(
