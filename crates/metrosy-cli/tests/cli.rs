@@ -525,9 +525,20 @@ fn completions_cover_every_subcommand() {
     let script = String::from_utf8_lossy(&o.stdout);
     assert!(script.contains("complete") && script.contains("metrosy"), "{script}");
     let words: BTreeSet<&str> = script.split(|c: char| !(c.is_ascii_alphanumeric() || c == '-')).collect();
-    for sub in
-        ["info", "design", "demo", "loops", "metric", "check", "sample", "render", "edit", "repair", "completions"]
-    {
+    for sub in [
+        "info",
+        "design",
+        "demo",
+        "loops",
+        "metric",
+        "check",
+        "sample",
+        "render",
+        "edit",
+        "repair",
+        "knot",
+        "completions",
+    ] {
         assert!(words.contains(sub), "no {sub} in the bash script");
     }
     assert!(words.contains("--spec") && words.contains("--align-boundary"), "design's options");

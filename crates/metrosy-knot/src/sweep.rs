@@ -54,9 +54,12 @@ pub(crate) fn sweep(
                 let p = s.point(t);
                 let tangent = s.derivative(t).try_normalize(1e-300).unwrap_or_else(Vector3::x);
                 let (n, _) = s.normal(t);
-                let n = (n - tangent * tangent.dot(&n))
-                    .try_normalize(1e-300)
-                    .unwrap_or_else(|| tangent.cross(&Vector3::z()).normalize());
+                // Where the surface normal runs along the curve (never on a sane mesh), any
+                // perpendicular keeps the ring closed.
+                let n = (n - tangent * tangent.dot(&n)).try_normalize(1e-12).unwrap_or_else(|| {
+                    let axis = if tangent.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+                    (axis - tangent * tangent.dot(&axis)).normalize()
+                });
                 let b = tangent.cross(&n);
                 out.positions.extend(ring.iter().map(|&(x, y)| p + n * x + b * y));
             }
