@@ -55,6 +55,7 @@
 //! | [`rosy`] | `metrosy-rosy` | fields, compensation, topology report, the design pipeline |
 //! | `hatch` (feature `hatch`) | `metrosy-hatch` | pen-and-ink hatching along a cross field (§5, Figs. 14–15) |
 //! | `remesh` (feature `remesh`) | `metrosy-remesh` | seamless layouts, quantization, quad / triangle remeshing (Theorem 3.5), metric compensation, the intrinsic locator |
+//! | `knot` (feature `knot`) | `metrosy-knot` | Celtic knots on polygon meshes (§5, Figs. 1, 12, 13, 16) |
 
 // Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
 #![cfg_attr(not(test), warn(unused_crate_dependencies))]
@@ -62,6 +63,8 @@
 #[cfg(feature = "hatch")]
 pub use metrosy_hatch as hatch;
 pub use metrosy_holonomy as holonomy;
+#[cfg(feature = "knot")]
+pub use metrosy_knot as knot;
 pub use metrosy_mesh as mesh;
 pub use metrosy_metric as metric;
 /// Remeshing by metric compensation (feature `remesh`).
