@@ -67,4 +67,12 @@ cp out/bimba_before/hatch.png "$img/hatch_bimba_before.png"
 $m hatch "$S/bimba_1k.obj" out/bimba6/field.rawfield --out out/bimba_after --size 1200x600 --view 0,0,-1 \
   --follow-curvature
 cp out/bimba_after/hatch.png "$img/hatch_bimba_after.png"
+$m knot builtin:plait-8x5 --out out/plait --size 900x600
+cp out/plait/knot.png "$img/knot_plait.png"
+$m knot builtin:cube-4 --out out/cube --size 1200x600 --view -1,-0.8,-0.6
+cp out/cube/knot.png "$img/knot_cube.png"
+$m knot builtin:torus-18x6 --out out/torus --size 1200x600 --view 0,-1,-1.6
+cp out/torus/knot.png "$img/knot_torus.png"
+$m knot builtin:torus-18x6 --walls every-3 --out out/torus_walls --size 1200x600 --view 0,-1,-1.6
+cp out/torus_walls/knot.png "$img/knot_torus_walls.png"
 echo "redrawn: $(ls "$img" | wc -l) pictures in docs/images"
