@@ -1,10 +1,15 @@
 //! `metrosy remesh`: a quad or triangle mesh whose only irregular vertices are the spec's cones
-//! (Theorem 3.5), with its parametrization, a report and a picture.
+//! (Theorem 3.5), with its parametrization, a report and a picture. Without a spec the cones are
+//! placed automatically (`metrosy::rosy::cones`, low distortion by default) at the lattice's order
+//! and written as `spec.sings`.
 
+use crate::design_cmd::ConeArg;
 use crate::{CliError, input, outputs::Outputs, spec};
 use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::Point3;
 use metrosy::remesh::{Lattice, RemeshError, RemeshOptions, Size, output, remesh};
+use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
+use metrosy::rosy::io::format_sings;
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -24,9 +29,16 @@ pub(crate) enum LatticeArg {
 pub(crate) struct RemeshArgs {
     /// The mesh (OBJ, OFF, PLY or builtin:NAME); closed.
     mesh: String,
-    /// The cones: a `.sings` (index k/N is curvature 2πk/N) or a JSON spec.
+    /// The cones: a `.sings` (index k/N is curvature 2πk/N) or a JSON spec. Without it the cones
+    /// are placed automatically at the lattice's order (N = 4 for quads, 6 for triangles) and
+    /// written as spec.sings.
     #[arg(long)]
-    spec: PathBuf,
+    spec: Option<PathBuf>,
+    /// How the cones are placed when no --spec is given: few cones where the flat metric would
+    /// otherwise distort most (the default: remeshing wants a small scale factor), or the
+    /// smoothest field's singularities.
+    #[arg(long, value_enum, default_value = "low-distortion", conflicts_with = "spec")]
+    cones: ConeArg,
     /// The lattice.
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
@@ -36,7 +48,7 @@ pub(crate) struct RemeshArgs {
     /// Target number of faces instead of an edge length.
     #[arg(long)]
     faces: Option<usize>,
-    /// Output folder: remesh.obj, param.obj, report.json, remesh.png.
+    /// Output folder: remesh.obj, param.obj, report.json, remesh.png (and spec.sings without --spec).
     #[arg(long)]
     out: PathBuf,
 }
@@ -55,12 +67,26 @@ fn failure(e: RemeshError) -> CliError {
 
 pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> {
     let (_, mesh) = input::load_mesh(&args.mesh)?;
-    let sings = spec::read_sings(&args.spec, &mesh)?;
     let lattice = match args.lattice {
         LatticeArg::Quad => Lattice::Square,
         LatticeArg::Triangle => Lattice::Triangular,
     };
-    let (cone_spec, _) = lattice.spec_from_sings(&mesh, sings.n, &sings.singularities).map_err(failure)?;
+    let (n, singularities, auto) = match &args.spec {
+        Some(path) => {
+            let sings = spec::read_sings(path, &mesh)?;
+            (sings.n, sings.singularities, None)
+        }
+        None => {
+            let auto = automatic_cones(&mesh, lattice, args.cones)?;
+            if !quiet {
+                outln!("cones: {} by {:?} ({})", auto.singularities.len(), auto.strategy, auto.summary().why);
+            }
+            (auto.n, auto.singularities.clone(), Some(auto))
+        }
+    };
+    // Index k/N at the lattice's own order is curvature 2πk/N, a multiple of π/2 (π/3): the check
+    // below cannot refuse automatic cones, and still names the vertex if it ever did.
+    let (cone_spec, _) = lattice.spec_from_sings(&mesh, n, &singularities).map_err(failure)?;
     let size = match (args.size, args.faces) {
         (Some(h), _) => Size::Length(h),
         (None, Some(n)) => Size::Faces(n),
@@ -71,7 +97,12 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let mut out = Outputs::default();
     out.add("remesh.obj", output::remesh_obj(&r.mesh));
     out.add("param.obj", output::param_obj(&mesh, &r.layout, &r.quantized));
-    out.add("report.json", serde_json::to_string_pretty(&report(&mesh, &r, lattice))?);
+    let mut report = report(&mesh, &r, lattice);
+    if let Some(a) = &auto {
+        report["auto_cones"] = serde_json::to_value(a.summary())?;
+        out.add("spec.sings", format_sings(a.n, &a.singularities));
+    }
+    out.add("report.json", serde_json::to_string_pretty(&report)?);
     out.add("remesh.png", picture(&mesh, &r)?);
     out.commit(&args.out)?;
     if !quiet {
@@ -91,6 +122,22 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         outln!("wrote {}", args.out.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Cones for `lattice` by the strategy of `--cones`, at the lattice's order N (4 or 6), so that
+/// every cone's index k/N is a lattice curvature.
+fn automatic_cones(mesh: &SurfaceMesh, lattice: Lattice, cones: ConeArg) -> Result<AutoCones, CliError> {
+    let strategy = match cones {
+        ConeArg::Smoothest => ConeStrategy::SmoothestField,
+        ConeArg::LowDistortion => ConeStrategy::LowDistortion,
+    };
+    let n = lattice.order();
+    let auto = auto_cones(mesh, &ConeOptions::for_order(n).with_strategy(strategy))
+        .map_err(|e| CliError::input(format!("remesh: automatic cones: {e}")))?;
+    if auto.n != n {
+        return Err(CliError::input(format!("remesh: automatic cones of order {} for a lattice of order {n}", auto.n)));
+    }
+    Ok(auto)
 }
 
 fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> serde_json::Value {

@@ -1,5 +1,5 @@
 //! `metrosy remesh`: files written, the OBJ's counts (made here from its lines), exit code 2 on
-//! a spec whose cones are not lattice angles.
+//! a spec whose cones are not lattice angles, and the no-spec path (automatic cones).
 
 use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
@@ -103,4 +103,88 @@ fn off_lattice_cones_exit_with_code_two_naming_the_vertex() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("vertex 0") && err.contains("π/2"), "{err}");
     assert!(!out.exists());
+}
+
+/// Valence of every vertex of a polygon OBJ's faces (distinct neighbours), counted from its lines.
+fn obj_valences(obj: &str) -> (usize, Vec<Vec<usize>>, HashMap<usize, usize>) {
+    let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
+    let faces: Vec<Vec<usize>> = obj
+        .lines()
+        .filter(|l| l.starts_with("f "))
+        .map(|l| l.split_whitespace().skip(1).map(|t| t.split('/').next().unwrap().parse().unwrap()).collect())
+        .collect();
+    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
+    for f in &faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            nbrs.entry(a).or_default().insert(b);
+            nbrs.entry(b).or_default().insert(a);
+        }
+    }
+    (nv, faces, nbrs.into_iter().map(|(v, n)| (v, n.len())).collect())
+}
+
+#[test]
+fn without_a_spec_low_distortion_cones_are_the_only_irregular_vertices() {
+    let Some(mesh) = metrosy_tests::mesh_file("spot_low.obj") else { return };
+    let dir = scratch("auto");
+    let out = dir.0.join("out");
+    let o = metrosy(&[
+        "remesh",
+        mesh.to_str().unwrap(),
+        "--lattice",
+        "quad",
+        "--faces",
+        "1500",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The chosen cones, read from spec.sings: N = 4 (curvature kπ/2), Σ k = N χ = 8.
+    let text = std::fs::read_to_string(out.join("spec.sings")).expect("spec.sings written");
+    let mut lines = text.lines();
+    let head: Vec<usize> = lines.next().unwrap().split_whitespace().map(|t| t.parse().unwrap()).collect();
+    assert_eq!(head[0], 4);
+    let cones: Vec<(usize, i32)> = lines
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let t: Vec<&str> = l.split_whitespace().collect();
+            (t[0].parse().unwrap(), t[1].parse().unwrap())
+        })
+        .collect();
+    assert_eq!(cones.len(), head[1]);
+    assert!(!cones.is_empty());
+    assert_eq!(cones.iter().map(|c| c.1).sum::<i32>(), 8);
+    // The remesh: quads, χ = 2, irregular vertices exactly as many as the cones, each cone's
+    // output vertex (located by position: input vertex i at its coordinates) of valence 4 − k.
+    let obj = std::fs::read_to_string(out.join("remesh.obj")).unwrap();
+    let (nv, faces, valence) = obj_valences(&obj);
+    assert!(faces.iter().all(|f| f.len() == 4));
+    let edges: HashSet<(usize, usize)> =
+        faces.iter().flat_map(|f| (0..4).map(move |i| (f[i].min(f[(i + 1) % 4]), f[i].max(f[(i + 1) % 4])))).collect();
+    assert_eq!(nv as i64 - edges.len() as i64 + faces.len() as i64, 2);
+    let irregular: Vec<usize> = valence.iter().filter(|&(_, &n)| n != 4).map(|(&v, _)| v).collect();
+    assert_eq!(irregular.len(), cones.len(), "irregular vertices {irregular:?} vs cones {cones:?}");
+    let input = std::fs::read_to_string(&mesh).unwrap();
+    let in_pos: Vec<[f64; 3]> = input.lines().filter(|l| l.starts_with("v ")).map(parse_v).collect();
+    let out_pos: Vec<[f64; 3]> = obj.lines().filter(|l| l.starts_with("v ")).map(parse_v).collect();
+    for &(v, k) in &cones {
+        let p = in_pos[v];
+        let (nearest, d) = out_pos
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (i + 1, (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt()))
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        assert!(d < 1e-6, "cone at input vertex {v} has no output vertex (nearest {d})");
+        assert_eq!(valence[&nearest] as i32, 4 - k, "cone at input vertex {v}, k = {k}");
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["auto_cones"]["strategy"], "low_distortion");
+    assert!(report["auto_cones"]["why"].as_str().is_some_and(|w| !w.is_empty()));
+}
+
+fn parse_v(l: &str) -> [f64; 3] {
+    let t: Vec<f64> = l.split_whitespace().skip(1).take(3).map(|t| t.parse().unwrap()).collect();
+    [t[0], t[1], t[2]]
 }
