@@ -71,13 +71,16 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         LatticeArg::Quad => Lattice::Square,
         LatticeArg::Triangle => Lattice::Triangular,
     };
+    let mut cones_time = None;
     let (n, singularities, auto) = match &args.spec {
         Some(path) => {
             let sings = spec::read_sings(path, &mesh)?;
             (sings.n, sings.singularities, None)
         }
         None => {
+            let start = std::time::Instant::now();
             let auto = automatic_cones(&mesh, lattice, args.cones)?;
+            cones_time = Some(start.elapsed().as_secs_f64());
             if !quiet {
                 outln!("cones: {} by {:?} ({})", auto.singularities.len(), auto.strategy, auto.summary().why);
             }
@@ -100,6 +103,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let mut report = report(&mesh, &r, lattice);
     if let Some(a) = &auto {
         report["auto_cones"] = serde_json::to_value(a.summary())?;
+        report["timings_s"]["auto_cones"] = serde_json::json!(cones_time);
         out.add("spec.sings", format_sings(a.n, &a.singularities));
     }
     out.add("report.json", serde_json::to_string_pretty(&report)?);

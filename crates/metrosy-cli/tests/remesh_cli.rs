@@ -125,26 +125,39 @@ fn obj_valences(obj: &str) -> (usize, Vec<Vec<usize>>, HashMap<usize, usize>) {
 }
 
 #[test]
-fn without_a_spec_low_distortion_cones_are_the_only_irregular_vertices() {
+fn without_a_spec_low_distortion_quad_cones_are_the_only_irregular_vertices() {
+    automatic_cones_are_the_only_irregular_vertices("quad", 4);
+}
+
+#[test]
+fn without_a_spec_low_distortion_triangle_cones_are_the_only_irregular_vertices() {
+    automatic_cones_are_the_only_irregular_vertices("triangle", 6);
+}
+
+/// spot_low remeshed without a spec on `lattice` (order `n`: 4 or 6): the cones
+/// of spec.sings are of order n, Σ k = n χ, and they are exactly the irregular vertices of
+/// remesh.obj, each of valence (regular valence) − k.
+fn automatic_cones_are_the_only_irregular_vertices(lattice: &str, n: usize) {
     let Some(mesh) = metrosy_tests::mesh_file("spot_low.obj") else { return };
-    let dir = scratch("auto");
+    let dir = scratch(&format!("auto-{lattice}"));
     let out = dir.0.join("out");
     let o = metrosy(&[
         "remesh",
         mesh.to_str().unwrap(),
         "--lattice",
-        "quad",
+        lattice,
         "--faces",
         "1500",
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    // The chosen cones, read from spec.sings: N = 4 (curvature kπ/2), Σ k = N χ = 8.
+    // The regular valence and face size of the lattice: 4 and 4 (quads), 6 and 3 (triangles).
+    let (regular, sides) = if n == 4 { (4, 4) } else { (6, 3) };
     let text = std::fs::read_to_string(out.join("spec.sings")).expect("spec.sings written");
     let mut lines = text.lines();
     let head: Vec<usize> = lines.next().unwrap().split_whitespace().map(|t| t.parse().unwrap()).collect();
-    assert_eq!(head[0], 4);
+    assert_eq!(head[0], n);
     let cones: Vec<(usize, i32)> = lines
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
@@ -154,16 +167,18 @@ fn without_a_spec_low_distortion_cones_are_the_only_irregular_vertices() {
         .collect();
     assert_eq!(cones.len(), head[1]);
     assert!(!cones.is_empty());
-    assert_eq!(cones.iter().map(|c| c.1).sum::<i32>(), 8);
-    // The remesh: quads, χ = 2, irregular vertices exactly as many as the cones, each cone's
-    // output vertex (located by position: input vertex i at its coordinates) of valence 4 − k.
+    assert_eq!(cones.iter().map(|c| c.1).sum::<i32>(), 2 * n as i32);
+    // The remesh: χ = 2, irregular vertices exactly as many as the cones, each cone's output
+    // vertex (found by position: input vertex i at its coordinates) of valence regular − k.
     let obj = std::fs::read_to_string(out.join("remesh.obj")).unwrap();
     let (nv, faces, valence) = obj_valences(&obj);
-    assert!(faces.iter().all(|f| f.len() == 4));
-    let edges: HashSet<(usize, usize)> =
-        faces.iter().flat_map(|f| (0..4).map(move |i| (f[i].min(f[(i + 1) % 4]), f[i].max(f[(i + 1) % 4])))).collect();
+    assert!(faces.iter().all(|f| f.len() == sides));
+    let edges: HashSet<(usize, usize)> = faces
+        .iter()
+        .flat_map(|f| (0..f.len()).map(move |i| (f[i].min(f[(i + 1) % f.len()]), f[i].max(f[(i + 1) % f.len()]))))
+        .collect();
     assert_eq!(nv as i64 - edges.len() as i64 + faces.len() as i64, 2);
-    let irregular: Vec<usize> = valence.iter().filter(|&(_, &n)| n != 4).map(|(&v, _)| v).collect();
+    let irregular: Vec<usize> = valence.iter().filter(|&(_, &d)| d != regular).map(|(&v, _)| v).collect();
     assert_eq!(irregular.len(), cones.len(), "irregular vertices {irregular:?} vs cones {cones:?}");
     let input = std::fs::read_to_string(&mesh).unwrap();
     let in_pos: Vec<[f64; 3]> = input.lines().filter(|l| l.starts_with("v ")).map(parse_v).collect();
@@ -176,7 +191,7 @@ fn without_a_spec_low_distortion_cones_are_the_only_irregular_vertices() {
             .map(|(i, q)| (i + 1, (0..3).map(|c| (p[c] - q[c]).powi(2)).sum::<f64>().sqrt()))
             .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
         assert!(d < 1e-6, "cone at input vertex {v} has no output vertex (nearest {d})");
-        assert_eq!(valence[&nearest] as i32, 4 - k, "cone at input vertex {v}, k = {k}");
+        assert_eq!(valence[&nearest] as i32, regular as i32 - k, "cone at input vertex {v}, k = {k}");
     }
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
