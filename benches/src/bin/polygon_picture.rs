@@ -9,8 +9,11 @@ use metrosy_mesh::nalgebra::Point3;
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
 use std::collections::{HashMap, HashSet};
 
-/// Vertices and polygons (0-based) of an OBJ's `v` and `f` lines.
-fn read_polygons(text: &str) -> Result<(Vec<Point3<f64>>, Vec<Vec<u32>>), String> {
+/// Vertex positions and polygons (0-based vertex indices).
+type Polygons = (Vec<Point3<f64>>, Vec<Vec<u32>>);
+
+/// Vertices and polygons of an OBJ's `v` and `f` lines.
+fn read_polygons(text: &str) -> Result<Polygons, String> {
     let (mut v, mut f) = (Vec::new(), Vec::new());
     for (n, line) in text.lines().enumerate() {
         let mut t = line.split_whitespace();

@@ -76,7 +76,8 @@ enum Command {
     /// Print a `.sings` spec of well-spread singularities (farthest-point sampling).
     Sample(sample::SampleArgs),
     /// Remesh into quads or triangles whose only irregular vertices are the spec's cones
-    /// (cones of curvature kπ/2 or kπ/3); writes remesh.obj, param.obj, report.json and remesh.png.
+    /// (cones of curvature kπ/2 or kπ/3; without --spec, automatic cones, written as spec.sings);
+    /// writes remesh.obj, param.obj, report.json and remesh.png.
     Remesh(remesh_cmd::RemeshArgs),
     /// Render a mesh, alone or with a field's streamlines and singularities, to PNG or SVG.
     Render(render_cmd::RenderArgs),
