@@ -25,6 +25,7 @@
 mod build;
 pub mod dijkstra;
 mod embedding;
+mod gluing;
 mod halfedge;
 mod ids;
 pub mod intrinsic;
@@ -39,6 +40,7 @@ pub mod shapes;
 
 pub use build::validate;
 pub use embedding::FaceFrame;
+pub use gluing::GluingError;
 pub use halfedge::{HalfedgeMesh, Outgoing};
 pub use ids::{
     EdgeData, EdgeId, ElementId, FaceData, FaceId, HalfedgeData, HalfedgeId, MeshData, VertexData, VertexId,

@@ -1,8 +1,10 @@
 //! [`RemeshError`]: why no remesh was made. Every variant names the element and the value.
 
 use crate::lattice::ConeNotInLattice;
+use crate::compensation::CompensationError;
+use crate::locate::LocateError;
 use metrosy_holonomy::BasisError;
-use metrosy_mesh::{FaceId, VertexId};
+use metrosy_mesh::{FaceId, GluingError, VertexId};
 use metrosy_metric::{MetricError, SpecError};
 use metrosy_sparse::SolverError;
 
@@ -130,6 +132,15 @@ pub enum RemeshError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The intrinsic triangulation's triangles do not glue into a closed surface.
+    #[error("intrinsic triangulation: {0}")]
+    Gluing(#[from] GluingError),
+    /// An output vertex could not be placed on the input surface (the intrinsic route).
+    #[error("placing a vertex on the input surface: {0}")]
+    Locate(#[from] LocateError),
+    /// Metric compensation of the handle loops' rotations failed (genus ≥ 1 with cones).
+    #[error("metric compensation of the handle loops: {0}")]
+    Compensation(#[from] CompensationError),
     /// The sparse solver failed.
     #[error(transparent)]
     Solver(#[from] SolverError),

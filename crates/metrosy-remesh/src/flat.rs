@@ -28,8 +28,9 @@ pub struct FlatTriangulation {
 /// Where a point of the flat triangulation lies on the input surface.
 pub trait SurfaceMap {
     /// The 3D position of the point with barycentric coordinates `bary` (summing to 1) in `face`
-    /// of the flat triangulation.
-    fn position(&self, face: FaceId, bary: [f64; 3]) -> Point3<f64>;
+    /// of the flat triangulation; an error names why the point has no place (e.g. it lies only
+    /// behind input faces that fold in the metric).
+    fn position(&self, face: FaceId, bary: [f64; 3]) -> Result<Point3<f64>, RemeshError>;
 }
 
 /// The identity correspondence: the flat triangulation is the input's, its points are
@@ -47,9 +48,12 @@ impl<'a> InputSurface<'a> {
 }
 
 impl SurfaceMap for InputSurface<'_> {
-    fn position(&self, face: FaceId, bary: [f64; 3]) -> Point3<f64> {
+    fn position(&self, face: FaceId, bary: [f64; 3]) -> Result<Point3<f64>, RemeshError> {
+        if face.index() >= self.mesh.num_faces() {
+            return Err(RemeshError::Extraction { face, reason: "face beyond the input mesh" });
+        }
         let [a, b, c] = self.mesh.face_vertices(face).map(|v| self.mesh.position(v).coords);
-        Point3::from(a * bary[0] + b * bary[1] + c * bary[2])
+        Ok(Point3::from(a * bary[0] + b * bary[1] + c * bary[2]))
     }
 }
 

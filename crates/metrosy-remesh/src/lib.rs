@@ -20,6 +20,8 @@
 //! | [`pipeline`] | [`remesh`]: all of the above on the input triangulation |
 //! | [`compensation`] | metric compensation: the handles' rotations into the lattice's group (with or without flips) |
 //! | [`locate`] | where a point of an intrinsic (flipped) triangulation lies on the input surface |
+//! | [`intrinsic`] | the intrinsic route: a flat triangulation from an intrinsic one, its surface map |
+//! | [`route`] | which metric the pipeline lays out: input triangulation, intrinsic, compensated |
 //!
 //! ```
 //! use metrosy_mesh::{shapes, VertexId};
@@ -46,6 +48,7 @@ pub mod cut;
 mod error;
 pub mod extract;
 pub mod flat;
+pub mod intrinsic;
 pub mod lattice;
 pub mod layout;
 pub mod locate;
@@ -53,6 +56,7 @@ pub mod measure;
 pub mod output;
 pub mod pipeline;
 pub mod quantize;
+pub mod route;
 
 pub use error::RemeshError;
 pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};

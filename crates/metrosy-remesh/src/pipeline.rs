@@ -1,9 +1,11 @@
-//! The whole remeshing pipeline on the input triangulation: flat cone metric (no flips), cut,
-//! seamless layout, quantization, extraction, measures.
+//! The whole remeshing pipeline: flat cone metric with lattice rotations (on the input
+//! triangulation, intrinsic, or compensated: [`crate::route`]), cut, seamless layout,
+//! quantization, extraction, measures.
 
 use crate::cut::Cut;
 use crate::extract::{ExtractOptions, PolyMesh, extract};
-use crate::flat::{FlatTriangulation, InputSurface, SurfaceMap};
+use crate::flat::{FlatTriangulation, SurfaceMap};
+use crate::route::{RouteReport, flat_metric};
 use crate::lattice::Lattice;
 use crate::layout::{LayoutOptions, SeamlessLayout};
 use crate::quantize::{QuantizeOptions, Quantized, quantize};
@@ -118,8 +120,10 @@ pub struct Timings {
 pub struct Remesh {
     /// The cones `(v, k)`, curvature `k · 2π/order`.
     pub cones: Vec<(VertexId, i32)>,
-    /// The flat triangulation (the input's, scaled to the input's area).
+    /// The flat triangulation (the input's or an intrinsic one, scaled to the input's area).
     pub flat: FlatTriangulation,
+    /// How the flat metric was made ([`remesh`]; `None` from [`remesh_flat`], which is given it).
+    pub route: Option<RouteReport>,
     /// The seamless layout.
     pub layout: SeamlessLayout,
     /// The integer-grid map.
@@ -134,17 +138,20 @@ pub struct Remesh {
     pub timings: Timings,
 }
 
-/// Remeshes `mesh` with the cones of `spec` on `options.lattice`, with the flat cone metric solved
-/// on the input triangulation ([`FlatTriangulation::on_input`]) and the output placed by
-/// barycentric interpolation on the input faces ([`InputSurface`]).
+/// Remeshes `mesh` with the cones of `spec` on `options.lattice`: the flat cone metric on the
+/// input triangulation when that works, else on an intrinsic triangulation with Delaunay flips,
+/// and on genus ≥ 1 with cones compensated so that the handle loops turn by lattice rotations
+/// ([`crate::route`]); output vertices are placed on the input surface by barycentric
+/// interpolation or by point location through the intrinsic triangulation.
 pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> Result<Remesh, RemeshError> {
     check_surface(mesh.connectivity())?;
     let cones = options.lattice.check_spec(spec)?;
     let t0 = Instant::now();
-    let flat = FlatTriangulation::on_input(mesh, spec, options.metric_limit)?;
+    let routed = flat_metric(mesh, spec, options.lattice, !cones.is_empty(), options.metric_limit)?;
     let metric = t0.elapsed().as_secs_f64();
-    let mut r = remesh_flat(mesh, flat, &InputSurface::new(mesh), &cones, options)?;
+    let mut r = remesh_flat(mesh, routed.flat, &routed.surface, &cones, options)?;
     r.timings.metric += metric;
+    r.route = Some(routed.report);
     Ok(r)
 }
 
@@ -207,7 +214,7 @@ pub fn remesh_flat(
         extract: secs(t3, t4),
         measure: secs(t4, t5),
     };
-    Ok(Remesh { cones, flat, layout, quantized, mesh: poly, size, measures, timings })
+    Ok(Remesh { cones, flat, route: None, layout, quantized, mesh: poly, size, measures, timings })
 }
 
 /// One closed component: boundaries and several components are refused, not trimmed.

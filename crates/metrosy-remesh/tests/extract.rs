@@ -116,8 +116,12 @@ fn octahedron_and_icosahedron_cones_give_subdivided_polyhedra() {
 struct Shifted<'a>(InputSurface<'a>);
 
 impl metrosy_remesh::SurfaceMap for Shifted<'_> {
-    fn position(&self, face: FaceId, bary: [f64; 3]) -> metrosy_mesh::nalgebra::Point3<f64> {
-        self.0.position(face, bary) + metrosy_mesh::nalgebra::Vector3::new(0.0, 0.0, 5.0)
+    fn position(
+        &self,
+        face: FaceId,
+        bary: [f64; 3],
+    ) -> Result<metrosy_mesh::nalgebra::Point3<f64>, metrosy_remesh::RemeshError> {
+        Ok(self.0.position(face, bary)? + metrosy_mesh::nalgebra::Vector3::new(0.0, 0.0, 5.0))
     }
 }
 
@@ -135,8 +139,8 @@ fn remesh_flat_places_points_through_the_given_surface_map() {
     let c = count(&r.mesh);
     assert_eq!(c.valences.get(&3), Some(&8));
     for (p, &(f, b)) in r.mesh.positions.iter().zip(&r.mesh.locations) {
-        assert!((p - map.position(f, b)).norm() < 1e-12);
-        assert!((p.z - InputSurface::new(&m).position(f, b).z - 5.0).abs() < 1e-12);
+        assert!((p - map.position(f, b).unwrap()).norm() < 1e-12);
+        assert!((p.z - InputSurface::new(&m).position(f, b).unwrap().z - 5.0).abs() < 1e-12);
         assert!(b.iter().all(|&x| x >= -1e-12) && (b.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     }
 }

@@ -180,7 +180,7 @@ pub fn extract(
                 (f, b, Some(vertex))
             }
         };
-        positions.push(surface.position(f, bary));
+        positions.push(surface.position(f, bary)?);
         locations.push((f, bary));
         on_vertex.push(vtx);
     }

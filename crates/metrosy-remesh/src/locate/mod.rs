@@ -157,6 +157,30 @@ impl IntrinsicLocator {
         Ok(SurfacePoint { face: FaceId::new(f), bary: b })
     }
 
+    /// [`IntrinsicLocator::locate`], but a segment that meets a folded input face is tried
+    /// again from the intrinsic triangle's other corners (by decreasing weight): a point in a
+    /// fold-free part of the surface is then found even when a folded face lies between it and
+    /// its nearest corner. A point that every corner's segment reaches only through folded faces
+    /// (in particular a point inside a folded face) is refused with the folded face met from the
+    /// nearest corner.
+    pub fn locate_around_folds(&self, point: IntrinsicPoint) -> Result<SurfacePoint, LocateError> {
+        let first = match self.locate(point) {
+            Err(e @ LocateError::FoldedInputFace { .. }) => e,
+            other => return other,
+        };
+        let Some((intrinsic, input)) = &self.sheets else { return Err(first) };
+        let bary = check_bary(point.bary)?;
+        let mut order = [0, 1, 2];
+        order.sort_by(|&a, &b| bary[b].total_cmp(&bary[a]));
+        for &k in &order[1..] {
+            let (v, theta, r) = intrinsic.polar_from(point.face, bary, k);
+            if let Ok((f, b)) = input.trace(v, theta, r) {
+                return Ok(SurfacePoint { face: FaceId::new(f), bary: b });
+            }
+        }
+        Err(first)
+    }
+
     /// Where the point of the input surface lies in the intrinsic triangulation.
     pub fn locate_intrinsic(&self, point: SurfacePoint) -> Result<IntrinsicPoint, LocateError> {
         let bary = check_bary(point.bary)?;

@@ -199,11 +199,16 @@ impl Sheet {
     /// A point of face `f` with barycentric coordinates `bary` (over the tails of its halfedges
     /// in order) as a segment from one of its corners: `(vertex, direction, distance)`.
     pub(super) fn polar(&self, f: usize, bary: [f64; 3]) -> (usize, f64, f64) {
+        // From the corner of largest weight: the segment stays far from the other corners.
+        let k = (0..3).fold(0, |k, i| if bary[i] > bary[k] { i } else { k });
+        self.polar_from(f, bary, k)
+    }
+
+    /// [`Sheet::polar`] from corner `k` (0, 1 or 2) of the face.
+    pub(super) fn polar_from(&self, f: usize, bary: [f64; 3], k: usize) -> (usize, f64, f64) {
         let p = self.layout(f);
         let hs = self.halfedges(f);
         let q = [0, 1].map(|c| bary[0] * p[0][c] + bary[1] * p[1][c] + bary[2] * p[2][c]);
-        // From the corner of largest weight: the segment stays far from the other corners.
-        let k = (0..3).fold(0, |k, i| if bary[i] > bary[k] { i } else { k });
         let d = sub(q, p[k]);
         let r = d[0].hypot(d[1]);
         let h = hs[k];
