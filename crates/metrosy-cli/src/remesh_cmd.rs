@@ -70,7 +70,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         remesh(&mesh, &cone_spec, &RemeshOptions::default().with_lattice(lattice).with_size(size)).map_err(failure)?;
     let mut out = Outputs::default();
     out.add("remesh.obj", output::remesh_obj(&r.mesh));
-    out.add("param.obj", output::param_obj(&mesh, &r.layout, &r.quantized));
+    out.add("param.obj", output::param_obj_on(&mesh, &r.flat.connectivity, &r.layout, &r.quantized));
     out.add("report.json", serde_json::to_string_pretty(&report(&mesh, &r, lattice))?);
     out.add("remesh.png", picture(&mesh, &r)?);
     out.commit(&args.out)?;
@@ -138,6 +138,7 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
             "hausdorff_to_input": m.hausdorff_to_input, "hausdorff_from_input": m.hausdorff_from_input,
             "hausdorff": m.hausdorff(),
         },
+        "route": route(r),
         "residuals": {
             "metric_max_curvature_error": r.flat.max_residual,
             "layout_max_rotation_error": r.layout.max_rotation_error(),
@@ -151,6 +152,24 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
             "metric": r.timings.metric, "layout": r.timings.layout, "quantize": r.timings.quantize,
             "extract": r.timings.extract, "measure": r.timings.measure,
         },
+    })
+}
+
+/// How the flat metric was made: input triangulation / intrinsic / compensated, with residuals.
+fn route(r: &metrosy::remesh::Remesh) -> serde_json::Value {
+    let Some(t) = &r.route else { return serde_json::Value::Null };
+    serde_json::json!({
+        "kind": format!("{:?}", t.kind),
+        "input_triangulation_refused": t.input_refusal,
+        "max_angle_residual": t.max_angle_residual,
+        "loops": t.loops,
+        "max_loop_residual": t.max_loop_residual,
+        "loop_rotations_before_after": t.loop_rotations,
+        "compensation_start": t.compensation_start.map(|s| format!("{s:?}")),
+        "iterations": t.iterations,
+        "flips": t.flips,
+        "max_log_change": t.max_log_change,
+        "folded_input_faces": t.folded_input_faces,
     })
 }
 

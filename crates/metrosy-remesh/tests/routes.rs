@@ -1,0 +1,185 @@
+//! The routes of `remesh` beyond the input triangulation: a genus-0 mesh whose flat cone metric
+//! needs intrinsic flips (bimba_1k), and genus ≥ 1 with cones, compensated (a torus with ±1/4
+//! pairs, amphora with the peers' 8 cones of −π/2, fertility_9k). Everything checked here is
+//! counted from the output's face list and the quantized corners, not from the pipeline's own
+//! bookkeeping: closed manifold, χ of the input, valence `4 − k` at a cone of curvature `kπ/2`
+//! and 4 elsewhere, no flipped parameter triangle (exact `orient2d`), every seam transition a
+//! lattice rotation with an integer translation.
+
+use metrosy_mesh::{HalfedgeId, SurfaceMesh, VertexId, io, shapes};
+use metrosy_remesh::lattice::apply;
+use metrosy_remesh::route::RouteKind;
+use metrosy_remesh::{Lattice, RemeshOptions, Size, remesh};
+use nalgebra::Vector2;
+use std::collections::{HashMap, HashSet};
+
+/// Independent checks of a remesh; prints and returns nothing.
+fn check(mesh: &SurfaceMesh, r: &metrosy_remesh::Remesh, lattice: Lattice, label: &str) {
+    // The face list: closed, oriented, χ, valences.
+    let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut directed: HashSet<(u32, u32)> = HashSet::new();
+    for f in &r.mesh.faces {
+        assert_eq!(f.len(), lattice.face_sides(), "{label}: face sides");
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            assert_ne!(a, b, "{label}: degenerate edge");
+            *uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            assert!(directed.insert((a, b)), "{label}: inconsistent orientation at {a}–{b}");
+        }
+    }
+    assert!(uses.values().all(|&u| u == 2), "{label}: not a closed manifold");
+    let mut nbrs: HashMap<u32, HashSet<u32>> = HashMap::new();
+    for &(a, b) in uses.keys() {
+        nbrs.entry(a).or_default().insert(b);
+        nbrs.entry(b).or_default().insert(a);
+    }
+    assert_eq!(nbrs.len(), r.mesh.positions.len(), "{label}: every output vertex is used");
+    let chi = nbrs.len() as i64 - uses.len() as i64 + r.mesh.faces.len() as i64;
+    assert_eq!(chi, mesh.euler_characteristic(), "{label}: Euler characteristic");
+    let regular = lattice.regular_valence() as usize;
+    let irregular = nbrs.values().filter(|n| n.len() != regular).count();
+    let real_cones = r.cones.iter().filter(|c| lattice.cone_valence(c.1) != regular as i64).count();
+    assert_eq!(irregular, real_cones, "{label}: irregular vertices are exactly the cones");
+    for &(v, k) in &r.cones {
+        let o = r.mesh.on_vertex.iter().position(|&w| w == Some(v)).expect("a cone is an output vertex") as u32;
+        assert_eq!(nbrs[&o].len() as i64, lattice.cone_valence(k), "{label}: valence at cone {v}");
+    }
+    // Parameter triangles, exact orientation; seam transitions from the corners alone.
+    let t = &r.flat.connectivity;
+    let uv = |h: HalfedgeId| r.quantized.copy_uv[r.layout.copy_of_corner[h.index()] as usize];
+    let lat = |h: HalfedgeId| r.quantized.copy_lattice[r.layout.copy_of_corner[h.index()] as usize];
+    let p = |v: Vector2<f64>| robust::Coord { x: v.x, y: v.y };
+    for f in t.faces() {
+        let [a, b, c] = t.face_halfedges(f).map(uv);
+        assert!(robust::orient2d(p(a), p(b), p(c)) > 0.0, "{label}: parameter triangle {f} flipped");
+    }
+    let mut seams = 0;
+    for e in t.edges() {
+        let h = t.edge_halfedge(e);
+        let g = t.twin(h);
+        let (a, b) = (lat(h), lat(t.next(h)));
+        let (b2, a2) = (lat(g), lat(t.next(g)));
+        if (a - a2).norm() + (b - b2).norm() < 1e-9 {
+            continue;
+        }
+        seams += 1;
+        let r_ok = (0..i64::from(lattice.order())).find(|&k| {
+            let m = lattice.rotation(k);
+            (apply(m, b - a) - (b2 - a2)).norm() < 1e-9 && {
+                let tr = a2 - apply(m, a);
+                (tr.x - tr.x.round()).abs() < 1e-9 && (tr.y - tr.y.round()).abs() < 1e-9
+            }
+        });
+        assert!(r_ok.is_some(), "{label}: seam edge {e} is not a lattice symmetry");
+    }
+    let m = &r.measures;
+    let route = r.route.as_ref().expect("remesh reports its route");
+    println!(
+        "{label}: route {:?}, flips {}, loops {}, residuals cones {:.1e} loops {:?}, folded {}; F = {}, V = {}, seam edges {seams}, \
+         angle {:.2}/{:.2}°, spread {:.3}, Hausdorff {:.4}, time {:.2} s (metric {:.2})",
+        route.kind,
+        route.flips,
+        route.loops,
+        route.max_angle_residual,
+        route.max_loop_residual,
+        route.folded_input_faces,
+        m.faces,
+        m.vertices,
+        m.angle_error_mean,
+        m.angle_error_p95,
+        m.edge_length_spread,
+        m.hausdorff(),
+        r.timings.metric + r.timings.layout + r.timings.quantize + r.timings.extract,
+        r.timings.metric,
+    );
+    assert!(route.max_angle_residual <= 1e-10, "{label}: cone residual {}", route.max_angle_residual);
+    if let Some(l) = route.max_loop_residual {
+        assert!(l <= 1e-10, "{label}: loop residual {l}");
+    }
+}
+
+/// A spec file's singularities `(vertex, index numerator)` over `n`.
+fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
+    let head: Vec<u32> = lines.next().unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let sings = lines
+        .map(|l| {
+            let w: Vec<i64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            (VertexId(w[0] as u32), w[1] as i32)
+        })
+        .collect();
+    (head[0], sings)
+}
+
+/// Remeshes a shared mesh with the peers' spec at the given sizes; `None` when absent.
+fn shared(name: &str, sizes: &[usize], expected: RouteKind) {
+    let (Some(path), Some(spec_path)) =
+        (metrosy_testkit::mesh_file(&format!("{name}.obj")), metrosy_testkit::shared_file(&format!("peers/{name}.sings")))
+    else {
+        println!("{name}: mesh or peers spec absent, skipped");
+        return;
+    };
+    let mesh = io::load(path).unwrap();
+    let (n, sings) = read_sings(&spec_path);
+    let (spec, _) = Lattice::Square.spec_from_sings(&mesh, n, &sings).unwrap();
+    for &faces in sizes {
+        let options = RemeshOptions::default().with_size(Size::Faces(faces));
+        let r = remesh(&mesh, &spec, &options).unwrap_or_else(|e| panic!("{name} {faces}: {e}"));
+        assert_eq!(r.route.as_ref().map(|x| x.kind), Some(expected), "{name}: route");
+        check(&mesh, &r, Lattice::Square, &format!("{name} {faces}"));
+    }
+}
+
+#[test]
+fn bimba_needs_the_intrinsic_route() {
+    shared("bimba_1k", &[1000, 4000], RouteKind::Intrinsic);
+}
+
+#[test]
+fn torus_with_quarter_cone_pairs_is_compensated() {
+    let t = shapes::torus(3.0, 1.0, 48, 16);
+    // Two +1/4, two −1/4: on the outer and inner equators.
+    let v = |i: u32, j: u32| VertexId(i * 16 + j);
+    let sings = [(v(0, 0), 1), (v(24, 0), 1), (v(12, 8), -1), (v(36, 8), -1)];
+    let (spec, _) = Lattice::Square.spec_from_sings(&t, 4, &sings).unwrap();
+    for faces in [600, 2400] {
+        let r = remesh(&t, &spec, &RemeshOptions::default().with_size(Size::Faces(faces))).unwrap();
+        assert_eq!(r.route.as_ref().map(|x| x.kind), Some(RouteKind::Compensated));
+        check(&t, &r, Lattice::Square, &format!("torus ±1/4 {faces}"));
+    }
+}
+
+#[test]
+fn amphora_genus_2_with_eight_negative_cones() {
+    shared("amphora", &[2000, 6000], RouteKind::Compensated);
+}
+
+#[test]
+fn fertility_genus_4() {
+    shared("fertility_9k", &[3000], RouteKind::Compensated);
+}
+
+#[test]
+fn zz_debug_amphora() {
+    let mesh = io::load(metrosy_testkit::mesh_file("amphora.obj").unwrap()).unwrap();
+    let (n, sings) = read_sings(&metrosy_testkit::shared_file("peers/amphora.sings").unwrap());
+    let (spec, _) = Lattice::Square.spec_from_sings(&mesh, n, &sings).unwrap();
+    let routed = metrosy_remesh::route::flat_metric(&mesh, &spec, Lattice::Square, true, 1e-9).unwrap();
+    println!("{:?}", routed.report);
+    let l = &routed.flat.lengths;
+    let mut v: Vec<f64> = l.as_slice().iter().map(|x| x.ln()).collect();
+    v.sort_by(f64::total_cmp);
+    println!("log lengths: min {} p01 {} med {} p99 {} max {}", v[0], v[v.len()/100], v[v.len()/2], v[99*v.len()/100], v[v.len()-1]);
+    let il: Vec<f64> = mesh.edge_lengths().as_slice().iter().map(|x| x.ln()).collect();
+    let mut w = il.clone(); w.sort_by(f64::total_cmp);
+    println!("input log lengths: min {} med {} max {}", w[0], w[w.len()/2], w[w.len()-1]);
+    for faces in [500, 2000, 8000, 20000] {
+        let options = RemeshOptions::default().with_size(Size::Faces(faces)).with_hausdorff_samples(0);
+        let routed = metrosy_remesh::route::flat_metric(&mesh, &spec, Lattice::Square, true, 1e-9).unwrap();
+        match metrosy_remesh::remesh_flat(&mesh, routed.flat, &routed.surface, &sings.iter().map(|&(v, k)| (v, k)).collect::<Vec<_>>(), &options) {
+            Ok(r) => println!("{faces}: ok F={} angle {:.2}", r.measures.faces, r.measures.angle_error_mean),
+            Err(e) => println!("{faces}: {e}"),
+        }
+    }
+}
