@@ -1,0 +1,131 @@
+//! `metrosy remesh` beyond the input triangulation: a genus-2 surface with cones (the metric
+//! compensated on an intrinsic triangulation) and, when the shared meshes are present, bimba_1k
+//! (the flat cone metric needs flips). Counts are made here from the OBJ's lines; report.json
+//! must name the route and its residuals.
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn metrosy(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
+}
+
+struct Scratch(PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn scratch(name: &str) -> Scratch {
+    let d = std::env::temp_dir().join(format!("metrosy-remesh-routes-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    Scratch(d)
+}
+
+/// χ and the valence histogram of a quad OBJ, from its lines.
+fn counts(obj: &str) -> (i64, HashMap<usize, usize>) {
+    let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
+    let faces: Vec<Vec<usize>> = obj
+        .lines()
+        .filter(|l| l.starts_with("f "))
+        .map(|l| l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect())
+        .collect();
+    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
+    let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
+    for f in &faces {
+        assert_eq!(f.len(), 4);
+        for i in 0..4 {
+            let (a, b) = (f[i], f[(i + 1) % 4]);
+            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            nbrs.entry(a).or_default().insert(b);
+            nbrs.entry(b).or_default().insert(a);
+        }
+    }
+    assert!(edges.values().all(|&u| u == 2), "not a closed manifold");
+    assert_eq!(nbrs.len(), nv);
+    let mut hist = HashMap::new();
+    for n in nbrs.values() {
+        *hist.entry(n.len()).or_insert(0) += 1;
+    }
+    (nv as i64 - edges.len() as i64 + faces.len() as i64, hist)
+}
+
+/// Remeshes and checks the counts against the spec's cones; returns report.json.
+fn remesh_and_check(mesh: &str, spec: &Path, out: &Path, chi: i64) -> serde_json::Value {
+    let o = metrosy(&[
+        "remesh",
+        mesh,
+        "--spec",
+        spec.to_str().unwrap(),
+        "--lattice",
+        "quad",
+        "--faces",
+        "1500",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (euler, hist) = counts(&std::fs::read_to_string(out.join("remesh.obj")).unwrap());
+    assert_eq!(euler, chi);
+    // Expected valences from the spec file: 4 − k at a cone of index k/4.
+    let text = std::fs::read_to_string(spec).unwrap();
+    let mut expected: HashMap<usize, usize> = HashMap::new();
+    for l in text.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+        let k: i64 = l.split_whitespace().nth(1).unwrap().parse().unwrap();
+        if k != 0 {
+            *expected.entry((4 - k) as usize).or_insert(0) += 1;
+        }
+    }
+    for (&valence, &n) in &hist {
+        if valence != 4 {
+            assert_eq!(expected.get(&valence), Some(&n), "valence {valence}");
+        }
+    }
+    assert_eq!(hist.len() - usize::from(hist.contains_key(&4)), expected.len());
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn genus_two_with_cones_is_compensated() {
+    let dir = scratch("genus2");
+    let design = dir.0.join("design");
+    let o = metrosy(&[
+        "design",
+        "builtin:genus2",
+        "--auto-cones",
+        "--cones",
+        "low-distortion",
+        "--n",
+        "4",
+        "--out",
+        design.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = remesh_and_check("builtin:genus2", &design.join("spec.sings"), &dir.0.join("out"), -2);
+    let route = &report["route"];
+    assert_eq!(route["kind"], "Compensated");
+    assert_eq!(route["loops"], 4);
+    assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
+    assert!(route["max_loop_residual"].as_f64().unwrap() <= 1e-10);
+    assert!(route["flips"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn bimba_takes_the_intrinsic_route() {
+    let Some(mesh) = metrosy_tests::mesh_file("bimba_1k.obj") else { return };
+    let dir = scratch("bimba");
+    let sings = metrosy(&["sample", mesh.to_str().unwrap(), "--n", "4"]);
+    assert!(sings.status.success());
+    let spec = dir.0.join("bimba.sings");
+    std::fs::write(&spec, &sings.stdout).unwrap();
+    let report = remesh_and_check(mesh.to_str().unwrap(), &spec, &dir.0.join("out"), 2);
+    let route = &report["route"];
+    assert_eq!(route["kind"], "Intrinsic");
+    assert!(route["input_triangulation_refused"].is_string());
+    assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
+    assert!(route["flips"].as_u64().unwrap() > 0);
+}
