@@ -147,7 +147,7 @@ mod tests {
         assert_eq!((g.num_edges(), g.valence(crate::VertexId(0))), (3, 6));
         assert!(matches!(
             HalfedgeMesh::from_gluing(1, &corners, vec![3, 4, 5, 0, 1, 1]),
-            Err(GluingError::Twin { side: 5, .. })
+            Err(GluingError::Twin { side: 2, twin: 5 })
         ));
     }
 }

@@ -1,7 +1,7 @@
 //! [`RemeshError`]: why no remesh was made. Every variant names the element and the value.
 
-use crate::lattice::ConeNotInLattice;
 use crate::compensation::CompensationError;
+use crate::lattice::ConeNotInLattice;
 use crate::locate::LocateError;
 use metrosy_holonomy::BasisError;
 use metrosy_mesh::{FaceId, GluingError, VertexId};

@@ -35,7 +35,12 @@ pub fn param_obj(mesh: &SurfaceMesh, layout: &SeamlessLayout, q: &Quantized) -> 
 /// an intrinsic one on the input's vertices), with the input's vertex positions: on an intrinsic
 /// triangulation the faces are written as straight triangles between their vertices, which lie
 /// on the surface while the faces' insides do not (the intrinsic faces are geodesic triangles).
-pub fn param_obj_on(mesh: &SurfaceMesh, triangulation: &HalfedgeMesh, layout: &SeamlessLayout, q: &Quantized) -> String {
+pub fn param_obj_on(
+    mesh: &SurfaceMesh,
+    triangulation: &HalfedgeMesh,
+    layout: &SeamlessLayout,
+    q: &Quantized,
+) -> String {
     let mut s = String::with_capacity(40 * (mesh.num_vertices() + 2 * triangulation.num_faces()));
     s.push_str("# metrosy seamless parametrization: vt per cut-mesh vertex, in units of the target edge length\n");
     if triangulation.triangles() != mesh.triangles() {

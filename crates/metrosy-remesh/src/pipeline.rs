@@ -5,10 +5,10 @@
 use crate::cut::Cut;
 use crate::extract::{ExtractOptions, PolyMesh, extract};
 use crate::flat::{FlatTriangulation, SurfaceMap};
-use crate::route::{RouteReport, flat_metric};
 use crate::lattice::Lattice;
 use crate::layout::{LayoutOptions, SeamlessLayout};
 use crate::quantize::{QuantizeOptions, Quantized, quantize};
+use crate::route::{RouteReport, flat_metric};
 use crate::{RemeshError, measure};
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic};
 use metrosy_metric::ConeSpec;

@@ -15,12 +15,12 @@
 //! A surface of genus ≥ 1 without cones needs no compensation: a flat metric without cones has
 //! no rotational holonomy.
 
+use crate::RemeshError;
 use crate::compensation::{CompensationError, CompensationOptions, LoopTargets, compensate_with_flips};
 use crate::flat::{FlatTriangulation, InputSurface, SurfaceMap};
 use crate::intrinsic::LocatedSurface;
 use crate::lattice::Lattice;
 use crate::locate::IntrinsicLocator;
-use crate::RemeshError;
 use metrosy_holonomy::{BasisOptions, DualLoop, HomologyBasis};
 use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{FaceId, SurfaceMesh};

@@ -306,6 +306,7 @@ fn check_folded(name: &str, mesh: &SurfaceMesh, metric: &ConeMetric) {
     }
     let tri = metric.intrinsic.as_deref().unwrap();
     let (mut located, mut refused, mut worst) = (0, 0, 0.0f64);
+    let (mut rescued, mut worst_rescued) = (0, 0.0f64);
     let mut rng = Rng::new(9);
     for f in 0..tri.num_faces() {
         let corners = tri.face_vertices(f).into_iter().enumerate().map(|(k, v)| {
@@ -333,12 +334,31 @@ fn check_folded(name: &str, mesh: &SurfaceMesh, metric: &ConeMetric) {
                 Err(LocateError::FoldedInputFace { face }) => {
                     assert!(folded.contains(&face), "{name}: refused through {face}, not a folded face");
                     refused += 1;
+                    // From the other corners: where that finds the point, tracing back from the
+                    // input face gives the intrinsic point started from.
+                    match locator.locate_around_folds(IntrinsicPoint { face: f, bary }) {
+                        Ok(s) => {
+                            rescued += 1;
+                            if let Ok(back) = locator.locate_intrinsic(s) {
+                                if back.face == f {
+                                    let d = back.bary.iter().zip(&bary).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                                    worst_rescued = worst_rescued.max(d);
+                                }
+                            }
+                        }
+                        Err(LocateError::FoldedInputFace { face }) => {
+                            assert!(folded.contains(&face), "{name}: refused through {face}, not a folded face");
+                        }
+                        Err(e) => panic!("{name}: face {f}: {e}"),
+                    }
                 }
                 Err(e) => panic!("{name}: face {f}: {e}"),
             }
         }
     }
     assert!(worst <= 1e-9, "{name}: round trip off by {worst:e}");
+    assert!(worst_rescued <= 1e-9, "{name}: points found from another corner trace back {worst_rescued:e} off");
+    eprintln!("{name}: {rescued} of {refused} refused points found from another corner");
     assert!(refused * 20 < located, "{name}: {refused} refused, {located} located");
     eprintln!(
         "{name}: {} folded input faces ({} blocked); {located} points located, {refused} refused; round trip {worst:.1e}",

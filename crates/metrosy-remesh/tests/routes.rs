@@ -115,9 +115,10 @@ fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) {
 
 /// Remeshes a shared mesh with the peers' spec at the given sizes; `None` when absent.
 fn shared(name: &str, sizes: &[usize], expected: RouteKind) {
-    let (Some(path), Some(spec_path)) =
-        (metrosy_testkit::mesh_file(&format!("{name}.obj")), metrosy_testkit::shared_file(&format!("peers/{name}.sings")))
-    else {
+    let (Some(path), Some(spec_path)) = (
+        metrosy_testkit::mesh_file(&format!("{name}.obj")),
+        metrosy_testkit::shared_file(&format!("peers/{name}.sings")),
+    ) else {
         println!("{name}: mesh or peers spec absent, skipped");
         return;
     };
