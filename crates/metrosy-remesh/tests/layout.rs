@@ -3,6 +3,7 @@
 mod common;
 
 use metrosy_mesh::{VertexId, shapes};
+use metrosy_remesh::compensation::CompensationError;
 use metrosy_remesh::cut::Cut;
 use metrosy_remesh::layout::{LayoutOptions, SeamlessLayout, flipped_faces};
 use metrosy_remesh::{FlatTriangulation, Lattice, RemeshError};
@@ -103,17 +104,49 @@ fn off_lattice_cones_are_refused_naming_the_vertex() {
 }
 
 #[test]
-fn handle_rotations_off_the_lattice_are_refused_until_compensated() {
-    // A torus with a +1/4, −1/4 pair: the flat cone metric's handle loops rotate by angles that
-    // are not multiples of π/2 (no metric compensation yet), and the layout says which arc.
+fn handle_rotations_off_the_lattice_are_refused_by_the_layout_and_compensated_by_remesh() {
+    // A torus with a +1/4, −1/4 pair: the conformal flat cone metric's handle loops rotate by
+    // angles that are not multiples of π/2, and its layout says which arc; `remesh` compensates.
     let t = shapes::torus(3.0, 1.0, 48, 16);
-    let (spec, _) = Lattice::Square.spec_from_sings(&t, 4, &[(VertexId(5), 1), (VertexId(300), -1)]).unwrap();
-    let options = metrosy_remesh::RemeshOptions::default();
-    match metrosy_remesh::remesh(&t, &spec, &options) {
-        Err(RemeshError::RotationNotInLattice { distance, tolerance, .. }) => assert!(distance > tolerance),
+    let cones = [(VertexId(5), 1), (VertexId(300), -1)];
+    let (spec, _) = Lattice::Square.spec_from_sings(&t, 4, &cones).unwrap();
+    match FlatTriangulation::on_input(&t, &spec, 1e-9) {
+        Ok(flat) => {
+            let vs: Vec<_> = cones.iter().map(|c| c.0).collect();
+            let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs).unwrap();
+            let root = t.vertex_faces(vs[0]).next().unwrap();
+            match SeamlessLayout::new(&flat, cut, Lattice::Square, root, &LayoutOptions::default()) {
+                Err(RemeshError::RotationNotInLattice { distance, tolerance, .. }) => assert!(distance > tolerance),
+                other => panic!("{:?}", other.map(|l| l.max_rotation_error())),
+            }
+        }
         Err(RemeshError::IntrinsicRouteNeeded(_)) => println!("the no-flip metric fails first"),
-        other => panic!("{:?}", other.map(|r| r.measures)),
+        Err(e) => panic!("{e}"),
     }
+    let options = metrosy_remesh::RemeshOptions::default().with_size(metrosy_remesh::Size::Faces(600));
+    // With only two cones the compensation may creep (compensation's module docs): then it is a
+    // typed refusal with its residual; four cones on this torus remesh (tests/routes.rs).
+    let r = match metrosy_remesh::remesh(&t, &spec, &options) {
+        Ok(r) => r,
+        Err(RemeshError::Compensation(CompensationError::NotConverged { residual, tolerance, .. })) => {
+            assert!(residual > tolerance);
+            println!("two cones: the compensation stops at {residual:e}");
+            return;
+        }
+        Err(e) => panic!("{e}"),
+    };
+    assert_eq!(r.route.as_ref().map(|x| x.kind), Some(metrosy_remesh::route::RouteKind::Compensated));
+    // Valences counted from the face list: one 3, one 5, the rest 4.
+    let mut nbrs: std::collections::HashMap<u32, std::collections::HashSet<u32>> = Default::default();
+    for f in &r.mesh.faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            nbrs.entry(a).or_default().insert(b);
+            nbrs.entry(b).or_default().insert(a);
+        }
+    }
+    let valence = |n: usize| nbrs.values().filter(|s| s.len() == n).count();
+    assert_eq!((valence(3), valence(5), valence(4)), (1, 1, nbrs.len() - 2));
 }
 
 #[test]

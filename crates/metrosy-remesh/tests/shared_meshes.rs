@@ -115,9 +115,10 @@ fn bimba_needs_the_intrinsic_route_and_says_so() {
     let Some(path) = metrosy_testkit::mesh_file("bimba_1k.obj") else { return };
     let mesh = io::load(path).unwrap();
     let s = spec(&mesh, Lattice::Square);
-    match remesh(&mesh, &s, &RemeshOptions::default()) {
-        Err(RemeshError::IntrinsicRouteNeeded(_)) => {}
-        Ok(r) => check(&mesh, &r, Lattice::Square),
-        Err(e) => panic!("{e}"),
-    }
+    // Its flat cone metric needs flips: `remesh` takes the intrinsic route and says so.
+    let r = remesh(&mesh, &s, &RemeshOptions::default()).unwrap();
+    let route = r.route.as_ref().unwrap();
+    assert_eq!(route.kind, metrosy_remesh::route::RouteKind::Intrinsic);
+    assert!(route.input_refusal.is_some() && route.flips > 0);
+    check(&mesh, &r, Lattice::Square);
 }
