@@ -67,6 +67,13 @@ cp out/bimba_before/hatch.png "$img/hatch_bimba_before.png"
 $m hatch "$S/bimba_1k.obj" out/bimba6/field.rawfield --out out/bimba_after --size 1200x600 --view 0,0,-1 \
   --follow-curvature
 cp out/bimba_after/hatch.png "$img/hatch_bimba_after.png"
+$m remesh "$S/spot_low.obj" --lattice quad --faces 1500 --out out/spot_quads
+cp out/spot_quads/remesh.png "$img/remesh_spot_quads.png"
+$m remesh "$S/amphora.obj" --lattice quad --faces 2000 --out out/amphora_quads
+cp out/amphora_quads/remesh.png "$img/remesh_amphora_quads.png"
+$m remesh "$S/amphora.obj" --lattice triangle --faces 3000 --out out/amphora_tris
+cp out/amphora_tris/remesh.png "$img/remesh_amphora_triangles.png"
+
 $m knot builtin:plait-8x5 --out out/plait --size 900x600
 cp out/plait/knot.png "$img/knot_plait.png"
 $m knot builtin:cube-4 --out out/cube --size 1200x600 --view -1,-0.8,-0.6
