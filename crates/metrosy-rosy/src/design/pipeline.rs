@@ -225,6 +225,57 @@ fn per_halfedge(mesh: &SurfaceMesh, per_edge: &[f64], omega: &mut HalfedgeData<f
     }
 }
 
+/// The metrics stage 4 reads.
+struct SourceViews<'a> {
+    source: MetricSource,
+    view_src: &'a MetricView,
+    view3: &'a MetricView,
+    targets_src: &'a VertexData<Option<f64>>,
+}
+
+/// Stage 4: the source's field read in the 3D frames (DESIGN §3.6) — the parallel field of the
+/// source metric with its handles' holonomy compensated there, as a form on the embedding's
+/// connection (zero for the input metric).
+fn source_base(
+    mesh: &SurfaceMesh,
+    views: &SourceViews<'_>,
+    designed: &[DesignedLoop],
+    turning_src: &[f64],
+    align: Option<&BoundaryAlignment>,
+    compensator: &mut Compensator<'_>,
+    progress: &mut impl FnMut(&DesignEvent<'_>),
+) -> Result<HalfedgeData<f64>, DesignError> {
+    if views.source == MetricSource::Input {
+        return Ok(mesh.halfedge_data(0.0));
+    }
+    let c: Vec<LoopConstraint<'_>> = designed
+        .iter()
+        .zip(turning_src)
+        .map(|(d, &target)| LoopConstraint { halfedges: d.dual_loop.halfedges(), target })
+        .collect();
+    let open = align.map(|a| a.open_constraints(mesh, views.view_src)).unwrap_or_default();
+    let omega_src = compensator.compensation_with(views.targets_src, &c, &open)?;
+    progress(&DesignEvent::SourceCompensation { max_omega: omega_src.max_abs });
+    let rho_src = views.view_src.connection().compensated(&omega_src.omega);
+    Ok(source_form(mesh, &rho_src, views.view3.connection()).map_err(TopologyError::from)?)
+}
+
+/// Each designed loop's halfedges with the sum `Σ_γ ω = T + τ(γ)` its turning number needs in 3D.
+fn loop_sums(
+    mesh: &SurfaceMesh,
+    view3: &MetricView,
+    designed: &[DesignedLoop],
+    sector: f64,
+) -> Result<Vec<(Vec<HalfedgeId>, f64)>, DesignError> {
+    designed
+        .iter()
+        .map(|d| {
+            let a3 = loop_turning(mesh, view3, d.dual_loop.halfedges())?;
+            Ok((d.dual_loop.halfedges().to_vec(), d.target as f64 * sector + a3))
+        })
+        .collect()
+}
+
 /// Stage 6a, for the smoothest field: the turning numbers of the loops the user left free (the
 /// basis' generators), rounded from the least-energy field with only the user's loops
 /// prescribed, so that the final solve is the smoothest among the integer choices near the
@@ -301,19 +352,11 @@ pub(crate) fn run_pass(
 
     // 4. The source's field read in the 3D frames (DESIGN §3.6); the smoothest field needs none.
     let smoothest = options.objective == FieldObjective::Smoothest;
-    let base3 = if source == MetricSource::Input || smoothest {
+    let source_views = SourceViews { source, view_src: &view_src, view3: &view3, targets_src: &targets_src };
+    let mut base3 = if smoothest {
         mesh.halfedge_data(0.0)
     } else {
-        let c: Vec<LoopConstraint<'_>> = designed
-            .iter()
-            .zip(&turning_src)
-            .map(|(d, &target)| LoopConstraint { halfedges: d.dual_loop.halfedges(), target })
-            .collect();
-        let open = align.as_ref().map(|a| a.open_constraints(mesh, &view_src)).unwrap_or_default();
-        let omega_src = compensator.compensation_with(&targets_src, &c, &open)?;
-        progress(&DesignEvent::SourceCompensation { max_omega: omega_src.max_abs });
-        let rho_src = view_src.connection().compensated(&omega_src.omega);
-        source_form(mesh, &rho_src, view3.connection()).map_err(TopologyError::from)?
+        source_base(mesh, &source_views, &designed, &turning_src, align.as_ref(), &mut compensator, progress)?
     };
 
     // 5. What no vertex can carry.
@@ -328,25 +371,51 @@ pub(crate) fn run_pass(
     }
     let open3 = align.as_ref().map(|a| a.open_constraints(mesh, &view3)).unwrap_or_default();
     let weights = if smoothest { Some(dirichlet_weights(mesh, view3.lengths())?) } else { None };
+    let source_turning: Vec<i64> = designed.iter().map(|d| d.target).collect();
     if let Some(w) = &weights
         && align.is_none()
     {
         choose_turning(mesh, &view3, &mut designed, &mut compensator, &targets3, w, &bound)?;
     }
-    let mut constraints: Vec<(Vec<_>, f64)> = Vec::new();
-    for d in &designed {
-        let a3 = loop_turning(mesh, &view3, d.dual_loop.halfedges())?;
-        constraints.push((d.dual_loop.halfedges().to_vec(), d.target as f64 * sector + a3));
-    }
-    let c3: Vec<LoopConstraint<'_>> =
-        constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
-    let bounded = match &weights {
-        Some(w) => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
-        None => {
-            let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
-            compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?
+    let mut constraints = loop_sums(mesh, &view3, &designed, sector)?;
+    let mut bounded = {
+        let c3: Vec<LoopConstraint<'_>> =
+            constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
+        match &weights {
+            Some(w) => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
+            None => {
+                let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
+                compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?
+            }
         }
     };
+    if smoothest && bounded.compensation.max_abs >= limit {
+        // The least-energy weights could not keep every jump under the margin: the near-source
+        // solve (the source's loop targets, ω closest to its field) takes over where it does.
+        let chosen: Vec<i64> = designed.iter().map(|d| d.target).collect();
+        for (d, &t) in designed.iter_mut().zip(&source_turning) {
+            d.target = t;
+        }
+        base3 = source_base(mesh, &source_views, &designed, &turning_src, align.as_ref(), &mut compensator, progress)?;
+        let near_constraints = loop_sums(mesh, &view3, &designed, sector)?;
+        let c3: Vec<LoopConstraint<'_>> =
+            near_constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
+        let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
+        let near = compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?;
+        progress(&DesignEvent::NearSourceFallback {
+            smoothest_max: bounded.compensation.max_abs,
+            near_max: near.compensation.max_abs,
+        });
+        if near.compensation.max_abs < bounded.compensation.max_abs {
+            bounded = near;
+            constraints = near_constraints;
+        } else {
+            for (d, &t) in designed.iter_mut().zip(&chosen) {
+                d.target = t;
+            }
+            base3 = mesh.halfedge_data(0.0);
+        }
+    }
     if bounded.rounds > 0 {
         progress(&DesignEvent::Reweighted { rounds: bounded.rounds, max_omega: bounded.compensation.max_abs, n });
     }

@@ -62,6 +62,14 @@ pub enum DesignEvent<'a> {
         /// The order N (the limit is π/N).
         n: u32,
     },
+    /// The smoothest field could not keep every jump under the margin; the near-source solve was
+    /// tried too and the one with the smaller largest jump kept.
+    NearSourceFallback {
+        /// The smoothest field's largest |ω|.
+        smoothest_max: f64,
+        /// The near-source field's.
+        near_max: f64,
+    },
     /// What the compensation's sparse solver did: analyses, factorizations, solves.
     SolverWork(CompensatorStats),
     /// The exact repair brought |ω| under π/N, beyond the jump margin.
@@ -141,6 +149,11 @@ impl fmt::Display for DesignEvent<'_> {
                 f,
                 "3D re-solve: {rounds} reweighting rounds, max |ω| {max_omega:.4} (limit π/N = {:.4})",
                 PI / f64::from(n)
+            ),
+            Self::NearSourceFallback { smoothest_max, near_max } => write!(
+                f,
+                "3D re-solve: the smoothest field needs max |ω| {smoothest_max:.6}, the near-source one {near_max:.6}; \
+                 keeping the smaller"
             ),
             Self::SolverWork(w) => write!(
                 f,
