@@ -2,24 +2,14 @@
 //! `--follow-curvature`, and bad options refused with exit code 2.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn metrosy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
-}
+mod common;
 
-/// A scratch folder removed when dropped.
-struct Scratch(PathBuf);
+use common::metrosy;
 
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch(name: &str) -> Scratch {
-    Scratch(std::env::temp_dir().join(format!("metrosy-hatch-test-{}-{name}", std::process::id())))
+fn scratch(name: &str) -> common::Scratch {
+    common::scratch("hatch-test", name)
 }
 
 fn s(p: &Path) -> &str {

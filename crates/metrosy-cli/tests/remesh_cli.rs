@@ -2,26 +2,13 @@
 //! a spec whose cones are not lattice angles, and the no-spec path (automatic cones).
 
 use std::collections::{HashMap, HashSet};
-use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn metrosy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
-}
+mod common;
 
-struct Scratch(PathBuf);
+use common::metrosy;
 
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch(name: &str) -> Scratch {
-    let d = std::env::temp_dir().join(format!("metrosy-remesh-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    Scratch(d)
+fn scratch(name: &str) -> common::Scratch {
+    common::scratch_dir("remesh-cli", name)
 }
 
 #[test]

@@ -4,26 +4,14 @@
 //! must name the route and its residuals.
 
 use std::collections::{HashMap, HashSet};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn metrosy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
-}
+mod common;
 
-struct Scratch(PathBuf);
+use common::metrosy;
 
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch(name: &str) -> Scratch {
-    let d = std::env::temp_dir().join(format!("metrosy-remesh-routes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    Scratch(d)
+fn scratch(name: &str) -> common::Scratch {
+    common::scratch_dir("remesh-routes", name)
 }
 
 /// χ and the valence histogram of a quad OBJ, from its lines.
