@@ -1,7 +1,7 @@
 //! `metrosy demo`: the embedded default designs on the built-in genus-2 surface: eight
 //! singularities of index −1/4, well spread, and a single singularity carrying all of χ.
 
-use crate::design_cmd::{render_design, run_design, summary};
+use crate::design_cmd::{Pictures, render_design, run_design, summary};
 use crate::picture::{self, PictureArgs};
 use crate::{CliError, builtin, sampling};
 use metrosy::mesh::{SurfaceMesh, VertexId};
@@ -118,7 +118,7 @@ pub(crate) fn run(args: &DemoArgs, quiet: bool) -> Result<ExitCode, CliError> {
         }
     }
     for (label, spec, d) in [("eight", eight, eight_design), ("single", single, single_design)] {
-        let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture, None, true)?;
+        let r = render_design(MESH_NAME, &mesh, &spec, &d, &args.picture, None, Pictures::Draw(None))?;
         all_exact &= r.status == metrosy::rosy::DesignStatus::Exact;
         images.extend(r.image.clone());
         rendered.push((label, d, r));

@@ -1,12 +1,13 @@
 //! `metrosy design`: a field with the spec's topology, its report and pictures.
 
 use crate::outputs::{self, Outputs};
-use crate::picture::{self, FieldLayer, PictureArgs};
+use crate::picture::{self, FieldLayer, PictureArgs, Surfaces};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::design::{DesignReport, FieldObjective};
+use metrosy::rosy::streamlines::Streamline;
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
 use serde::Serialize;
@@ -100,6 +101,33 @@ pub(crate) struct Rendered {
     pub problems: Vec<String>,
 }
 
+/// Whether and how a design is drawn.
+pub(crate) enum Pictures<'a> {
+    /// No pictures (`--no-pictures`).
+    None,
+    /// Pictures, over these surfaces if they were rasterized already (of the input mesh: a design
+    /// that refined draws on its refined mesh and rasterizes that).
+    Draw(Option<Box<Surfaces<'a>>>),
+}
+
+/// The PNG picture (and its bytes), the SVG and the streamlines of a field, over the surfaces
+/// rasterized early if they are of `mesh`.
+fn draw(
+    mesh: &SurfaceMesh,
+    layer: &FieldLayer<'_>,
+    args: &PictureArgs,
+    early: Option<Box<Surfaces<'_>>>,
+) -> Result<(Image, Vec<u8>, String, Vec<Streamline>), CliError> {
+    let surfaces = match early {
+        Some(s) if std::ptr::eq(s.mesh(), mesh) => *s,
+        _ => Surfaces::new(mesh, args)?,
+    };
+    let (scene, streamlines) = picture::scene(mesh, Some(layer), args)?;
+    let (image, png) = surfaces.png(&scene)?;
+    let svg = surfaces.svg(&scene)?;
+    Ok((image, png, svg, streamlines))
+}
+
 /// The output files of a finished design on `input` (the field lives on the refined mesh when
 /// the design refined).
 pub(crate) fn render_design(
@@ -109,7 +137,7 @@ pub(crate) fn render_design(
     d: &Design,
     args: &PictureArgs,
     cones: Option<&AutoCones>,
-    pictures: bool,
+    pictures: Pictures<'_>,
 ) -> Result<Rendered, CliError> {
     let mesh = d.refinement.as_ref().map_or(input, |r| r.mesh());
     let singularities: Vec<(VertexId, i32)> = d.report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
@@ -118,14 +146,19 @@ pub(crate) fn render_design(
         singularities: singularities.clone(),
         loops: d.loops.iter().map(|l| &l.dual_loop).collect(),
     };
-    let drawn = if pictures {
-        let (scene, streamlines) = picture::scene(mesh, Some(&layer), args)?;
-        let (image, png) = picture::png(&scene, args)?;
-        let svg = picture::svg(&scene, args)?;
-        Some((image, png, svg, streamlines))
-    } else {
-        None
-    };
+    // The field's text is written on another thread while the streamlines are traced (one
+    // thread) and drawn.
+    let (rawfield, drawn) = std::thread::scope(|s| {
+        let rawfield = s.spawn(|| io::format_rawfield(&d.field, mesh));
+        let drawn = match pictures {
+            Pictures::None => Ok(None),
+            Pictures::Draw(early) => draw(mesh, &layer, args, early).map(Some),
+        };
+        let rawfield = rawfield.join().map_err(|_| CliError::input("the field's writer thread failed"));
+        (rawfield, drawn)
+    });
+    let drawn = drawn?;
+    let rawfield = rawfield?.map_err(|e| CliError::input(format!("cannot write the field: {e}")))?;
     let status = d.status();
     let mut report = DesignReport::new(name, input, spec, d);
     if let Some((_, _, _, streamlines)) = &drawn {
@@ -136,8 +169,6 @@ pub(crate) fn render_design(
     }
     let problems = report.problems.clone();
     let report_json = serde_json::to_string_pretty(&report)? + "\n";
-    let rawfield =
-        io::format_rawfield(&d.field, mesh).map_err(|e| CliError::input(format!("cannot write the field: {e}")))?;
     let mut outputs = Outputs::default();
     outputs.add("field.rawfield", rawfield);
     outputs.add("singularities.sings", io::format_sings(d.field.n(), &singularities));
@@ -273,8 +304,20 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     outputs::DESIGN_FOLDER.check(&args.out)?;
     let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
     let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
-    let d = run_design(&mesh, &spec, &options, quiet)?;
-    let mut r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref(), !args.no_pictures)?;
+    // The shaded surface does not depend on the field: it is rasterized on another thread while
+    // the field is designed (the design itself runs on one thread).
+    let (d, early) = std::thread::scope(|s| {
+        let early = (!args.no_pictures).then(|| s.spawn(|| Surfaces::new(&mesh, &args.picture)));
+        let d = run_design(&mesh, &spec, &options, quiet);
+        let early = early.map(|h| h.join().unwrap_or_else(|_| Err(CliError::input("the picture thread failed"))));
+        (d, early)
+    });
+    let d = d?;
+    let pictures = match early {
+        None => Pictures::None,
+        Some(surfaces) => Pictures::Draw(Some(Box::new(surfaces?))),
+    };
+    let mut r = render_design(&name, &mesh, &spec, &d, &args.picture, cones.as_ref(), pictures)?;
     if args.hatch {
         let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
         let line = crate::hatch_cmd::hatch_files(on, &d.field, &args.hatch_style, &args.picture, None, &mut r.outputs)?;

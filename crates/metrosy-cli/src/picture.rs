@@ -8,7 +8,9 @@ use metrosy::mesh::nalgebra::{Point3, Vector3};
 use metrosy::mesh::{SurfaceMesh, VertexId};
 use metrosy::rosy::RosyField;
 use metrosy::rosy::streamlines::{Streamline, StreamlineOptions, trace_streamlines};
-use metrosy_render::{Image, Marker, Polyline, RenderOptions, Rgba, Scene, View, Views, render, render_svg};
+use metrosy_render::{
+    Image, Marker, Polyline, RenderOptions, Rgba, Scene, SurfaceImage, SvgSurface, View, Views, render, render_svg,
+};
 
 /// Meshes with fewer faces than this also get a small cross per face.
 const CROSS_FACE_LIMIT: usize = 3000;
@@ -216,6 +218,40 @@ pub(crate) fn png(scene: &Scene<'_>, args: &PictureArgs) -> Result<(Image, Vec<u
 /// The SVG text of a scene.
 pub(crate) fn svg(scene: &Scene<'_>, args: &PictureArgs) -> Result<String, CliError> {
     render_svg(scene, &options(scene.mesh, args)?).map_err(|e| CliError::input(format!("cannot render: {e}")))
+}
+
+/// The shaded surface of a mesh's PNG and SVG pictures, rasterized before there is a field to
+/// draw over it (`metrosy design` makes them while the field is designed).
+#[derive(Debug)]
+pub(crate) struct Surfaces<'a> {
+    png: SurfaceImage<'a>,
+    svg: SvgSurface<'a>,
+}
+
+impl<'a> Surfaces<'a> {
+    /// Both surfaces of `mesh` with these picture settings.
+    pub(crate) fn new(mesh: &'a SurfaceMesh, args: &PictureArgs) -> Result<Self, CliError> {
+        let options = options(mesh, args)?;
+        let fail = |e: metrosy_render::RenderError| CliError::input(format!("cannot render: {e}"));
+        Ok(Self {
+            png: SurfaceImage::new(mesh, &options).map_err(fail)?,
+            svg: SvgSurface::new(mesh, &options).map_err(fail)?,
+        })
+    }
+    /// The mesh they show.
+    pub(crate) fn mesh(&self) -> &'a SurfaceMesh {
+        self.png.mesh()
+    }
+    /// The PNG picture of a scene over the surface, and its bytes.
+    pub(crate) fn png(&self, scene: &Scene<'_>) -> Result<(Image, Vec<u8>), CliError> {
+        let image = self.png.render(scene).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
+        let bytes = image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))?;
+        Ok((image, bytes))
+    }
+    /// The SVG text of a scene over the surface.
+    pub(crate) fn svg(&self, scene: &Scene<'_>) -> Result<String, CliError> {
+        self.svg.render(scene).map_err(|e| CliError::input(format!("cannot render: {e}")))
+    }
 }
 
 /// Images stacked top to bottom on white.

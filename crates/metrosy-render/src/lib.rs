@@ -25,16 +25,17 @@ mod depth;
 mod image;
 mod raster;
 mod scene;
+mod surface;
 mod svg;
 
 pub use camera::{View, Views};
 pub use depth::{Camera, DepthBuffer, cameras, depth_buffer};
 pub use image::Image;
 pub use scene::{Marker, Polyline, Rgba, Scene};
-pub use svg::render_svg;
+pub use surface::{BAND_ROWS, SurfaceImage};
+pub use svg::{SvgSurface, render_svg};
 
 use metrosy_mesh::SurfaceMesh;
-use raster::{Frame, Projection, vertex_normals};
 
 /// What went wrong while rendering.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -51,6 +52,9 @@ pub enum RenderError {
     /// Supersampling factor outside 1 … 4.
     #[error("supersampling factor {0} is not supported (1 … 4)")]
     Supersample(u32),
+    /// A scene drawn over a [`SurfaceImage`] of another mesh.
+    #[error("the scene's mesh is not the mesh the surface image was rasterized from")]
+    OtherMesh,
     /// The mesh has no faces to frame.
     #[error("nothing to draw: the mesh has no faces")]
     Empty,
@@ -136,7 +140,7 @@ impl RenderOptions {
         self
     }
 
-    fn check(&self, mesh: &SurfaceMesh) -> Result<(), RenderError> {
+    pub(crate) fn check(&self, mesh: &SurfaceMesh) -> Result<(), RenderError> {
         let ok = |x: u32| (16..=8192).contains(&x);
         if !ok(self.width) || !ok(self.height) {
             return Err(RenderError::Size { width: self.width, height: self.height });
@@ -149,7 +153,7 @@ impl RenderOptions {
         }
         Ok(())
     }
-    fn resolve_views(&self, mesh: &SurfaceMesh) -> Vec<View> {
+    pub(crate) fn resolve_views(&self, mesh: &SurfaceMesh) -> Vec<View> {
         match &self.views {
             Views::Auto => camera::auto_views(mesh),
             Views::Custom(v) if v.is_empty() => camera::auto_views(mesh),
@@ -157,29 +161,18 @@ impl RenderOptions {
         }
     }
     /// Viewport `k` of `n` side by side, at `factor` times the output resolution.
-    fn viewport(&self, k: usize, n: usize, factor: u32) -> (f64, f64, f64, f64) {
+    pub(crate) fn viewport(&self, k: usize, n: usize, factor: u32) -> (f64, f64, f64, f64) {
         let w = f64::from(self.width * factor) / n as f64;
         (w * k as f64, 0.0, w, f64::from(self.height * factor))
     }
-    fn depth_bias(&self, mesh: &SurfaceMesh) -> f64 {
+    pub(crate) fn depth_bias(&self, mesh: &SurfaceMesh) -> f64 {
         0.004 * mesh.bounding_diagonal()
     }
 }
 
 /// Renders the scene into an image: the shaded surface from each view, then its polylines
-/// (hidden parts culled by the z-buffer) and markers.
+/// (hidden parts culled by the z-buffer) and markers. [`SurfaceImage`] splits the two steps, for
+/// callers that draw several scenes over one surface or rasterize it early.
 pub fn render(scene: &Scene<'_>, options: &RenderOptions) -> Result<Image, RenderError> {
-    options.check(scene.mesh)?;
-    let s = options.supersample;
-    let mut frame = Frame::new((options.width * s) as usize, (options.height * s) as usize, options.background);
-    let views = options.resolve_views(scene.mesh);
-    let normals = vertex_normals(scene.mesh);
-    let bias = options.depth_bias(scene.mesh);
-    for (k, view) in views.iter().enumerate() {
-        let proj = Projection::frame(scene.mesh, *view, options.viewport(k, views.len(), s), options.margin);
-        frame.triangles(scene.mesh, &proj, options.surface, &normals);
-        frame.overlays(scene, &proj, f64::from(s), bias);
-    }
-    let (w, h, rgba) = frame.downsample(s as usize);
-    Ok(Image { width: w as u32, height: h as u32, rgba })
+    SurfaceImage::new(scene.mesh, options)?.render(scene)
 }

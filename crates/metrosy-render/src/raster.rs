@@ -1,7 +1,9 @@
-//! A z-buffer rasterizer: Gouraud-shaded triangles, anti-aliased lines and discs with depth test.
+//! A z-buffer rasterizer: Gouraud-shaded triangles, anti-aliased lines and discs with depth test,
+//! each drawn into one horizontal band of the working image (bands are independent of one another,
+//! so `surface.rs` draws them in parallel).
 
 use crate::camera::View;
-use crate::scene::{Rgba, Scene};
+use crate::scene::Rgba;
 use metrosy_mesh::SurfaceMesh;
 use nalgebra::{Point3, Vector3};
 
@@ -60,15 +62,7 @@ impl Projection {
     }
 }
 
-/// Colour and depth buffers at the working resolution.
-pub(crate) struct Frame {
-    pub(crate) width: usize,
-    pub(crate) height: usize,
-    pub(crate) color: Vec<[f32; 3]>,
-    pub(crate) depth: Vec<f32>,
-}
-
-fn linear(c: Rgba) -> [f32; 3] {
+pub(crate) fn linear(c: Rgba) -> [f32; 3] {
     [c.0[0], c.0[1], c.0[2]].map(|x| (f32::from(x) / 255.0).powf(2.2))
 }
 
@@ -92,86 +86,108 @@ pub(crate) fn vertex_normals(mesh: &SurfaceMesh) -> Vec<Vector3<f64>> {
     n.iter().map(|x| x.try_normalize(0.0).unwrap_or_else(Vector3::z)).collect()
 }
 
-impl Frame {
-    pub(crate) fn new(width: usize, height: usize, background: Rgba) -> Self {
-        Self {
-            width,
-            height,
-            color: vec![linear(background); width * height],
-            depth: vec![f32::INFINITY; width * height],
-        }
-    }
+/// The pixel rows `[y0, y0 + rows)` of an image `width` pixels wide.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rows {
+    pub(crate) y0: usize,
+    pub(crate) rows: usize,
+    pub(crate) width: usize,
+}
 
-    /// Rasterizes the mesh; returns for every face whether some sample of it is visible.
-    pub(crate) fn triangles(
-        &mut self,
-        mesh: &SurfaceMesh,
-        proj: &Projection,
-        surface: Rgba,
-        normals: &[Vector3<f64>],
-    ) -> Vec<bool> {
-        let base = linear(surface);
-        let (fwd, up) = (proj.forward(), proj.view.up);
-        let light: Vec<f32> = normals.iter().map(|n| shade(n, &fwd, &up)).collect();
-        let screen: Vec<[f64; 3]> = mesh.positions().as_slice().iter().map(|p| proj.project(p)).collect();
-        let mut visible = vec![false; mesh.num_faces()];
-        // On a closed surface a face turned away from the view lies behind the front ones, so it
-        // is skipped (half the work). Which side is the front follows each component's
-        // orientation (the sign of its enclosed volume); with boundary the back is visible.
-        let facing = front_sides(mesh);
-        for f in mesh.faces() {
-            if let Some(side) = facing.as_ref()
-                && side[f.index()] * mesh.face_area_vector(f).dot(&fwd) > 0.0
-            {
+impl Rows {
+    /// The band's rows that meet the pixel rows `[lo, hi]`, or `None`.
+    fn clip(&self, lo: f64, hi: f64) -> Option<(usize, usize)> {
+        let lo = lo.max(self.y0 as f64);
+        let hi = hi.min((self.y0 + self.rows) as f64 - 1.0);
+        (hi >= lo).then_some((lo as usize, hi as usize))
+    }
+}
+
+/// The pixel bounds `(xmin, ymin, xmax, ymax)` of a screen triangle's bounding box in an image
+/// of `width × height`, `None` when the box lies left of or above the image.
+pub(crate) fn triangle_bounds(t: &[[f64; 3]; 3], width: usize, height: usize) -> Option<[usize; 4]> {
+    let [a, b, c] = t;
+    let xmin = a[0].min(b[0]).min(c[0]).floor().max(0.0) as usize;
+    let ymin = a[1].min(b[1]).min(c[1]).floor().max(0.0) as usize;
+    let xmax = (a[0].max(b[0]).max(c[0]).ceil() as isize).min(width as isize - 1);
+    let ymax = (a[1].max(b[1]).max(c[1]).ceil() as isize).min(height as isize - 1);
+    (xmax >= 0 && ymax >= 0).then_some([xmin, ymin, xmax as usize, ymax as usize])
+}
+
+/// Rasterizes one screen triangle `t` (`inv` = 1 / its doubled signed area, `bounds` from
+/// [`triangle_bounds`]) into the band's shading and depth rows, Gouraud-interpolating the corner
+/// shadings; returns whether some sample of it came in front.
+pub(crate) fn triangle(
+    band: Rows,
+    t: &[[f64; 3]; 3],
+    inv: f64,
+    light: [f32; 3],
+    bounds: [usize; 4],
+    shading: &mut [f32],
+    depth: &mut [f32],
+) -> bool {
+    let [a, b, c] = t;
+    let [xmin, ymin, xmax, ymax] = bounds;
+    let Some((y_lo, y_hi)) = band.clip(ymin as f64, ymax as f64) else {
+        return false;
+    };
+    let mut seen = false;
+    for y in y_lo..=y_hi {
+        let py = y as f64 + 0.5;
+        let row = (y - band.y0) * band.width;
+        for x in xmin..=xmax {
+            let px = x as f64 + 0.5;
+            let w0 = ((b[0] - px) * (c[1] - py) - (b[1] - py) * (c[0] - px)) * inv;
+            let w1 = ((c[0] - px) * (a[1] - py) - (c[1] - py) * (a[0] - px)) * inv;
+            let w2 = 1.0 - w0 - w1;
+            if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
                 continue;
             }
-            let vs = mesh.face_vertices(f).map(|v| v.index());
-            let [a, b, c] = vs.map(|i| screen[i]);
-            let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-            if area.abs() < 1e-12 {
-                continue;
-            }
-            let xmin = a[0].min(b[0]).min(c[0]).floor().max(0.0) as usize;
-            let ymin = a[1].min(b[1]).min(c[1]).floor().max(0.0) as usize;
-            let xmax = (a[0].max(b[0]).max(c[0]).ceil() as isize).min(self.width as isize - 1);
-            let ymax = (a[1].max(b[1]).max(c[1]).ceil() as isize).min(self.height as isize - 1);
-            if xmax < 0 || ymax < 0 {
-                continue;
-            }
-            let inv = 1.0 / area;
-            for y in ymin..=ymax as usize {
-                let py = y as f64 + 0.5;
-                for x in xmin..=xmax as usize {
-                    let px = x as f64 + 0.5;
-                    let w0 = ((b[0] - px) * (c[1] - py) - (b[1] - py) * (c[0] - px)) * inv;
-                    let w1 = ((c[0] - px) * (a[1] - py) - (c[1] - py) * (a[0] - px)) * inv;
-                    let w2 = 1.0 - w0 - w1;
-                    if w0 < 0.0 || w1 < 0.0 || w2 < 0.0 {
-                        continue;
-                    }
-                    let z = (w0 * a[2] + w1 * b[2] + w2 * c[2]) as f32;
-                    let i = y * self.width + x;
-                    if z < self.depth[i] {
-                        self.depth[i] = z;
-                        let l = w0 as f32 * light[vs[0]] + w1 as f32 * light[vs[1]] + w2 as f32 * light[vs[2]];
-                        self.color[i] = base.map(|c| c * l);
-                        visible[f.index()] = true;
-                    }
-                }
+            let z = (w0 * a[2] + w1 * b[2] + w2 * c[2]) as f32;
+            let i = row + x;
+            if z < depth[i] {
+                depth[i] = z;
+                shading[i] = w0 as f32 * light[0] + w1 as f32 * light[1] + w2 as f32 * light[2];
+                seen = true;
             }
         }
-        visible
     }
+    seen
+}
 
-    /// Whether a point at screen `(x, y)` and depth `z` is in front of the surface there.
-    pub(crate) fn is_visible(&self, x: f64, y: f64, z: f64, bias: f64) -> bool {
-        if x < 0.0 || y < 0.0 || x >= self.width as f64 || y >= self.height as f64 {
-            return false;
-        }
-        let i = y as usize * self.width + x as usize;
-        z <= f64::from(self.depth[i]) + bias
-    }
+/// The 8-bit encoding of a linear intensity `v ≥ 0`: `(v^(1/2.2) · 255 + 0.5)`, capped at 255.
+fn srgb_byte(v: f32) -> u8 {
+    (v.powf(1.0 / 2.2) * 255.0 + 0.5).min(255.0) as u8
+}
 
+/// For k = 1 … 255 the least linear intensity whose 8-bit encoding ([`srgb_byte`]) is at least
+/// k: the encoding is monotone, so the number of thresholds ≤ v is the byte of v — the same
+/// bytes as `powf` per channel, for a binary search of 8 comparisons.
+fn srgb_thresholds() -> &'static [f32; 255] {
+    static TABLE: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let k = i as u8 + 1;
+            // Non-negative floats order as their bit patterns.
+            let (mut lo, mut hi) = (0u32, f32::INFINITY.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if srgb_byte(f32::from_bits(mid)) >= k { hi = mid } else { lo = mid + 1 }
+            }
+            f32::from_bits(lo)
+        })
+    })
+}
+
+/// One band's colour rows over the finished surface, where the overlays are drawn.
+pub(crate) struct Canvas<'a> {
+    pub(crate) band: Rows,
+    pub(crate) color: &'a mut [[f32; 3]],
+    /// The surface's depth over the band's rows (overlays do not occlude one another).
+    pub(crate) depth: &'a [f32],
+}
+
+impl Canvas<'_> {
     fn blend(&mut self, i: usize, c: [f32; 3], alpha: f32) {
         let dst = &mut self.color[i];
         for k in 0..3 {
@@ -186,27 +202,48 @@ impl Frame {
         let hw = 0.5 * width;
         let pad = hw + 1.0;
         let x0 = (a[0].min(b[0]) - pad).floor().max(0.0) as usize;
-        let y0 = (a[1].min(b[1]) - pad).floor().max(0.0) as usize;
-        let x1 = ((a[0].max(b[0]) + pad).ceil() as isize).min(self.width as isize - 1);
-        let y1 = ((a[1].max(b[1]) + pad).ceil() as isize).min(self.height as isize - 1);
-        if x1 < 0 || y1 < 0 {
+        let x1 = ((a[0].max(b[0]) + pad).ceil() as isize).min(self.band.width as isize - 1);
+        let y0 = (a[1].min(b[1]) - pad).floor().max(0.0);
+        let y1 = (a[1].max(b[1]) + pad).ceil();
+        let Some((y_lo, y_hi)) = self.band.clip(y0, y1) else {
+            return;
+        };
+        if x1 < 0 {
             return;
         }
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len2 = dx * dx + dy * dy;
-        for y in y0..=y1 as usize {
-            for x in x0..=x1 as usize {
-                let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+        // A covered pixel centre lies within hw + 0.5 of the segment's line: on row py, within
+        // (hw + 0.5)·len/|dy| of where the line crosses it. Scanning only that span (one pixel
+        // wider each side) skips the bounding box's empty corners; the coverage below is exact.
+        let span = if dy.abs() > 1e-6 { (hw + 0.5) * len2.sqrt() / dy.abs() + 1.0 } else { f64::INFINITY };
+        for y in y_lo..=y_hi {
+            let py = y as f64 + 0.5;
+            let (mut lo, mut hi) = (x0 as f64, x1 as f64);
+            if span.is_finite() {
+                let xc = a[0] + (py - a[1]) * dx / dy;
+                lo = lo.max((xc - span).floor());
+                hi = hi.min((xc + span).ceil());
+            }
+            if hi < lo {
+                continue;
+            }
+            let row = (y - self.band.y0) * self.band.width;
+            for x in lo as usize..=hi as usize {
+                let px = x as f64 + 0.5;
                 let t = if len2 > 0.0 { (((px - a[0]) * dx + (py - a[1]) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                // Hidden first: half the lines of a closed surface lie behind it in each view.
+                let z = a[2] + t * (b[2] - a[2]);
+                let i = row + x;
+                // Written so that a NaN depth counts as hidden, as in the coverage test after it.
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                if !(z <= f64::from(self.depth[i]) + bias) {
+                    continue;
+                }
                 let (qx, qy) = (a[0] + t * dx, a[1] + t * dy);
                 let d = ((px - qx).powi(2) + (py - qy).powi(2)).sqrt();
                 let coverage = (hw + 0.5 - d).clamp(0.0, 1.0) as f32;
-                if coverage <= 0.0 {
-                    continue;
-                }
-                let z = a[2] + t * (b[2] - a[2]);
-                let i = y * self.width + x;
-                if z <= f64::from(self.depth[i]) + bias {
+                if coverage > 0.0 {
                     self.blend(i, c, coverage * opacity);
                 }
             }
@@ -219,13 +256,17 @@ impl Frame {
         let rim = fill.map(|x| x * 0.25);
         let rim_w = (radius * 0.2).max(1.0);
         let x0 = (center.0 - radius - 1.0).floor().max(0.0) as usize;
-        let y0 = (center.1 - radius - 1.0).floor().max(0.0) as usize;
-        let x1 = ((center.0 + radius + 1.0).ceil() as isize).min(self.width as isize - 1);
-        let y1 = ((center.1 + radius + 1.0).ceil() as isize).min(self.height as isize - 1);
-        if x1 < 0 || y1 < 0 {
+        let x1 = ((center.0 + radius + 1.0).ceil() as isize).min(self.band.width as isize - 1);
+        let y0 = (center.1 - radius - 1.0).floor().max(0.0);
+        let y1 = (center.1 + radius + 1.0).ceil();
+        let Some((y_lo, y_hi)) = self.band.clip(y0, y1) else {
+            return;
+        };
+        if x1 < 0 {
             return;
         }
-        for y in y0..=y1 as usize {
+        for y in y_lo..=y_hi {
+            let row = (y - self.band.y0) * self.band.width;
             for x in x0..=x1 as usize {
                 let d = ((x as f64 + 0.5 - center.0).powi(2) + (y as f64 + 0.5 - center.1).powi(2)).sqrt();
                 let outer = (radius + 0.5 - d).clamp(0.0, 1.0) as f32;
@@ -233,59 +274,44 @@ impl Frame {
                     continue;
                 }
                 let inner = (radius - rim_w + 0.5 - d).clamp(0.0, 1.0) as f32;
-                let i = y * self.width + x;
+                let i = row + x;
                 self.blend(i, rim, outer);
                 self.blend(i, fill, inner);
             }
         }
     }
 
-    /// Draws the scene's polylines and markers over the rasterized surface.
-    pub(crate) fn overlays(&mut self, scene: &Scene<'_>, proj: &Projection, px_scale: f64, bias: f64) {
-        for line in &scene.polylines {
-            let pts: Vec<[f64; 3]> = line.points.iter().map(|p| proj.project(p)).collect();
-            let n = pts.len();
-            let segments = if line.closed { n } else { n.saturating_sub(1) };
-            for k in 0..segments {
-                self.segment(pts[k], pts[(k + 1) % n], line.color, f64::from(line.width) * px_scale, bias);
-            }
-        }
-        for m in &scene.markers {
-            let [x, y, z] = proj.project(&m.position);
-            if self.is_visible(x, y, z, 3.0 * bias) {
-                self.disc((x, y), f64::from(m.radius) * px_scale, m.color);
-            }
-        }
-    }
-
-    /// Box-filters `factor × factor` blocks into 8-bit sRGB.
-    pub(crate) fn downsample(&self, factor: usize) -> (usize, usize, Vec<u8>) {
-        let (w, h) = (self.width / factor, self.height / factor);
-        let mut out = Vec::with_capacity(w * h * 4);
+    /// Box-filters the band's `factor × factor` blocks into the 8-bit sRGBA rows `out`.
+    pub(crate) fn downsample(&self, factor: usize, out: &mut [u8]) {
+        let w = self.band.width / factor;
         let norm = 1.0 / (factor * factor) as f32;
-        for y in 0..h {
+        for y in 0..self.band.rows / factor {
             for x in 0..w {
                 let mut acc = [0.0f32; 3];
                 for sy in 0..factor {
                     for sx in 0..factor {
-                        let c = self.color[(y * factor + sy) * self.width + x * factor + sx];
+                        let c = self.color[(y * factor + sy) * self.band.width + x * factor + sx];
                         for k in 0..3 {
                             acc[k] += c[k];
                         }
                     }
                 }
-                out.extend(acc.map(|a| ((a * norm).max(0.0).powf(1.0 / 2.2) * 255.0 + 0.5).min(255.0) as u8));
-                out.push(255);
+                let o = 4 * (y * w + x);
+                let encode = srgb_thresholds();
+                for k in 0..3 {
+                    let v = (acc[k] * norm).max(0.0);
+                    out[o + k] = encode.partition_point(|&t| t <= v) as u8;
+                }
+                out[o + 3] = 255;
             }
         }
-        (w, h, out)
     }
 }
 
 /// Per face `+1` or `−1`: the sign that makes `side · (n · forward)` negative on the faces seen
 /// from the front, from the orientation of the face's component (its signed volume); `None` on a
 /// surface with boundary or a component enclosing no volume, where back faces can show.
-fn front_sides(mesh: &SurfaceMesh) -> Option<Vec<f64>> {
+pub(crate) fn front_sides(mesh: &SurfaceMesh) -> Option<Vec<f64>> {
     if mesh.num_boundary_halfedges() > 0 {
         return None;
     }

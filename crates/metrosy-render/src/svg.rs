@@ -1,102 +1,129 @@
 //! SVG output with the content of the PNG: visible faces back to front, visible overlays.
 
-use crate::raster::{Frame, Projection, shade, vertex_normals};
+use crate::raster::{shade, vertex_normals};
 use crate::scene::Scene;
+use crate::surface::SurfaceImage;
 use crate::{RenderError, RenderOptions};
+use metrosy_mesh::{FaceId, SurfaceMesh};
 use std::fmt::Write;
 
 /// The scene as an SVG document of `options.width × options.height`, with the same views as
 /// [`crate::render`]. Faces hidden in the z-buffer are left out, so the file stays small.
 pub fn render_svg(scene: &Scene<'_>, options: &RenderOptions) -> Result<String, RenderError> {
-    options.check(scene.mesh)?;
-    let (w, h) = (options.width as usize, options.height as usize);
-    let views = options.resolve_views(scene.mesh);
-    let normals = vertex_normals(scene.mesh);
-    let mut svg = String::new();
-    let _ = writeln!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="{}"/>"#,
-        options.background.hex()
-    );
-    let bias = options.depth_bias(scene.mesh);
-    for (k, view) in views.iter().enumerate() {
-        let viewport = options.viewport(k, views.len(), 1);
-        let proj = Projection::frame(scene.mesh, *view, viewport, options.margin);
-        let mut frame = Frame::new(w, h, options.background);
-        let visible = frame.triangles(scene.mesh, &proj, options.surface, &normals);
-        let mut faces: Vec<(f64, usize)> = scene
-            .mesh
-            .faces()
-            .filter(|f| visible[f.index()])
-            .map(|f| {
-                let z: f64 = scene.mesh.face_vertices(f).iter().map(|&v| proj.project(scene.mesh.position(v))[2]).sum();
-                (z, f.index())
+    SvgSurface::new(scene.mesh, options)?.render(scene)
+}
+
+/// The surface part of an SVG picture, made once: the visible faces of every view as polygons
+/// (back to front) and a depth buffer at the output resolution that decides which parts of a
+/// scene's overlays show. [`SvgSurface::render`] adds a scene's overlays.
+#[derive(Clone, Debug)]
+pub struct SvgSurface<'a> {
+    surface: SurfaceImage<'a>,
+    /// Per view, its `<polygon>` elements.
+    faces: Vec<String>,
+}
+
+impl<'a> SvgSurface<'a> {
+    /// The visible faces of `mesh` for these options (supersampling does not apply: the
+    /// visibility is decided at the output resolution).
+    pub fn new(mesh: &'a SurfaceMesh, options: &RenderOptions) -> Result<Self, RenderError> {
+        let surface = SurfaceImage::new(mesh, &options.clone().with_supersample(1))?;
+        let normals = vertex_normals(mesh);
+        let base = options.surface.0;
+        let faces = surface
+            .projections
+            .iter()
+            .zip(&surface.visible)
+            .map(|(proj, visible)| {
+                let mut order: Vec<(f64, usize)> = mesh
+                    .faces()
+                    .filter(|f| visible[f.index()])
+                    .map(|f| {
+                        let z: f64 = mesh.face_vertices(f).iter().map(|&v| proj.project(mesh.position(v))[2]).sum();
+                        (z, f.index())
+                    })
+                    .collect();
+                order.sort_by(|a, b| b.0.total_cmp(&a.0));
+                let mut svg = String::new();
+                for (_, f) in order {
+                    let vs = mesh.face_vertices(FaceId::new(f));
+                    let n = (normals[vs[0].index()] + normals[vs[1].index()] + normals[vs[2].index()]).normalize();
+                    let l = shade(&n, &proj.forward(), &proj.up()).powf(1.0 / 2.2);
+                    let c = base.map(|x| (f32::from(x) * l).min(255.0) as u8);
+                    let fill = format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
+                    let _ = write!(svg, r#"<polygon points=""#);
+                    for (i, &v) in vs.iter().enumerate() {
+                        let p = proj.project(mesh.position(v));
+                        let _ = write!(svg, "{}{:.1},{:.1}", if i == 0 { "" } else { " " }, p[0], p[1]);
+                    }
+                    let _ = writeln!(svg, r#"" fill="{fill}" stroke="{fill}" stroke-width="0.3"/>"#);
+                }
+                svg
             })
             .collect();
-        faces.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let base = options.surface.0;
-        for (_, f) in faces {
-            let f = metrosy_mesh::FaceId::new(f);
-            let vs = scene.mesh.face_vertices(f);
-            let n = (normals[vs[0].index()] + normals[vs[1].index()] + normals[vs[2].index()]).normalize();
-            let l = shade(&n, &proj.forward(), &view.up).powf(1.0 / 2.2);
-            let c = base.map(|x| (f32::from(x) * l).min(255.0) as u8);
-            let pts: Vec<String> = vs
-                .iter()
-                .map(|&v| {
-                    let p = proj.project(scene.mesh.position(v));
-                    format!("{:.1},{:.1}", p[0], p[1])
-                })
-                .collect();
-            let fill = format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
-            let _ = writeln!(
-                svg,
-                r#"<polygon points="{}" fill="{fill}" stroke="{fill}" stroke-width="0.3"/>"#,
-                pts.join(" ")
-            );
+        Ok(Self { surface, faces })
+    }
+
+    /// The SVG document of the scene's overlays over the surface. The scene must be of the same
+    /// mesh ([`RenderError::OtherMesh`] otherwise).
+    pub fn render(&self, scene: &Scene<'_>) -> Result<String, RenderError> {
+        if !std::ptr::eq(scene.mesh, self.surface.mesh()) {
+            return Err(RenderError::OtherMesh);
         }
-        for line in &scene.polylines {
-            let pts: Vec<[f64; 3]> = line.points.iter().map(|p| proj.project(p)).collect();
-            let n = pts.len();
-            let segments = if line.closed { n } else { n.saturating_sub(1) };
-            let mut path = String::new();
-            let mut pen_down = false;
-            for s in 0..segments {
-                let (a, b) = (pts[s], pts[(s + 1) % n]);
-                let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
-                if frame.is_visible(mid[0], mid[1], mid[2], bias) {
-                    if !pen_down {
-                        let _ = write!(path, "M{:.1},{:.1}", a[0], a[1]);
-                        pen_down = true;
+        let options = self.surface.options();
+        let (w, h) = (options.width, options.height);
+        let bias = options.depth_bias(scene.mesh);
+        let mut svg = String::new();
+        let _ = writeln!(
+            svg,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="{}"/>"#,
+            options.background.hex()
+        );
+        for (proj, faces) in self.surface.projections.iter().zip(&self.faces) {
+            svg.push_str(faces);
+            for line in &scene.polylines {
+                let pts: Vec<[f64; 3]> = line.points.iter().map(|p| proj.project(p)).collect();
+                let n = pts.len();
+                let segments = if line.closed { n } else { n.saturating_sub(1) };
+                let mut path = String::new();
+                let mut pen_down = false;
+                for s in 0..segments {
+                    let (a, b) = (pts[s], pts[(s + 1) % n]);
+                    let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
+                    if self.surface.is_visible(mid[0], mid[1], mid[2], bias) {
+                        if !pen_down {
+                            let _ = write!(path, "M{:.1},{:.1}", a[0], a[1]);
+                            pen_down = true;
+                        }
+                        let _ = write!(path, "L{:.1},{:.1}", b[0], b[1]);
+                    } else {
+                        pen_down = false;
                     }
-                    let _ = write!(path, "L{:.1},{:.1}", b[0], b[1]);
-                } else {
-                    pen_down = false;
+                }
+                if !path.is_empty() {
+                    let _ = writeln!(
+                        svg,
+                        r#"<path d="{path}" fill="none" stroke="{}" stroke-opacity="{:.3}" stroke-width="{}" stroke-linecap="round"/>"#,
+                        line.color.hex(),
+                        f32::from(line.color.0[3]) / 255.0,
+                        line.width
+                    );
                 }
             }
-            if !path.is_empty() {
-                let _ = writeln!(
-                    svg,
-                    r#"<path d="{path}" fill="none" stroke="{}" stroke-opacity="{:.3}" stroke-width="{}" stroke-linecap="round"/>"#,
-                    line.color.hex(),
-                    f32::from(line.color.0[3]) / 255.0,
-                    line.width
-                );
+            for m in &scene.markers {
+                let [x, y, z] = proj.project(&m.position);
+                if self.surface.is_visible(x, y, z, 3.0 * bias) {
+                    let _ = writeln!(
+                        svg,
+                        r##"<circle cx="{x:.1}" cy="{y:.1}" r="{}" fill="{}" stroke="#202020" stroke-width="{:.1}"/>"##,
+                        m.radius,
+                        m.color.hex(),
+                        (m.radius * 0.2).max(1.0)
+                    );
+                }
             }
         }
-        for m in &scene.markers {
-            let [x, y, z] = proj.project(&m.position);
-            if frame.is_visible(x, y, z, 3.0 * bias) {
-                let _ = writeln!(
-                    svg,
-                    r##"<circle cx="{x:.1}" cy="{y:.1}" r="{}" fill="{}" stroke="#202020" stroke-width="{:.1}"/>"##,
-                    m.radius,
-                    m.color.hex(),
-                    (m.radius * 0.2).max(1.0)
-                );
-            }
-        }
+        svg.push_str("</svg>\n");
+        Ok(svg)
     }
-    svg.push_str("</svg>\n");
-    Ok(svg)
 }

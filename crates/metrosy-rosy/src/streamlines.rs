@@ -6,6 +6,7 @@ use metrosy_mesh::{FaceData, FaceId, HalfedgeId, SurfaceMesh, VertexId};
 use nalgebra::{Point3, Vector2, Vector3};
 use std::collections::HashMap;
 use std::f64::consts::TAU;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// How to trace streamlines.
 #[derive(Clone, Debug, PartialEq)]
@@ -87,7 +88,33 @@ type Sample = (Point3<f64>, Vector3<f64>, u32);
 /// A uniform hash grid of line points, for the spacing test.
 struct Grid {
     cell: f64,
-    cells: HashMap<[i64; 3], Vec<Sample>>,
+    cells: HashMap<[i64; 3], Vec<Sample>, BuildHasherDefault<CellHasher>>,
+}
+
+/// A multiply–rotate hash for grid cells: the keys are our own, so SipHash's resistance to
+/// chosen keys buys nothing, and with it hashing was a fifth of the tracing (27 lookups per
+/// spacing test).
+#[derive(Clone, Copy, Debug, Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 impl Grid {
@@ -207,7 +234,7 @@ pub fn trace_streamlines(
         }
     }
     let flats: Vec<Option<Flat>> = mesh.faces().map(|f| flatten(mesh, f)).collect();
-    let mut grid = Grid { cell: spacing.max(1e-300), cells: HashMap::new() };
+    let mut grid = Grid { cell: spacing.max(1e-300), cells: HashMap::default() };
     let mut lines: Vec<Streamline> = Vec::new();
     // Seeds in a fixed scrambled order, so that lines spread evenly and output is reproducible.
     let nf = mesh.num_faces();
