@@ -105,12 +105,11 @@ fn closed_meshes_have_nothing_to_align() {
     assert!(d.is_exact());
 }
 
-// A fixed seed: random seeds found, once in some hundred cases, an aligned N = 2 design with two
-// ± pairs whose corner at the plate's edge is off by one unit and leaves an excess +1 nearby
-// (`aligned_design_with_a_mismatched_corner`, ignored below: a known bug of the boundary reference
-// field, not yet fixed). With a fixed seed the run is the same in CI and here.
+// Random seeds once found, in some hundred cases, aligned N = 2 designs with two ± pairs whose
+// corner at a valence-2 plate corner was off by one unit, with an excess +1 nearby: the boundary
+// snap could not move the unit to a corner with room (`aligned_designs_with_tight_corners`).
 proptest! {
-    #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_a11c), ..ProptestConfig::with_cases(24) })]
+    #![proptest_config(ProptestConfig::with_cases(48))]
 
     /// Random bumps and random interior singularities: the field is aligned, exact, and its
     /// corners complete Poincaré–Hopf. (Not N = 3: a right-angle corner is a quarter of 2π/3
@@ -143,30 +142,37 @@ proptest! {
     }
 }
 
-/// The case random seeds found (seed 15045529945581288370, N = 2, two ± pairs): the reference
-/// field's corner at v120 is off by one unit (`mismatched_corners`), an excess +1 appears at v108
-/// and max |ω| reaches π/2. Ignored until the boundary reference field is fixed.
+/// The cases random seeds found (N = 2, two ± pairs). At a plate corner with one triangle pair
+/// (one interior edge) the corner's turn is π/2 either way, a full π/N: the reference field's
+/// snap must put the corner's unit where a fan has room. It once could not — the nearest snaps
+/// of faces where the reference turns fast were already a unit apart, and the snap could move a
+/// face one unit only — and the corner at v120 came out off by one with an excess +1 at v108.
 #[test]
-#[ignore = "known bug: a corner of the boundary reference field off by one unit (see the comment)"]
-fn aligned_design_with_a_mismatched_corner() {
-    let mut rng = Rng::new(15045529945581288370);
-    let mesh = square(10, rng.uniform(-0.4, 0.4));
-    let interior: Vec<VertexId> = mesh
-        .vertices()
-        .filter(|&v| {
-            let (i, j) = (v.index() / 11, v.index() % 11);
-            (2..=8).contains(&i) && (2..=8).contains(&j)
-        })
-        .collect();
-    let mut picked: Vec<VertexId> = Vec::new();
-    while picked.len() < 4 {
-        let v = interior[(rng.next_u64() % interior.len() as u64) as usize];
-        if !picked.contains(&v) && picked.iter().all(|&p| !mesh.vertex_neighbors(p).any(|q| q == v)) {
-            picked.push(v);
+fn aligned_designs_with_tight_corners() {
+    for seed in [15045529945581288370, 7736962809548151109] {
+        let mut rng = Rng::new(seed);
+        let mesh = square(10, rng.uniform(-0.4, 0.4));
+        let interior: Vec<VertexId> = mesh
+            .vertices()
+            .filter(|&v| {
+                let (i, j) = (v.index() / 11, v.index() % 11);
+                (2..=8).contains(&i) && (2..=8).contains(&j)
+            })
+            .collect();
+        let mut picked: Vec<VertexId> = Vec::new();
+        while picked.len() < 4 {
+            let v = interior[(rng.next_u64() % interior.len() as u64) as usize];
+            if !picked.contains(&v) && picked.iter().all(|&p| !mesh.vertex_neighbors(p).any(|q| q == v)) {
+                picked.push(v);
+            }
         }
+        let sings: Vec<(VertexId, i32)> =
+            picked.iter().enumerate().map(|(i, &v)| (v, if i % 2 == 0 { 1 } else { -1 })).collect();
+        let d = design(&mesh, &RosySpec::new(2, sings).with_boundary_alignment()).unwrap();
+        assert!(d.is_exact(), "seed {seed}: {:?} {:?} max ω {}", d.comparison, d.alignment, d.max_omega);
+        assert!(misalignment(&mesh, &d.field) < 1e-8, "seed {seed}");
+        let a = d.alignment.as_ref().unwrap();
+        assert!(a.mismatched_corners.is_empty(), "seed {seed}: {:?}", a.mismatched_corners);
+        assert!(d.max_omega < std::f64::consts::FRAC_PI_2, "seed {seed}: max ω {}", d.max_omega);
     }
-    let sings: Vec<(VertexId, i32)> =
-        picked.iter().enumerate().map(|(i, &v)| (v, if i % 2 == 0 { 1 } else { -1 })).collect();
-    let d = design(&mesh, &RosySpec::new(2, sings).with_boundary_alignment()).unwrap();
-    assert!(d.is_exact(), "{:?} {:?} max ω {}", d.comparison, d.alignment, d.max_omega);
 }

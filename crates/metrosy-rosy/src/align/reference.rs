@@ -108,6 +108,9 @@ pub(crate) fn units(angle: f64, phi: f64, n: u32) -> f64 {
 /// snap can spare is not refined.
 const SPARE: f64 = 0.9;
 
+/// A fan cost at or beyond this is a fan loaded beyond its full capacity.
+const INFEASIBLE: f64 = 1e9;
+
 /// One boundary loop in loop order: per aligned face j the reference field's angle `δ_j` to its
 /// boundary edge (units of 2π/N), and per corner j (between face j and face j + 1, cyclically)
 /// the reference's own fan turn `F_j` and what the fan's interior edges carry at π/N each.
@@ -120,27 +123,47 @@ pub(crate) struct LoopSnap<'a> {
 
 impl LoopSnap<'_> {
     /// The snap of every face at rotation c and its cost: `r_j = s_j − δ_j − c` with `s_j` the
-    /// nearest whole number or one off it (the first face, where the loop's tie ends, the
-    /// nearest), chosen by dynamic programming around the loop to minimise the fans' loads
+    /// nearest whole number or up to [`WINDOW`] off it (the first face, where the loop's tie
+    /// ends, the nearest), chosen by dynamic programming around the loop to minimise the fans' loads
     /// `|F_j + unit·(r_{j+1} − r_j)| / capacity_j` (squared, and steeply beyond [`SPARE`]).
     /// The nearest snap alone must put every whole turn where δ happens to cross a half, which
     /// for small N (a half unit is π for N = 1) can be a fan that cannot carry it while a
     /// corner nearby could.
+    ///
+    /// Each face may leave its nearest snap by one unit; where that leaves some fan beyond its
+    /// full capacity, by two. One is not always enough where the reference field turns fast along
+    /// the boundary: the nearest snaps of neighbouring faces are then already a unit apart, and
+    /// moving a corner's unit past them needs two. Two is not the default, since every unit a
+    /// face leaves the reference by is turned back inside, where no fan cost sees it.
     pub(crate) fn snap(&self, c: f64) -> (f64, Vec<f64>) {
+        let near = self.snap_within::<1, 3>(c);
+        if near.0 < INFEASIBLE {
+            return near;
+        }
+        let wide = self.snap_within::<2, 5>(c);
+        if wide.0 < near.0 { wide } else { near }
+    }
+
+    /// [`LoopSnap::snap`] with each face at most `WINDOW` units off its nearest snap (`W` = 2 ·
+    /// `WINDOW` + 1 choices).
+    fn snap_within<const WINDOW: usize, const W: usize>(&self, c: f64) -> (f64, Vec<f64>) {
         let len = self.delta.len();
-        let r = |j: usize, d: usize| (self.delta[j] + c).round() + d as f64 - 1.0 - self.delta[j] - c;
+        let r = |j: usize, d: usize| (self.delta[j] + c).round() + d as f64 - WINDOW as f64 - self.delta[j] - c;
         let fan_cost = |j: usize, from: f64, to: f64| {
             let load = (self.fan[j] + self.unit * (to - from)).abs() / self.capacity[j];
-            load * load + 1e3 * (load - SPARE).max(0.0).powi(2)
+            // Beyond its full capacity a fan cannot show its corner at all (principal matching
+            // reads the jump the other way): any snap that avoids that is better.
+            let beyond = if load >= 1.0 { INFEASIBLE } else { 0.0 };
+            load * load + 1e3 * (load - SPARE).max(0.0).powi(2) + beyond
         };
         // Leaving the nearest snap costs a little, so that it is kept where nothing is gained.
-        let off = |d: usize| if d == 1 { 0.0 } else { 1e-3 };
-        let mut best = vec![[f64::INFINITY; 3]; len];
-        let mut came = vec![[1usize; 3]; len];
-        best[0][1] = 0.0;
+        let off = |d: usize| d.abs_diff(WINDOW) as f64 * 1e-3;
+        let mut best = vec![[f64::INFINITY; W]; len];
+        let mut came = vec![[WINDOW; W]; len];
+        best[0][WINDOW] = 0.0;
         for j in 1..len {
-            for d in 0..3 {
-                for e in 0..3 {
+            for d in 0..W {
+                for e in 0..W {
                     let v = best[j - 1][e] + fan_cost(j - 1, r(j - 1, e), r(j, d)) + off(d);
                     if v < best[j][d] {
                         best[j][d] = v;
@@ -149,9 +172,9 @@ impl LoopSnap<'_> {
                 }
             }
         }
-        let (mut total, mut d) = (f64::INFINITY, 1usize);
+        let (mut total, mut d) = (f64::INFINITY, WINDOW);
         for (e, b) in best[len - 1].iter().enumerate() {
-            let v = b + fan_cost(len - 1, r(len - 1, e), r(0, 1));
+            let v = b + fan_cost(len - 1, r(len - 1, e), r(0, WINDOW));
             if v < total {
                 (total, d) = (v, e);
             }
