@@ -140,6 +140,11 @@ fn main() {
         let _ = writeln!(md, "| {goal} | {measured} | {} |", if *met { "yes" } else { "**no**" });
     }
     let out = root.join("docs/BENCHMARKS.md");
+    // The pictures section is another tool's (`--bin pictures`): kept as it was.
+    let old = std::fs::read_to_string(&out).unwrap_or_default();
+    if let (Some(a), Some(b)) = (old.find("<!-- pictures:begin -->"), old.find("<!-- pictures:end -->")) {
+        let _ = writeln!(md, "\n{}", &old[a..b + "<!-- pictures:end -->".len()]);
+    }
     std::fs::write(&out, md).expect("docs/ is writable");
     println!("wrote {} ({} groups)", out.display(), groups.len());
 }

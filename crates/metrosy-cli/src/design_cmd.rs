@@ -7,7 +7,6 @@ use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::design::{DesignReport, FieldObjective};
-use metrosy::rosy::streamlines::Streamline;
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
 use serde::Serialize;
@@ -110,22 +109,27 @@ pub(crate) enum Pictures<'a> {
     Draw(Option<Box<Surfaces<'a>>>),
 }
 
-/// The PNG picture (and its bytes), the SVG and the streamlines of a field, over the surfaces
-/// rasterized early if they are of `mesh`.
+/// The PNG picture (and its bytes), the SVG, the streamlines' OBJ text and their number, over
+/// the surfaces rasterized early if they are of `mesh`.
 fn draw(
     mesh: &SurfaceMesh,
     layer: &FieldLayer<'_>,
     args: &PictureArgs,
     early: Option<Box<Surfaces<'_>>>,
-) -> Result<(Image, Vec<u8>, String, Vec<Streamline>), CliError> {
+) -> Result<(Image, Vec<u8>, String, String, usize), CliError> {
     let surfaces = match early {
         Some(s) if std::ptr::eq(s.mesh(), mesh) => *s,
         _ => Surfaces::new(mesh, args)?,
     };
     let (scene, streamlines) = picture::scene(mesh, Some(layer), args)?;
-    let (image, png) = surfaces.png(&scene)?;
-    let svg = surfaces.svg(&scene)?;
-    Ok((image, png, svg, streamlines))
+    // The SVG and the streamlines' text on another thread while the PNG is drawn and encoded.
+    let (png, text) = std::thread::scope(|s| {
+        let text = s.spawn(|| surfaces.svg(&scene).map(|svg| (svg, picture::streamlines_obj(&streamlines))));
+        let png = surfaces.png(&scene);
+        (png, text.join().unwrap_or_else(|_| Err(CliError::input("the SVG writer thread failed"))))
+    });
+    let ((image, png), (svg, lines)) = (png?, text?);
+    Ok((image, png, svg, lines, streamlines.len()))
 }
 
 /// The output files of a finished design on `input` (the field lives on the refined mesh when
@@ -161,8 +165,8 @@ pub(crate) fn render_design(
     let rawfield = rawfield?.map_err(|e| CliError::input(format!("cannot write the field: {e}")))?;
     let status = d.status();
     let mut report = DesignReport::new(name, input, spec, d);
-    if let Some((_, _, _, streamlines)) = &drawn {
-        report = report.with_streamlines(streamlines.len());
+    if let Some((_, _, _, _, streamlines)) = &drawn {
+        report = report.with_streamlines(*streamlines);
     }
     if let Some(c) = cones {
         report = report.with_auto_cones(c.summary());
@@ -173,10 +177,10 @@ pub(crate) fn render_design(
     outputs.add("field.rawfield", rawfield);
     outputs.add("singularities.sings", io::format_sings(d.field.n(), &singularities));
     outputs.add("report.json", report_json.clone());
-    let image = drawn.map(|(image, png, svg, streamlines)| {
+    let image = drawn.map(|(image, png, svg, lines, _)| {
         outputs.add("field.png", png);
         outputs.add("field.svg", svg);
-        outputs.add("streamlines.obj", picture::streamlines_obj(&streamlines));
+        outputs.add("streamlines.obj", lines);
         image
     });
     if let Some(c) = cones {
