@@ -12,7 +12,6 @@
 //! edited field, where more faces are within reach.
 
 use crate::HatchError;
-use crate::trace::vertex_normals;
 use metrosy_mesh::{FaceData, FaceId, SurfaceMesh, VertexId};
 use metrosy_rosy::editor::EditorOptions;
 use metrosy_rosy::{Editor, MetricView, RosyField};
@@ -35,7 +34,7 @@ pub fn quarter_reduced(x: f64) -> f64 {
 
 /// The per-face principal directions of `mesh`.
 pub fn principal_directions(mesh: &SurfaceMesh) -> PrincipalDirections {
-    let normals = vertex_normals(mesh);
+    let normals = mesh.vertex_normals().into_vec();
     let nf = mesh.num_faces();
     // The fitted tensor of every face as a 3×3 matrix in space, to average across frames.
     let mut tensors = vec![Matrix3::zeros(); nf];

@@ -191,7 +191,7 @@ pub fn hatch(
     let metric = MetricView::of_embedding(mesh).map_err(|e| HatchError::Geometry(e.to_string()))?;
     let diag = mesh.bounding_diagonal();
     let blocked = near_singularities(mesh, singular, options.singularity_distance * diag)?;
-    let normals = trace::vertex_normals(mesh);
+    let normals = mesh.vertex_normals().into_vec();
     let surface = trace::Surface::new(mesh, field, &metric, normals.clone(), blocked);
     let first = families::first_family(mesh, field, &metric);
     let ctx = hatching::Context {

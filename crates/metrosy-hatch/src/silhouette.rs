@@ -173,13 +173,12 @@ pub(crate) fn outlines(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::vertex_normals;
     use metrosy_mesh::shapes;
 
     #[test]
     fn the_silhouette_of_a_sphere_is_one_loop_on_its_equator() {
         let sphere = shapes::icosphere(3);
-        let normals = vertex_normals(&sphere);
+        let normals = sphere.vertex_normals().into_vec();
         let pieces = silhouette_pieces(&sphere, &normals, &Vector3::z());
         let lines = chain(&pieces);
         assert_eq!(lines.len(), 1, "one chain");

@@ -186,15 +186,3 @@ impl<'a> Surface<'a> {
         out
     }
 }
-
-/// Area-weighted unit vertex normals (`z` where they vanish).
-pub(crate) fn vertex_normals(mesh: &SurfaceMesh) -> Vec<Vector3<f64>> {
-    let mut n = vec![Vector3::zeros(); mesh.num_vertices()];
-    for f in mesh.faces() {
-        let a = mesh.face_area_vector(f);
-        for v in mesh.face_vertices(f) {
-            n[v.index()] += a;
-        }
-    }
-    n.iter().map(|x| x.try_normalize(0.0).unwrap_or_else(Vector3::z)).collect()
-}

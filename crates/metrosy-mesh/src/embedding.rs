@@ -1,6 +1,6 @@
 //! Geometry of the embedding: edge lengths, normals, face frames.
 
-use crate::ids::{EdgeData, FaceData, FaceId};
+use crate::ids::{EdgeData, FaceData, FaceId, VertexData};
 use crate::mesh::SurfaceMesh;
 use nalgebra::{Unit, Vector3};
 
@@ -48,6 +48,18 @@ impl SurfaceMesh {
     /// Unit face normals; `None` for zero-area faces.
     pub fn face_normals(&self) -> FaceData<Option<Unit<Vector3<f64>>>> {
         self.faces().map(|f| Unit::try_new(self.face_area_vector(f), 0.0)).collect()
+    }
+    /// Area-weighted unit vertex normals (the sum of the incident faces' area vectors,
+    /// normalized); `+z` where that sum vanishes (an unreferenced vertex, or faces that cancel).
+    pub fn vertex_normals(&self) -> VertexData<Vector3<f64>> {
+        let mut n = self.vertex_data(Vector3::zeros());
+        for f in self.faces() {
+            let a = self.face_area_vector(f);
+            for v in self.face_vertices(f) {
+                n[v] += a;
+            }
+        }
+        n.map(|x| x.try_normalize(0.0).unwrap_or_else(Vector3::z))
     }
     /// The tangent frame of `f`; `None` for a zero-area face.
     pub fn face_frame(&self, f: FaceId) -> Option<FaceFrame> {

@@ -74,18 +74,6 @@ pub(crate) fn shade(n: &Vector3<f64>, forward: &Vector3<f64>, up: &Vector3<f64>)
     (0.22 + 0.55 * head + 0.28 * k).min(1.0) as f32
 }
 
-/// Area-weighted vertex normals.
-pub(crate) fn vertex_normals(mesh: &SurfaceMesh) -> Vec<Vector3<f64>> {
-    let mut n = vec![Vector3::zeros(); mesh.num_vertices()];
-    for f in mesh.faces() {
-        let a = mesh.face_area_vector(f);
-        for v in mesh.face_vertices(f) {
-            n[v.index()] += a;
-        }
-    }
-    n.iter().map(|x| x.try_normalize(0.0).unwrap_or_else(Vector3::z)).collect()
-}
-
 /// The pixel rows `[y0, y0 + rows)` of an image `width` pixels wide.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Rows {

@@ -10,7 +10,7 @@
 //! drawn in the order of the sequential renderer, so the picture does not depend on the number of
 //! threads.
 
-use crate::raster::{Canvas, Projection, Rows, front_sides, linear, shade, triangle, triangle_bounds, vertex_normals};
+use crate::raster::{Canvas, Projection, Rows, front_sides, linear, shade, triangle, triangle_bounds};
 use crate::scene::Scene;
 use crate::{Image, RenderError, RenderOptions};
 use metrosy_mesh::{FaceId, SurfaceMesh};
@@ -77,7 +77,7 @@ impl<'a> SurfaceImage<'a> {
             .enumerate()
             .map(|(k, view)| Projection::frame(mesh, *view, options.viewport(k, views.len(), s), options.margin))
             .collect();
-        let normals = vertex_normals(mesh);
+        let normals = mesh.vertex_normals();
         let facing = front_sides(mesh);
         let band_rows = BAND_ROWS * s as usize;
         let bands = height.div_ceil(band_rows);
@@ -88,7 +88,7 @@ impl<'a> SurfaceImage<'a> {
         let mut bins: Vec<Vec<(u32, u32)>> = vec![Vec::new(); bands];
         for (view, proj) in projections.iter().enumerate() {
             let (fwd, up) = (proj.forward(), proj.up());
-            lights.push(normals.iter().map(|n| shade(n, &fwd, &up)).collect::<Vec<f32>>());
+            lights.push(normals.as_slice().iter().map(|n| shade(n, &fwd, &up)).collect::<Vec<f32>>());
             let screen: Vec<[f64; 3]> = mesh.positions().as_slice().iter().map(|p| proj.project(p)).collect();
             for f in mesh.faces() {
                 // On a closed surface a face turned away from the view lies behind the front

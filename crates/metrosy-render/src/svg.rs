@@ -1,6 +1,6 @@
 //! SVG output with the content of the PNG: visible faces back to front, visible overlays.
 
-use crate::raster::{shade, vertex_normals};
+use crate::raster::shade;
 use crate::scene::Scene;
 use crate::surface::SurfaceImage;
 use crate::{RenderError, RenderOptions};
@@ -28,7 +28,7 @@ impl<'a> SvgSurface<'a> {
     /// visibility is decided at the output resolution).
     pub fn new(mesh: &'a SurfaceMesh, options: &RenderOptions) -> Result<Self, RenderError> {
         let surface = SurfaceImage::new(mesh, &options.clone().with_supersample(1))?;
-        let normals = vertex_normals(mesh);
+        let normals = mesh.vertex_normals();
         let base = options.surface.0;
         let faces = surface
             .projections
@@ -47,7 +47,7 @@ impl<'a> SvgSurface<'a> {
                 let mut svg = String::new();
                 for (_, f) in order {
                     let vs = mesh.face_vertices(FaceId::new(f));
-                    let n = (normals[vs[0].index()] + normals[vs[1].index()] + normals[vs[2].index()]).normalize();
+                    let n = (normals[vs[0]] + normals[vs[1]] + normals[vs[2]]).normalize();
                     let l = shade(&n, &proj.forward(), &proj.up()).powf(1.0 / 2.2);
                     let c = base.map(|x| (f32::from(x) * l).min(255.0) as u8);
                     let fill = format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
