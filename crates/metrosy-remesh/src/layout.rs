@@ -14,6 +14,7 @@ use metrosy_holonomy::{FaceLayout, canonical_layout, unfold};
 use metrosy_mesh::nalgebra::{Point2, Vector2};
 use metrosy_mesh::{FaceData, FaceId, HalfedgeId, HalfedgeMesh, VertexId};
 use std::collections::VecDeque;
+use std::f64::consts::{PI, TAU};
 
 /// Options of [`SeamlessLayout::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,7 +93,7 @@ impl SeamlessLayout {
         options: &LayoutOptions,
     ) -> Result<Self, RemeshError> {
         let mesh = &flat.connectivity;
-        let corners = develop(flat, &cut, root)?;
+        let (corners, directions) = develop(flat, &cut, root)?;
         check_orientation(mesh, &corners, "development")?;
         let (copy_of_corner, copy_vertex) = copies(mesh, &cut);
         let (mut lo, mut hi) = (Vector2::repeat(f64::INFINITY), Vector2::repeat(f64::NEG_INFINITY));
@@ -122,11 +123,12 @@ impl SeamlessLayout {
         let mut transitions = Vec::with_capacity(cut.arcs.len());
         for (i, arc) in cut.arcs.iter().enumerate() {
             let h0 = arc.halfedges[0];
-            let (pa, pb) = (uv_of(h0), uv_of(mesh.next(h0)));
-            let t0 = mesh.twin(h0);
-            let (qb, qa) = (uv_of(t0), uv_of(mesh.next(t0)));
-            let (dp, dq) = (pb - pa, qb - qa);
-            let angle = (dq.x * dp.y - dq.y * dp.x).atan2(dq.dot(&dp));
+            let pa = uv_of(h0);
+            let qa = uv_of(mesh.next(mesh.twin(h0)));
+            // The rotation from the developed directions of the arc's first edge on its two sides
+            // (`directions`: angle sums, not coordinates), to the round-off of the angles alone.
+            let raw = directions[h0.index()] - directions[mesh.twin(h0).index()] - PI;
+            let angle = (raw + PI).rem_euclid(TAU) - PI;
             let (rotation, rotation_error) = lattice.nearest_rotation(angle);
             if rotation_error.is_nan() || rotation_error > options.rotation_tolerance {
                 return Err(RemeshError::RotationNotInLattice {
@@ -168,12 +170,31 @@ impl SeamlessLayout {
 }
 
 /// Breadth-first unfolding across uncut edges from `root` in its canonical layout.
-fn develop(flat: &FlatTriangulation, cut: &Cut, root: FaceId) -> Result<FaceData<FaceLayout>, RemeshError> {
+/// Develops the faces breadth-first from `root` across uncut edges: every face's corners, and per
+/// halfedge the angle of its direction in the development. The directions are carried by angle
+/// sums (each halfedge turns from the previous one by π minus the corner angle between them;
+/// across an edge the twin runs the other way), so their error is the round-off of the angles:
+/// a direction read from developed coordinates carries the position error over the edge's
+/// length, which on long developments of strongly scaled metrics reached 1e-9 rad.
+fn develop(flat: &FlatTriangulation, cut: &Cut, root: FaceId) -> Result<(FaceData<FaceLayout>, Vec<f64>), RemeshError> {
     let mesh = &flat.connectivity;
     let bad = |f: FaceId| RemeshError::InvalidTriangle {
         face: f,
         lengths: metrosy_mesh::intrinsic::face_lengths(mesh, &flat.lengths, f),
     };
+    let angles = metrosy_mesh::intrinsic::corner_angles(mesh, &flat.lengths).map_err(|_| bad(root))?;
+    let mut directions = vec![0.0f64; 3 * mesh.num_faces()];
+    // Face halfedge k runs from corner k to corner k + 1; the corner angle at its tail is the
+    // turn's complement from halfedge k − 1.
+    let orient_face = |directions: &mut [f64], f: FaceId, k: usize, direction: f64| {
+        let base = 3 * f.index();
+        directions[base + k] = direction.rem_euclid(TAU);
+        for m in 1..3 {
+            let (i, j) = (base + (k + m - 1) % 3, base + (k + m) % 3);
+            directions[j] = (directions[i] + PI - angles[HalfedgeId::new(j)]).rem_euclid(TAU);
+        }
+    };
+    orient_face(&mut directions, root, 0, 0.0);
     let mut corners = mesh.face_data([Point2::origin(); 3]);
     let mut done = mesh.face_data(false);
     corners[root] = canonical_layout(mesh, &flat.lengths, root).map_err(|_| bad(root))?;
@@ -189,6 +210,9 @@ fn develop(flat: &FlatTriangulation, cut: &Cut, root: FaceId) -> Result<FaceData
                 continue;
             }
             corners[g] = unfold(mesh, &flat.lengths, h, &corners[f]).map_err(|_| bad(g))?;
+            let t = mesh.twin(h);
+            let twin_direction = directions[h.index()] + PI;
+            orient_face(&mut directions, g, t.index() % 3, twin_direction);
             done[g] = true;
             queue.push_back(g);
         }
@@ -197,7 +221,7 @@ fn develop(flat: &FlatTriangulation, cut: &Cut, root: FaceId) -> Result<FaceData
         // Only a cut that disconnects the faces leaves some undeveloped.
         return Err(bad(f));
     }
-    Ok(corners)
+    Ok((corners, directions))
 }
 
 /// Faces whose developed corners are not strictly counter-clockwise (exact predicate).
@@ -259,4 +283,36 @@ fn copies(mesh: &HalfedgeMesh, cut: &Cut) -> (Vec<u32>, Vec<VertexId>) {
         *copy = id[r];
     }
     (copy_of_corner, copy_vertex)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    /// The directions carried by angle sums are those of the developed coordinates, on every
+    /// face of a development with cones and seams.
+    #[test]
+    fn directions_by_angle_sums_match_the_developed_coordinates() {
+        let sphere = shapes::icosphere(3);
+        let cones: Vec<_> = [0, 3, 5, 7, 12, 20, 30, 40].iter().map(|&i| (VertexId(i), 1)).collect();
+        let (spec, _) = Lattice::Square.spec_from_sings(&sphere, 4, &cones).unwrap();
+        let flat = FlatTriangulation::on_input(&sphere, &spec, 1e-9).unwrap();
+        let vs: Vec<_> = cones.iter().map(|c| c.0).collect();
+        let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs).unwrap();
+        let root = sphere.vertex_faces(vs[0]).next().unwrap();
+        let (corners, directions) = develop(&flat, &cut, root).unwrap();
+        let mut worst = 0.0f64;
+        for f in sphere.faces() {
+            for k in 0..3 {
+                let d = corners[f][(k + 1) % 3] - corners[f][k];
+                let from_coordinates = d.y.atan2(d.x);
+                let off = (directions[3 * f.index() + k] - from_coordinates + PI).rem_euclid(TAU) - PI;
+                worst = worst.max(off.abs());
+            }
+        }
+        assert!(worst < 1e-10, "directions off by {worst:.2e} rad");
+        let layout = SeamlessLayout::new(&flat, cut, Lattice::Square, root, &LayoutOptions::default()).unwrap();
+        assert!(layout.max_rotation_error() < 1e-12, "{:.2e}", layout.max_rotation_error());
+    }
 }
