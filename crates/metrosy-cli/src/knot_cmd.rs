@@ -7,7 +7,7 @@ use crate::picture;
 use metrosy::knot::chart::FacePlanes;
 use metrosy::knot::report::KnotReport;
 use metrosy::knot::walls::{WallRule, Walls, parse_wall_list};
-use metrosy::knot::{Knot, KnotOptions, PolygonMesh, Style, output, shapes};
+use metrosy::knot::{Knot, KnotOptions, PolygonMesh, Sizing, Style, output, shapes};
 use metrosy::mesh::io::read_polygons;
 use metrosy::mesh::nalgebra::Vector3;
 use metrosy_render::{RenderOptions, View, Views, render_svg};
@@ -23,6 +23,16 @@ enum StyleArg {
     Ribbon,
 }
 
+/// The unit of width and offset.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum SizingArg {
+    /// The local edge length (per face the mean of its edges), for meshes whose elements vary
+    /// in size, such as conformal remeshes.
+    Local,
+    /// The mesh's mean edge length everywhere.
+    Uniform,
+}
+
 /// Arguments of `metrosy knot`.
 #[derive(clap::Args)]
 pub(crate) struct KnotArgs {
@@ -32,13 +42,17 @@ pub(crate) struct KnotArgs {
     /// Output folder (created): knot.obj, knot.png, knot.svg, knot.json.
     #[arg(long)]
     out: PathBuf,
-    /// Ribbon width or tube diameter, in mean edge lengths.
+    /// Ribbon width or tube diameter, in local edge lengths (see --sizing).
     #[arg(long, default_value_t = KnotOptions::DEFAULT.width)]
     width: f64,
-    /// Height above (over) or below (under) the surface at crossings, in mean edge lengths (at
+    /// Height above (over) or below (under) the surface at crossings, in local edge lengths (at
     /// least half the width).
     #[arg(long, default_value_t = KnotOptions::DEFAULT.offset)]
     offset: f64,
+    /// The unit of --width and --offset: the local edge length (per face the mean of its edges,
+    /// at a crossing the mean of its two faces') or the mesh's mean edge length.
+    #[arg(long, value_enum, default_value = "local")]
+    sizing: SizingArg,
     /// Walls (break markers, where strands turn back): `boundary` (only the boundary edges,
     /// which always are walls), `none` (no walls at all: refused when the mesh has a boundary),
     /// or `every-K` (also every K-th edge in edge order).
@@ -147,7 +161,12 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         StyleArg::Tube => Style::Tube,
         StyleArg::Ribbon => Style::Ribbon,
     };
+    let sizing = match args.sizing {
+        SizingArg::Local => Sizing::Local,
+        SizingArg::Uniform => Sizing::Uniform,
+    };
     let options = KnotOptions::default()
+        .with_sizing(sizing)
         .with_width(args.width)
         .with_offset(args.offset)
         .with_style(style)
@@ -172,9 +191,8 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         _ => 2 - usize::from(surface.num_boundary_halfedges() > 0),
     };
     let render = RenderOptions::default().with_size(args.size.0, args.size.1).with_views(views);
-    // About the tube diameter on screen.
-    let pixels = (0.8 * f64::from(args.size.0) / count as f64 / mesh.bounding_diagonal() * options.width * knot.unit)
-        .clamp(1.5, 24.0);
+    // Pixels per model unit, about: the tubes are drawn as wide as they are.
+    let pixels = 0.8 * f64::from(args.size.0) / count as f64 / mesh.bounding_diagonal();
     let scene = metrosy::knot::picture::scene(&knot, &surface, pixels as f32);
     let image = metrosy_render::render(&scene, &render).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
     let png = image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))?;
@@ -189,15 +207,17 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
     files.commit(&args.out)?;
     if !quiet {
         outln!(
-            "knot: {} strands, {} crossings, {} walls, weave {} ({} conflicts); clearance at crossings {:.4} (diameter {:.4}; {} crossings closer); written to {}",
+            "knot: {} strands, {} crossings, {} walls, weave {} ({} conflicts); diameter {:.4} … {:.4}; closest crossing {:.3} local diameters ({} crossings closer than 1), other pieces {:.3}; written to {}",
             report.num_strands,
             mesh.num_edges() - report.walls,
             report.walls,
             if knot.weave_check.is_woven() { "alternating" } else { "NOT alternating" },
             report.weave_conflicts,
-            report.clearance.crossing_min,
-            report.width,
+            report.width_range[0],
+            report.width_range[1],
+            report.clearance.crossing_ratio,
             report.clearance.crossings_below_diameter,
+            report.clearance.other_ratio,
             args.out.display()
         );
     }

@@ -8,6 +8,11 @@
 //! Tangent continuity: each station has one tangent, which the segments on both sides use, and
 //! the height and normal blends have zero slope at the ends, so that the curve's derivative at a
 //! station is its station tangent from either side.
+//!
+//! Sizes are local: each station carries its own tube width and offset, in units of the local
+//! edge length there (the mean of the two faces' at a crossing, the face's own at a wall), and
+//! the width is blended like the height, so that the tube's radius is continuous with zero slope
+//! at stations (its surface has no kink there either).
 
 use crate::chart::FaceChart;
 use crate::polygon::PolygonMesh;
@@ -27,6 +32,8 @@ pub struct Station {
     pub normal: Vector3<f64>,
     /// Offset along the normal: + over, − under, 0 at a wall.
     pub height: f64,
+    /// Tube diameter (ribbon width) here, in model units.
+    pub width: f64,
 }
 
 /// One corner segment of a strand: from one station to the next.
@@ -78,6 +85,11 @@ impl Segment {
         let h = self.from.height * (1.0 - w) + self.to.height * w;
         Point3::from(p + self.normal(t).0 * h)
     }
+    /// The tube diameter (ribbon width) at `t`: the stations' widths blended like the heights.
+    pub fn width(&self, t: f64) -> f64 {
+        let (w, _) = blend(t);
+        self.from.width * (1.0 - w) + self.to.width * w
+    }
     /// The centre line's derivative at `t`.
     pub fn derivative(&self, t: f64) -> Vector3<f64> {
         let (_, d) = self.hermite(t);
@@ -123,7 +135,11 @@ pub(crate) struct Layout<'a> {
     pub(crate) mesh: &'a PolygonMesh,
     pub(crate) charts: &'a [FaceChart],
     pub(crate) walls: &'a Walls,
-    /// Over/under offset in model units.
+    /// Per face, the local length unit (model units).
+    pub(crate) scale: &'a [f64],
+    /// Tube diameter in local units.
+    pub(crate) width: f64,
+    /// Over/under offset in local units.
     pub(crate) offset: f64,
     /// Wall inset as a fraction of the edge's length.
     pub(crate) inset: f64,
@@ -140,13 +156,20 @@ impl Layout<'_> {
         chart.lift_vector(&((along - inward) * std::f64::consts::FRAC_1_SQRT_2))
     }
 
-    fn station(&self, port: Port, height: Option<f64>) -> Station {
+    /// The station at `port`; `over` is `Some` at a crossing (over or under), `None` at a wall.
+    fn station(&self, port: Port, over: Option<bool>) -> Station {
         let (mesh, h) = (self.mesh, port.halfedge);
         let e = mesh.edge(h);
         let mid = mesh.midpoint(e);
         let chart = &self.charts[mesh.face(h).index()];
-        match (height, mesh.twin(h)) {
-            (Some(height), Some(t)) => {
+        let here = self.scale[mesh.face(h).index()];
+        match (over, mesh.twin(h)) {
+            (Some(over), Some(t)) => {
+                // Both strands of the crossing use this one unit: the same offset up and down.
+                // (The edge's own length, or the smaller of it and this mean, were tried on remeshes
+                // of spot_low and amphora: no fewer crossings closer than the diameter.)
+                let unit = 0.5 * (here + self.scale[mesh.face(t).index()]);
+                let height = if over { self.offset * unit } else { -self.offset * unit };
                 // The same strand walked backwards arrives at the twin through the corner at the
                 // same end (the corner across): it leaves the other face the opposite way.
                 let back = Port { halfedge: t, side: port.side };
@@ -159,7 +182,7 @@ impl Layout<'_> {
                     .try_normalize(1e-9)
                     .or_else(|| along.try_normalize(1e-300))
                     .unwrap_or_else(Vector3::x);
-                Station { point: mid, tangent, normal, height }
+                Station { point: mid, tangent, normal, height, width: self.width * unit }
             }
             _ => {
                 let (d, inward) = chart.edge_frame(mesh.corner_index(h)).unwrap_or_default();
@@ -177,6 +200,7 @@ impl Layout<'_> {
                     tangent: chart.lift_vector(&along),
                     normal: chart.normal,
                     height: 0.0,
+                    width: self.width * here,
                 }
             }
         }
@@ -195,11 +219,11 @@ impl Layout<'_> {
                     .iter()
                     .enumerate()
                     .map(|(k, &port)| {
-                        let height = (strand.crossings.get(c) == Some(&k)).then(|| {
+                        let over = (strand.crossings.get(c) == Some(&k)).then(|| {
                             c += 1;
-                            if over[c - 1] { self.offset } else { -self.offset }
+                            over[c - 1]
                         });
-                        self.station(port, height.filter(|_| !self.walls.is_wall(self.mesh.edge(port.halfedge))))
+                        self.station(port, over.filter(|_| !self.walls.is_wall(self.mesh.edge(port.halfedge))))
                     })
                     .collect();
                 let n = stations.len();

@@ -3,7 +3,7 @@
 use crate::chart::{ChartSource, FaceChart};
 use crate::clearance::{Clearance, measure};
 use crate::curve::{Layout, StrandCurve};
-use crate::options::{KnotOptions, OptionsError};
+use crate::options::{KnotOptions, OptionsError, Sizing};
 use crate::polygon::PolygonMesh;
 use crate::strands::Strands;
 use crate::sweep::{SweptMesh, sweep};
@@ -43,8 +43,11 @@ pub struct Knot {
     pub swept: SweptMesh,
     /// Measured centre-line clearances.
     pub clearance: Clearance,
-    /// The unit of the options' lengths: the mesh's mean edge length.
+    /// The mesh's mean edge length: the unit of the options' lengths under [`Sizing::Uniform`].
     pub unit: f64,
+    /// Per face, the unit of the options' lengths there: the mean of its edge lengths under
+    /// [`Sizing::Local`], `unit` under [`Sizing::Uniform`].
+    pub face_unit: Vec<f64>,
     /// The options used.
     pub options: KnotOptions,
 }
@@ -67,18 +70,47 @@ impl Knot {
         let weave = Weave::assign(&strands);
         let weave_check = weave.check(&strands);
         let unit = mesh.mean_edge_length();
-        let layout =
-            Layout { mesh, charts: &charts, walls: &walls, offset: options.offset * unit, inset: options.wall_inset };
+        let face_unit: Vec<f64> = match options.sizing {
+            Sizing::Uniform => vec![unit; mesh.num_faces()],
+            Sizing::Local => mesh.faces().map(|f| mesh.face_mean_edge_length(f)).collect(),
+        };
+        let layout = Layout {
+            mesh,
+            charts: &charts,
+            walls: &walls,
+            scale: &face_unit,
+            width: options.width,
+            offset: options.offset,
+            inset: options.wall_inset,
+        };
         let curves = layout.curves(&strands, &weave);
-        let width = options.width * unit;
-        let swept = sweep(&curves, options.samples, options.style, width, options.sides, options.ribbon_thickness);
-        let clearance = measure(&strands, &curves, options.samples, width);
-        Ok(Self { walls, strands, weave, weave_check, curves, swept, clearance, unit, options: options.clone() })
+        let swept = sweep(&curves, options.samples, options.style, options.sides, options.ribbon_thickness);
+        let clearance = measure(&strands, &curves, options.samples);
+        Ok(Self {
+            walls,
+            strands,
+            weave,
+            weave_check,
+            curves,
+            swept,
+            clearance,
+            unit,
+            face_unit,
+            options: options.clone(),
+        })
     }
 
     /// Number of strands.
     pub fn num_strands(&self) -> usize {
         self.strands.len()
+    }
+
+    /// The smallest and largest tube diameter (ribbon width) at a station, in model units.
+    pub fn width_range(&self) -> (f64, f64) {
+        self.curves
+            .iter()
+            .flat_map(|c| c.segments.iter().map(|s| s.from.width))
+            .fold((f64::INFINITY, 0.0), |(lo, hi), w| (lo.min(w), hi.max(w)))
     }
 
     /// The largest tangent jump at a station over all strands (radians).

@@ -36,5 +36,5 @@ pub mod walls;
 pub mod weave;
 
 pub use knot::{Knot, KnotError};
-pub use options::{KnotOptions, Style};
+pub use options::{KnotOptions, Sizing, Style};
 pub use polygon::{PolygonMesh, PolygonMeshError};

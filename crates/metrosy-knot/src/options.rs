@@ -1,5 +1,20 @@
 //! How a knot is drawn: ribbon width, over/under offset, style, sampling. Lengths are in units
-//! of the mesh's mean edge length, so that one set of options suits any mesh size.
+//! of the local edge length ([`Sizing::Local`], the default) or of the mesh's mean edge length
+//! ([`Sizing::Uniform`]), so that one set of options suits any mesh size; local units also suit
+//! a mesh whose elements vary in size, as a conformal remesh's do.
+
+/// The unit of [`KnotOptions::width`] and [`KnotOptions::offset`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Sizing {
+    /// The local edge length: per face the mean of its edge lengths, at a crossing the mean of
+    /// its two faces', blended smoothly along each segment. On a mesh whose faces all have the
+    /// same mean edge length this is the uniform unit.
+    Local,
+    /// The mesh's mean edge length, the same everywhere.
+    Uniform,
+}
 
 /// The cross-section swept along each strand.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -16,11 +31,14 @@ pub enum Style {
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct KnotOptions {
-    /// Ribbon width, or tube diameter, in mean edge lengths.
+    /// Ribbon width, or tube diameter, in units of [`Self::sizing`].
     pub width: f64,
-    /// Height of a strand above (over) or below (under) the surface at a crossing, in mean edge
-    /// lengths; at least half the width, so that the two strands at a crossing do not touch.
+    /// Height of a strand above (over) or below (under) the surface at a crossing, in units of
+    /// [`Self::sizing`]; at least half the width, so that the two strands at a crossing do not
+    /// touch.
     pub offset: f64,
+    /// The unit of width and offset: local (default) or the mean edge length.
+    pub sizing: Sizing,
     /// Ribbon or tube.
     pub style: Style,
     /// Centre-line samples per corner segment (≥ 2).
@@ -64,11 +82,12 @@ pub enum OptionsError {
 }
 
 impl KnotOptions {
-    /// Width 0.16, offset 0.1, tubes, 12 samples per segment, 10 sides, ribbons 0.25 thick,
-    /// walls turned at 0.25 of the edge.
+    /// Width 0.16, offset 0.1 in local edge lengths, tubes, 12 samples per segment, 10 sides,
+    /// ribbons 0.25 thick, walls turned at 0.25 of the edge.
     pub const DEFAULT: Self = Self {
         width: 0.16,
         offset: 0.1,
+        sizing: Sizing::Local,
         style: Style::Tube,
         samples: 12,
         sides: 10,
@@ -83,6 +102,11 @@ impl KnotOptions {
     /// With this over/under offset.
     pub fn with_offset(mut self, offset: f64) -> Self {
         self.offset = offset;
+        self
+    }
+    /// With this unit of width and offset.
+    pub fn with_sizing(mut self, sizing: Sizing) -> Self {
+        self.sizing = sizing;
         self
     }
     /// With this style.

@@ -26,20 +26,25 @@ pub fn surface(mesh: &PolygonMesh) -> Result<SurfaceMesh, MeshError> {
     SurfaceMesh::new(mesh.positions().to_vec(), mesh.fan_triangles())
 }
 
-/// The strands as polylines over `surface`, `pixels` wide: raised above the surface so that the
-/// depth test keeps them, cut around every under crossing.
+/// The strands as polylines over `surface`, each as wide on screen as its tube (`pixels` per
+/// model unit, at least 1.5 and at most 24 pixels): raised above the surface so that the depth
+/// test keeps them, cut around every under crossing. Where the tube's width changes along a
+/// strand the polyline is split into pieces of nearly constant width.
 pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a> {
     let per = knot.options.samples;
-    let width = knot.options.width * knot.unit;
-    // Just above the surface where a strand is lowest (an under crossing, cut out anyway).
-    let lift = knot.options.offset * knot.unit + 0.15 * width;
+    // Just above the surface where a strand is lowest (an under crossing, cut out anyway), in
+    // units of the local width.
+    let lift = knot.options.offset / knot.options.width + 0.15;
     let mut scene = Scene::new(surface);
     for (s, curve) in knot.curves.iter().enumerate() {
         let mut points: Vec<Point3<f64>> = Vec::new();
+        let mut widths: Vec<f64> = Vec::new();
         for seg in &curve.segments {
             for i in 0..per {
                 let t = i as f64 / per as f64;
-                points.push(seg.point(t) + seg.normal(t).0 * lift);
+                let w = seg.width(t);
+                points.push(seg.point(t) + seg.normal(t).0 * lift * w);
+                widths.push(w);
             }
         }
         let n = points.len();
@@ -51,9 +56,10 @@ pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a
                 continue;
             }
             let centre = k * per;
+            let gap = 0.9 * widths[centre];
             for dir in [1isize, -1] {
                 let (mut at, mut run) = (centre, 0.0);
-                while run < 0.9 * width {
+                while run < gap {
                     keep[at] = false;
                     let next = (at as isize + dir).rem_euclid(n as isize) as usize;
                     run += (points[next] - points[at]).norm();
@@ -65,32 +71,67 @@ pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a
             }
         }
         let colour = PALETTE[s % PALETTE.len()];
-        for (piece, closed) in pieces(&points, &keep) {
-            scene = scene
-                .with_polyline(Polyline {
-                    points: piece.clone(),
-                    color: Rgba::rgb(30, 30, 30),
-                    width: pixels + 2.5,
-                    closed,
-                })
-                .with_polyline(Polyline { points: piece, color: colour, width: pixels, closed });
+        let on_screen = |w: f64| (f64::from(pixels) * w).clamp(1.5, 24.0) as f32;
+        let mut lines = Vec::new();
+        for (piece, closed) in pieces(n, &keep) {
+            for (run, closed) in even_widths(&piece, closed, &widths) {
+                let width = on_screen(run.iter().map(|&i| widths[i]).sum::<f64>() / run.len() as f64);
+                lines.push((run.iter().map(|&i| points[i]).collect::<Vec<_>>(), width, closed));
+            }
+        }
+        // All outlines of a strand first, then its colour: the joints of its pieces do not show.
+        for (points, width, closed) in &lines {
+            scene = scene.with_polyline(Polyline {
+                points: points.clone(),
+                color: Rgba::rgb(30, 30, 30),
+                width: width + 2.5,
+                closed: *closed,
+            });
+        }
+        for (points, width, closed) in lines {
+            scene = scene.with_polyline(Polyline { points, color: colour, width, closed });
         }
     }
     scene
 }
 
-/// The runs of kept points of a closed polyline; the whole loop when nothing is cut.
-fn pieces(points: &[Point3<f64>], keep: &[bool]) -> Vec<(Vec<Point3<f64>>, bool)> {
-    let n = points.len();
+/// Splits a run of sample indices where the width has changed by more than 4% since the piece
+/// began; consecutive pieces share their end sample so that the line stays connected.
+fn even_widths(run: &[usize], closed: bool, widths: &[f64]) -> Vec<(Vec<usize>, bool)> {
+    let Some(&first) = run.first() else { return Vec::new() };
+    let mut out = Vec::new();
+    let mut piece = vec![first];
+    for &i in &run[1..] {
+        piece.push(i);
+        if (widths[i] / widths[piece[0]] - 1.0).abs() > 0.04 {
+            out.push((std::mem::replace(&mut piece, vec![i]), false));
+        }
+    }
+    if out.is_empty() {
+        return vec![(piece, closed)];
+    }
+    if closed {
+        // Close the loop through the first sample.
+        piece.push(first);
+    }
+    if piece.len() > 1 {
+        out.push((piece, false));
+    }
+    out
+}
+
+/// The runs of kept sample indices of a closed polyline of `n` points; the whole loop when
+/// nothing is cut.
+fn pieces(n: usize, keep: &[bool]) -> Vec<(Vec<usize>, bool)> {
     let Some(cut) = keep.iter().position(|k| !k) else {
-        return vec![(points.to_vec(), true)];
+        return vec![((0..n).collect(), true)];
     };
     let mut out = Vec::new();
-    let mut run: Vec<Point3<f64>> = Vec::new();
+    let mut run: Vec<usize> = Vec::new();
     for i in 1..=n {
         let j = (cut + i) % n;
         if keep[j] {
-            run.push(points[j]);
+            run.push(j);
         } else if run.len() > 1 {
             out.push((std::mem::take(&mut run), false));
         } else {

@@ -259,6 +259,12 @@ impl PolygonMesh {
             .sum();
         sum / self.num_edges().max(1) as f64
     }
+    /// The mean length of a face's edges: the local length unit of a knot there.
+    pub fn face_mean_edge_length(&self, f: FaceId) -> f64 {
+        let c = self.face_vertices(f);
+        let n = c.len();
+        (0..n).map(|i| (self.position(c[(i + 1) % n]) - self.position(c[i])).norm()).sum::<f64>() / n.max(1) as f64
+    }
     /// The midpoint of an edge.
     pub fn midpoint(&self, e: EdgeId) -> Point3<f64> {
         let [a, b] = self.edge_vertices(e);

@@ -3,6 +3,7 @@
 
 use crate::clearance::Clearance;
 use crate::knot::Knot;
+use crate::options::Sizing;
 use crate::polygon::PolygonMesh;
 use serde::Serialize;
 
@@ -47,12 +48,17 @@ pub struct KnotReport {
     pub not_one_over_one_under: usize,
     /// The largest tangent jump at a station (radians).
     pub max_tangent_jump: f64,
-    /// Mean edge length: the unit of width and offset.
+    /// The unit of width and offset: `local` (the local edge length) or `uniform` (the mean
+    /// edge length).
+    pub sizing: Sizing,
+    /// Mean edge length (model units).
     pub unit: f64,
-    /// Width (tube diameter) in model units.
+    /// Width (tube diameter) in units of `sizing`.
     pub width: f64,
-    /// Over/under offset in model units.
+    /// Over/under offset in units of `sizing`.
     pub offset: f64,
+    /// The smallest and largest tube diameter at a station (model units).
+    pub width_range: [f64; 2],
     /// Measured clearances.
     pub clearance: Clearance,
     /// The strands.
@@ -89,9 +95,11 @@ impl KnotReport {
             not_alternating: knot.weave_check.not_alternating,
             not_one_over_one_under: knot.weave_check.not_one_over_one_under,
             max_tangent_jump: knot.max_tangent_jump(),
+            sizing: knot.options.sizing,
             unit: knot.unit,
-            width: knot.options.width * knot.unit,
-            offset: knot.options.offset * knot.unit,
+            width: knot.options.width,
+            offset: knot.options.offset,
+            width_range: knot.width_range().into(),
             clearance: knot.clearance,
             strands,
         }

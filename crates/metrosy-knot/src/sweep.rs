@@ -1,6 +1,7 @@
 //! Tubes and ribbons: a cross-section swept along each strand's closed centre line, in the
 //! frame of the curve's tangent and the surface normal, giving one closed manifold mesh per
-//! strand (a torus: every edge shared by two triangles in opposite directions).
+//! strand (a torus: every edge shared by two triangles in opposite directions). The section is
+//! scaled by the curve's local width at each ring.
 
 use crate::curve::StrandCurve;
 use crate::options::Style;
@@ -17,8 +18,10 @@ pub struct SweptMesh {
     pub groups: Vec<std::ops::Range<usize>>,
 }
 
-/// The cross-section: points in the (normal, binormal) plane, in counter-clockwise order.
-fn section(style: Style, width: f64, sides: usize, thickness: f64) -> Vec<(f64, f64)> {
+/// The cross-section of unit width: points in the (normal, binormal) plane, in
+/// counter-clockwise order.
+fn section(style: Style, sides: usize, thickness: f64) -> Vec<(f64, f64)> {
+    let width = 1.0;
     match style {
         Style::Tube => (0..sides)
             .map(|j| {
@@ -33,16 +36,9 @@ fn section(style: Style, width: f64, sides: usize, thickness: f64) -> Vec<(f64, 
     }
 }
 
-/// Sweeps every strand: `samples` rings per segment.
-pub(crate) fn sweep(
-    curves: &[StrandCurve],
-    samples: usize,
-    style: Style,
-    width: f64,
-    sides: usize,
-    thickness: f64,
-) -> SweptMesh {
-    let ring = section(style, width, sides, thickness);
+/// Sweeps every strand: `samples` rings per segment, each as wide as the curve there.
+pub(crate) fn sweep(curves: &[StrandCurve], samples: usize, style: Style, sides: usize, thickness: f64) -> SweptMesh {
+    let ring = section(style, sides, thickness);
     let k = ring.len();
     let mut out = SweptMesh::default();
     for curve in curves {
@@ -61,7 +57,8 @@ pub(crate) fn sweep(
                     (axis - tangent * tangent.dot(&axis)).normalize()
                 });
                 let b = tangent.cross(&n);
-                out.positions.extend(ring.iter().map(|&(x, y)| p + n * x + b * y));
+                let w = s.width(t);
+                out.positions.extend(ring.iter().map(|&(x, y)| p + (n * x + b * y) * w));
             }
         }
         let rings = (out.positions.len() - base) / k;

@@ -1,7 +1,10 @@
 //! Strand counts, weave and geometry of knots on quad grids, tori and subdivided cubes, each
 //! count checked against a rule computed here: gcd formulas, and a union-find over medial
-//! half-segments that knows nothing of the crate's halfedges and ports.
+//! half-segments that knows nothing of the crate's halfedges and ports (in `common`).
 
+mod common;
+
+use common::{edge_unit, independent_count, weave_faults};
 use metrosy_knot::chart::FacePlanes;
 use metrosy_knot::walls::WallRule;
 use metrosy_knot::{Knot, KnotOptions, PolygonMesh, Style, shapes};
@@ -11,99 +14,8 @@ fn gcd(a: usize, b: usize) -> usize {
     if b == 0 { a } else { gcd(b, a % b) }
 }
 
-struct UnionFind(Vec<usize>);
-impl UnionFind {
-    fn find(&mut self, x: usize) -> usize {
-        let mut r = x;
-        while self.0[r] != r {
-            r = self.0[r];
-        }
-        let mut y = x;
-        while self.0[y] != r {
-            let next = self.0[y];
-            self.0[y] = r;
-            y = next;
-        }
-        r
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (a, b) = (self.find(a), self.find(b));
-        self.0[a] = b;
-    }
-}
-
-/// Strands by union-find over half-segments: the corner at vertex `v` of face `f` has one half
-/// touching each of its two edges; a half is named (face, corner vertex, the edge's other end).
-/// At a crossing edge {a, b}, the half of f at a joins the half of g at b (straight on through
-/// the crossing); at a wall it joins the half of f at b (turning back in f).
-fn union_find_strands(polygons: &[Vec<u32>], is_wall: impl Fn(u32, u32) -> bool) -> usize {
-    let mut half: HashMap<(usize, u32, u32), usize> = HashMap::new();
-    let mut edge_faces: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
-    let mut pairs = Vec::new();
-    for (f, poly) in polygons.iter().enumerate() {
-        let n = poly.len();
-        for i in 0..n {
-            let (prev, v, next) = (poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]);
-            let ids = half.len();
-            let a = *half.entry((f, v, prev)).or_insert(ids);
-            let ids = half.len();
-            let b = *half.entry((f, v, next)).or_insert(ids);
-            pairs.push((a, b));
-            edge_faces.entry((v.min(next), v.max(next))).or_default().push(f);
-        }
-    }
-    let mut uf = UnionFind((0..half.len()).collect());
-    for (a, b) in pairs {
-        uf.union(a, b);
-    }
-    for (&(a, b), faces) in &edge_faces {
-        let h = |f: usize, at: u32, other: u32| half[&(f, at, other)];
-        match faces[..] {
-            [f, g] if !is_wall(a, b) => {
-                uf.union(h(f, a, b), h(g, b, a));
-                uf.union(h(f, b, a), h(g, a, b));
-            }
-            _ => {
-                for &f in faces {
-                    uf.union(h(f, a, b), h(f, b, a));
-                }
-            }
-        }
-    }
-    (0..half.len()).filter(|&x| uf.find(x) == x).count()
-}
-
 fn knot(mesh: &PolygonMesh, rule: &WallRule, options: &KnotOptions) -> Knot {
     Knot::build(mesh, rule, &FacePlanes, options).unwrap()
-}
-
-/// The union-find count with the knot's own walls (read as vertex pairs).
-fn independent_count(mesh: &PolygonMesh, knot: &Knot) -> usize {
-    let walls: std::collections::HashSet<(u32, u32)> = mesh
-        .edges()
-        .filter(|&e| knot.walls.is_wall(e))
-        .map(|e| {
-            let [a, b] = mesh.edge_vertices(e);
-            (a.0.min(b.0), a.0.max(b.0))
-        })
-        .collect();
-    union_find_strands(&mesh.polygons(), |a, b| walls.contains(&(a.min(b), a.max(b))))
-}
-
-/// Alternation and one-over-one-under, counted here from the weave's table and the crossings'
-/// edges.
-fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
-    let mut faults = 0;
-    let mut at_edge: HashMap<u32, Vec<bool>> = HashMap::new();
-    for (s, over) in knot.weave.over.iter().enumerate() {
-        faults += (0..over.len()).filter(|&c| over[c] == over[(c + 1) % over.len()]).count();
-        for (c, &o) in over.iter().enumerate() {
-            at_edge.entry(knot.strands.crossing_edge(mesh, s, c).0).or_default().push(o);
-        }
-    }
-    let crossings = mesh.edges().filter(|&e| !knot.walls.is_wall(e)).count();
-    faults += crossings.abs_diff(at_edge.len());
-    faults + at_edge.values().filter(|v| v.len() != 2 || v[0] == v[1]).count()
 }
 
 /// A triangle mesh as a polygon mesh.
@@ -230,13 +142,16 @@ fn closed_manifold_torus(positions: &[nalgebra::Point3<f64>], triangles: &[[u32;
     Ok(())
 }
 
-/// Smallest distance between samples near a crossing's midpoint that belong to different
-/// stretches of curve (different strands, or one strand's samples far apart along it).
+/// Per crossing, the smallest distance between samples near its midpoint (within 0.3 of its
+/// local unit) that belong to different stretches of curve (different strands, or one strand's
+/// samples far apart along it), divided by the local unit (made here by `edge_unit`): the
+/// smallest such ratio over the crossings.
 fn crossing_clearance(mesh: &PolygonMesh, k: &Knot, per: usize) -> f64 {
     let samples: Vec<Vec<nalgebra::Point3<f64>>> = k.curves.iter().map(|c| c.samples(per)).collect();
-    let radius = 0.3 * k.unit;
     let mut min = f64::INFINITY;
     for e in mesh.edges().filter(|&e| !k.walls.is_wall(e)) {
+        let unit = edge_unit(mesh, e);
+        let radius = 0.3 * unit;
         let m = mesh.midpoint(e);
         let near: Vec<(usize, usize, nalgebra::Point3<f64>)> = samples
             .iter()
@@ -250,7 +165,7 @@ fn crossing_clearance(mesh: &PolygonMesh, k: &Knot, per: usize) -> f64 {
                 let n = samples[*s].len();
                 let far = s != t || i.abs_diff(*j).min(n - i.abs_diff(*j)) > per;
                 if far {
-                    min = min.min((p - q).norm());
+                    min = min.min((p - q).norm() / unit);
                 }
             }
         }
@@ -276,19 +191,23 @@ fn tubes_and_ribbons_are_closed_clear_and_smooth() {
                 closed_manifold_torus(&k.swept.positions, &k.swept.triangles[range.clone()])
                     .unwrap_or_else(|e| panic!("{name} {style:?} strand {s}: {e}"));
             }
-            let width = options.width * k.unit;
-            let offset = options.offset * k.unit;
+            // Widths and offsets are in local units (the mean of the crossing's two faces' mean
+            // edge lengths): the clearance is measured in those units too.
+            let (width, offset) = (options.width, options.offset);
             let at_crossings = crossing_clearance(mesh, &k, 48);
             assert!(at_crossings >= width, "{name}: crossing clearance {at_crossings} < diameter {width}");
-            // On square quads the strands cross at right angles and keep 2·offset apart; on
-            // triangles they cross obliquely and come somewhat closer (still beyond the diameter).
+            // On square quads the strands cross at right angles and keep 2·offset apart (on the
+            // torus's trapezoids nearly so); on triangles they cross obliquely and come somewhat
+            // closer (still beyond the diameter).
             let quads = mesh.faces().all(|f| mesh.face_vertices(f).len() == 4);
             assert!(
-                !quads || at_crossings >= 2.0 * offset - 0.01 * k.unit,
+                !quads || at_crossings >= 2.0 * offset - 0.01,
                 "{name}: crossing clearance {at_crossings} < 2·offset"
             );
             assert!(
-                k.clearance.crossing_min >= width && k.clearance.other_min >= width - 1e-9,
+                k.clearance.crossing_ratio >= 1.0
+                    && k.clearance.crossings_below_diameter == 0
+                    && k.clearance.other_ratio >= 1.0 - 1e-9,
                 "{name}: {:?}",
                 k.clearance
             );
@@ -309,10 +228,11 @@ fn tubes_and_ribbons_are_closed_clear_and_smooth() {
             }
             assert!(fd < 1e-4, "{name}: finite-difference tangent jump {fd}");
             println!(
-                "{name:>15} {style:?}: {} strands, crossing clearance {at_crossings:.4} (2·offset {:.4}, diameter {width:.4}), other {:.4}, tangent jump {jump:.1e} (fd {fd:.1e}), {} triangles",
+                "{name:>15} {style:?}: {} strands, crossing clearance {at_crossings:.4} local units (2·offset {:.4}, diameter {width:.4}), closest crossing {:.4} and other pieces {:.4} local diameters, tangent jump {jump:.1e} (fd {fd:.1e}), {} triangles",
                 k.num_strands(),
                 2.0 * offset,
-                k.clearance.other_min,
+                k.clearance.crossing_ratio,
+                k.clearance.other_ratio,
                 k.swept.triangles.len()
             );
         }
