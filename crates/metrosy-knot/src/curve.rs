@@ -135,7 +135,7 @@ pub(crate) struct Layout<'a> {
     pub(crate) mesh: &'a PolygonMesh,
     pub(crate) charts: &'a [FaceChart],
     pub(crate) walls: &'a Walls,
-    /// Per face, the local length unit (model units).
+    /// Per halfedge, the local length unit of its edge's station in its face (model units).
     pub(crate) scale: &'a [f64],
     /// Tube diameter in local units.
     pub(crate) width: f64,
@@ -162,13 +162,11 @@ impl Layout<'_> {
         let e = mesh.edge(h);
         let mid = mesh.midpoint(e);
         let chart = &self.charts[mesh.face(h).index()];
-        let here = self.scale[mesh.face(h).index()];
+        let here = self.scale[h.index()];
         match (over, mesh.twin(h)) {
             (Some(over), Some(t)) => {
                 // Both strands of the crossing use this one unit: the same offset up and down.
-                // (The edge's own length, or the smaller of it and this mean, were tried on remeshes
-                // of spot_low and amphora: no fewer crossings closer than the diameter.)
-                let unit = 0.5 * (here + self.scale[mesh.face(t).index()]);
+                let unit = 0.5 * (here + self.scale[t.index()]);
                 let height = if over { self.offset * unit } else { -self.offset * unit };
                 // The same strand walked backwards arrives at the twin through the corner at the
                 // same end (the corner across): it leaves the other face the opposite way.

@@ -9,7 +9,7 @@ use crate::strands::Strands;
 use crate::sweep::{SweptMesh, sweep};
 use crate::walls::{WallError, WallRule, Walls};
 use crate::weave::{Weave, WeaveCheck};
-use metrosy_mesh::FaceId;
+use metrosy_mesh::{FaceId, HalfedgeId};
 
 /// Why a knot cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -45,9 +45,10 @@ pub struct Knot {
     pub clearance: Clearance,
     /// The mesh's mean edge length: the unit of the options' lengths under [`Sizing::Uniform`].
     pub unit: f64,
-    /// Per face, the unit of the options' lengths there: the mean of its edge lengths under
-    /// [`Sizing::Local`], `unit` under [`Sizing::Uniform`].
-    pub face_unit: Vec<f64>,
+    /// Per halfedge, the unit of the options' lengths at its edge's station in its face: under
+    /// [`Sizing::Local`] the [`local_unit`], under [`Sizing::Uniform`] `unit`. A crossing uses
+    /// the mean of its two halfedges'.
+    pub halfedge_unit: Vec<f64>,
     /// The options used.
     pub options: KnotOptions,
 }
@@ -70,15 +71,15 @@ impl Knot {
         let weave = Weave::assign(&strands);
         let weave_check = weave.check(&strands);
         let unit = mesh.mean_edge_length();
-        let face_unit: Vec<f64> = match options.sizing {
-            Sizing::Uniform => vec![unit; mesh.num_faces()],
-            Sizing::Local => mesh.faces().map(|f| mesh.face_mean_edge_length(f)).collect(),
+        let halfedge_unit: Vec<f64> = match options.sizing {
+            Sizing::Uniform => vec![unit; mesh.num_halfedges()],
+            Sizing::Local => (0..mesh.num_halfedges()).map(|h| local_unit(mesh, HalfedgeId::new(h))).collect(),
         };
         let layout = Layout {
             mesh,
             charts: &charts,
             walls: &walls,
-            scale: &face_unit,
+            scale: &halfedge_unit,
             width: options.width,
             offset: options.offset,
             inset: options.wall_inset,
@@ -95,7 +96,7 @@ impl Knot {
             swept,
             clearance,
             unit,
-            face_unit,
+            halfedge_unit,
             options: options.clone(),
         })
     }
@@ -117,4 +118,17 @@ impl Knot {
     pub fn max_tangent_jump(&self) -> f64 {
         self.curves.iter().map(StrandCurve::max_tangent_jump).fold(0.0, f64::max)
     }
+}
+
+/// The local length unit at the midpoint of `h`'s edge in `h`'s face: the mean distance from it
+/// to the midpoints of the face's two neighbouring edges (where the strands through it go), over
+/// that distance in the regular polygon of unit side (sin of half its interior angle). On a
+/// mesh of regular polygons of side s it is s; on a stretched or skewed face it follows the
+/// spacing of the strands rather than the face's size, which is what the tubes must fit.
+pub fn local_unit(mesh: &PolygonMesh, h: HalfedgeId) -> f64 {
+    let n = mesh.face_vertices(mesh.face(h)).len();
+    let mid = mesh.midpoint(mesh.edge(h));
+    let chord = |g: HalfedgeId| (mesh.midpoint(mesh.edge(g)) - mid).norm();
+    let regular = (std::f64::consts::PI * (n as f64 - 2.0) / n as f64 / 2.0).sin();
+    0.5 * (chord(mesh.prev(h)) + chord(mesh.next(h))) / regular
 }

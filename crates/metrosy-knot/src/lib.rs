@@ -35,6 +35,6 @@ pub mod sweep;
 pub mod walls;
 pub mod weave;
 
-pub use knot::{Knot, KnotError};
+pub use knot::{Knot, KnotError, local_unit};
 pub use options::{KnotOptions, Sizing, Style};
 pub use polygon::{PolygonMesh, PolygonMeshError};

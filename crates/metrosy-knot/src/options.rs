@@ -8,9 +8,10 @@
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum Sizing {
-    /// The local edge length: per face the mean of its edge lengths, at a crossing the mean of
-    /// its two faces', blended smoothly along each segment. On a mesh whose faces all have the
-    /// same mean edge length this is the uniform unit.
+    /// The local edge length ([`crate::local_unit`]): at each station the spacing of the strands
+    /// through it, in the units of a regular polygon's side (at a crossing the mean of its two
+    /// faces'), blended smoothly along each segment. On a mesh of equal regular polygons (a
+    /// square grid, a subdivided cube) it is the uniform unit.
     Local,
     /// The mesh's mean edge length, the same everywhere.
     Uniform,

@@ -99,15 +99,20 @@ pub fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
 }
 
 
-/// The local unit of a crossing edge, made here from the positions: the mean of its faces' mean
-/// edge lengths.
+/// The local unit of a crossing edge, made here from the positions: per side, the mean distance
+/// from its midpoint to the midpoints of the face's two neighbouring edges over sin(π(n − 2)/2n)
+/// (the side of a regular n-gon with those distances); the mean of its two sides.
 pub fn edge_unit(mesh: &PolygonMesh, e: metrosy_mesh::EdgeId) -> f64 {
-    let face_mean = |f: metrosy_mesh::FaceId| {
-        let c = mesh.face_vertices(f);
+    let side = |h: metrosy_mesh::HalfedgeId| {
+        let c = mesh.face_vertices(mesh.face(h));
         let n = c.len();
-        (0..n).map(|i| (mesh.position(c[(i + 1) % n]) - mesh.position(c[i])).norm()).sum::<f64>() / n as f64
+        let i = c.iter().position(|&v| v == mesh.origin(h)).unwrap();
+        let mid = |j: usize| nalgebra::center(mesh.position(c[j % n]), mesh.position(c[(j + 1) % n]));
+        let m = mid(i);
+        let chords = (mid(i + n - 1) - m).norm() + (mid(i + 1) - m).norm();
+        0.5 * chords / (std::f64::consts::PI * (n as f64 - 2.0) / (2.0 * n as f64)).sin()
     };
     let h = mesh.edge_halfedge(e);
-    let faces: Vec<f64> = [Some(h), mesh.twin(h)].into_iter().flatten().map(|h| face_mean(mesh.face(h))).collect();
-    faces.iter().sum::<f64>() / faces.len() as f64
+    let sides: Vec<f64> = [Some(h), mesh.twin(h)].into_iter().flatten().map(side).collect();
+    sides.iter().sum::<f64>() / sides.len() as f64
 }
