@@ -55,7 +55,8 @@ pub(crate) struct KnotArgs {
     sizing: SizingArg,
     /// Walls (break markers, where strands turn back): `boundary` (only the boundary edges,
     /// which always are walls), `none` (no walls at all: refused when the mesh has a boundary),
-    /// or `every-K` (also every K-th edge in edge order).
+    /// `every-K` (also every K-th edge in edge order) or `rings-K` (rings every K edges around
+    /// the irregular vertices: a remesh's cones).
     #[arg(long, default_value = "boundary", value_parser = parse_walls)]
     walls: WallsArg,
     /// Also make walls of the edges in this file: one edge per line, two 0-based vertex indices.
@@ -76,6 +77,9 @@ pub(crate) struct KnotArgs {
     /// Look along this direction X,Y,Z (front view; the back view looks the other way), y up.
     #[arg(long, value_name = "X,Y,Z", value_parser = picture::parse_direction, allow_hyphen_values = true)]
     view: Option<[f64; 3]>,
+    /// Only the front view of --view, not the back (one larger view of a closed mesh).
+    #[arg(long, requires = "view")]
+    front_only: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -83,18 +87,20 @@ enum WallsArg {
     Boundary,
     None,
     EveryKth(usize),
+    Rings(usize),
 }
 
 fn parse_walls(s: &str) -> Result<WallsArg, String> {
     match s {
         "boundary" => Ok(WallsArg::Boundary),
         "none" => Ok(WallsArg::None),
-        _ => s
-            .strip_prefix("every-")
-            .and_then(|k| k.parse::<usize>().ok())
-            .filter(|&k| k >= 1)
-            .map(WallsArg::EveryKth)
-            .ok_or_else(|| format!("'{s}' is not a wall rule: boundary, none or every-K (K ≥ 1)")),
+        _ => {
+            let k = |prefix: &str| s.strip_prefix(prefix).and_then(|k| k.parse::<usize>().ok()).filter(|&k| k >= 1);
+            k("every-")
+                .map(WallsArg::EveryKth)
+                .or_else(|| k("rings-").map(WallsArg::Rings))
+                .ok_or_else(|| format!("'{s}' is not a wall rule: boundary, none, every-K or rings-K (K ≥ 1)"))
+        }
     }
 }
 
@@ -150,9 +156,10 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         }
         WallsArg::Boundary | WallsArg::None => WallRule::Edges(std::mem::take(&mut listed)),
         WallsArg::EveryKth(k) => WallRule::EveryKth(k),
+        WallsArg::Rings(k) => WallRule::Rings(k),
     };
     if !listed.is_empty() {
-        // every-K and a wall file together: the listed edges on top of the rule's.
+        // every-K or rings-K and a wall file together: the listed edges on top of the rule's.
         let walls = Walls::new(&mesh, &rule)?;
         listed.extend(mesh.edges().filter(|&e| walls.is_wall(e)).map(|e| mesh.edge_vertices(e).map(|v| v.0)));
         rule = WallRule::Edges(listed);
@@ -185,6 +192,13 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         Some(d) => Views::Custom(vec![View::new(Vector3::from(d), up), View::new(-Vector3::from(d), up)]),
         None if area.norm() > 0.5 * total => Views::Custom(vec![View::new(-area, up)]),
         None => Views::Auto,
+    };
+    let views = match views {
+        Views::Custom(mut v) if args.front_only => {
+            v.truncate(1);
+            Views::Custom(v)
+        }
+        other => other,
     };
     let count = match &views {
         Views::Custom(v) => v.len(),

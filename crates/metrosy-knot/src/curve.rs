@@ -141,6 +141,8 @@ pub(crate) struct Layout<'a> {
     pub(crate) width: f64,
     /// Over/under offset in local units.
     pub(crate) offset: f64,
+    /// +1, or −1 where the faces turn inwards: over is always outside.
+    pub(crate) up: f64,
     /// Wall inset as a fraction of the edge's length.
     pub(crate) inset: f64,
 }
@@ -167,7 +169,7 @@ impl Layout<'_> {
             (Some(over), Some(t)) => {
                 // Both strands of the crossing use this one unit: the same offset up and down.
                 let unit = 0.5 * (here + self.scale[t.index()]);
-                let height = if over { self.offset * unit } else { -self.offset * unit };
+                let height = self.up * if over { self.offset * unit } else { -self.offset * unit };
                 // The same strand walked backwards arrives at the twin through the corner at the
                 // same end (the corner across): it leaves the other face the opposite way.
                 let back = Port { halfedge: t, side: port.side };

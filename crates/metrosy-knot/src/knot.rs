@@ -49,6 +49,10 @@ pub struct Knot {
     /// [`Sizing::Local`] the [`local_unit`], under [`Sizing::Uniform`] `unit`. A crossing uses
     /// the mean of its two halfedges'.
     pub halfedge_unit: Vec<f64>,
+    /// +1, or −1 when the mesh is closed and its faces turn inwards (negative signed volume):
+    /// the side of the face normals that over strands are raised to, so that over is always
+    /// outside.
+    pub up: f64,
     /// The options used.
     pub options: KnotOptions,
 }
@@ -75,6 +79,7 @@ impl Knot {
             Sizing::Uniform => vec![unit; mesh.num_halfedges()],
             Sizing::Local => (0..mesh.num_halfedges()).map(|h| local_unit(mesh, HalfedgeId::new(h))).collect(),
         };
+        let up = if mesh.signed_volume() < 0.0 && mesh.edges().all(|e| !mesh.is_boundary_edge(e)) { -1.0 } else { 1.0 };
         let layout = Layout {
             mesh,
             charts: &charts,
@@ -82,6 +87,7 @@ impl Knot {
             scale: &halfedge_unit,
             width: options.width,
             offset: options.offset,
+            up,
             inset: options.wall_inset,
         };
         let curves = layout.curves(&strands, &weave);
@@ -97,6 +103,7 @@ impl Knot {
             clearance,
             unit,
             halfedge_unit,
+            up,
             options: options.clone(),
         })
     }

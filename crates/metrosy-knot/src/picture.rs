@@ -34,7 +34,7 @@ pub fn scene<'a>(knot: &Knot, surface: &'a SurfaceMesh, pixels: f32) -> Scene<'a
     let per = knot.options.samples;
     // Just above the surface where a strand is lowest (an under crossing, cut out anyway), in
     // units of the local width.
-    let lift = knot.options.offset / knot.options.width + 0.15;
+    let lift = knot.up * (knot.options.offset / knot.options.width + 0.15);
     let mut scene = Scene::new(surface);
     for (s, curve) in knot.curves.iter().enumerate() {
         let mut points: Vec<Point3<f64>> = Vec::new();

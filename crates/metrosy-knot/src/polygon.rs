@@ -265,6 +265,17 @@ impl PolygonMesh {
         let n = c.len();
         (0..n).map(|i| (self.position(c[(i + 1) % n]) - self.position(c[i])).norm()).sum::<f64>() / n.max(1) as f64
     }
+    /// The signed volume enclosed by the fan-triangulated faces (positive when a closed mesh's
+    /// faces turn outwards; meaningless for an open one).
+    pub fn signed_volume(&self) -> f64 {
+        self.fan_triangles()
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| self.positions[v as usize].coords);
+                a.dot(&b.cross(&c)) / 6.0
+            })
+            .sum()
+    }
     /// The midpoint of an edge.
     pub fn midpoint(&self, e: EdgeId) -> Point3<f64> {
         let [a, b] = self.edge_vertices(e);
