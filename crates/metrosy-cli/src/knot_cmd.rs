@@ -80,6 +80,16 @@ pub(crate) struct KnotArgs {
     /// Only the front view of --view, not the back (one larger view of a closed mesh).
     #[arg(long, requires = "view")]
     front_only: bool,
+    /// Magnify the picture this many times about the middle of the model (1 … 8): a detail.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_zoom)]
+    zoom: f64,
+}
+
+fn parse_zoom(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|z| (1.0..=8.0).contains(z))
+        .ok_or_else(|| format!("'{s}' is not a zoom factor from 1 to 8"))
 }
 
 #[derive(Clone, Debug)]
@@ -205,8 +215,11 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         _ => 2 - usize::from(surface.num_boundary_halfedges() > 0),
     };
     let render = RenderOptions::default().with_size(args.size.0, args.size.1).with_views(views);
+    // A negative margin frames a part of the model: the default frame magnified `zoom` times.
+    let margin = 0.5 - (0.5 - render.margin) * args.zoom;
+    let render = render.with_margin(margin);
     // Pixels per model unit, about: the tubes are drawn as wide as they are.
-    let pixels = 0.8 * f64::from(args.size.0) / count as f64 / mesh.bounding_diagonal();
+    let pixels = 0.8 * args.zoom * f64::from(args.size.0) / count as f64 / mesh.bounding_diagonal();
     let scene = metrosy::knot::picture::scene(&knot, &surface, pixels as f32);
     let image = metrosy_render::render(&scene, &render).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
     let png = image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))?;
