@@ -77,6 +77,18 @@ fn a_mixed_mesh_and_builtins_write_their_files() {
     let json: Value = serde_json::from_slice(&std::fs::read(out.join("knot.json")).unwrap()).unwrap();
     assert_eq!(check_weave(&json), 4);
 
+    // Rings around the cube's corners, one view magnified: still woven, one over one under.
+    let out = dir.0.join("rings");
+    let o = metrosy(&[
+        "knot", "builtin:cube-3", "--out", s(&out), "--size", "300x300", "--walls", "rings-2", "--view", "1,1,1",
+        "--front-only", "--zoom", "2",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rings: Value = serde_json::from_slice(&std::fs::read(out.join("knot.json")).unwrap()).unwrap();
+    check_weave(&rings);
+    assert!(rings["walls"].as_u64().unwrap() > 0);
+    assert_eq!(rings["sizing"], "local");
+
     // A wall file on the plait: the listed edges are walls too.
     let walls = dir.0.join("walls.txt");
     std::fs::write(&walls, "# two walls\n1 5\n5 6\n").unwrap();
@@ -103,6 +115,9 @@ fn bad_knot_input_is_refused() {
         (vec![s(&mesh), "--offset", "0.01"], "offset"),
         (vec![s(&mesh), "--walls", "none"], "boundary edges"),
         (vec![s(&mesh), "--walls", "every-0"], "wall rule"),
+        (vec![s(&mesh), "--walls", "rings-0"], "wall rule"),
+        (vec![s(&mesh), "--zoom", "0.5"], "zoom factor"),
+        (vec![s(&mesh), "--front-only"], "--view"),
         (vec![s(&mesh), "--wall-file", s(&not_an_edge)], "not an edge"),
         (vec![s(&broken)], "edge 0–1"),
         (vec!["builtin:torus-2x9"], "unknown built-in"),
