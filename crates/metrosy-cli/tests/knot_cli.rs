@@ -80,8 +80,19 @@ fn a_mixed_mesh_and_builtins_write_their_files() {
     // Rings around the cube's corners, one view magnified: still woven, one over one under.
     let out = dir.0.join("rings");
     let o = metrosy(&[
-        "knot", "builtin:cube-3", "--out", s(&out), "--size", "300x300", "--walls", "rings-2", "--view", "1,1,1",
-        "--front-only", "--zoom", "2",
+        "knot",
+        "builtin:cube-3",
+        "--out",
+        s(&out),
+        "--size",
+        "300x300",
+        "--walls",
+        "rings-2",
+        "--view",
+        "1,1,1",
+        "--front-only",
+        "--zoom",
+        "2",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let rings: Value = serde_json::from_slice(&std::fs::read(out.join("knot.json")).unwrap()).unwrap();

@@ -110,9 +110,8 @@ fn distances_to_irregular(mesh: &PolygonMesh) -> Vec<usize> {
         }
     }
     let used = |v: usize| !neighbours[v].is_empty();
-    let mut queue: std::collections::VecDeque<usize> = (0..nv)
-        .filter(|&v| used(v) && !boundary[v] && (angle[v] - std::f64::consts::TAU).abs() > 1e-9)
-        .collect();
+    let mut queue: std::collections::VecDeque<usize> =
+        (0..nv).filter(|&v| used(v) && !boundary[v] && (angle[v] - std::f64::consts::TAU).abs() > 1e-9).collect();
     if queue.is_empty() {
         queue.extend(mesh.faces().next().map(|f| mesh.face_vertices(f)[0].index()));
     }

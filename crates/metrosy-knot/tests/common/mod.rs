@@ -2,14 +2,12 @@
 //! knows nothing of the crate's halfedges and ports, and the weave's faults counted from the
 //! weave's table and the crossings' edges.
 
-#![allow(dead_code, unreachable_pub)]
-
 use metrosy_knot::{Knot, PolygonMesh};
 use std::collections::HashMap;
 
-pub struct UnionFind(pub Vec<usize>);
+pub(crate) struct UnionFind(pub(crate) Vec<usize>);
 impl UnionFind {
-    pub fn find(&mut self, x: usize) -> usize {
+    pub(crate) fn find(&mut self, x: usize) -> usize {
         let mut r = x;
         while self.0[r] != r {
             r = self.0[r];
@@ -22,7 +20,7 @@ impl UnionFind {
         }
         r
     }
-    pub fn union(&mut self, a: usize, b: usize) {
+    pub(crate) fn union(&mut self, a: usize, b: usize) {
         let (a, b) = (self.find(a), self.find(b));
         self.0[a] = b;
     }
@@ -32,7 +30,7 @@ impl UnionFind {
 /// touching each of its two edges; a half is named (face, corner vertex, the edge's other end).
 /// At a crossing edge {a, b}, the half of f at a joins the half of g at b (straight on through
 /// the crossing); at a wall it joins the half of f at b (turning back in f).
-pub fn union_find_strands(polygons: &[Vec<u32>], is_wall: impl Fn(u32, u32) -> bool) -> usize {
+pub(crate) fn union_find_strands(polygons: &[Vec<u32>], is_wall: impl Fn(u32, u32) -> bool) -> usize {
     let mut half: HashMap<(usize, u32, u32), usize> = HashMap::new();
     let mut edge_faces: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
     let mut pairs = Vec::new();
@@ -70,7 +68,7 @@ pub fn union_find_strands(polygons: &[Vec<u32>], is_wall: impl Fn(u32, u32) -> b
 }
 
 /// The union-find count with the knot's own walls (read as vertex pairs).
-pub fn independent_count(mesh: &PolygonMesh, knot: &Knot) -> usize {
+pub(crate) fn independent_count(mesh: &PolygonMesh, knot: &Knot) -> usize {
     let walls: std::collections::HashSet<(u32, u32)> = mesh
         .edges()
         .filter(|&e| knot.walls.is_wall(e))
@@ -84,7 +82,7 @@ pub fn independent_count(mesh: &PolygonMesh, knot: &Knot) -> usize {
 
 /// Alternation and one-over-one-under, counted here from the weave's table and the crossings'
 /// edges.
-pub fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
+pub(crate) fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
     let mut faults = 0;
     let mut at_edge: HashMap<u32, Vec<bool>> = HashMap::new();
     for (s, over) in knot.weave.over.iter().enumerate() {
@@ -98,11 +96,10 @@ pub fn weave_faults(mesh: &PolygonMesh, knot: &Knot) -> usize {
     faults + at_edge.values().filter(|v| v.len() != 2 || v[0] == v[1]).count()
 }
 
-
 /// The local unit of a crossing edge, made here from the positions: per side, the mean distance
 /// from its midpoint to the midpoints of the face's two neighbouring edges over sin(π(n − 2)/2n)
 /// (the side of a regular n-gon with those distances); the mean of its two sides.
-pub fn edge_unit(mesh: &PolygonMesh, e: metrosy_mesh::EdgeId) -> f64 {
+pub(crate) fn edge_unit(mesh: &PolygonMesh, e: metrosy_mesh::EdgeId) -> f64 {
     let side = |h: metrosy_mesh::HalfedgeId| {
         let c = mesh.face_vertices(mesh.face(h));
         let n = c.len();
