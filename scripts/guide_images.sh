@@ -83,15 +83,15 @@ cp out/torus/knot.png "$img/knot_torus.png"
 $m knot builtin:torus-18x6 --walls every-3 --out out/torus_walls --size 1200x600 --view 0,-1,-1.6
 cp out/torus_walls/knot.png "$img/knot_torus_walls.png"
 # Figs. 1 (f) and 13 on the quad remeshes above: the plain plait and rings around the cones.
-$m knot out/spot_quads/remesh.obj --out out/knot_spot --size 820x650 --view 1,0,0 --front-only
+$m knot out/spot_quads/remesh.obj --width 0.2 --offset 0.13 --out out/knot_spot --size 820x650 --view 1,0,0 --front-only
 cp out/knot_spot/knot.png "$img/knot_spot_plait.png"
-$m knot out/spot_quads/remesh.obj --walls rings-4 --out out/knot_spot_rings --size 820x650 --view 1,0,0 --front-only
+$m knot out/spot_quads/remesh.obj --width 0.2 --offset 0.13 --walls rings-4 --out out/knot_spot_rings --size 820x650 --view 1,0,0 --front-only
 cp out/knot_spot_rings/knot.png "$img/knot_spot_rings.png"
-$m knot out/amphora_quads/remesh.obj --out out/knot_amphora --size 500x620 --view 0,0,1 --front-only
+$m knot out/amphora_quads/remesh.obj --width 0.2 --offset 0.13 --out out/knot_amphora --size 500x620 --view 0,0,1 --front-only
 cp out/knot_amphora/knot.png "$img/knot_amphora_plait.png"
-$m knot out/amphora_quads/remesh.obj --walls rings-4 --out out/knot_amphora_rings --size 500x620 --view 0,0,1 --front-only
+$m knot out/amphora_quads/remesh.obj --width 0.2 --offset 0.13 --walls rings-4 --out out/knot_amphora_rings --size 500x620 --view 0,0,1 --front-only
 cp out/knot_amphora_rings/knot.png "$img/knot_amphora_rings.png"
-$m knot out/amphora_quads/remesh.obj --walls rings-4 --out out/knot_amphora_detail --size 640x460 --view 0,0,1 \
+$m knot out/amphora_quads/remesh.obj --width 0.2 --offset 0.13 --walls rings-4 --out out/knot_amphora_detail --size 640x460 --view 0,0,1 \
   --front-only --zoom 3
 cp out/knot_amphora_detail/knot.png "$img/knot_amphora_rings_detail.png"
 echo "redrawn: $(ls "$img" | wc -l) pictures in docs/images"

@@ -9,7 +9,8 @@ use crate::strands::Strands;
 use crate::sweep::{SweptMesh, sweep};
 use crate::walls::{WallError, WallRule, Walls};
 use crate::weave::{Weave, WeaveCheck};
-use metrosy_mesh::{FaceId, HalfedgeId};
+use crate::units::station_units;
+use metrosy_mesh::FaceId;
 
 /// Why a knot cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -46,8 +47,9 @@ pub struct Knot {
     /// The mesh's mean edge length: the unit of the options' lengths under [`Sizing::Uniform`].
     pub unit: f64,
     /// Per halfedge, the unit of the options' lengths at its edge's station in its face: under
-    /// [`Sizing::Local`] the [`local_unit`], under [`Sizing::Uniform`] `unit`. A crossing uses
-    /// the mean of its two halfedges'.
+    /// [`Sizing::Local`] the [`crate::units::local_unit`] capped by the surface's bending
+    /// ([`crate::units::station_units`]), under [`Sizing::Uniform`] `unit`. A crossing uses the
+    /// mean of its two halfedges'.
     pub halfedge_unit: Vec<f64>,
     /// +1, or −1 when the mesh is closed and its faces turn inwards (negative signed volume):
     /// the side of the face normals that over strands are raised to, so that over is always
@@ -77,7 +79,7 @@ impl Knot {
         let unit = mesh.mean_edge_length();
         let halfedge_unit: Vec<f64> = match options.sizing {
             Sizing::Uniform => vec![unit; mesh.num_halfedges()],
-            Sizing::Local => (0..mesh.num_halfedges()).map(|h| local_unit(mesh, HalfedgeId::new(h))).collect(),
+            Sizing::Local => station_units(mesh, &charts),
         };
         let up = if mesh.signed_volume() < 0.0 && mesh.edges().all(|e| !mesh.is_boundary_edge(e)) { -1.0 } else { 1.0 };
         let layout = Layout {
@@ -127,15 +129,3 @@ impl Knot {
     }
 }
 
-/// The local length unit at the midpoint of `h`'s edge in `h`'s face: the mean distance from it
-/// to the midpoints of the face's two neighbouring edges (where the strands through it go), over
-/// that distance in the regular polygon of unit side (sin of half its interior angle). On a
-/// mesh of regular polygons of side s it is s; on a stretched or skewed face it follows the
-/// spacing of the strands rather than the face's size, which is what the tubes must fit.
-pub fn local_unit(mesh: &PolygonMesh, h: HalfedgeId) -> f64 {
-    let n = mesh.face_vertices(mesh.face(h)).len();
-    let mid = mesh.midpoint(mesh.edge(h));
-    let chord = |g: HalfedgeId| (mesh.midpoint(mesh.edge(g)) - mid).norm();
-    let regular = (std::f64::consts::PI * (n as f64 - 2.0) / n as f64 / 2.0).sin();
-    0.5 * (chord(mesh.prev(h)) + chord(mesh.next(h))) / regular
-}

@@ -32,9 +32,11 @@ pub mod report;
 pub mod shapes;
 pub mod strands;
 pub mod sweep;
+pub mod units;
 pub mod walls;
 pub mod weave;
 
-pub use knot::{Knot, KnotError, local_unit};
+pub use knot::{Knot, KnotError};
+pub use units::local_unit;
 pub use options::{KnotOptions, Sizing, Style};
 pub use polygon::{PolygonMesh, PolygonMeshError};
