@@ -7,9 +7,9 @@ use crate::options::{KnotOptions, OptionsError, Sizing};
 use crate::polygon::PolygonMesh;
 use crate::strands::Strands;
 use crate::sweep::{SweptMesh, sweep};
+use crate::units::station_units;
 use crate::walls::{WallError, WallRule, Walls};
 use crate::weave::{Weave, WeaveCheck};
-use crate::units::station_units;
 use metrosy_mesh::FaceId;
 
 /// Why a knot cannot be built.
@@ -128,4 +128,3 @@ impl Knot {
         self.curves.iter().map(StrandCurve::max_tangent_jump).fold(0.0, f64::max)
     }
 }
-

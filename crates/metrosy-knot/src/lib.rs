@@ -37,6 +37,6 @@ pub mod walls;
 pub mod weave;
 
 pub use knot::{Knot, KnotError};
-pub use units::local_unit;
 pub use options::{KnotOptions, Sizing, Style};
 pub use polygon::{PolygonMesh, PolygonMeshError};
+pub use units::local_unit;
