@@ -47,8 +47,8 @@ pub struct Knot {
     /// The mesh's mean edge length: the unit of the options' lengths under [`Sizing::Uniform`].
     pub unit: f64,
     /// Per halfedge, the unit of the options' lengths at its edge's station in its face: under
-    /// [`Sizing::Local`] the [`crate::units::local_unit`] capped by the surface's bending
-    /// ([`crate::units::station_units`]), under [`Sizing::Uniform`] `unit`. A crossing uses the
+    /// [`Sizing::Local`] the [`crate::units::local_unit`], at most 2.5 times the
+    /// [`crate::units::bending_radius`], under [`Sizing::Uniform`] `unit`. A crossing uses the
     /// mean of its two halfedges'.
     pub halfedge_unit: Vec<f64>,
     /// +1, or −1 when the mesh is closed and its faces turn inwards (negative signed volume):

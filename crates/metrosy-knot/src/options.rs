@@ -10,8 +10,9 @@
 pub enum Sizing {
     /// The local edge length ([`crate::local_unit`]): at each station the spacing of the strands
     /// through it, in the units of a regular polygon's side (at a crossing the mean of its two
-    /// faces'), blended smoothly along each segment. On a mesh of equal regular polygons (a
-    /// square grid, a subdivided cube) it is the uniform unit.
+    /// faces'), never more than 2.5 times the radius the surface bends to there
+    /// ([`crate::units::bending_radius`]), blended smoothly along each segment. On a mesh of
+    /// equal regular polygons (a square grid, a subdivided cube) it is the uniform unit.
     Local,
     /// The mesh's mean edge length, the same everywhere.
     Uniform,
