@@ -4,7 +4,7 @@
 use crate::CliError;
 use crate::outputs::Outputs;
 use crate::picture;
-use metrosy::knot::chart::FacePlanes;
+use metrosy::knot::chart::{ChartSource, FacePlanes, LatticeCells};
 use metrosy::knot::report::KnotReport;
 use metrosy::knot::walls::{WallRule, Walls, parse_wall_list};
 use metrosy::knot::{Knot, KnotOptions, PolygonMesh, Sizing, Style, output, shapes};
@@ -33,6 +33,16 @@ enum SizingArg {
     Uniform,
 }
 
+/// Where the curves are laid out in each face.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum ChartsArg {
+    /// Each face's best-fit plane.
+    Planes,
+    /// The lattice cell the face is the image of in a lattice remesh's parametrization (a unit
+    /// square or equilateral triangle), fitted into the face's plane: for `metrosy remesh` output.
+    Lattice,
+}
+
 /// Arguments of `metrosy knot`.
 #[derive(clap::Args)]
 pub(crate) struct KnotArgs {
@@ -53,6 +63,9 @@ pub(crate) struct KnotArgs {
     /// at a crossing the mean of its two faces') or the mesh's mean edge length.
     #[arg(long, value_enum, default_value = "local")]
     sizing: SizingArg,
+    /// Each face's chart: its best-fit plane, or the lattice cell of a remesh's parametrization.
+    #[arg(long, value_enum, default_value = "planes")]
+    charts: ChartsArg,
     /// Walls (break markers, where strands turn back): `boundary` (only the boundary edges,
     /// which always are walls), `none` (no walls at all: refused when the mesh has a boundary),
     /// `every-K` (also every K-th edge in edge order) or `rings-K` (rings every K edges around
@@ -189,7 +202,11 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         .with_style(style)
         .with_samples(args.samples)
         .with_sides(args.sides);
-    let knot = Knot::build(&mesh, &rule, &FacePlanes, &options)?;
+    let charts: &dyn ChartSource = match args.charts {
+        ChartsArg::Planes => &FacePlanes,
+        ChartsArg::Lattice => &LatticeCells,
+    };
+    let knot = Knot::build(&mesh, &rule, charts, &options)?;
     let report = KnotReport::new(&knot, &mesh);
     let surface = metrosy::knot::picture::surface(&mesh)
         .map_err(|e| CliError::input(format!("{}: cannot shade the surface: {e}", args.mesh)))?;

@@ -1,7 +1,9 @@
 //! Charts: where the knot's curves are laid out in each element. A chart places a face's
 //! corners in a plane and lifts plane directions back to space. The face's own best-fit plane is
-//! the chart of any polygon mesh ([`FacePlanes`]); a remesh's parametrization can stand in for
-//! it later through [`ChartSource`].
+//! the chart of any polygon mesh ([`FacePlanes`]). A lattice remesh's parametrization maps every
+//! face onto one cell of its lattice — a unit square, or a unit equilateral triangle — so its
+//! chart of a face is the regular polygon, placed in the face's plane as close to the face as a
+//! rotation and a scale allow ([`LatticeCells`]); other sources plug in through [`ChartSource`].
 
 use crate::polygon::PolygonMesh;
 use metrosy_mesh::FaceId;
@@ -72,6 +74,43 @@ impl ChartSource for FacePlanes {
     }
 }
 
+/// The chart a lattice remesh's parametrization gives each face: the regular polygon with as
+/// many corners (the lattice cell the face is the image of; exact for the faces of
+/// `metrosy remesh`, whose corners are the integer points of the layout), in the face's best-fit
+/// plane, rotated and scaled to fit the face's corners best (least squares). Directions at 45° in
+/// this chart are the cell's diagonals: on a skewed quad they follow the parametrization rather
+/// than the face's own angles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LatticeCells;
+
+impl ChartSource for LatticeCells {
+    fn chart(&self, mesh: &PolygonMesh, f: FaceId) -> Option<FaceChart> {
+        let plane = FacePlanes.chart(mesh, f)?;
+        let n = plane.corners.len();
+        // The corners are relative to their centroid already (the plane's origin); so is the
+        // regular polygon. The best similarity is then one complex factor z = Σ conj(q)·p / Σ|q|²
+        // (rotation and scale, orientation kept), both polygons counter-clockwise.
+        let q: Vec<Vector2<f64>> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                Vector2::new(a.cos(), a.sin())
+            })
+            .collect();
+        let (mut re, mut im) = (0.0, 0.0);
+        for (qi, p) in q.iter().zip(&plane.corners) {
+            re += qi.x * p.x + qi.y * p.y;
+            im += qi.x * p.y - qi.y * p.x;
+        }
+        let (re, im) = (re / n as f64, im / n as f64);
+        if re.hypot(im) <= 1e-12 * plane.corners.iter().map(|p| p.coords.norm()).fold(0.0, f64::max) {
+            return None;
+        }
+        let corners = q.iter().map(|v| Point2::new(re * v.x - im * v.y, im * v.x + re * v.y)).collect();
+        let chart = FaceChart { corners, ..plane };
+        (0..n).all(|i| chart.edge_frame(i).is_some()).then_some(chart)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -93,5 +132,40 @@ mod tests {
             let mid = nalgebra::center(&c.corners[0], &c.corners[1]);
             assert!(inward.dot(&(Point2::origin() - mid)) > 0.0 && d.dot(&inward).abs() < 1e-12);
         }
+    }
+}
+
+#[cfg(test)]
+mod lattice_tests {
+    use super::*;
+    use crate::shapes::plane_grid;
+
+    /// On unit squares the lattice chart is the face plane's; on a skewed quad it is a square.
+    #[test]
+    fn squares_keep_their_chart_and_a_rhombus_becomes_a_square() {
+        let g = plane_grid(2, 2).unwrap();
+        for f in g.faces() {
+            let (a, b) = (FacePlanes.chart(&g, f).unwrap(), LatticeCells.chart(&g, f).unwrap());
+            for (p, q) in a.corners.iter().zip(&b.corners) {
+                assert!((p - q).norm() < 1e-12, "{f:?}: {p} vs {q}");
+            }
+        }
+        let rhombus = PolygonMesh::new(
+            vec![
+                Point3::new(0.0, 0.0, 0.0),
+                Point3::new(1.0, 0.0, 0.0),
+                Point3::new(1.5, 0.8, 0.0),
+                Point3::new(0.5, 0.8, 0.0),
+            ],
+            &[vec![0, 1, 2, 3]],
+        )
+        .unwrap();
+        let c = LatticeCells.chart(&rhombus, FaceId(0)).unwrap();
+        let sides: Vec<f64> = (0..4).map(|i| (c.corners[(i + 1) % 4] - c.corners[i]).norm()).collect();
+        let d = c.corners[1] - c.corners[0];
+        let e = c.corners[2] - c.corners[1];
+        assert!(sides.iter().all(|s| (s - sides[0]).abs() < 1e-12) && d.dot(&e).abs() < 1e-12, "{sides:?}");
+        // Counter-clockwise still: positive area.
+        assert!(d.perp(&e) > 0.0);
     }
 }

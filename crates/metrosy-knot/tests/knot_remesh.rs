@@ -7,7 +7,7 @@
 mod common;
 
 use common::{edge_unit, independent_count, weave_faults};
-use metrosy_knot::chart::FacePlanes;
+use metrosy_knot::chart::{ChartSource, FacePlanes, LatticeCells};
 use metrosy_knot::walls::WallRule;
 use metrosy_knot::{Knot, KnotOptions, PolygonMesh};
 use metrosy_mesh::io;
@@ -70,8 +70,11 @@ fn a_knot_on_a_spot_remesh_is_woven_clear_and_smooth() {
     let (lo, hi) = lengths.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &l| (a.min(l), b.max(l)));
     // The point of the test: the quads are far from one size.
     assert!(hi > 3.0 * lo, "face sizes {lo} … {hi}");
-    for rule in [WallRule::None, WallRule::EveryKth(5)] {
-        let k = Knot::build(&mesh, &rule, &FacePlanes, &KnotOptions::default()).unwrap();
+    let charts: [&dyn ChartSource; 2] = [&FacePlanes, &LatticeCells];
+    for (rule, charts) in
+        [WallRule::None, WallRule::EveryKth(5)].into_iter().flat_map(|r| charts.map(|c| (r.clone(), c)))
+    {
+        let k = Knot::build(&mesh, &rule, charts, &KnotOptions::default()).unwrap();
         assert_eq!(k.num_strands(), independent_count(&mesh, &k), "{rule:?}");
         assert_eq!(weave_faults(&mesh, &k), 0, "{rule:?}");
         assert!(k.weave_check.is_woven() && k.weave.conflicts == 0, "{rule:?}");
@@ -87,7 +90,7 @@ fn a_knot_on_a_spot_remesh_is_woven_clear_and_smooth() {
         assert!(jump <= 1e-6, "{rule:?}: tangent jump {jump}");
         let (w0, w1) = k.width_range();
         println!(
-            "spot_low {} quads {rule:?}: {} strands, {} crossings, {} walls; face sizes {lo:.4} … {hi:.4}; diameters {w0:.4} … {w1:.4}; closest crossing {ratio:.3} local diameters (crate: {:.3}), other pieces {:.3}; {exact} of {} crossing stations at the unit; tangent jump {jump:.1e}",
+            "spot_low {} quads {rule:?} {charts:?}: {} strands, {} crossings, {} walls; face sizes {lo:.4} … {hi:.4}; diameters {w0:.4} … {w1:.4}; closest crossing {ratio:.3} local diameters (crate: {:.3}), other pieces {:.3}; {exact} of {} crossing stations at the unit; tangent jump {jump:.1e}",
             mesh.num_faces(),
             k.num_strands(),
             mesh.num_edges() - k.walls.count(),
