@@ -4,10 +4,10 @@
 use crate::CliError;
 use crate::outputs::Outputs;
 use crate::picture;
-use metrosy::knot::chart::FacePlanes;
+use metrosy::knot::chart::{ChartSource, FacePlanes, LatticeCells};
 use metrosy::knot::report::KnotReport;
 use metrosy::knot::walls::{WallRule, Walls, parse_wall_list};
-use metrosy::knot::{Knot, KnotOptions, PolygonMesh, Style, output, shapes};
+use metrosy::knot::{Knot, KnotOptions, PolygonMesh, Sizing, Style, output, shapes};
 use metrosy::mesh::io::read_polygons;
 use metrosy::mesh::nalgebra::Vector3;
 use metrosy_render::{RenderOptions, View, Views, render_svg};
@@ -23,6 +23,26 @@ enum StyleArg {
     Ribbon,
 }
 
+/// The unit of width and offset.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum SizingArg {
+    /// The local edge length (per face the mean of its edges), for meshes whose elements vary
+    /// in size, such as conformal remeshes.
+    Local,
+    /// The mesh's mean edge length everywhere.
+    Uniform,
+}
+
+/// Where the curves are laid out in each face.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum ChartsArg {
+    /// Each face's best-fit plane.
+    Planes,
+    /// The lattice cell the face is the image of in a lattice remesh's parametrization (a unit
+    /// square or equilateral triangle), fitted into the face's plane: for `metrosy remesh` output.
+    Lattice,
+}
+
 /// Arguments of `metrosy knot`.
 #[derive(clap::Args)]
 pub(crate) struct KnotArgs {
@@ -32,16 +52,24 @@ pub(crate) struct KnotArgs {
     /// Output folder (created): knot.obj, knot.png, knot.svg, knot.json.
     #[arg(long)]
     out: PathBuf,
-    /// Ribbon width or tube diameter, in mean edge lengths.
+    /// Ribbon width or tube diameter, in local edge lengths (see --sizing).
     #[arg(long, default_value_t = KnotOptions::DEFAULT.width)]
     width: f64,
-    /// Height above (over) or below (under) the surface at crossings, in mean edge lengths (at
+    /// Height above (over) or below (under) the surface at crossings, in local edge lengths (at
     /// least half the width).
     #[arg(long, default_value_t = KnotOptions::DEFAULT.offset)]
     offset: f64,
+    /// The unit of --width and --offset: the local edge length (per face the mean of its edges,
+    /// at a crossing the mean of its two faces') or the mesh's mean edge length.
+    #[arg(long, value_enum, default_value = "local")]
+    sizing: SizingArg,
+    /// Each face's chart: its best-fit plane, or the lattice cell of a remesh's parametrization.
+    #[arg(long, value_enum, default_value = "planes")]
+    charts: ChartsArg,
     /// Walls (break markers, where strands turn back): `boundary` (only the boundary edges,
     /// which always are walls), `none` (no walls at all: refused when the mesh has a boundary),
-    /// or `every-K` (also every K-th edge in edge order).
+    /// `every-K` (also every K-th edge in edge order) or `rings-K` (rings every K edges around
+    /// the irregular vertices: a remesh's cones).
     #[arg(long, default_value = "boundary", value_parser = parse_walls)]
     walls: WallsArg,
     /// Also make walls of the edges in this file: one edge per line, two 0-based vertex indices.
@@ -62,6 +90,19 @@ pub(crate) struct KnotArgs {
     /// Look along this direction X,Y,Z (front view; the back view looks the other way), y up.
     #[arg(long, value_name = "X,Y,Z", value_parser = picture::parse_direction, allow_hyphen_values = true)]
     view: Option<[f64; 3]>,
+    /// Only the front view of --view, not the back (one larger view of a closed mesh).
+    #[arg(long, requires = "view")]
+    front_only: bool,
+    /// Magnify the picture this many times about the middle of the model (1 … 8): a detail.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_zoom)]
+    zoom: f64,
+}
+
+fn parse_zoom(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|z| (1.0..=8.0).contains(z))
+        .ok_or_else(|| format!("'{s}' is not a zoom factor from 1 to 8"))
 }
 
 #[derive(Clone, Debug)]
@@ -69,18 +110,20 @@ enum WallsArg {
     Boundary,
     None,
     EveryKth(usize),
+    Rings(usize),
 }
 
 fn parse_walls(s: &str) -> Result<WallsArg, String> {
     match s {
         "boundary" => Ok(WallsArg::Boundary),
         "none" => Ok(WallsArg::None),
-        _ => s
-            .strip_prefix("every-")
-            .and_then(|k| k.parse::<usize>().ok())
-            .filter(|&k| k >= 1)
-            .map(WallsArg::EveryKth)
-            .ok_or_else(|| format!("'{s}' is not a wall rule: boundary, none or every-K (K ≥ 1)")),
+        _ => {
+            let k = |prefix: &str| s.strip_prefix(prefix).and_then(|k| k.parse::<usize>().ok()).filter(|&k| k >= 1);
+            k("every-")
+                .map(WallsArg::EveryKth)
+                .or_else(|| k("rings-").map(WallsArg::Rings))
+                .ok_or_else(|| format!("'{s}' is not a wall rule: boundary, none, every-K or rings-K (K ≥ 1)"))
+        }
     }
 }
 
@@ -136,9 +179,10 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         }
         WallsArg::Boundary | WallsArg::None => WallRule::Edges(std::mem::take(&mut listed)),
         WallsArg::EveryKth(k) => WallRule::EveryKth(k),
+        WallsArg::Rings(k) => WallRule::Rings(k),
     };
     if !listed.is_empty() {
-        // every-K and a wall file together: the listed edges on top of the rule's.
+        // every-K or rings-K and a wall file together: the listed edges on top of the rule's.
         let walls = Walls::new(&mesh, &rule)?;
         listed.extend(mesh.edges().filter(|&e| walls.is_wall(e)).map(|e| mesh.edge_vertices(e).map(|v| v.0)));
         rule = WallRule::Edges(listed);
@@ -147,13 +191,22 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         StyleArg::Tube => Style::Tube,
         StyleArg::Ribbon => Style::Ribbon,
     };
+    let sizing = match args.sizing {
+        SizingArg::Local => Sizing::Local,
+        SizingArg::Uniform => Sizing::Uniform,
+    };
     let options = KnotOptions::default()
+        .with_sizing(sizing)
         .with_width(args.width)
         .with_offset(args.offset)
         .with_style(style)
         .with_samples(args.samples)
         .with_sides(args.sides);
-    let knot = Knot::build(&mesh, &rule, &FacePlanes, &options)?;
+    let charts: &dyn ChartSource = match args.charts {
+        ChartsArg::Planes => &FacePlanes,
+        ChartsArg::Lattice => &LatticeCells,
+    };
+    let knot = Knot::build(&mesh, &rule, charts, &options)?;
     let report = KnotReport::new(&knot, &mesh);
     let surface = metrosy::knot::picture::surface(&mesh)
         .map_err(|e| CliError::input(format!("{}: cannot shade the surface: {e}", args.mesh)))?;
@@ -167,14 +220,23 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
         None if area.norm() > 0.5 * total => Views::Custom(vec![View::new(-area, up)]),
         None => Views::Auto,
     };
+    let views = match views {
+        Views::Custom(mut v) if args.front_only => {
+            v.truncate(1);
+            Views::Custom(v)
+        }
+        other => other,
+    };
     let count = match &views {
         Views::Custom(v) => v.len(),
         _ => 2 - usize::from(surface.num_boundary_halfedges() > 0),
     };
     let render = RenderOptions::default().with_size(args.size.0, args.size.1).with_views(views);
-    // About the tube diameter on screen.
-    let pixels = (0.8 * f64::from(args.size.0) / count as f64 / mesh.bounding_diagonal() * options.width * knot.unit)
-        .clamp(1.5, 24.0);
+    // A negative margin frames a part of the model: the default frame magnified `zoom` times.
+    let margin = 0.5 - (0.5 - render.margin) * args.zoom;
+    let render = render.with_margin(margin);
+    // Pixels per model unit, about: the tubes are drawn as wide as they are.
+    let pixels = 0.8 * args.zoom * f64::from(args.size.0) / count as f64 / mesh.bounding_diagonal();
     let scene = metrosy::knot::picture::scene(&knot, &surface, pixels as f32);
     let image = metrosy_render::render(&scene, &render).map_err(|e| CliError::input(format!("cannot render: {e}")))?;
     let png = image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))?;
@@ -189,15 +251,17 @@ pub(crate) fn run(args: &KnotArgs, quiet: bool) -> Result<ExitCode, CliError> {
     files.commit(&args.out)?;
     if !quiet {
         outln!(
-            "knot: {} strands, {} crossings, {} walls, weave {} ({} conflicts); clearance at crossings {:.4} (diameter {:.4}; {} crossings closer); written to {}",
+            "knot: {} strands, {} crossings, {} walls, weave {} ({} conflicts); diameter {:.4} … {:.4}; closest crossing {:.3} local diameters ({} crossings closer than 1), other pieces {:.3}; written to {}",
             report.num_strands,
             mesh.num_edges() - report.walls,
             report.walls,
             if knot.weave_check.is_woven() { "alternating" } else { "NOT alternating" },
             report.weave_conflicts,
-            report.clearance.crossing_min,
-            report.width,
+            report.width_range[0],
+            report.width_range[1],
+            report.clearance.crossing_ratio,
             report.clearance.crossings_below_diameter,
+            report.clearance.other_ratio,
             args.out.display()
         );
     }

@@ -3,10 +3,11 @@
 use crate::chart::{ChartSource, FaceChart};
 use crate::clearance::{Clearance, measure};
 use crate::curve::{Layout, StrandCurve};
-use crate::options::{KnotOptions, OptionsError};
+use crate::options::{KnotOptions, OptionsError, Sizing};
 use crate::polygon::PolygonMesh;
 use crate::strands::Strands;
 use crate::sweep::{SweptMesh, sweep};
+use crate::units::station_units;
 use crate::walls::{WallError, WallRule, Walls};
 use crate::weave::{Weave, WeaveCheck};
 use metrosy_mesh::FaceId;
@@ -43,8 +44,17 @@ pub struct Knot {
     pub swept: SweptMesh,
     /// Measured centre-line clearances.
     pub clearance: Clearance,
-    /// The unit of the options' lengths: the mesh's mean edge length.
+    /// The mesh's mean edge length: the unit of the options' lengths under [`Sizing::Uniform`].
     pub unit: f64,
+    /// Per halfedge, the unit of the options' lengths at its edge's station in its face: under
+    /// [`Sizing::Local`] the [`crate::units::local_unit`], at most 2.5 times the
+    /// [`crate::units::bending_radius`], under [`Sizing::Uniform`] `unit`. A crossing uses the
+    /// mean of its two halfedges'.
+    pub halfedge_unit: Vec<f64>,
+    /// +1, or −1 when the mesh is closed and its faces turn inwards (negative signed volume):
+    /// the side of the face normals that over strands are raised to, so that over is always
+    /// outside.
+    pub up: f64,
     /// The options used.
     pub options: KnotOptions,
 }
@@ -67,18 +77,50 @@ impl Knot {
         let weave = Weave::assign(&strands);
         let weave_check = weave.check(&strands);
         let unit = mesh.mean_edge_length();
-        let layout =
-            Layout { mesh, charts: &charts, walls: &walls, offset: options.offset * unit, inset: options.wall_inset };
+        let halfedge_unit: Vec<f64> = match options.sizing {
+            Sizing::Uniform => vec![unit; mesh.num_halfedges()],
+            Sizing::Local => station_units(mesh, &charts),
+        };
+        let up = if mesh.signed_volume() < 0.0 && mesh.edges().all(|e| !mesh.is_boundary_edge(e)) { -1.0 } else { 1.0 };
+        let layout = Layout {
+            mesh,
+            charts: &charts,
+            walls: &walls,
+            scale: &halfedge_unit,
+            width: options.width,
+            offset: options.offset,
+            up,
+            inset: options.wall_inset,
+        };
         let curves = layout.curves(&strands, &weave);
-        let width = options.width * unit;
-        let swept = sweep(&curves, options.samples, options.style, width, options.sides, options.ribbon_thickness);
-        let clearance = measure(&strands, &curves, options.samples, width);
-        Ok(Self { walls, strands, weave, weave_check, curves, swept, clearance, unit, options: options.clone() })
+        let swept = sweep(&curves, options.samples, options.style, options.sides, options.ribbon_thickness);
+        let clearance = measure(&strands, &curves, options.samples);
+        Ok(Self {
+            walls,
+            strands,
+            weave,
+            weave_check,
+            curves,
+            swept,
+            clearance,
+            unit,
+            halfedge_unit,
+            up,
+            options: options.clone(),
+        })
     }
 
     /// Number of strands.
     pub fn num_strands(&self) -> usize {
         self.strands.len()
+    }
+
+    /// The smallest and largest tube diameter (ribbon width) at a station, in model units.
+    pub fn width_range(&self) -> (f64, f64) {
+        self.curves
+            .iter()
+            .flat_map(|c| c.segments.iter().map(|s| s.from.width))
+            .fold((f64::INFINITY, 0.0), |(lo, hi), w| (lo.min(w), hi.max(w)))
     }
 
     /// The largest tangent jump at a station over all strands (radians).
