@@ -1,46 +1,21 @@
 //! The `metrosy` binary on the shared meshes and on bad input: exit codes, files written (and not
 //! written), reports that match the references.
 
+use common::metrosy;
 use metrosy_tests::{meshes_dir, shared_file};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn metrosy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
-}
+mod common;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// A scratch folder for one test: absent at the start (not created), removed with everything
-/// in it when dropped — also when the test fails — so that no run leaves folders behind.
-struct Scratch(PathBuf);
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl AsRef<Path> for Scratch {
-    fn as_ref(&self) -> &Path {
-        &self.0
-    }
-}
-
-fn scratch(name: &str) -> Scratch {
-    let dir = std::env::temp_dir().join(format!("metrosy-cli-test-{}-{name}", std::process::id()));
-    Scratch(dir)
+fn scratch(name: &str) -> common::Scratch {
+    common::scratch("cli", name)
 }
 
 fn s(p: &Path) -> &str {

@@ -1,28 +1,15 @@
 //! `metrosy knot` (issue 16): the files it writes on a mixed polygon mesh and on built-in
 //! shapes, the JSON's weave read back, and bad input refused with exit code 2.
 
+use common::metrosy;
 use serde_json::Value;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn metrosy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_metrosy")).args(args).output().expect("the binary runs")
-}
+mod common;
 
-/// A scratch folder removed when dropped.
-struct Scratch(PathBuf);
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch(name: &str) -> Scratch {
-    let dir = std::env::temp_dir().join(format!("metrosy-knot-test-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    Scratch(dir)
+fn scratch(name: &str) -> common::Scratch {
+    common::scratch_dir("knot", name)
 }
 
 fn s(p: &Path) -> &str {
