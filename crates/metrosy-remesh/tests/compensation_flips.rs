@@ -19,31 +19,8 @@ use metrosy_testkit::Rng;
 use nalgebra::Vector2;
 use std::f64::consts::TAU;
 
-fn lattice_distance(x: f64, n: u32) -> f64 {
-    let step = TAU / f64::from(n);
-    (x - step * (x / step).round()).abs()
-}
-
-/// As in `compensation.rs`: random `k_i · π/2` at `count` vertices adding up to `2πχ`.
-fn random_cones(mesh: &SurfaceMesh, rng: &mut Rng, count: usize) -> Vec<(VertexId, i32)> {
-    let total = 4 * mesh.euler_characteristic() as i32;
-    let order = rng.permutation(mesh.num_vertices());
-    let mut ks: Vec<i32> = (0..count).map(|_| if rng.below(2) == 0 { 1 } else { -1 }).collect();
-    let mut sum: i32 = ks.iter().sum();
-    let mut i = 0;
-    while sum != total {
-        let k = &mut ks[i % count];
-        if sum < total && *k < 1 {
-            *k += 1;
-            sum += 1;
-        } else if sum > total && *k > -2 {
-            *k -= 1;
-            sum -= 1;
-        }
-        i += 1;
-    }
-    order.into_iter().take(count).map(VertexId::new).zip(ks).filter(|c| c.1 != 0).collect()
-}
+mod common;
+use common::{lattice_distance, random_cones};
 
 /// The input corners in the metric of `tri` (at `u = 0`): the counter-clockwise angle at each
 /// input corner between the chords of its two sides, from the intrinsic triangles' layout.

@@ -3,6 +3,8 @@
 
 use metrosy_mesh::nalgebra::Vector3;
 use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
+use metrosy_testkit::Rng;
+use std::f64::consts::TAU;
 
 /// The vertex of `mesh` nearest to each direction (on a unit sphere centred at the origin).
 pub(crate) fn nearest_vertices(mesh: &SurfaceMesh, dirs: &[Vector3<f64>]) -> Vec<VertexId> {
@@ -52,4 +54,34 @@ pub(crate) fn icosahedron_cones(level: u32) -> (SurfaceMesh, Vec<VertexId>) {
     let m = shapes::icosphere(level);
     let v: Vec<_> = m.vertices().filter(|&v| m.valence(v) == 5).collect();
     (m, v)
+}
+
+/// Distance of `x` from `(2π/n)Z`.
+pub(crate) fn lattice_distance(x: f64, n: u32) -> f64 {
+    let step = TAU / f64::from(n);
+    (x - step * (x / step).round()).abs()
+}
+
+/// `count` distinct random vertices with curvatures `k_i · π/2` adding up to `2πχ`: random
+/// `k_i ∈ {−1, 1}`, then lowered (to −2 at most) or raised (to 1 at most) in turn until the sum
+/// is right; zeros dropped. `count` must be at least `−2χ` for the sum to be reachable.
+pub(crate) fn random_cones(mesh: &SurfaceMesh, rng: &mut Rng, count: usize) -> Vec<(VertexId, i32)> {
+    let total = 4 * mesh.euler_characteristic() as i32; // Σ k in units of π/2
+    assert!(2 * count as i32 >= -total, "{count} cones cannot reach {total}");
+    let order = rng.permutation(mesh.num_vertices());
+    let mut ks: Vec<i32> = (0..count).map(|_| if rng.below(2) == 0 { 1 } else { -1 }).collect();
+    let mut sum: i32 = ks.iter().sum();
+    let mut i = 0;
+    while sum != total {
+        let k = &mut ks[i % count];
+        if sum < total && *k < 1 {
+            *k += 1;
+            sum += 1;
+        } else if sum > total && *k > -2 {
+            *k -= 1;
+            sum -= 1;
+        }
+        i += 1;
+    }
+    order.into_iter().take(count).map(VertexId::new).zip(ks).filter(|c| c.1 != 0).collect()
 }
