@@ -22,6 +22,7 @@
 //! | [`locate`] | where a point of an intrinsic (flipped) triangulation lies on the input surface |
 //! | [`intrinsic`] | the intrinsic route: a flat triangulation from an intrinsic one, its surface map |
 //! | [`route`] | which metric the pipeline lays out: input triangulation, intrinsic, compensated |
+//! | [`polyhedron`] | mixed triangle–quad remeshing from a user polyhedron (the paper's obelisk, Fig. 1 c–d) |
 //!
 //! ```
 //! use metrosy_mesh::{shapes, VertexId};
@@ -55,6 +56,7 @@ pub mod locate;
 pub mod measure;
 pub mod output;
 pub mod pipeline;
+pub mod polyhedron;
 pub mod quantize;
 pub mod route;
 

@@ -1,0 +1,279 @@
+//! Mixed triangle–quad remeshing from a user polyhedron (the paper's §4.1.3 and Fig. 1 c–d, the
+//! "obelisk"): the user gives the faces of a polyhedron P whose vertices are cones of the mesh
+//! and whose faces are quadrilaterals and triangles. The flat cone metric with the curvatures
+//! K̂(s) = 2π − Σ (π/2 per quad, π/3 per triangle at s) makes the surface the polyhedron P
+//! (squares and equilateral triangles); it carries a mixed field — 4-RoSy on the square faces,
+//! 6-RoSy on the triangle faces, one direction shared along every edge of P — and a mixed
+//! tessellation. No planar lattice has P's holonomy (it contains rotations by π/6), so the
+//! tessellation is made face by face, the charts glued by isometries that map an edge of P onto
+//! itself and keep its 1-D lattice.
+//!
+//! The stages, one module each:
+//!
+//! | module | what |
+//! |---|---|
+//! | [`spec`] | [`Polyhedron`]: parse and validate P, its edges, the rotation at every cone, the cone table |
+//! | `paths` | P's edges as disjoint shortest edge paths in the flat cone metric, their order at every cone |
+//! | [`patches`] | the mesh cut along the paths into one disk per face of P |
+//! | [`classes`] | integer classes of P's edges (union-find) and their lattice steps `n_c` |
+//! | [`chart`] | every patch mapped onto its convex target (Tutte, bijective by construction) |
+//! | [`tessellate`] | lattice points lifted to the surface, shared along P's edges, joined into faces |
+//! | [`field`] | the mixed field per output face and per input face |
+//!
+//! What is *not* done (see `docs/REMESH.md`): P's edges are shortest edge paths of the
+//! (refined) mesh in the flat metric, not straightened geodesics, and the patch maps are Tutte
+//! maps into the targets, not the developed flat metric itself — so the output's faces are
+//! squares and equilateral triangles up to the patch maps' distortion, while the counts,
+//! valences and angle sums below are exact.
+//!
+//! ```
+//! use metrosy_mesh::shapes;
+//! use metrosy_remesh::polyhedron::{MixedOptions, Polyhedron, mixed_remesh};
+//! use metrosy_remesh::Size;
+//!
+//! // A cube P on an icosphere: the 8 vertices nearest the cube's corners.
+//! let sphere = shapes::icosphere(3);
+//! let corner = |x: f64, y: f64, z: f64| {
+//!     let d = metrosy_mesh::nalgebra::Vector3::new(x, y, z).normalize();
+//!     sphere.vertices().max_by(|&a, &b| {
+//!         let da = sphere.position(a).coords.normalize().dot(&d);
+//!         let db = sphere.position(b).coords.normalize().dot(&d);
+//!         da.total_cmp(&db)
+//!     }).unwrap().0 as u64
+//! };
+//! let c: Vec<u64> = [(-1., -1., -1.), (1., -1., -1.), (1., 1., -1.), (-1., 1., -1.),
+//!                    (-1., -1., 1.), (1., -1., 1.), (1., 1., 1.), (-1., 1., 1.)]
+//!     .iter().map(|&(x, y, z)| corner(x, y, z)).collect();
+//! let faces = vec![
+//!     vec![c[0], c[3], c[2], c[1]], vec![c[4], c[5], c[6], c[7]], vec![c[0], c[1], c[5], c[4]],
+//!     vec![c[1], c[2], c[6], c[5]], vec![c[2], c[3], c[7], c[6]], vec![c[3], c[0], c[4], c[7]],
+//! ];
+//! let p = Polyhedron::new(&faces, &sphere).unwrap();
+//! let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.25))).unwrap();
+//! // Six n × n squares: every output face a quad.
+//! assert!(r.tessellation.mesh.faces.iter().all(|f| f.len() == 4));
+//! ```
+
+pub mod chart;
+pub mod classes;
+mod error;
+pub mod field;
+pub mod patches;
+mod paths;
+pub mod spec;
+pub mod tessellate;
+
+pub use classes::Classes;
+pub use error::PolyhedronError;
+pub use spec::{ConeRow, PolyEdge, Polyhedron};
+
+use crate::Size;
+use chart::Chart;
+use metrosy_mesh::refine::Refinement;
+use metrosy_mesh::{SurfaceMesh, VertexId};
+use metrosy_metric::{ConeSpec, Method, NewtonOptions, cone_metric};
+use patches::Patch;
+use tessellate::Tessellation;
+
+/// Options of [`mixed_remesh`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct MixedOptions {
+    /// Target edge length (the paths' 3D length per lattice step) or face count.
+    pub size: Size,
+    /// How often the whole mesh may be refined (every edge split) when the paths cannot be made
+    /// disjoint or do not cut the mesh into P's faces.
+    pub max_refinements: usize,
+    /// Newton options of the flat cone metric.
+    pub newton: NewtonOptions,
+}
+
+impl Default for MixedOptions {
+    fn default() -> Self {
+        Self { size: Size::Faces(2000), max_refinements: 2, newton: NewtonOptions::default() }
+    }
+}
+
+impl MixedOptions {
+    /// Sets [`MixedOptions::size`].
+    pub fn with_size(mut self, size: Size) -> Self {
+        self.size = size;
+        self
+    }
+    /// Sets [`MixedOptions::max_refinements`].
+    pub fn with_max_refinements(mut self, max_refinements: usize) -> Self {
+        self.max_refinements = max_refinements;
+        self
+    }
+    /// Sets [`MixedOptions::newton`].
+    pub fn with_newton(mut self, newton: NewtonOptions) -> Self {
+        self.newton = newton;
+        self
+    }
+}
+
+/// The mixed remesh and everything on the way.
+#[derive(Clone, Debug)]
+pub struct MixedRemesh {
+    /// The polyhedron.
+    pub polyhedron: Polyhedron,
+    /// The mesh the paths and patches live on: the input, refined where needed (its first
+    /// vertices are the input's; every face knows its input face).
+    pub refinement: Refinement,
+    /// Whole-mesh refinements that were needed.
+    pub refinements: usize,
+    /// Chords (edges joining two path vertices) split before the patch maps.
+    pub chords_split: usize,
+    /// `max |K̂ − K|` of the flat cone metric the paths were found in.
+    pub metric_residual: f64,
+    /// One path per edge of P (vertices of the refined mesh), from its `a` to its `b`.
+    pub paths: Vec<Vec<VertexId>>,
+    /// Every path's length in the flat cone metric.
+    pub metric_lengths: Vec<f64>,
+    /// Every path's 3D length.
+    pub lengths: Vec<f64>,
+    /// The target edge length used.
+    pub h: f64,
+    /// The integer classes of P's edges.
+    pub classes: Classes,
+    /// The patches, one per face of P (same order).
+    pub patches: Vec<Patch>,
+    /// Their maps.
+    pub charts: Vec<Chart>,
+    /// The output.
+    pub tessellation: Tessellation,
+}
+
+/// Remeshes `mesh` by the polyhedron `poly`: see the module docs.
+pub fn mixed_remesh(
+    mesh: &SurfaceMesh,
+    poly: &Polyhedron,
+    options: &MixedOptions,
+) -> Result<MixedRemesh, PolyhedronError> {
+    match options.size {
+        Size::Length(h) if !(h.is_finite() && h > 0.0) => {
+            return Err(PolyhedronError::Size { what: "edge length", value: h });
+        }
+        Size::Faces(0) => return Err(PolyhedronError::Size { what: "face count", value: 0.0 }),
+        _ => {}
+    }
+    let cones: Vec<(VertexId, i32)> = poly.cones.iter().map(|c| (VertexId(c.vertex), c.twelfths)).collect();
+    let mut refinement = Refinement::identity(mesh);
+    let refine_err = |e: metrosy_mesh::refine::RefineError| PolyhedronError::Refine(e.to_string());
+    let mut level = 0;
+    loop {
+        let attempt = paths_on(&refinement.mesh, poly, &cones, options, level);
+        let result = attempt.and_then(|(paths, residual, metric_lengths)| {
+            let chords = patches::chords(refinement.mesh.connectivity(), &paths);
+            let split = if chords.is_empty() { refinement.clone() } else { refinement.then_split(&chords).map_err(refine_err)? };
+            let patches = patches::patches(split.mesh.connectivity(), poly, &paths)?;
+            Ok((paths, (residual, metric_lengths), split, chords.len(), patches))
+        });
+        match result {
+            Ok((paths, metric, split, chords_split, patches)) => {
+                return finish(poly, options, split, level, chords_split, metric, paths, patches);
+            }
+            Err(
+                PolyhedronError::PathBlocked { .. } | PolyhedronError::ConeOrder { .. } | PolyhedronError::Patch { .. },
+            ) if level < options.max_refinements => {
+                let all: Vec<_> = refinement.mesh.edges().collect();
+                refinement = refinement.then_split(&all).map_err(refine_err)?;
+                level += 1;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+/// The paths on `mesh` in the flat cone metric with P's curvatures, and the metric's residual.
+fn paths_on(
+    mesh: &SurfaceMesh,
+    poly: &Polyhedron,
+    cones: &[(VertexId, i32)],
+    options: &MixedOptions,
+    level: usize,
+) -> Result<(Vec<Vec<VertexId>>, f64, Vec<f64>), PolyhedronError> {
+    let conn = mesh.connectivity();
+    let spec = ConeSpec::from_cones(conn, cones, 12)?;
+    let lengths = mesh.edge_lengths();
+    let metric = cone_metric(Method::VertexScaling, conn, &lengths, &spec, &options.newton, |_| {})?;
+    // Vertex scaling: the metric length of a mesh edge is e^{(u_i + u_j)/2} ℓ_ij.
+    let mut metric_lengths = lengths.clone();
+    for e in conn.edges() {
+        let [a, b] = conn.edge_vertices(e);
+        metric_lengths[e] = ((metric.u[a] + metric.u[b]) / 2.0).exp() * lengths[e];
+    }
+    let euclid: Vec<f64> = poly
+        .edges
+        .iter()
+        .map(|e| (mesh.position(VertexId(e.a)) - mesh.position(VertexId(e.b))).norm())
+        .collect();
+    let paths = paths::shortest_paths(conn, &metric_lengths, &euclid, poly, level)?;
+    paths::check_order(conn, poly, &paths)?;
+    let along = |p: &Vec<VertexId>| -> f64 {
+        p.windows(2)
+            .filter_map(|w| patches::halfedge_between(conn, w[0], w[1]))
+            .map(|h| metric_lengths[conn.edge(h)])
+            .sum()
+    };
+    let path_metric = paths.iter().map(along).collect();
+    Ok((paths, metric.max_residual, path_metric))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    poly: &Polyhedron,
+    options: &MixedOptions,
+    refinement: Refinement,
+    refinements: usize,
+    chords_split: usize,
+    (metric_residual, metric_lengths): (f64, Vec<f64>),
+    paths: Vec<Vec<VertexId>>,
+    patches: Vec<Patch>,
+) -> Result<MixedRemesh, PolyhedronError> {
+    let mesh = &refinement.mesh;
+    let path_length = |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
+    let lengths: Vec<f64> = paths.iter().map(path_length).collect();
+    let h = match options.size {
+        Size::Length(h) => h,
+        Size::Faces(target) => size_for_faces(poly, &lengths, target),
+    };
+    let classes = Classes::new(poly, &lengths, h);
+    let charts = patches
+        .iter()
+        .map(|p| chart::chart(mesh, poly, &classes, &paths, p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let tessellation = tessellate::tessellate(mesh, poly, &classes, &paths, &patches, &charts)?;
+    Ok(MixedRemesh {
+        polyhedron: poly.clone(),
+        refinements,
+        chords_split,
+        metric_residual,
+        metric_lengths,
+        lengths,
+        h,
+        classes,
+        patches,
+        charts,
+        tessellation,
+        paths,
+        refinement,
+    })
+}
+
+/// The edge length whose tessellation has about `target` faces (a few fixed-point steps of
+/// `H ← H √(F(H) / target)`, keeping the best).
+fn size_for_faces(poly: &Polyhedron, lengths: &[f64], target: usize) -> f64 {
+    let total: f64 = lengths.iter().sum::<f64>() / lengths.len().max(1) as f64;
+    let mut h = total / (target as f64 / poly.faces.len() as f64).sqrt().max(1.0);
+    let mut best = (usize::MAX, h);
+    for _ in 0..12 {
+        let f = Classes::new(poly, lengths, h).face_count(poly);
+        let miss = f.abs_diff(target);
+        if miss < best.0 {
+            best = (miss, h);
+        }
+        h *= (f as f64 / target as f64).sqrt();
+    }
+    best.1
+}
