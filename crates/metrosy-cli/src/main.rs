@@ -35,6 +35,7 @@ mod loops;
 mod metric_cmd;
 mod outputs;
 mod picture;
+mod polyhedron_cmd;
 mod progress;
 mod remesh_cmd;
 mod render_cmd;

@@ -48,6 +48,12 @@ pub(crate) struct RemeshArgs {
     /// Target number of faces instead of an edge length.
     #[arg(long)]
     faces: Option<usize>,
+    /// A polyhedron P, `{"faces": [[a, b, c, d], [a, d, e], …]}` of mesh vertex ids (its cones),
+    /// counter-clockwise: a mixed triangle–quad remesh face by face of P (the paper's obelisk,
+    /// Fig. 1 c–d) instead of a lattice remesh; writes remesh.obj, report.json, remesh.png,
+    /// field.png, field_remesh.txt and field_input.txt.
+    #[arg(long, conflicts_with_all = ["spec", "lattice", "cones"])]
+    polyhedron: Option<PathBuf>,
     /// Output folder: remesh.obj, param.obj, report.json, remesh.png (and spec.sings without --spec).
     #[arg(long)]
     out: PathBuf,
@@ -66,6 +72,14 @@ fn failure(e: RemeshError) -> CliError {
 }
 
 pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> {
+    if let Some(p) = &args.polyhedron {
+        let size = match (args.size, args.faces) {
+            (Some(h), _) => Size::Length(h),
+            (None, Some(n)) => Size::Faces(n),
+            (None, None) => Size::Faces(2000),
+        };
+        return crate::polyhedron_cmd::run(&args.mesh, p, size, &args.out, quiet);
+    }
     let (_, mesh) = input::load_mesh(&args.mesh)?;
     let lattice = match args.lattice {
         LatticeArg::Quad => Lattice::Square,
