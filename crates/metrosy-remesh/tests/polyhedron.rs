@@ -5,6 +5,7 @@ use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{SurfaceMesh, shapes};
 use metrosy_remesh::Size;
 use metrosy_remesh::polyhedron::{MixedOptions, MixedRemesh, Polyhedron, PolyhedronError, mixed_remesh};
+use std::collections::BTreeMap;
 use std::collections::{HashMap, HashSet};
 
 /// The mesh vertex whose direction from the bounding box's centre, in box-normalised
@@ -164,4 +165,178 @@ fn obelisk_on_an_icosphere() {
     let sphere = shapes::icosphere(3);
     let r = check_obelisk(&sphere, 2, 0.2);
     assert!(r.metric_residual < 1e-8);
+}
+
+#[test]
+fn obelisk_on_a_shared_genus_0_mesh() {
+    // bimba_1k: a bust, longest along y; the pyramid on the head, the prism on the bust.
+    let Some(path) = metrosy_testkit::mesh_file("bimba_1k.obj") else {
+        eprintln!("bimba_1k.obj absent: skipped");
+        return;
+    };
+    let mesh = metrosy_mesh::io::load(path).unwrap();
+    let r = check_obelisk(&mesh, 1, 0.045);
+    assert!(r.metric_residual < 1e-8);
+}
+
+/// The cube's corners (±1, ±1, ±1) as nearest mesh vertices, and its six faces.
+fn cube(mesh: &SurfaceMesh) -> (Vec<Vec<u64>>, Vec<u64>) {
+    let c: Vec<u64> = [(-1., -1., -1.), (1., -1., -1.), (1., 1., -1.), (-1., 1., -1.), (-1., -1., 1.), (1., -1., 1.), (1., 1., 1.), (-1., 1., 1.)]
+        .iter()
+        .map(|&(x, y, z)| nearest(mesh, Vector3::new(x, y, z)))
+        .collect();
+    let faces = vec![
+        vec![c[0], c[3], c[2], c[1]],
+        vec![c[4], c[5], c[6], c[7]],
+        vec![c[0], c[1], c[5], c[4]],
+        vec![c[1], c[2], c[6], c[5]],
+        vec![c[2], c[3], c[7], c[6]],
+        vec![c[3], c[0], c[4], c[7]],
+    ];
+    (faces, c)
+}
+
+/// Valences (distinct neighbours) by count, from the face list.
+fn valences(r: &MixedRemesh) -> BTreeMap<usize, usize> {
+    let out = &r.tessellation.mesh;
+    let mut nbrs: Vec<HashSet<u32>> = vec![HashSet::new(); out.positions.len()];
+    for f in &out.faces {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            nbrs[a as usize].insert(b);
+            nbrs[b as usize].insert(a);
+        }
+    }
+    let mut v = BTreeMap::new();
+    for n in &nbrs {
+        *v.entry(n.len()).or_insert(0) += 1;
+    }
+    v
+}
+
+#[test]
+fn a_cube_gives_the_subdivided_cube() {
+    let sphere = shapes::icosphere(3);
+    let (faces, corners) = cube(&sphere);
+    let p = Polyhedron::new(&faces, &sphere).unwrap();
+    assert!(p.cones.iter().all(|c| c.twelfths == 3 && c.quads == 3));
+    let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2))).unwrap();
+    let cones: HashMap<u64, i32> = corners.iter().map(|&v| (v, 3)).collect();
+    let c = count(&r, &sphere, &cones);
+    assert_eq!((c.triangles, c.other, c.non_manifold_edges, c.misoriented, c.chi), (0, 0, 0, 0, 2));
+    // Three classes (the cube's three edge directions), n₁n₂ + n₂n₃ + n₃n₁ quads on each pair of faces.
+    let steps = &r.classes.steps;
+    assert_eq!(steps.len(), 3);
+    assert_eq!(c.quads, 2 * (steps[0] * steps[1] + steps[1] * steps[2] + steps[2] * steps[0]));
+    let v = valences(&r);
+    assert_eq!(v.get(&3), Some(&8), "{v:?}");
+    assert_eq!(v.keys().copied().collect::<Vec<_>>(), vec![3, 4], "{v:?}");
+}
+
+#[test]
+fn an_octahedron_gives_the_subdivided_octahedron() {
+    let sphere = shapes::icosphere(3);
+    let d = [(1., 0., 0.), (-1., 0., 0.), (0., 1., 0.), (0., -1., 0.), (0., 0., 1.), (0., 0., -1.)];
+    let [px, mx, py, my, pz, mz] = d.map(|(x, y, z)| nearest(&sphere, Vector3::new(x, y, z)));
+    let faces = vec![
+        vec![px, py, pz],
+        vec![py, mx, pz],
+        vec![mx, my, pz],
+        vec![my, px, pz],
+        vec![py, px, mz],
+        vec![mx, py, mz],
+        vec![my, mx, mz],
+        vec![px, my, mz],
+    ];
+    let p = Polyhedron::new(&faces, &sphere).unwrap();
+    assert!(p.cones.iter().all(|c| c.twelfths == 4));
+    let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2))).unwrap();
+    let cones: HashMap<u64, i32> = [px, mx, py, my, pz, mz].iter().map(|&v| (v, 4)).collect();
+    let c = count(&r, &sphere, &cones);
+    let n = r.classes.steps[0];
+    assert_eq!(r.classes.steps.len(), 1);
+    assert_eq!((c.quads, c.triangles, c.chi, c.non_manifold_edges, c.misoriented), (0, 8 * n * n, 2, 0, 0));
+    let v = valences(&r);
+    assert_eq!(v.get(&4), Some(&6), "{v:?}");
+    assert_eq!(v.keys().copied().collect::<Vec<_>>(), vec![4, 6], "{v:?}");
+}
+
+/// A 4 × 3 grid of quads on the built-in torus (its vertex (i, j) is i·24 + j), every cone flat.
+fn torus_grid() -> (SurfaceMesh, Vec<Vec<u64>>) {
+    let torus = shapes::torus(3.0, 1.0, 48, 24);
+    let id = |k: usize, l: usize| ((k % 4) * 12 * 24 + (l % 3) * 8) as u64;
+    let mut faces = Vec::new();
+    for k in 0..4 {
+        for l in 0..3 {
+            faces.push(vec![id(k, l), id(k + 1, l), id(k + 1, l + 1), id(k, l + 1)]);
+        }
+    }
+    (torus, faces)
+}
+
+#[test]
+fn a_genus_1_polyhedron_on_a_torus() {
+    let (torus, faces) = torus_grid();
+    let p = Polyhedron::new(&faces, &torus).unwrap();
+    assert_eq!(p.euler_characteristic, 0);
+    assert!(p.cones.iter().all(|c| c.twelfths == 0));
+    let r = mixed_remesh(&torus, &p, &MixedOptions::default().with_size(Size::Length(0.5))).unwrap();
+    let c = count(&r, &torus, &p.cones.iter().map(|c| (c.vertex as u64, 0)).collect());
+    let (nu, nv) = (r.classes.steps_of(p.face_edges[0][0].0), r.classes.steps_of(p.face_edges[0][1].0));
+    assert_eq!((c.quads, c.triangles, c.chi, c.non_manifold_edges), (12 * nu * nv, 0, 0, 0));
+    assert_eq!(valences(&r).keys().copied().collect::<Vec<_>>(), vec![4]);
+}
+
+#[test]
+fn refusals_name_the_face_vertex_or_value() {
+    let sphere = shapes::icosphere(2);
+    let nv = sphere.num_vertices() as u64;
+    let err = |faces: Vec<Vec<u64>>| Polyhedron::new(&faces, &sphere).unwrap_err();
+    assert_eq!(err(vec![vec![0, 1, 2, 3, 4]]), PolyhedronError::Sides { face: 0, sides: 5 });
+    assert_eq!(err(vec![vec![0, 1, nv]]), PolyhedronError::VertexOutOfRange { face: 0, vertex: nv, vertices: nv as usize });
+    assert_eq!(err(vec![vec![0, 1, 1]]), PolyhedronError::RepeatedVertex { face: 0, vertex: 1 });
+    assert_eq!(err(vec![vec![0, 1, 2]]), PolyhedronError::OpenEdge { from: 0, to: 1, face: 0 });
+    assert_eq!(err(vec![vec![0, 1, 2], vec![0, 1, 3]]), PolyhedronError::DirectedEdgeTwice { from: 0, to: 1, first: 0, second: 1 });
+    assert_eq!(err(vec![]), PolyhedronError::Empty);
+    assert!(matches!(Polyhedron::from_json("{\"face\": []}", &sphere), Err(PolyhedronError::Json(_))));
+    // A tetrahedron is fine; two tetrahedra sharing a vertex are pinched there.
+    let tet = |a: u64, b: u64, c: u64, d: u64| vec![vec![a, c, b], vec![a, b, d], vec![b, c, d], vec![c, a, d]];
+    assert!(Polyhedron::new(&tet(0, 1, 2, 3), &sphere).is_ok());
+    let mut two = tet(0, 1, 2, 3);
+    two.extend(tet(0, 4, 5, 6));
+    assert!(matches!(Polyhedron::new(&two, &sphere), Err(PolyhedronError::Pinched { vertex: 0, cycles: 2 })));
+}
+
+#[test]
+fn a_polyhedron_of_another_genus_is_refused() {
+    let (torus, _) = torus_grid();
+    let (faces, _) = cube(&torus);
+    assert_eq!(Polyhedron::new(&faces, &torus).unwrap_err(), PolyhedronError::Genus { polyhedron: 2, genus_p: 0, mesh: 0 });
+    let sphere = shapes::icosphere(3);
+    let (_, faces) = torus_grid();
+    let faces: Vec<Vec<u64>> = faces.iter().map(|f| f.iter().map(|v| v % sphere.num_vertices() as u64).collect()).collect();
+    assert!(matches!(Polyhedron::new(&faces, &sphere), Err(PolyhedronError::Genus { polyhedron: 0, mesh: 2, .. })));
+}
+
+#[test]
+fn a_clockwise_polyhedron_is_refused_at_a_cone() {
+    let sphere = shapes::icosphere(3);
+    let (faces, _) = cube(&sphere);
+    let reversed: Vec<Vec<u64>> = faces.iter().map(|f| f.iter().rev().copied().collect()).collect();
+    let p = Polyhedron::new(&reversed, &sphere).unwrap();
+    let e = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2)).with_max_refinements(0)).unwrap_err();
+    assert!(matches!(e, PolyhedronError::ConeOrder { .. }), "{e}");
+}
+
+#[test]
+fn a_bad_size_is_refused() {
+    let sphere = shapes::icosphere(3);
+    let (faces, _) = cube(&sphere);
+    let p = Polyhedron::new(&faces, &sphere).unwrap();
+    let e = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(-1.0))).unwrap_err();
+    assert_eq!(e, PolyhedronError::Size { what: "edge length", value: -1.0 });
+    // By face count: near the target.
+    let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Faces(600))).unwrap();
+    let f = r.tessellation.mesh.faces.len();
+    assert!((400..=800).contains(&f), "{f} faces for 600");
 }
