@@ -282,8 +282,10 @@ fn a_genus_1_polyhedron_on_a_torus() {
     assert!(p.cones.iter().all(|c| c.twelfths == 0));
     let r = mixed_remesh(&torus, &p, &MixedOptions::default().with_size(Size::Length(0.5))).unwrap();
     let c = count(&r, &torus, &p.cones.iter().map(|c| (c.vertex as u64, 0)).collect());
-    let (nu, nv) = (r.classes.steps_of(p.face_edges[0][0].0), r.classes.steps_of(p.face_edges[0][1].0));
-    assert_eq!((c.quads, c.triangles, c.chi, c.non_manifold_edges), (12 * nu * nv, 0, 0, 0));
+    // The u-edges of one column of quads are one class, the v-edges of one ring another: 4 + 3.
+    assert_eq!(r.classes.steps.len(), 7, "{:?}", r.classes);
+    let expected: usize = p.face_edges.iter().map(|s| r.classes.steps_of(s[0].0) * r.classes.steps_of(s[1].0)).sum();
+    assert_eq!((c.quads, c.triangles, c.chi, c.non_manifold_edges), (expected, 0, 0, 0));
     assert_eq!(valences(&r).keys().copied().collect::<Vec<_>>(), vec![4]);
 }
 

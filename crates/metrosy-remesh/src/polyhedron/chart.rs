@@ -8,8 +8,12 @@
 //! pipeline splits those chords first. Tutte maps commute with affine maps of the target, so
 //! solving in lattice coordinates is solving on the equilateral triangle. The weights are the
 //! cotangent weights clamped below at a small positive value (near-harmonic, hence low
-//! distortion, yet positive). Every side is placed by its path's 3D arc length, linearly, so
-//! the two patches of an edge of P agree on where each of its lattice points lies.
+//! distortion, yet positive). Every side is placed linearly by its path's arc length in the flat
+//! cone metric, so the two patches of an edge of P agree on where each of its lattice points
+//! lies; and since the flat metric is conformal to the surface's and makes each patch a square
+//! or an equilateral triangle, a harmonic map with that boundary correspondence is close to the
+//! patch's developed flat metric (it would be exactly for geodesic sides and exact harmonic
+//! weights).
 
 use super::patches::Patch;
 use super::{Classes, Polyhedron, PolyhedronError};
@@ -42,15 +46,21 @@ impl Chart {
     }
 }
 
-/// The arc-length fractions (0 to 1) of a polyline's vertices.
-pub(crate) fn fractions(mesh: &SurfaceMesh, path: &[VertexId]) -> Vec<f64> {
+/// The arc-length fractions (0 to 1) along a path's vertices, from segment lengths.
+pub(crate) fn fractions(segments: impl IntoIterator<Item = f64>) -> Vec<f64> {
     let mut s = vec![0.0];
-    for w in path.windows(2) {
-        let d = (mesh.position(w[1]) - mesh.position(w[0])).norm();
+    for d in segments {
         s.push(s.last().copied().unwrap_or(0.0) + d);
     }
     let total = s.last().copied().unwrap_or(0.0);
     s.iter().map(|&x| if total > 0.0 { x / total } else { 0.0 }).collect()
+}
+
+/// The fractions along side `k` of face `f` (from its corner `k`), from the per-edge `arc`
+/// (from each edge's `a`).
+pub(crate) fn side_fractions(poly: &Polyhedron, arc: &[Vec<f64>], f: usize, k: usize) -> Vec<f64> {
+    let (e, forward) = poly.face_edges[f][k];
+    if forward { arc[e].clone() } else { arc[e].iter().rev().map(|t| 1.0 - t).collect() }
 }
 
 /// Maps `patch` onto its target.
@@ -59,6 +69,7 @@ pub(crate) fn chart(
     poly: &Polyhedron,
     classes: &Classes,
     paths: &[Vec<VertexId>],
+    arc: &[Vec<f64>],
     patch: &Patch,
 ) -> Result<Chart, PolyhedronError> {
     let f = patch.face;
@@ -72,7 +83,7 @@ pub(crate) fn chart(
     let mut pinned_uv: Vec<[f64; 2]> = Vec::new();
     for k in 0..sides.len() {
         let side = super::patches::side_path(poly, paths, f, k);
-        let t = fractions(mesh, &side);
+        let t = side_fractions(poly, arc, f, k);
         let (c0, c1) = (corners[k], corners[(k + 1) % corners.len()]);
         for (v, &t) in side.iter().zip(&t).take(side.len() - 1) {
             local.insert(*v, pinned_uv.len());

@@ -1,6 +1,7 @@
 //! Integer classes of P's edges: the sides that must carry the same number of lattice steps
 //! (opposite sides of a quad, all three sides of a triangle) joined by union-find, each class
-//! with `n_c = max(1, round(mean length / H))` over its edges' lengths on the surface.
+//! with `n_c = max(1, round(mean length / H))` over its edges' lengths in the flat cone metric
+//! (scaled to the mesh's units: see [`super::MixedRemesh::metric_lengths`]).
 
 use super::Polyhedron;
 use petgraph::unionfind::UnionFind;
@@ -12,7 +13,7 @@ pub struct Classes {
     pub class_of: Vec<usize>,
     /// Lattice steps of every class.
     pub steps: Vec<usize>,
-    /// Mean length (on the surface, the paths' 3D arc length) of every class's edges.
+    /// Mean length of every class's edges (the lengths given to [`Classes::new`]).
     pub mean_length: Vec<f64>,
 }
 

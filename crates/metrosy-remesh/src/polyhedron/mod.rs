@@ -128,8 +128,12 @@ pub struct MixedRemesh {
     pub metric_residual: f64,
     /// One path per edge of P (vertices of the refined mesh), from its `a` to its `b`.
     pub paths: Vec<Vec<VertexId>>,
-    /// Every path's length in the flat cone metric.
+    /// Every path's length in the flat cone metric, scaled so that their sum is the paths' total
+    /// 3D length (the classes' `n_c` are made from these).
     pub metric_lengths: Vec<f64>,
+    /// Every path's vertices' arc-length fractions in the flat metric, from its `a` (0) to its
+    /// `b` (1): where both patch maps place them.
+    pub arc: Vec<Vec<f64>>,
     /// Every path's 3D length.
     pub lengths: Vec<f64>,
     /// The target edge length used.
@@ -163,11 +167,11 @@ pub fn mixed_remesh(
     let mut level = 0;
     loop {
         let attempt = paths_on(&refinement.mesh, poly, &cones, options, level);
-        let result = attempt.and_then(|(paths, residual, metric_lengths)| {
+        let result = attempt.and_then(|(paths, residual, segments)| {
             let chords = patches::chords(refinement.mesh.connectivity(), &paths);
             let split = if chords.is_empty() { refinement.clone() } else { refinement.then_split(&chords).map_err(refine_err)? };
             let patches = patches::patches(split.mesh.connectivity(), poly, &paths)?;
-            Ok((paths, (residual, metric_lengths), split, chords.len(), patches))
+            Ok((paths, (residual, segments), split, chords.len(), patches))
         });
         match result {
             Ok((paths, metric, split, chords_split, patches)) => {
@@ -192,7 +196,7 @@ fn paths_on(
     cones: &[(VertexId, i32)],
     options: &MixedOptions,
     level: usize,
-) -> Result<(Vec<Vec<VertexId>>, f64, Vec<f64>), PolyhedronError> {
+) -> Result<(Vec<Vec<VertexId>>, f64, Vec<Vec<f64>>), PolyhedronError> {
     let conn = mesh.connectivity();
     let spec = ConeSpec::from_cones(conn, cones, 12)?;
     let lengths = mesh.edge_lengths();
@@ -210,14 +214,14 @@ fn paths_on(
         .collect();
     let paths = paths::shortest_paths(conn, &metric_lengths, &euclid, poly, level)?;
     paths::check_order(conn, poly, &paths)?;
-    let along = |p: &Vec<VertexId>| -> f64 {
+    // Segment lengths of every path in the metric (paths follow mesh edges by construction).
+    let along = |p: &Vec<VertexId>| -> Vec<f64> {
         p.windows(2)
-            .filter_map(|w| patches::halfedge_between(conn, w[0], w[1]))
-            .map(|h| metric_lengths[conn.edge(h)])
-            .sum()
+            .map(|w| patches::halfedge_between(conn, w[0], w[1]).map_or(0.0, |h| metric_lengths[conn.edge(h)]))
+            .collect()
     };
-    let path_metric = paths.iter().map(along).collect();
-    Ok((paths, metric.max_residual, path_metric))
+    let segments = paths.iter().map(along).collect();
+    Ok((paths, metric.max_residual, segments))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -227,29 +231,36 @@ fn finish(
     refinement: Refinement,
     refinements: usize,
     chords_split: usize,
-    (metric_residual, metric_lengths): (f64, Vec<f64>),
+    (metric_residual, segments): (f64, Vec<Vec<f64>>),
     paths: Vec<Vec<VertexId>>,
     patches: Vec<Patch>,
 ) -> Result<MixedRemesh, PolyhedronError> {
     let mesh = &refinement.mesh;
     let path_length = |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
     let lengths: Vec<f64> = paths.iter().map(path_length).collect();
+    let arc: Vec<Vec<f64>> = segments.iter().map(|s| chart::fractions(s.iter().copied())).collect();
+    let raw: Vec<f64> = segments.iter().map(|s| s.iter().sum()).collect();
+    // The flat metric's scale is a gauge: fix it so that P's edges have the same total length
+    // as the paths in 3D, which makes `H` a length in the mesh's units.
+    let scale = lengths.iter().sum::<f64>() / raw.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let metric_lengths: Vec<f64> = raw.iter().map(|l| l * scale).collect();
     let h = match options.size {
         Size::Length(h) => h,
-        Size::Faces(target) => size_for_faces(poly, &lengths, target),
+        Size::Faces(target) => size_for_faces(poly, &metric_lengths, target),
     };
-    let classes = Classes::new(poly, &lengths, h);
+    let classes = Classes::new(poly, &metric_lengths, h);
     let charts = patches
         .iter()
-        .map(|p| chart::chart(mesh, poly, &classes, &paths, p))
+        .map(|p| chart::chart(mesh, poly, &classes, &paths, &arc, p))
         .collect::<Result<Vec<_>, _>>()?;
-    let tessellation = tessellate::tessellate(mesh, poly, &classes, &paths, &patches, &charts)?;
+    let tessellation = tessellate::tessellate(mesh, poly, &classes, &paths, &arc, &patches, &charts)?;
     Ok(MixedRemesh {
         polyhedron: poly.clone(),
         refinements,
         chords_split,
         metric_residual,
         metric_lengths,
+        arc,
         lengths,
         h,
         classes,

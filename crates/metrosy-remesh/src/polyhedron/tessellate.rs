@@ -1,11 +1,11 @@
 //! The mixed tessellation: the lattice points of every patch — `(i, j)` in a quad's rectangle,
 //! `i e₁ + j e₂` with `i + j ≤ n` in a triangle — lifted to the surface and joined into quads
 //! and triangles. Cones and the points on P's edges are made once (an edge's points by its
-//! path's arc length, as both patch maps place them) and shared by the patches on both sides, so
+//! path's arc length in the flat metric, as both patch maps place them) and shared by the patches on both sides, so
 //! the output has no T-junctions. Interior points are found in the patch map's image through a
 //! uniform grid of its triangles and lifted by barycentric coordinates.
 
-use super::chart::{Chart, fractions, image};
+use super::chart::{Chart, image};
 use super::patches::Patch;
 use super::{Classes, Polyhedron, PolyhedronError};
 use crate::extract::PolyMesh;
@@ -36,7 +36,8 @@ impl Builder<'_> {
         (self.out.positions.len() - 1) as u32
     }
 
-    /// The point at fraction `t` of `path` (by 3D arc length), with its place in a mesh face.
+    /// The point at fraction `t` of `path` (`s`: its vertices' fractions), with its place in a
+    /// mesh face.
     fn on_path(&mut self, path: &[VertexId], s: &[f64], t: f64) -> u32 {
         let k = s.partition_point(|&x| x <= t).clamp(1, path.len() - 1) - 1;
         let span = s[k + 1] - s[k];
@@ -119,6 +120,7 @@ pub(crate) fn tessellate(
     poly: &Polyhedron,
     classes: &Classes,
     paths: &[Vec<VertexId>],
+    arc: &[Vec<f64>],
     patches: &[Patch],
     charts: &[Chart],
 ) -> Result<Tessellation, PolyhedronError> {
@@ -144,10 +146,10 @@ pub(crate) fn tessellate(
     let mut edge_start = Vec::with_capacity(poly.edges.len());
     for (e, path) in paths.iter().enumerate() {
         let n = classes.steps_of(e);
-        let s = fractions(mesh, path);
+        let s = &arc[e];
         edge_start.push(b.out.positions.len() as u32);
         for k in 1..n {
-            b.on_path(path, &s, k as f64 / n as f64);
+            b.on_path(path, s, k as f64 / n as f64);
         }
     }
     let mut face_patch = Vec::new();
