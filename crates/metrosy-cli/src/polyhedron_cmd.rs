@@ -3,8 +3,9 @@
 
 use crate::{CliError, input, outputs::Outputs};
 use metrosy::mesh::SurfaceMesh;
-use metrosy::mesh::nalgebra::{Point3, Rotation3, Unit, Vector3};
+use metrosy::mesh::nalgebra::{Point2, Point3, Rotation3, Unit, Vector3};
 use metrosy::remesh::polyhedron::field::{FaceField, field_text, input_field, output_field};
+use metrosy::remesh::polyhedron::net::net;
 use metrosy::remesh::polyhedron::{MixedOptions, MixedRemesh, Polyhedron, PolyhedronError, mixed_remesh};
 use metrosy::remesh::{Lattice, Size, measure, output};
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
@@ -49,6 +50,7 @@ pub(crate) fn run(mesh_arg: &str, spec: &Path, size: Size, out_dir: &Path, quiet
     out.add("report.json", serde_json::to_string_pretty(&report)?);
     out.add("remesh.png", remesh_picture(&mesh, &r, &on_output)?);
     out.add("field.png", field_picture(&mesh, &r, &on_input)?);
+    out.add("net.png", net_picture(&r)?);
     out.commit(out_dir)?;
     if !quiet {
         let (q, t) = face_kinds(&r);
@@ -240,6 +242,33 @@ fn field_picture(mesh: &SurfaceMesh, r: &MixedRemesh, field: &[Option<FaceField>
     }
     scene = cone_markers(scene, mesh, r);
     png(&scene)
+}
+
+/// The patch maps unfolded into P's net: the input's triangles through the maps (grey), the
+/// tessellation's lattice lines (blue on squares, orange on triangles), P's faces outlined.
+fn net_picture(r: &MixedRemesh) -> Result<Vec<u8>, CliError> {
+    let n = net(r);
+    let lift = |p: &Point2<f64>| Point3::new(p.x, p.y, 0.0);
+    let positions: Vec<Point3<f64>> = n.triangles.iter().flat_map(|t| t.iter().map(lift)).collect();
+    let tris: Vec<[u32; 3]> = (0..n.triangles.len() as u32).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+    let flat = SurfaceMesh::new(positions, tris).map_err(|e| CliError::input(format!("cannot draw the net: {e}")))?;
+    let mut scene = Scene::new(&flat);
+    let lifted = |p: &Point2<f64>| Point3::new(p.x, p.y, 1e-3);
+    for t in &n.triangles {
+        let points = t.iter().map(lifted).collect();
+        scene = scene.with_polyline(Polyline { points, color: Rgba::rgb(150, 150, 160), width: 0.6, closed: true });
+    }
+    for (seg, f) in &n.lattice {
+        let color = if r.polyhedron.faces[*f].len() == 4 { Rgba::rgb(30, 90, 200) } else { Rgba::rgb(220, 110, 20) };
+        scene = scene.with_polyline(Polyline { points: seg.iter().map(lifted).collect(), color, width: 1.3, closed: false });
+    }
+    for o in &n.outlines {
+        let points = o.iter().map(lifted).collect();
+        scene = scene.with_polyline(Polyline { points, color: Rgba::rgb(200, 30, 30), width: 2.5, closed: true });
+    }
+    let image = render(&scene, &RenderOptions::default().with_size(1000, 1000))
+        .map_err(|e| CliError::input(format!("cannot render: {e}")))?;
+    image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))
 }
 
 fn face_area(mesh: &SurfaceMesh, f: metrosy::mesh::FaceId) -> f64 {

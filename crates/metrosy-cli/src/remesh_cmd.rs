@@ -51,7 +51,7 @@ pub(crate) struct RemeshArgs {
     /// A polyhedron P, `{"faces": [[a, b, c, d], [a, d, e], …]}` of mesh vertex ids (its cones),
     /// counter-clockwise: a mixed triangle–quad remesh face by face of P (the paper's obelisk,
     /// Fig. 1 c–d) instead of a lattice remesh; writes remesh.obj, report.json, remesh.png,
-    /// field.png, field_remesh.txt and field_input.txt.
+    /// field.png, net.png, field_remesh.txt and field_input.txt.
     #[arg(long, conflicts_with_all = ["spec", "lattice", "cones"])]
     polyhedron: Option<PathBuf>,
     /// Output folder: remesh.obj, param.obj, report.json, remesh.png (and spec.sings without --spec).

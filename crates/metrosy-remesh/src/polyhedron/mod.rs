@@ -19,6 +19,7 @@
 //! | [`chart`] | every patch mapped onto its convex target (Tutte, bijective by construction) |
 //! | [`tessellate`] | lattice points lifted to the surface, shared along P's edges, joined into faces |
 //! | [`field`] | the mixed field per output face and per input face |
+//! | [`net`] | the patch maps unfolded into P's net (for pictures) |
 //!
 //! What is *not* done (see `docs/REMESH.md`): P's edges are shortest edge paths of the
 //! (refined) mesh in the flat metric, not straightened geodesics, and the patch maps are Tutte
@@ -59,6 +60,7 @@ pub mod classes;
 mod error;
 pub mod field;
 pub mod patches;
+pub mod net;
 mod paths;
 pub mod spec;
 pub mod tessellate;
