@@ -74,6 +74,13 @@ cp out/amphora_quads/remesh.png "$img/remesh_amphora_quads.png"
 $m remesh "$S/amphora.obj" --lattice triangle --faces 3000 --out out/amphora_tris
 cp out/amphora_tris/remesh.png "$img/remesh_amphora_triangles.png"
 
+# Fig. 1 (c-d): the obelisk on bimba (pyramid on the head, prism on the bust).
+printf '{"faces": [[56, 184, 620, 489], [56, 489, 77, 243], [243, 77, 296], [489, 620, 173, 77], [77, 173, 296], [620, 184, 235, 173], [173, 235, 296], [184, 56, 243, 235], [235, 243, 296]]}' > obelisk_bimba.json
+$m remesh "$S/bimba_1k.obj" --polyhedron obelisk_bimba.json --faces 600 --out out/obelisk_bimba
+cp out/obelisk_bimba/remesh.png "$img/obelisk_bimba_remesh.png"
+cp out/obelisk_bimba/field.png "$img/obelisk_bimba_field.png"
+cp out/obelisk_bimba/net.png "$img/obelisk_bimba_net.png"
+
 $m knot builtin:plait-8x5 --out out/plait --size 900x600
 cp out/plait/knot.png "$img/knot_plait.png"
 $m knot builtin:cube-4 --out out/cube --size 1200x600 --view -1,-0.8,-0.6

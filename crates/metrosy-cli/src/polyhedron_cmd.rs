@@ -207,7 +207,7 @@ fn remesh_picture(mesh: &SurfaceMesh, r: &MixedRemesh, field: &[Option<FaceField
         }
     }
     // Only with few faces: the glyphs would hide the edges otherwise.
-    if m.faces.len() <= 600 {
+    if m.faces.len() <= 1000 {
         for (f, ff) in m.faces.iter().zip(field) {
             let Some(ff) = ff else { continue };
             let ps: Vec<Point3<f64>> = f.iter().map(|&i| m.positions[i as usize]).collect();
@@ -229,8 +229,8 @@ fn field_picture(mesh: &SurfaceMesh, r: &MixedRemesh, field: &[Option<FaceField>
         let points = p.iter().map(|&v| *refined.position(v)).collect();
         scene = scene.with_polyline(Polyline { points, color: Rgba::rgb(200, 30, 30), width: 2.5, closed: false });
     }
-    // About 1500 glyphs at most: every k-th face.
-    let step = (mesh.num_faces() / 1500).max(1);
+    // About 700 glyphs at most: every k-th face.
+    let step = mesh.num_faces().div_ceil(700).max(1);
     let area = mesh.faces().map(|f| face_area(mesh, f)).sum::<f64>() / mesh.num_faces().max(1) as f64;
     for (f, ff) in mesh.faces().zip(field).step_by(step) {
         let Some(ff) = ff else { continue };
@@ -238,7 +238,7 @@ fn field_picture(mesh: &SurfaceMesh, r: &MixedRemesh, field: &[Option<FaceField>
         let ps = vs.map(|v| *mesh.position(v));
         let c = Point3::from((ps[0].coords + ps[1].coords + ps[2].coords) / 3.0);
         let normal = (ps[1] - ps[0]).cross(&(ps[2] - ps[0]));
-        scene = glyph(scene, c, normal, ff, 0.6 * (area * step as f64).sqrt());
+        scene = glyph(scene, c, normal, ff, 0.4 * (area * step as f64).sqrt());
     }
     scene = cone_markers(scene, mesh, r);
     png(&scene)
