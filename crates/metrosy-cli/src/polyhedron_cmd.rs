@@ -260,7 +260,12 @@ fn net_picture(r: &MixedRemesh) -> Result<Vec<u8>, CliError> {
     }
     for (seg, f) in &n.lattice {
         let color = if r.polyhedron.faces[*f].len() == 4 { Rgba::rgb(30, 90, 200) } else { Rgba::rgb(220, 110, 20) };
-        scene = scene.with_polyline(Polyline { points: seg.iter().map(lifted).collect(), color, width: 1.3, closed: false });
+        scene = scene.with_polyline(Polyline {
+            points: seg.iter().map(lifted).collect(),
+            color,
+            width: 1.3,
+            closed: false,
+        });
     }
     for o in &n.outlines {
         let points = o.iter().map(lifted).collect();

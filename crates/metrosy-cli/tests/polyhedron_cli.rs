@@ -28,7 +28,8 @@ fn the_obelisk_on_the_sphere() {
     for f in ["remesh.obj", "report.json", "remesh.png", "field.png", "field_remesh.txt", "field_input.txt"] {
         assert!(out.join(f).exists(), "{f} missing");
     }
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     // n: the class of the triangles' edges (edge 0 is the bottom square's first side, joined to
     // the triangles through the side quads); m: the other class.
     let classes = report["classes"].as_array().unwrap();
@@ -37,7 +38,8 @@ fn the_obelisk_on_the_sphere() {
     let m = classes.iter().map(|c| c["steps"].as_u64().unwrap() as usize).find(|&s| s != n).unwrap_or(n);
     // Faces counted from the OBJ itself.
     let obj = std::fs::read_to_string(out.join("remesh.obj")).unwrap();
-    let sides: Vec<usize> = obj.lines().filter(|l| l.starts_with("f ")).map(|l| l.split_whitespace().count() - 1).collect();
+    let sides: Vec<usize> =
+        obj.lines().filter(|l| l.starts_with("f ")).map(|l| l.split_whitespace().count() - 1).collect();
     let quads = sides.iter().filter(|&&s| s == 4).count();
     let triangles = sides.iter().filter(|&&s| s == 3).count();
     assert_eq!(quads + triangles, sides.len());
@@ -48,7 +50,8 @@ fn the_obelisk_on_the_sphere() {
     assert_eq!(twelfths.iter().filter(|&&k| k == 2).count(), 4, "four top vertices of K = π/3");
     assert_eq!(twelfths.iter().filter(|&&k| k == 3).count(), 4, "four bottom vertices of K = π/2");
     let field = std::fs::read_to_string(out.join("field_remesh.txt")).unwrap();
-    let ns: Vec<&str> = field.lines().filter(|l| !l.starts_with('#')).skip(1).map(|l| l.split(' ').next().unwrap()).collect();
+    let ns: Vec<&str> =
+        field.lines().filter(|l| !l.starts_with('#')).skip(1).map(|l| l.split(' ').next().unwrap()).collect();
     assert_eq!(ns.len(), sides.len());
     assert!(ns.iter().zip(&sides).all(|(n, &s)| (*n == "4") == (s == 4) && (*n == "6") == (s == 3)));
 }
@@ -59,7 +62,14 @@ fn a_bad_polyhedron_is_refused_with_its_face() {
     let spec = dir.0.join("bad.json");
     std::fs::write(&spec, r#"{"faces": [[0, 1, 2, 3, 4]]}"#).unwrap();
     let out = scratch("polyhedron_cli", "bad_out");
-    let o = metrosy(&["remesh", "builtin:sphere", "--polyhedron", spec.to_str().unwrap(), "--out", out.0.to_str().unwrap()]);
+    let o = metrosy(&[
+        "remesh",
+        "builtin:sphere",
+        "--polyhedron",
+        spec.to_str().unwrap(),
+        "--out",
+        out.0.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("face 0") && err.contains("5 corners"), "{err}");

@@ -109,10 +109,8 @@ fn count(r: &MixedRemesh, mesh: &SurfaceMesh, cones: &HashMap<u64, i32>) -> Coun
     c.non_manifold_edges = uses.values().filter(|&&u| u != 2).count();
     let used = nbrs.iter().filter(|n| !n.is_empty()).count();
     c.chi = used as i64 - uses.len() as i64 + out.faces.len() as i64;
-    let cone_at: HashMap<[u64; 3], i32> = cones
-        .iter()
-        .map(|(&v, &k)| (key(mesh.position(metrosy_mesh::VertexId(v as u32))), k))
-        .collect();
+    let cone_at: HashMap<[u64; 3], i32> =
+        cones.iter().map(|(&v, &k)| (key(mesh.position(metrosy_mesh::VertexId(v as u32))), k)).collect();
     let mut cones_found = 0;
     for (i, &(q, t)) in around.iter().enumerate() {
         let k = cone_at.get(&key(&out.positions[i])).copied();
@@ -150,11 +148,17 @@ fn check_obelisk(mesh: &SurfaceMesh, axis: usize, h: f64) -> MixedRemesh {
     assert_eq!((c.non_manifold_edges, c.misoriented, c.chi), (0, 0, 2));
     // Off the cones: inside squares (4 quads, valence 4), inside triangles (6 triangles,
     // valence 6), on square–triangle interfaces (2 quads + 3 triangles, valence 5); nothing else.
-    for (&(q, t, valence), _) in &c.regular {
-        assert!(matches!((q, t, valence), (4, 0, 4) | (0, 6, 6) | (2, 3, 5)), "a vertex with {q} quads, {t} triangles, valence {valence}");
+    for &(q, t, valence) in c.regular.keys() {
+        assert!(
+            matches!((q, t, valence), (4, 0, 4) | (0, 6, 6) | (2, 3, 5)),
+            "a vertex with {q} quads, {t} triangles, valence {valence}"
+        );
     }
     // Every kind occurs (n, m ≥ 2): 4(n−1)(m−1) + (n−1)² inside squares, 4 × (n−1)(n−2)/2 inside triangles, 4(n−1) on the interface.
-    assert_eq!(c.regular.get(&(4, 0, 4)).copied().unwrap_or(0), 4 * (n - 1) * (m - 1) + (n - 1) * (n - 1) + 4 * (m - 1) + 4 * (n - 1));
+    assert_eq!(
+        c.regular.get(&(4, 0, 4)).copied().unwrap_or(0),
+        4 * (n - 1) * (m - 1) + (n - 1) * (n - 1) + 4 * (m - 1) + 4 * (n - 1)
+    );
     assert_eq!(c.regular.get(&(0, 6, 6)).copied().unwrap_or(0), 4 * (n - 1) * (n - 2) / 2 + 4 * (n - 1));
     assert_eq!(c.regular.get(&(2, 3, 5)).copied().unwrap_or(0), 4 * (n - 1));
     r
@@ -181,10 +185,19 @@ fn obelisk_on_a_shared_genus_0_mesh() {
 
 /// The cube's corners (±1, ±1, ±1) as nearest mesh vertices, and its six faces.
 fn cube(mesh: &SurfaceMesh) -> (Vec<Vec<u64>>, Vec<u64>) {
-    let c: Vec<u64> = [(-1., -1., -1.), (1., -1., -1.), (1., 1., -1.), (-1., 1., -1.), (-1., -1., 1.), (1., -1., 1.), (1., 1., 1.), (-1., 1., 1.)]
-        .iter()
-        .map(|&(x, y, z)| nearest(mesh, Vector3::new(x, y, z)))
-        .collect();
+    let c: Vec<u64> = [
+        (-1., -1., -1.),
+        (1., -1., -1.),
+        (1., 1., -1.),
+        (-1., 1., -1.),
+        (-1., -1., 1.),
+        (1., -1., 1.),
+        (1., 1., 1.),
+        (-1., 1., 1.),
+    ]
+    .iter()
+    .map(|&(x, y, z)| nearest(mesh, Vector3::new(x, y, z)))
+    .collect();
     let faces = vec![
         vec![c[0], c[3], c[2], c[1]],
         vec![c[4], c[5], c[6], c[7]],
@@ -295,10 +308,16 @@ fn refusals_name_the_face_vertex_or_value() {
     let nv = sphere.num_vertices() as u64;
     let err = |faces: Vec<Vec<u64>>| Polyhedron::new(&faces, &sphere).unwrap_err();
     assert_eq!(err(vec![vec![0, 1, 2, 3, 4]]), PolyhedronError::Sides { face: 0, sides: 5 });
-    assert_eq!(err(vec![vec![0, 1, nv]]), PolyhedronError::VertexOutOfRange { face: 0, vertex: nv, vertices: nv as usize });
+    assert_eq!(
+        err(vec![vec![0, 1, nv]]),
+        PolyhedronError::VertexOutOfRange { face: 0, vertex: nv, vertices: nv as usize }
+    );
     assert_eq!(err(vec![vec![0, 1, 1]]), PolyhedronError::RepeatedVertex { face: 0, vertex: 1 });
     assert_eq!(err(vec![vec![0, 1, 2]]), PolyhedronError::OpenEdge { from: 0, to: 1, face: 0 });
-    assert_eq!(err(vec![vec![0, 1, 2], vec![0, 1, 3]]), PolyhedronError::DirectedEdgeTwice { from: 0, to: 1, first: 0, second: 1 });
+    assert_eq!(
+        err(vec![vec![0, 1, 2], vec![0, 1, 3]]),
+        PolyhedronError::DirectedEdgeTwice { from: 0, to: 1, first: 0, second: 1 }
+    );
     assert_eq!(err(vec![]), PolyhedronError::Empty);
     assert!(matches!(Polyhedron::from_json("{\"face\": []}", &sphere), Err(PolyhedronError::Json(_))));
     // A tetrahedron is fine; two tetrahedra sharing a vertex are pinched there.
@@ -313,10 +332,14 @@ fn refusals_name_the_face_vertex_or_value() {
 fn a_polyhedron_of_another_genus_is_refused() {
     let (torus, _) = torus_grid();
     let (faces, _) = cube(&torus);
-    assert_eq!(Polyhedron::new(&faces, &torus).unwrap_err(), PolyhedronError::Genus { polyhedron: 2, genus_p: 0, mesh: 0 });
+    assert_eq!(
+        Polyhedron::new(&faces, &torus).unwrap_err(),
+        PolyhedronError::Genus { polyhedron: 2, genus_p: 0, mesh: 0 }
+    );
     let sphere = shapes::icosphere(3);
     let (_, faces) = torus_grid();
-    let faces: Vec<Vec<u64>> = faces.iter().map(|f| f.iter().map(|v| v % sphere.num_vertices() as u64).collect()).collect();
+    let faces: Vec<Vec<u64>> =
+        faces.iter().map(|f| f.iter().map(|v| v % sphere.num_vertices() as u64).collect()).collect();
     assert!(matches!(Polyhedron::new(&faces, &sphere), Err(PolyhedronError::Genus { polyhedron: 0, mesh: 2, .. })));
 }
 
@@ -326,7 +349,8 @@ fn a_clockwise_polyhedron_is_refused_at_a_cone() {
     let (faces, _) = cube(&sphere);
     let reversed: Vec<Vec<u64>> = faces.iter().map(|f| f.iter().rev().copied().collect()).collect();
     let p = Polyhedron::new(&reversed, &sphere).unwrap();
-    let e = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2)).with_max_refinements(0)).unwrap_err();
+    let e = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2)).with_max_refinements(0))
+        .unwrap_err();
     assert!(matches!(e, PolyhedronError::ConeOrder { .. }), "{e}");
 }
 

@@ -50,7 +50,9 @@ pub enum PolyhedronError {
     },
     /// A directed edge used by two faces (the faces are not consistently oriented, or the edge
     /// is in more than two faces).
-    #[error("the polyhedron's edge {from} → {to} is used in that direction by faces {first} and {second}: the faces are not consistently oriented, or the edge is in more than two faces")]
+    #[error(
+        "the polyhedron's edge {from} → {to} is used in that direction by faces {first} and {second}: the faces are not consistently oriented, or the edge is in more than two faces"
+    )]
     DirectedEdgeTwice {
         /// Tail of the edge.
         from: u32,
@@ -62,7 +64,9 @@ pub enum PolyhedronError {
         second: usize,
     },
     /// An edge in only one face: the polyhedron is not closed.
-    #[error("the polyhedron's edge {from} → {to} of face {face} has no face on its other side (no face uses {to} → {from}): the polyhedron is not closed")]
+    #[error(
+        "the polyhedron's edge {from} → {to} of face {face} has no face on its other side (no face uses {to} → {from}): the polyhedron is not closed"
+    )]
     OpenEdge {
         /// Tail.
         from: u32,
@@ -72,7 +76,9 @@ pub enum PolyhedronError {
         face: usize,
     },
     /// The faces at a vertex form more than one cycle (the polyhedron is pinched there).
-    #[error("the faces of the polyhedron at vertex {vertex} form {cycles} cycles, not one: the polyhedron is pinched there")]
+    #[error(
+        "the faces of the polyhedron at vertex {vertex} form {cycles} cycles, not one: the polyhedron is pinched there"
+    )]
     Pinched {
         /// The vertex.
         vertex: u32,
@@ -80,7 +86,9 @@ pub enum PolyhedronError {
         cycles: usize,
     },
     /// The polyhedron's Euler characteristic differs from the mesh's.
-    #[error("the polyhedron has χ = {polyhedron} (genus {genus_p}), the mesh χ = {mesh}: a polyhedron of the mesh's genus is needed")]
+    #[error(
+        "the polyhedron has χ = {polyhedron} (genus {genus_p}), the mesh χ = {mesh}: a polyhedron of the mesh's genus is needed"
+    )]
     Genus {
         /// χ of the polyhedron.
         polyhedron: i64,
@@ -121,7 +129,9 @@ pub enum PolyhedronError {
     Metric(#[from] MetricError),
     /// No edge path joins the two cones of a polyhedron edge without touching earlier paths or
     /// other cones, even on the refined mesh.
-    #[error("no edge path joins cones {from} and {to} (polyhedron edge {edge}) without crossing the {earlier} paths made before it, after {refinements} refinements of the mesh")]
+    #[error(
+        "no edge path joins cones {from} and {to} (polyhedron edge {edge}) without crossing the {earlier} paths made before it, after {refinements} refinements of the mesh"
+    )]
     PathBlocked {
         /// The polyhedron edge (index in the report's edge list).
         edge: usize,
@@ -135,7 +145,9 @@ pub enum PolyhedronError {
         refinements: usize,
     },
     /// The paths leave a cone in another cyclic order than the polyhedron's edges.
-    #[error("at cone {vertex} the paths leave in the cyclic order {found:?} of neighbour cones, the polyhedron's order is {expected:?}: the shortest paths do not embed the polyhedron (choose cones nearer the polyhedron's shape, or a finer mesh)")]
+    #[error(
+        "at cone {vertex} the paths leave in the cyclic order {found:?} of neighbour cones, the polyhedron's order is {expected:?}: the shortest paths do not embed the polyhedron (choose cones nearer the polyhedron's shape, or a finer mesh)"
+    )]
     ConeOrder {
         /// The cone.
         vertex: u32,
@@ -145,7 +157,9 @@ pub enum PolyhedronError {
         expected: Vec<u32>,
     },
     /// A region cut out by the paths is not the disk of one polyhedron face.
-    #[error("the region of polyhedron face {face} cut out by the paths is not a disk bounded by that face alone: {why}")]
+    #[error(
+        "the region of polyhedron face {face} cut out by the paths is not a disk bounded by that face alone: {why}"
+    )]
     Patch {
         /// The polyhedron face.
         face: usize,
@@ -165,7 +179,9 @@ pub enum PolyhedronError {
     },
     /// A mesh triangle's image under a patch map is not positively oriented (the map is bijective
     /// in exact arithmetic; this is round-off on a degenerate patch).
-    #[error("the map of polyhedron face {face} folds mesh face {mesh_face} (orientation {orientation:e}): not bijective in floating point")]
+    #[error(
+        "the map of polyhedron face {face} folds mesh face {mesh_face} (orientation {orientation:e}): not bijective in floating point"
+    )]
     Fold {
         /// The polyhedron face.
         face: usize,

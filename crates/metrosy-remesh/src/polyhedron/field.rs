@@ -21,11 +21,7 @@ pub struct FaceField {
 /// The field on the output's faces: the direction of each face's `e₁` edge.
 pub fn output_field(r: &MixedRemesh) -> Vec<FaceField> {
     let t = &r.tessellation;
-    t.face_patch
-        .iter()
-        .zip(&t.face_direction)
-        .map(|(&f, &d)| FaceField { n: symmetry(r, f), direction: d })
-        .collect()
+    t.face_patch.iter().zip(&t.face_direction).map(|(&f, &d)| FaceField { n: symmetry(r, f), direction: d }).collect()
 }
 
 /// The field on the input's faces, read from the patch maps' Jacobians: `e₁` pulled back to the

@@ -59,8 +59,8 @@ pub mod chart;
 pub mod classes;
 mod error;
 pub mod field;
-pub mod patches;
 pub mod net;
+pub mod patches;
 mod paths;
 pub mod spec;
 pub mod tessellate;
@@ -169,15 +169,19 @@ pub fn mixed_remesh(
     let mut level = 0;
     loop {
         let attempt = paths_on(&refinement.mesh, poly, &cones, options, level);
-        let result = attempt.and_then(|(paths, residual, segments)| {
-            let chords = patches::chords(refinement.mesh.connectivity(), &paths);
-            let split = if chords.is_empty() { refinement.clone() } else { refinement.then_split(&chords).map_err(refine_err)? };
-            let patches = patches::patches(split.mesh.connectivity(), poly, &paths)?;
-            Ok((paths, (residual, segments), split, chords.len(), patches))
+        let result = attempt.and_then(|found| {
+            let chords = patches::chords(refinement.mesh.connectivity(), &found.paths);
+            let split = if chords.is_empty() {
+                refinement.clone()
+            } else {
+                refinement.then_split(&chords).map_err(refine_err)?
+            };
+            let patches = patches::patches(split.mesh.connectivity(), poly, &found.paths)?;
+            Ok((found, split, chords.len(), patches))
         });
         match result {
-            Ok((paths, metric, split, chords_split, patches)) => {
-                return finish(poly, options, split, level, chords_split, metric, paths, patches);
+            Ok((found, split, chords_split, patches)) => {
+                return finish(poly, options, split, level, chords_split, found, patches);
             }
             Err(
                 PolyhedronError::PathBlocked { .. } | PolyhedronError::ConeOrder { .. } | PolyhedronError::Patch { .. },
@@ -191,6 +195,16 @@ pub fn mixed_remesh(
     }
 }
 
+/// P's edges found on a mesh.
+struct Found {
+    /// One path per edge of P.
+    paths: Vec<Vec<VertexId>>,
+    /// The flat metric's residual.
+    residual: f64,
+    /// Every path's segment lengths in the metric.
+    segments: Vec<Vec<f64>>,
+}
+
 /// The paths on `mesh` in the flat cone metric with P's curvatures, and the metric's residual.
 fn paths_on(
     mesh: &SurfaceMesh,
@@ -198,7 +212,7 @@ fn paths_on(
     cones: &[(VertexId, i32)],
     options: &MixedOptions,
     level: usize,
-) -> Result<(Vec<Vec<VertexId>>, f64, Vec<Vec<f64>>), PolyhedronError> {
+) -> Result<Found, PolyhedronError> {
     let conn = mesh.connectivity();
     let spec = ConeSpec::from_cones(conn, cones, 12)?;
     let lengths = mesh.edge_lengths();
@@ -209,11 +223,8 @@ fn paths_on(
         let [a, b] = conn.edge_vertices(e);
         metric_lengths[e] = ((metric.u[a] + metric.u[b]) / 2.0).exp() * lengths[e];
     }
-    let euclid: Vec<f64> = poly
-        .edges
-        .iter()
-        .map(|e| (mesh.position(VertexId(e.a)) - mesh.position(VertexId(e.b))).norm())
-        .collect();
+    let euclid: Vec<f64> =
+        poly.edges.iter().map(|e| (mesh.position(VertexId(e.a)) - mesh.position(VertexId(e.b))).norm()).collect();
     let paths = paths::shortest_paths(conn, &metric_lengths, &euclid, poly, level)?;
     paths::check_order(conn, poly, &paths)?;
     // Segment lengths of every path in the metric (paths follow mesh edges by construction).
@@ -223,22 +234,22 @@ fn paths_on(
             .collect()
     };
     let segments = paths.iter().map(along).collect();
-    Ok((paths, metric.max_residual, segments))
+    Ok(Found { paths, residual: metric.max_residual, segments })
 }
 
-#[allow(clippy::too_many_arguments)]
 fn finish(
     poly: &Polyhedron,
     options: &MixedOptions,
     refinement: Refinement,
     refinements: usize,
     chords_split: usize,
-    (metric_residual, segments): (f64, Vec<Vec<f64>>),
-    paths: Vec<Vec<VertexId>>,
+    found: Found,
     patches: Vec<Patch>,
 ) -> Result<MixedRemesh, PolyhedronError> {
+    let Found { paths, residual: metric_residual, segments } = found;
     let mesh = &refinement.mesh;
-    let path_length = |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
+    let path_length =
+        |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
     let lengths: Vec<f64> = paths.iter().map(path_length).collect();
     let arc: Vec<Vec<f64>> = segments.iter().map(|s| chart::fractions(s.iter().copied())).collect();
     let raw: Vec<f64> = segments.iter().map(|s| s.iter().sum()).collect();
@@ -251,10 +262,8 @@ fn finish(
         Size::Faces(target) => size_for_faces(poly, &metric_lengths, target),
     };
     let classes = Classes::new(poly, &metric_lengths, h);
-    let charts = patches
-        .iter()
-        .map(|p| chart::chart(mesh, poly, &classes, &paths, &arc, p))
-        .collect::<Result<Vec<_>, _>>()?;
+    let charts =
+        patches.iter().map(|p| chart::chart(mesh, poly, &classes, &paths, &arc, p)).collect::<Result<Vec<_>, _>>()?;
     let tessellation = tessellate::tessellate(mesh, poly, &classes, &paths, &arc, &patches, &charts)?;
     Ok(MixedRemesh {
         polyhedron: poly.clone(),

@@ -48,11 +48,7 @@ fn lattice_lines(triangle: bool, n: usize, m: usize) -> Vec<[[f64; 2]; 2]> {
 
 /// Lattice coordinates to the plane: the identity on squares, `e₁, e₂` on triangles.
 fn cartesian(triangle: bool, uv: [f64; 2]) -> Point2<f64> {
-    if triangle {
-        Point2::new(uv[0] + 0.5 * uv[1], uv[1] * 3f64.sqrt() / 2.0)
-    } else {
-        Point2::new(uv[0], uv[1])
-    }
+    if triangle { Point2::new(uv[0] + 0.5 * uv[1], uv[1] * 3f64.sqrt() / 2.0) } else { Point2::new(uv[0], uv[1]) }
 }
 
 /// A rigid motion of the plane: `p ↦ R p + t`.

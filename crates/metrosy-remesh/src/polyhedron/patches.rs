@@ -94,8 +94,9 @@ pub(crate) fn patches(
             sides.push(boundary.len());
             boundary.extend_from_slice(&side[..side.len() - 1]);
             for w in side.windows(2) {
-                let h = halfedge_between(mesh, w[0], w[1])
-                    .ok_or_else(|| bad(f, format!("path vertices {} and {} are not joined by an edge", w[0].0, w[1].0)))?;
+                let h = halfedge_between(mesh, w[0], w[1]).ok_or_else(|| {
+                    bad(f, format!("path vertices {} and {} are not joined by an edge", w[0].0, w[1].0))
+                })?;
                 let g = mesh.face(h).ok_or_else(|| bad(f, "a path runs along the mesh's boundary".into()))?;
                 let here = region[g.index()];
                 if *r.get_or_insert(here) != here {
@@ -119,7 +120,11 @@ pub(crate) fn patches(
                 if cut[mesh.edge(h).index()] && !halfedges.contains(&h) {
                     return Err(bad(
                         f,
-                        format!("the path edge {} → {} inside it is not one of its sides", mesh.tail(h).0, mesh.head(h).0),
+                        format!(
+                            "the path edge {} → {} inside it is not one of its sides",
+                            mesh.tail(h).0,
+                            mesh.head(h).0
+                        ),
                     ));
                 }
             }

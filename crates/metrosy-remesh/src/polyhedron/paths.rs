@@ -6,6 +6,9 @@
 //! These are shortest *edge paths*, not straightened geodesics: the metric's geodesics would cross
 //! faces (FlipOut, Sharp and Crane 2020, would make them edges of an intrinsic triangulation).
 //! The patch maps below only need disjoint simple curves in the right order, which edge paths are.
+//! When the metric needed intrinsic flips, `e^{(u_i+u_j)/2} ℓ_ij` is the discrete conformal length
+//! of an input edge, not the distance between its ends in the flipped triangulation's metric: the
+//! paths are then shortest for that edge weighting, which only steers them.
 
 use super::{Polyhedron, PolyhedronError};
 use metrosy_mesh::dijkstra::HeapEntry;

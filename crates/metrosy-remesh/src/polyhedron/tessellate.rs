@@ -93,7 +93,8 @@ impl Grid {
 
     /// The face containing `x` (most inside among those whose barycentrics are ≥ −1e-9).
     fn locate(&self, chart: &Chart, mesh: &SurfaceMesh, x: [f64; 2]) -> Option<(FaceId, [f64; 3])> {
-        let cell = |v: f64, d: usize| ((v / self.extent[d] * self.size as f64).floor().max(0.0) as usize).min(self.size - 1);
+        let cell =
+            |v: f64, d: usize| ((v / self.extent[d] * self.size as f64).floor().max(0.0) as usize).min(self.size - 1);
         let conn = mesh.connectivity();
         let mut best: Option<(f64, FaceId, [f64; 3])> = None;
         for &g in &self.cells[cell(x[1], 1) * self.size + cell(x[0], 0)] {
@@ -203,14 +204,14 @@ pub(crate) fn tessellate(
                 ids[j * cols + i] = if id != u32::MAX {
                     id
                 } else {
-                    let (g, bary) = grid
-                        .locate(chart, mesh, [i as f64, j as f64])
-                        .ok_or(PolyhedronError::Locate { face: f, i, j })?;
+                    let (g, bary) = grid.locate(chart, mesh, [i as f64, j as f64]).ok_or(PolyhedronError::Locate {
+                        face: f,
+                        i,
+                        j,
+                    })?;
                     let vs = conn.face_vertices(g);
-                    let p = vs
-                        .iter()
-                        .zip(bary)
-                        .fold(Vector3::zeros(), |acc, (&v, w)| acc + mesh.position(v).coords * w);
+                    let p =
+                        vs.iter().zip(bary).fold(Vector3::zeros(), |acc, (&v, w)| acc + mesh.position(v).coords * w);
                     b.push(Point3::from(p), (g, bary), None)
                 };
             }
