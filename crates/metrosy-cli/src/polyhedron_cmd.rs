@@ -25,6 +25,7 @@ fn failure(e: PolyhedronError) -> CliError {
         | PolyhedronError::DirectedEdgeTwice { .. }
         | PolyhedronError::OpenEdge { .. }
         | PolyhedronError::Pinched { .. }
+        | PolyhedronError::Clockwise { .. }
         | PolyhedronError::Genus { .. }
         | PolyhedronError::Mesh { .. }
         | PolyhedronError::Size { .. } => 2,

@@ -344,14 +344,12 @@ fn a_polyhedron_of_another_genus_is_refused() {
 }
 
 #[test]
-fn a_clockwise_polyhedron_is_refused_at_a_cone() {
+fn a_clockwise_polyhedron_is_refused() {
     let sphere = shapes::icosphere(3);
     let (faces, _) = cube(&sphere);
     let reversed: Vec<Vec<u64>> = faces.iter().map(|f| f.iter().rev().copied().collect()).collect();
-    let p = Polyhedron::new(&reversed, &sphere).unwrap();
-    let e = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2)).with_max_refinements(0))
-        .unwrap_err();
-    assert!(matches!(e, PolyhedronError::ConeOrder { .. }), "{e}");
+    let e = Polyhedron::new(&reversed, &sphere).unwrap_err();
+    assert_eq!(e, PolyhedronError::Clockwise { reversed: 6, faces: 6, first: 0 });
 }
 
 #[test]
@@ -365,4 +363,14 @@ fn a_bad_size_is_refused() {
     let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Faces(600))).unwrap();
     let f = r.tessellation.mesh.faces.len();
     assert!((400..=800).contains(&f), "{f} faces for 600");
+}
+
+#[test]
+fn a_polyhedron_of_another_mesh_is_refused() {
+    let big = shapes::icosphere(3);
+    let small = shapes::icosphere(1);
+    let (faces, _) = cube(&big);
+    let p = Polyhedron::new(&faces, &big).unwrap();
+    let e = mixed_remesh(&small, &p, &MixedOptions::default()).unwrap_err();
+    assert!(matches!(e, PolyhedronError::VertexOutOfRange { vertices: 42, .. }), "{e}");
 }

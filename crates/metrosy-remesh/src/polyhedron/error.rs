@@ -75,6 +75,18 @@ pub enum PolyhedronError {
         /// The face using it.
         face: usize,
     },
+    /// Most faces of P turn clockwise about the surface's outward normal.
+    #[error(
+        "{reversed} of the polyhedron's {faces} faces (face {first} first) turn clockwise about the mesh's outward normal: list every face's corners counter-clockwise"
+    )]
+    Clockwise {
+        /// Faces that look clockwise.
+        reversed: usize,
+        /// All faces.
+        faces: usize,
+        /// The first of them.
+        first: usize,
+    },
     /// The faces at a vertex form more than one cycle (the polyhedron is pinched there).
     #[error(
         "the faces of the polyhedron at vertex {vertex} form {cycles} cycles, not one: the polyhedron is pinched there"

@@ -163,22 +163,26 @@ pub fn mixed_remesh(
         Size::Faces(0) => return Err(PolyhedronError::Size { what: "face count", value: 0.0 }),
         _ => {}
     }
+    // A polyhedron is validated against one mesh; refuse it on another rather than index past it.
+    let nv = mesh.num_vertices();
+    for (face, f) in poly.faces.iter().enumerate() {
+        for &v in f {
+            if v as usize >= nv {
+                return Err(PolyhedronError::VertexOutOfRange { face, vertex: v as u64, vertices: nv });
+            }
+            if !mesh.is_referenced(VertexId(v)) {
+                return Err(PolyhedronError::UnreferencedVertex { face, vertex: v });
+            }
+        }
+    }
     let cones: Vec<(VertexId, i32)> = poly.cones.iter().map(|c| (VertexId(c.vertex), c.twelfths)).collect();
     let mut refinement = Refinement::identity(mesh);
     let refine_err = |e: metrosy_mesh::refine::RefineError| PolyhedronError::Refine(e.to_string());
+    let euclid: Vec<f64> =
+        poly.edges.iter().map(|e| (mesh.position(VertexId(e.a)) - mesh.position(VertexId(e.b))).norm()).collect();
     let mut level = 0;
     loop {
-        let attempt = paths_on(&refinement.mesh, poly, &cones, options, level);
-        let result = attempt.and_then(|found| {
-            let chords = patches::chords(refinement.mesh.connectivity(), &found.paths);
-            let split = if chords.is_empty() {
-                refinement.clone()
-            } else {
-                refinement.then_split(&chords).map_err(refine_err)?
-            };
-            let patches = patches::patches(split.mesh.connectivity(), poly, &found.paths)?;
-            Ok((found, split, chords.len(), patches))
-        });
+        let result = attempt(&refinement, poly, &cones, &euclid, options, level);
         match result {
             Ok((found, split, chords_split, patches)) => {
                 return finish(poly, options, split, level, chords_split, found, patches);
@@ -195,6 +199,9 @@ pub fn mixed_remesh(
     }
 }
 
+/// How often the chords between blocked paths are split before the whole mesh is refined.
+const CHORD_ROUNDS: usize = 6;
+
 /// P's edges found on a mesh.
 struct Found {
     /// One path per edge of P.
@@ -205,36 +212,78 @@ struct Found {
     segments: Vec<Vec<f64>>,
 }
 
-/// The paths on `mesh` in the flat cone metric with P's curvatures, and the metric's residual.
-fn paths_on(
-    mesh: &SurfaceMesh,
+/// One attempt on `refinement`'s mesh: the flat cone metric with P's curvatures, the paths —
+/// where one is blocked by the earlier ones (two paths running side by side leave no vertex
+/// between them), the edges joining path vertices are split and the search goes on with the
+/// paths made — their order at the cones, the chords split, and the patches.
+fn attempt(
+    refinement: &Refinement,
     poly: &Polyhedron,
     cones: &[(VertexId, i32)],
+    euclid: &[f64],
     options: &MixedOptions,
     level: usize,
-) -> Result<Found, PolyhedronError> {
-    let conn = mesh.connectivity();
+) -> Result<(Found, Refinement, usize, Vec<Patch>), PolyhedronError> {
+    let refine_err = |e: metrosy_mesh::refine::RefineError| PolyhedronError::Refine(e.to_string());
+    let conn = refinement.mesh.connectivity();
     let spec = ConeSpec::from_cones(conn, cones, 12)?;
-    let lengths = mesh.edge_lengths();
-    let metric = cone_metric(Method::VertexScaling, conn, &lengths, &spec, &options.newton, |_| {})?;
-    // Vertex scaling: the metric length of a mesh edge is e^{(u_i + u_j)/2} ℓ_ij.
-    let mut metric_lengths = lengths.clone();
-    for e in conn.edges() {
-        let [a, b] = conn.edge_vertices(e);
-        metric_lengths[e] = ((metric.u[a] + metric.u[b]) / 2.0).exp() * lengths[e];
-    }
-    let euclid: Vec<f64> =
-        poly.edges.iter().map(|e| (mesh.position(VertexId(e.a)) - mesh.position(VertexId(e.b))).norm()).collect();
-    let paths = paths::shortest_paths(conn, &metric_lengths, &euclid, poly, level)?;
+    let metric =
+        cone_metric(Method::VertexScaling, conn, &refinement.mesh.edge_lengths(), &spec, &options.newton, |_| {})?;
+    let mut u: Vec<f64> = metric.u.as_slice().to_vec();
+    let mut current = refinement.clone();
+    let mut prefix: Vec<Vec<VertexId>> = Vec::new();
+    let mut round = 0;
+    let paths = loop {
+        let lengths = metric_lengths(&current.mesh, &u);
+        match paths::shortest_paths(current.mesh.connectivity(), &lengths, euclid, poly, &prefix, level) {
+            Ok(p) => break p,
+            Err(blocked) => {
+                let chords = patches::chords(current.mesh.connectivity(), &blocked.made);
+                if round == CHORD_ROUNDS || chords.is_empty() {
+                    return Err(blocked.error);
+                }
+                // A split edge's midpoint takes the mean conformal factor of its ends, in the
+                // order `split_edges` numbers the new vertices (first use in the list).
+                let mut seen = std::collections::HashSet::new();
+                for &e in &chords {
+                    if seen.insert(e) {
+                        let [a, b] = current.mesh.edge_vertices(e);
+                        u.push((u[a.index()] + u[b.index()]) / 2.0);
+                    }
+                }
+                current = current.then_split(&chords).map_err(refine_err)?;
+                prefix = blocked.made;
+                round += 1;
+            }
+        }
+    };
+    let conn = current.mesh.connectivity();
     paths::check_order(conn, poly, &paths)?;
+    let lengths = metric_lengths(&current.mesh, &u);
     // Segment lengths of every path in the metric (paths follow mesh edges by construction).
     let along = |p: &Vec<VertexId>| -> Vec<f64> {
         p.windows(2)
-            .map(|w| patches::halfedge_between(conn, w[0], w[1]).map_or(0.0, |h| metric_lengths[conn.edge(h)]))
+            .map(|w| patches::halfedge_between(conn, w[0], w[1]).map_or(0.0, |h| lengths[conn.edge(h)]))
             .collect()
     };
     let segments = paths.iter().map(along).collect();
-    Ok(Found { paths, residual: metric.max_residual, segments })
+    let found = Found { paths, residual: metric.max_residual, segments };
+    let chords = patches::chords(conn, &found.paths);
+    let split = if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
+    let patches = patches::patches(split.mesh.connectivity(), poly, &found.paths)?;
+    Ok((found, split, chords.len(), patches))
+}
+
+/// Vertex scaling: the metric length of a mesh edge is `e^{(u_i + u_j)/2} ℓ_ij`.
+fn metric_lengths(mesh: &SurfaceMesh, u: &[f64]) -> metrosy_mesh::EdgeData<f64> {
+    let conn = mesh.connectivity();
+    let mut lengths = mesh.edge_lengths();
+    for e in conn.edges() {
+        let [a, b] = conn.edge_vertices(e);
+        let (ua, ub) = (u.get(a.index()).copied().unwrap_or(0.0), u.get(b.index()).copied().unwrap_or(0.0));
+        lengths[e] *= ((ua + ub) / 2.0).exp();
+    }
+    lengths
 }
 
 fn finish(

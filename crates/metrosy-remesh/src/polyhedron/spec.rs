@@ -182,6 +182,7 @@ impl Polyhedron {
         if chi != mesh_chi {
             return Err(PolyhedronError::Genus { polyhedron: chi, genus_p: (2 - chi) / 2, mesh: mesh_chi });
         }
+        check_orientation(&out, mesh)?;
         let sum: f64 = cones.iter().map(|c| c.curvature).sum();
         let expected = 2.0 * PI * chi as f64;
         if (sum - expected).abs() > 1e-9 * (1.0 + expected.abs()) {
@@ -200,4 +201,29 @@ impl Polyhedron {
         let quads = self.faces.iter().filter(|f| f.len() == 4).count();
         (quads, self.faces.len() - quads)
     }
+}
+
+/// Refuses a P whose faces mostly turn clockwise about the surface's outward normal: each face's
+/// polygon normal (Newell's, of its cones' positions) against the mean of its cones' vertex
+/// normals. A clockwise P is the mirror of the one meant; its paths could still be made, wound
+/// round each other, so it is refused here by the majority rather than by a path failing later.
+/// One face alone may legitimately look reversed on a strongly curved surface, hence the majority.
+fn check_orientation(faces: &[Vec<u32>], mesh: &SurfaceMesh) -> Result<(), PolyhedronError> {
+    let normal_at = |v: u32| -> metrosy_mesh::nalgebra::Vector3<f64> {
+        mesh.vertex_faces(metrosy_mesh::VertexId(v)).map(|f| mesh.face_area_vector(f)).sum()
+    };
+    let mut reversed = Vec::new();
+    for (fi, f) in faces.iter().enumerate() {
+        let p: Vec<_> = f.iter().map(|&v| mesh.position(metrosy_mesh::VertexId(v)).coords).collect();
+        let newell: metrosy_mesh::nalgebra::Vector3<f64> =
+            (0..p.len()).map(|k| p[k].cross(&p[(k + 1) % p.len()])).sum();
+        let outward: metrosy_mesh::nalgebra::Vector3<f64> = f.iter().map(|&v| normal_at(v)).sum();
+        if newell.dot(&outward) < 0.0 {
+            reversed.push(fi);
+        }
+    }
+    if 2 * reversed.len() > faces.len() {
+        return Err(PolyhedronError::Clockwise { reversed: reversed.len(), faces: faces.len(), first: reversed[0] });
+    }
+    Ok(())
 }
