@@ -374,3 +374,74 @@ fn a_polyhedron_of_another_mesh_is_refused() {
     let e = mixed_remesh(&small, &p, &MixedOptions::default()).unwrap_err();
     assert!(matches!(e, PolyhedronError::VertexOutOfRange { vertices: 42, .. }), "{e}");
 }
+
+/// Valences by count of a polygon mesh's face list.
+fn poly_valences(faces: &[Vec<u32>], vertices: usize) -> BTreeMap<usize, usize> {
+    let mut nbrs: Vec<HashSet<u32>> = vec![HashSet::new(); vertices];
+    for f in faces {
+        for k in 0..f.len() {
+            let (a, b) = (f[k], f[(k + 1) % f.len()]);
+            nbrs[a as usize].insert(b);
+            nbrs[b as usize].insert(a);
+        }
+    }
+    let mut v = BTreeMap::new();
+    for n in nbrs.iter().filter(|n| !n.is_empty()) {
+        *v.entry(n.len()).or_insert(0) += 1;
+    }
+    v
+}
+
+#[test]
+fn cube_and_octahedron_match_the_lattice_remeshers_structure() {
+    use metrosy_remesh::{Lattice, RemeshOptions, remesh};
+    let sphere = shapes::icosphere(3);
+    // The cube: the quad remesher with the same 8 cones of π/2 (index 1/4).
+    let (faces, corners) = cube(&sphere);
+    let ours = mixed_remesh(
+        &sphere,
+        &Polyhedron::new(&faces, &sphere).unwrap(),
+        &MixedOptions::default().with_size(Size::Length(0.2)),
+    )
+    .unwrap();
+    let sings: Vec<_> = corners.iter().map(|&v| (metrosy_mesh::VertexId(v as u32), 1)).collect();
+    let (spec, _) = Lattice::Square.spec_from_sings(&sphere, 4, &sings).unwrap();
+    let quad =
+        remesh(&sphere, &spec, &RemeshOptions::default().with_lattice(Lattice::Square).with_size(Size::Length(0.2)))
+            .unwrap();
+    let (a, b) = (valences(&ours), poly_valences(&quad.mesh.faces, quad.mesh.positions.len()));
+    assert_eq!((a.get(&3), b.get(&3)), (Some(&8), Some(&8)), "{a:?} {b:?}");
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    assert!(quad.mesh.faces.iter().all(|f| f.len() == 4) && ours.tessellation.mesh.faces.iter().all(|f| f.len() == 4));
+    // The octahedron: the triangle remesher with 6 cones of 2π/3 (index 2/6).
+    let d = [(1., 0., 0.), (-1., 0., 0.), (0., 1., 0.), (0., -1., 0.), (0., 0., 1.), (0., 0., -1.)];
+    let [px, mx, py, my, pz, mz] = d.map(|(x, y, z)| nearest(&sphere, Vector3::new(x, y, z)));
+    let faces = vec![
+        vec![px, py, pz],
+        vec![py, mx, pz],
+        vec![mx, my, pz],
+        vec![my, px, pz],
+        vec![py, px, mz],
+        vec![mx, py, mz],
+        vec![my, mx, mz],
+        vec![px, my, mz],
+    ];
+    let ours = mixed_remesh(
+        &sphere,
+        &Polyhedron::new(&faces, &sphere).unwrap(),
+        &MixedOptions::default().with_size(Size::Length(0.2)),
+    )
+    .unwrap();
+    let sings: Vec<_> = [px, mx, py, my, pz, mz].iter().map(|&v| (metrosy_mesh::VertexId(v as u32), 2)).collect();
+    let (spec, _) = Lattice::Triangular.spec_from_sings(&sphere, 6, &sings).unwrap();
+    let tri = remesh(
+        &sphere,
+        &spec,
+        &RemeshOptions::default().with_lattice(Lattice::Triangular).with_size(Size::Length(0.2)),
+    )
+    .unwrap();
+    let (a, b) = (valences(&ours), poly_valences(&tri.mesh.faces, tri.mesh.positions.len()));
+    assert_eq!((a.get(&4), b.get(&4)), (Some(&6), Some(&6)), "{a:?} {b:?}");
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    assert!(tri.mesh.faces.iter().all(|f| f.len() == 3) && ours.tessellation.mesh.faces.iter().all(|f| f.len() == 3));
+}
