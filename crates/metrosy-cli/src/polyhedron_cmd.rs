@@ -142,6 +142,7 @@ fn report(mesh: &SurfaceMesh, r: &MixedRemesh) -> serde_json::Value {
         "metric_residual": r.metric_residual,
         "mesh_refinements": r.refinements,
         "chords_split": r.chords_split,
+        "blocked_path_rounds": r.blocked_rounds,
         "output": {"quads": q, "triangles": t, "vertices": m.vertices, "edges": m.edges,
                    "euler_characteristic": m.euler_characteristic, "valences": m.valences,
                    "non_manifold_edges": m.non_manifold_edges, "misoriented_edges": m.misoriented_edges,

@@ -172,6 +172,19 @@ fn obelisk_on_an_icosphere() {
 }
 
 #[test]
+fn obelisk_on_the_bunny_resumes_blocked_paths() {
+    // The bunny with the obelisk along z: a path is blocked by two earlier ones running side by
+    // side, the edges between them are split and the search resumes.
+    let Some(path) = metrosy_testkit::mesh_file("bunny.obj") else {
+        eprintln!("bunny.obj absent: skipped");
+        return;
+    };
+    let mesh = metrosy_mesh::io::load(path).unwrap();
+    let r = check_obelisk(&mesh, 2, 0.7);
+    assert!(r.blocked_rounds >= 1, "no path was blocked: the test no longer covers resumption");
+}
+
+#[test]
 fn obelisk_on_a_shared_genus_0_mesh() {
     // bimba_1k: a bust, longest along y; the pyramid on the head, the prism on the bust.
     let Some(path) = metrosy_testkit::mesh_file("bimba_1k.obj") else {

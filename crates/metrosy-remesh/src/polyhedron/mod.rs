@@ -126,6 +126,9 @@ pub struct MixedRemesh {
     pub refinements: usize,
     /// Chords (edges joining two path vertices) split before the patch maps.
     pub chords_split: usize,
+    /// Rounds in which a path was blocked by paths running side by side and the edges between
+    /// path vertices were split (on the last whole-mesh refinement level).
+    pub blocked_rounds: usize,
     /// `max |K̂ − K|` of the flat cone metric the paths were found in.
     pub metric_residual: f64,
     /// One path per edge of P (vertices of the refined mesh), from its `a` to its `b`.
@@ -210,6 +213,8 @@ struct Found {
     residual: f64,
     /// Every path's segment lengths in the metric.
     segments: Vec<Vec<f64>>,
+    /// Rounds of chord splits a blocked path needed.
+    rounds: usize,
 }
 
 /// One attempt on `refinement`'s mesh: the flat cone metric with P's curvatures, the paths —
@@ -267,7 +272,7 @@ fn attempt(
             .collect()
     };
     let segments = paths.iter().map(along).collect();
-    let found = Found { paths, residual: metric.max_residual, segments };
+    let found = Found { paths, residual: metric.max_residual, segments, rounds: round };
     let chords = patches::chords(conn, &found.paths);
     let split = if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
     let patches = patches::patches(split.mesh.connectivity(), poly, &found.paths)?;
@@ -295,7 +300,7 @@ fn finish(
     found: Found,
     patches: Vec<Patch>,
 ) -> Result<MixedRemesh, PolyhedronError> {
-    let Found { paths, residual: metric_residual, segments } = found;
+    let Found { paths, residual: metric_residual, segments, rounds: blocked_rounds } = found;
     let mesh = &refinement.mesh;
     let path_length =
         |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
@@ -318,6 +323,7 @@ fn finish(
         polyhedron: poly.clone(),
         refinements,
         chords_split,
+        blocked_rounds,
         metric_residual,
         metric_lengths,
         arc,
