@@ -7,8 +7,11 @@
 //! (Tutte 1963, Floater 2003) as long as no edge joins two vertices of one straight side — the
 //! pipeline splits those chords first. Tutte maps commute with affine maps of the target, so
 //! solving in lattice coordinates is solving on the equilateral triangle. The weights are the
-//! cotangent weights clamped below at a small positive value (near-harmonic, hence low
-//! distortion, yet positive). Every side is placed linearly by its path's arc length in the flat
+//! cotangent weights of the flat cone metric (vertex-scaled lengths) clamped below at a small
+//! positive value: near-harmonic, hence low distortion, yet positive. (On bimba, spot and the
+//! bunny they give the same corner-angle errors within 0.1° as the 3D cotangent weights: the
+//! distortion that remains comes from the sides — edge paths placed by arc length on straight
+//! sides — and from the cones.) Every side is placed linearly by its path's arc length in the flat
 //! cone metric, so the two patches of an edge of P agree on where each of its lattice points
 //! lies; and since the flat metric is conformal to the surface's and makes each patch a square
 //! or an equilateral triangle, a harmonic map with that boundary correspondence is close to the
@@ -17,7 +20,6 @@
 
 use super::patches::Patch;
 use super::{Classes, Polyhedron, PolyhedronError};
-use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId};
 use metrosy_sparse::{LaplacianPattern, SpdSolver};
 use std::collections::HashMap;
@@ -66,6 +68,7 @@ pub(crate) fn side_fractions(poly: &Polyhedron, arc: &[Vec<f64>], f: usize, k: u
 /// Maps `patch` onto its target.
 pub(crate) fn chart(
     mesh: &SurfaceMesh,
+    flat: &metrosy_mesh::EdgeData<f64>,
     poly: &Polyhedron,
     classes: &Classes,
     paths: &[Vec<VertexId>],
@@ -97,16 +100,20 @@ pub(crate) fn chart(
     let mut edge_slot: HashMap<(usize, usize), usize> = HashMap::new();
     for &g in &patch.faces {
         let vs = conn.face_vertices(g);
-        let p: Vec<Point3<f64>> = vs.iter().map(|&v| *mesh.position(v)).collect();
+        let hs = conn.face_halfedges(g);
+        // Side lengths in the flat metric, the side k from corner k to k+1.
+        let l: Vec<f64> = hs.iter().map(|&h| flat[conn.edge(h)]).collect();
+        let area = metrosy_mesh::intrinsic::triangle_area(l[0], l[1], l[2]).unwrap_or(0.0);
         for k in 0..3 {
             let next = local.len();
             let i = *local.entry(vs[k]).or_insert(next);
             let next = local.len();
             let j = *local.entry(vs[(k + 1) % 3]).or_insert(next);
-            // Half the cotangent of the angle opposite this edge.
-            let o = p[(k + 2) % 3];
-            let (u, w) = (p[k] - o, p[(k + 1) % 3] - o);
-            let cot = u.dot(&w) / u.cross(&w).norm().max(1e-300);
+            // Half the cotangent of the angle opposite this side, in the flat metric: cotangent
+            // weights reproduce a flat triangulation's own development (linear precision), so
+            // the map is the patch's development up to its sides' placement.
+            let (a, b, c) = (l[k], l[(k + 1) % 3], l[(k + 2) % 3]);
+            let cot = if area > 0.0 { (b * b + c * c - a * a) / (4.0 * area) } else { f64::NAN };
             let key = (i.min(j), i.max(j));
             let slot = *edge_slot.entry(key).or_insert_with(|| {
                 edges.push([key.0, key.1]);

@@ -215,6 +215,8 @@ struct Found {
     segments: Vec<Vec<f64>>,
     /// Rounds of chord splits a blocked path needed.
     rounds: usize,
+    /// The conformal factor per vertex of the final (split) mesh.
+    u: Vec<f64>,
 }
 
 /// One attempt on `refinement`'s mesh: the flat cone metric with P's curvatures, the paths —
@@ -247,15 +249,7 @@ fn attempt(
                 if round == CHORD_ROUNDS || chords.is_empty() {
                     return Err(blocked.error);
                 }
-                // A split edge's midpoint takes the mean conformal factor of its ends, in the
-                // order `split_edges` numbers the new vertices (first use in the list).
-                let mut seen = std::collections::HashSet::new();
-                for &e in &chords {
-                    if seen.insert(e) {
-                        let [a, b] = current.mesh.edge_vertices(e);
-                        u.push((u[a.index()] + u[b.index()]) / 2.0);
-                    }
-                }
+                extend_u(&mut u, &current.mesh, &chords);
                 current = current.then_split(&chords).map_err(refine_err)?;
                 prefix = blocked.made;
                 round += 1;
@@ -272,14 +266,33 @@ fn attempt(
             .collect()
     };
     let segments = paths.iter().map(along).collect();
-    let found = Found { paths, residual: metric.max_residual, segments, rounds: round };
-    let chords = patches::chords(conn, &found.paths);
+    let chords = patches::chords(conn, &paths);
+    extend_u(&mut u, &current.mesh, &chords);
+    let found = Found { paths, residual: metric.max_residual, segments, rounds: round, u };
     let split = if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
     let patches = patches::patches(split.mesh.connectivity(), poly, &found.paths)?;
     Ok((found, split, chords.len(), patches))
 }
 
+/// A split edge's midpoint takes the mean conformal factor of its ends, in the order
+/// `split_edges` numbers the new vertices (first use in the list).
+fn extend_u(u: &mut Vec<f64>, mesh: &SurfaceMesh, split: &[metrosy_mesh::EdgeId]) {
+    let mut seen = std::collections::HashSet::new();
+    for &e in split {
+        if seen.insert(e) {
+            let [a, b] = mesh.edge_vertices(e);
+            let mean = (u.get(a.index()).copied().unwrap_or(0.0) + u.get(b.index()).copied().unwrap_or(0.0)) / 2.0;
+            u.push(mean);
+        }
+    }
+}
+
 /// Vertex scaling: the metric length of a mesh edge is `e^{(u_i + u_j)/2} ℓ_ij`.
+fn metric_lengths_of(mesh: &SurfaceMesh, u: &[f64]) -> metrosy_mesh::EdgeData<f64> {
+    metric_lengths(mesh, u)
+}
+
+/// See [`metric_lengths_of`].
 fn metric_lengths(mesh: &SurfaceMesh, u: &[f64]) -> metrosy_mesh::EdgeData<f64> {
     let conn = mesh.connectivity();
     let mut lengths = mesh.edge_lengths();
@@ -300,7 +313,7 @@ fn finish(
     found: Found,
     patches: Vec<Patch>,
 ) -> Result<MixedRemesh, PolyhedronError> {
-    let Found { paths, residual: metric_residual, segments, rounds: blocked_rounds } = found;
+    let Found { paths, residual: metric_residual, segments, rounds: blocked_rounds, u } = found;
     let mesh = &refinement.mesh;
     let path_length =
         |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
@@ -316,8 +329,11 @@ fn finish(
         Size::Faces(target) => size_for_faces(poly, &metric_lengths, target),
     };
     let classes = Classes::new(poly, &metric_lengths, h);
-    let charts =
-        patches.iter().map(|p| chart::chart(mesh, poly, &classes, &paths, &arc, p)).collect::<Result<Vec<_>, _>>()?;
+    let flat = metric_lengths_of(mesh, &u);
+    let charts = patches
+        .iter()
+        .map(|p| chart::chart(mesh, &flat, poly, &classes, &paths, &arc, p))
+        .collect::<Result<Vec<_>, _>>()?;
     let tessellation = tessellate::tessellate(mesh, poly, &classes, &paths, &arc, &patches, &charts)?;
     Ok(MixedRemesh {
         polyhedron: poly.clone(),
