@@ -6,6 +6,9 @@
 use super::Polyhedron;
 use petgraph::unionfind::UnionFind;
 
+/// The most lattice steps an edge class gets (a guard against a tiny or zero `H`).
+pub const MAX_STEPS: usize = 100_000;
+
 /// The classes and their integer lengths.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Classes {
@@ -18,7 +21,7 @@ pub struct Classes {
 }
 
 impl Classes {
-    /// Joins the classes of `poly`; `lengths` has one entry per edge of P.
+    /// Joins the classes of `poly`; `lengths` has one entry per edge of P (missing ones count 0).
     pub fn new(poly: &Polyhedron, lengths: &[f64], h: f64) -> Self {
         let ne = poly.edges.len();
         let mut uf = UnionFind::<usize>::new(ne);
@@ -35,35 +38,43 @@ impl Classes {
         let mut class_of = vec![0; ne];
         let mut sum: Vec<f64> = Vec::new();
         let mut count: Vec<usize> = Vec::new();
-        for e in 0..ne {
+        for (e, class) in class_of.iter_mut().enumerate() {
             let root = uf.find(e);
             if label[root] == usize::MAX {
                 label[root] = sum.len();
                 sum.push(0.0);
                 count.push(0);
             }
-            class_of[e] = label[root];
-            sum[label[root]] += lengths[e];
+            *class = label[root];
+            sum[label[root]] += lengths.get(e).copied().unwrap_or(0.0);
             count[label[root]] += 1;
         }
         let mean_length: Vec<f64> = sum.iter().zip(&count).map(|(s, &c)| s / c as f64).collect();
-        let steps = mean_length.iter().map(|&l| ((l / h).round() as usize).max(1)).collect();
+        // NaN (h = 0 with l = 0) and ∞ are clamped: at least one step, at most MAX_STEPS.
+        let steps = mean_length
+            .iter()
+            .map(|&l| {
+                let n = (l / h).round();
+                if n.is_nan() { 1 } else { n.clamp(1.0, MAX_STEPS as f64) as usize }
+            })
+            .collect();
         Self { class_of, steps, mean_length }
     }
 
-    /// Lattice steps along edge `e` of P.
+    /// Lattice steps along edge `e` of P (0 for an edge the classes were not made for).
     pub fn steps_of(&self, e: usize) -> usize {
-        self.steps[self.class_of[e]]
+        self.class_of.get(e).and_then(|&c| self.steps.get(c)).copied().unwrap_or(0)
     }
 
-    /// Faces of the tessellation: `n·m` per quad (its two classes), `n²` per triangle.
+    /// Faces of the tessellation: `n·m` per quad (its two classes), `n²` per triangle
+    /// (saturating).
     pub fn face_count(&self, poly: &Polyhedron) -> usize {
         poly.face_edges
             .iter()
             .map(|s| {
                 let n = self.steps_of(s[0].0);
-                if s.len() == 4 { n * self.steps_of(s[1].0) } else { n * n }
+                if s.len() == 4 { n.saturating_mul(self.steps_of(s[1].0)) } else { n.saturating_mul(n) }
             })
-            .sum()
+            .fold(0usize, usize::saturating_add)
     }
 }
