@@ -2,7 +2,10 @@
 //! valence below 4 marked red and above 4 blue — the same drawing for metrosy's remesh and the
 //! peers' (benches/peers/remesh.sh), so that they can be looked at side by side. A report tool.
 //!
-//! `cargo run --release -p metrosy-benches --bin polygon_picture -- IN.obj OUT.png`
+//! `cargo run --release -p metrosy-benches --bin polygon_picture -- IN.obj OUT.png [POINTS.txt]`
+//!
+//! `POINTS.txt` (optional): points to mark green, `x y z` a line — e.g. where a Hausdorff
+//! distance is reached, to see which part of the surface it comes from.
 
 use metrosy_mesh::SurfaceMesh;
 use metrosy_mesh::nalgebra::Point3;
@@ -44,8 +47,10 @@ fn read_polygons(text: &str) -> Result<Polygons, String> {
 
 fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [input, output] = args.as_slice() else {
-        return Err("usage: polygon_picture IN.obj OUT.png".into());
+    let (input, output, points) = match args.as_slice() {
+        [i, o] => (i, o, None),
+        [i, o, p] => (i, o, Some(p)),
+        _ => return Err("usage: polygon_picture IN.obj OUT.png [POINTS.txt]".into()),
     };
     let text = std::fs::read_to_string(input).map_err(|e| format!("{input}: {e}"))?;
     let (positions, faces) = read_polygons(&text)?;
@@ -74,6 +79,18 @@ fn main() -> Result<(), String> {
             _ => Rgba::rgb(40, 80, 220),
         };
         scene = scene.with_marker(Marker { position: positions[v as usize], color, radius: 5.0 });
+    }
+    if let Some(path) = points {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+        for (n, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            let c: Vec<f64> = line
+                .split_whitespace()
+                .map(str::parse)
+                .collect::<Result<_, _>>()
+                .map_err(|e| format!("{path} line {}: {e}", n + 1))?;
+            let [x, y, z] = c[..] else { return Err(format!("{path} line {}: want x y z", n + 1)) };
+            scene = scene.with_marker(Marker { position: Point3::new(x, y, z), color: Rgba::rgb(20, 200, 60), radius: 4.0 });
+        }
     }
     let image = render(&scene, &RenderOptions::default().with_size(1600, 800)).map_err(|e| e.to_string())?;
     let png = image.to_png().map_err(|e| e.to_string())?;

@@ -59,6 +59,9 @@ pub(crate) struct DesignArgs {
     /// keep the flat metric's distortion low (for remeshing).
     #[arg(long, value_enum, default_value = "smoothest", requires = "auto_cones")]
     cones: ConeArg,
+    /// `--cones low-distortion`: add cones until the flat metric's |log scale| is at most this.
+    #[arg(long, default_value_t = ConeOptions::DEFAULT.max_log_scale, requires = "auto_cones")]
+    max_log_scale: f64,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj. A folder of an earlier design is replaced whole (its
     /// `edited/` too), once the new design has succeeded; a folder holding anything else is
@@ -243,7 +246,9 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
                 ConeArg::Smoothest => ConeStrategy::SmoothestField,
                 ConeArg::LowDistortion => ConeStrategy::LowDistortion,
             };
-            let auto = auto_cones(&mesh, &ConeOptions::for_order(args.n).with_strategy(strategy))
+            let options =
+                ConeOptions::for_order(args.n).with_strategy(strategy).with_max_log_scale(args.max_log_scale);
+            let auto = auto_cones(&mesh, &options)
                 .map_err(|e| CliError::input(format!("automatic cones: {e}")))?;
             let spec = auto.spec();
             cones = Some(auto);

@@ -15,6 +15,9 @@ use std::collections::HashSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// `--max-log-scale` when not given.
+const DEFAULT_MAX_LOG_SCALE: f64 = 1.0;
+
 /// The lattice of `--lattice`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
 pub(crate) enum LatticeArg {
@@ -39,6 +42,10 @@ pub(crate) struct RemeshArgs {
     /// smoothest field's singularities.
     #[arg(long, value_enum, default_value = "low-distortion", conflicts_with = "spec")]
     cones: ConeArg,
+    /// Low-distortion cones: add cones until the flat metric's |log scale| is at most this
+    /// (quads then vary in size by at most e^bound either way).
+    #[arg(long, default_value_t = DEFAULT_MAX_LOG_SCALE, conflicts_with = "spec")]
+    max_log_scale: f64,
     /// The lattice.
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
@@ -79,7 +86,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         }
         None => {
             let start = std::time::Instant::now();
-            let auto = automatic_cones(&mesh, lattice, args.cones)?;
+            let auto = automatic_cones(&mesh, lattice, args.cones, args.max_log_scale)?;
             cones_time = Some(start.elapsed().as_secs_f64());
             if !quiet {
                 outln!("cones: {} by {:?} ({})", auto.singularities.len(), auto.strategy, auto.summary().why);
@@ -130,13 +137,19 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
 
 /// Cones for `lattice` by the strategy of `--cones`, at the lattice's order N (4 or 6), so that
 /// every cone's index k/N is a lattice curvature.
-fn automatic_cones(mesh: &SurfaceMesh, lattice: Lattice, cones: ConeArg) -> Result<AutoCones, CliError> {
+fn automatic_cones(
+    mesh: &SurfaceMesh,
+    lattice: Lattice,
+    cones: ConeArg,
+    max_log_scale: f64,
+) -> Result<AutoCones, CliError> {
     let strategy = match cones {
         ConeArg::Smoothest => ConeStrategy::SmoothestField,
         ConeArg::LowDistortion => ConeStrategy::LowDistortion,
     };
     let n = lattice.order();
-    let auto = auto_cones(mesh, &ConeOptions::for_order(n).with_strategy(strategy))
+    let options = ConeOptions::for_order(n).with_strategy(strategy).with_max_log_scale(max_log_scale);
+    let auto = auto_cones(mesh, &options)
         .map_err(|e| CliError::input(format!("remesh: automatic cones: {e}")))?;
     if auto.n != n {
         return Err(CliError::input(format!("remesh: automatic cones of order {} for a lattice of order {n}", auto.n)));

@@ -1,14 +1,20 @@
 //! Low-distortion cones (Ben-Chen, Gotsman, Bunin 2008, greedy): the flat metric with cones at
 //! the vertices chosen so far is the linear scaling `L u = −K` with `u = 0` at the cones (the
 //! cotan Laplacian `L`, angle defects `K`); the next cone goes where `|u|` — the log of the
-//! length scaling, the distortion — is largest, until it is at most the bound. The cones'
+//! length scaling, the distortion — is largest, until it is at most the bound. With a
+//! separation, no cone goes within that distance of another (the bound is then met outside
+//! those discs). The cones'
 //! curvatures `K̂_c = K_c + (L u)_c` (they sum to 2πχ) are then rounded to multiples of 2π/N with
 //! Gauss–Bonnet kept exactly.
 
 use super::ConeError;
 use crate::metric_view::MetricView;
-use metrosy_mesh::{EdgeData, SurfaceMesh, VertexId, intrinsic};
+use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic};
+use std::collections::HashMap;
 use metrosy_sparse::{LaplacianPattern, SpdSolver};
+use nalgebra::{DMatrix, DVector};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::f64::consts::TAU;
 
 /// The cones `(v, k)` (curvature `2πk/N`), in vertex order, and the largest |u| left.
@@ -18,6 +24,7 @@ pub(crate) fn low_distortion(
     n: u32,
     max_log_scale: f64,
     max_cones: usize,
+    min_separation: f64,
 ) -> Result<(Vec<(VertexId, i32)>, f64), ConeError> {
     let angles = intrinsic::corner_angles(mesh, view.lengths())?;
     // Negative cotan weights (non-Delaunay edges) would make L indefinite; for choosing where the
@@ -37,25 +44,51 @@ pub(crate) fn low_distortion(
     let mut is_cone = mesh.vertex_data(false);
     is_cone[first] = true;
     let rhs: Vec<f64> = mesh.vertices().map(|v| if mesh.is_interior_vertex(v) { -defects[v] } else { 0.0 }).collect();
-    let (u, worst) = loop {
-        let pinned: Vec<usize> = cones.iter().map(|c| c.index()).collect();
-        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &pinned).map_err(|_| ConeError::Factorization)?;
-        solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
-        let u = solver.solve(&rhs).map_err(|_| ConeError::Factorization)?;
+    // One factorization, pinned at the first cone; every further cone c is a Lagrange multiplier
+    // λ_c on the right-hand side (u = L₀⁻¹(b + Σ λ_c e_c) with u_c = 0), found from the small
+    // dense system of the Green's function's values between the cones: two solves per cone
+    // instead of a factorization.
+    let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[first.index()]).map_err(|_| ConeError::Factorization)?;
+    solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
+    let solve = |b: &[f64]| solver.solve(b).map_err(|_| ConeError::Factorization);
+    let u0 = solve(&rhs)?;
+    let mut near = mesh.vertex_data(false);
+    mark_near(mesh, view, first, min_separation, &mut near);
+    // Green's function values G[i][j] = g_j(c_i) between the cones after the first.
+    let mut green: Vec<Vec<f64>> = Vec::new();
+    let mut u = u0.clone();
+    let worst = loop {
         let next = interior
             .iter()
             .copied()
-            .filter(|&v| !is_cone[v])
+            .filter(|&v| !is_cone[v] && !near[v])
             .max_by(|a, b| u[a.index()].abs().total_cmp(&u[b.index()].abs()));
         let worst = next.map_or(0.0, |v| u[v.index()].abs());
-        match next {
-            Some(v) if worst > max_log_scale && cones.len() < max_cones => {
-                is_cone[v] = true;
-                cones.push(v);
-            }
-            _ => break (u, worst),
+        let Some(v) = next.filter(|_| worst > max_log_scale && cones.len() < max_cones) else { break worst };
+        is_cone[v] = true;
+        cones.push(v);
+        mark_near(mesh, view, v, min_separation, &mut near);
+        let mut e = vec![0.0; rhs.len()];
+        e[v.index()] = 1.0;
+        let g = solve(&e)?;
+        let later = &cones[1..];
+        for (row, &c) in green.iter_mut().zip(later) {
+            row.push(g[c.index()]);
         }
+        green.push(later.iter().map(|c| g[c.index()]).collect());
+        let m = later.len();
+        let matrix = DMatrix::from_fn(m, m, |i, j| green[i][j]);
+        let target = DVector::from_iterator(m, later.iter().map(|c| -u0[c.index()]));
+        let lambda = matrix.cholesky().ok_or(ConeError::Factorization)?.solve(&target);
+        let mut b = rhs.clone();
+        for (c, l) in later.iter().zip(lambda.iter()) {
+            b[c.index()] += l;
+        }
+        u = solve(&b)?;
     };
+    // The bound is met outside the separation discs; what the report says is the largest |u|
+    // anywhere.
+    let worst = interior.iter().map(|v| u[v.index()].abs()).fold(worst, f64::max);
     // K̂_c = K_c + (L u)_c at the cones.
     let mut lu = mesh.vertex_data(0.0);
     for e in mesh.edges() {
@@ -92,4 +125,48 @@ pub(crate) fn low_distortion(
     let mut out: Vec<(VertexId, i32)> = rounded.into_iter().filter(|r| r.1 != 0).map(|r| (r.0, r.1)).collect();
     out.sort();
     Ok((out, worst))
+}
+
+/// Marks the vertices within `radius` of `cone` (shortest edge paths) in `near`: no further cone
+/// goes there, so that cones stay apart at the output's scale (two cones closer than about one
+/// output edge are what the rounding of the quantization folds). A bounded Dijkstra: it visits
+/// only the disc it marks.
+fn mark_near(mesh: &SurfaceMesh, view: &MetricView, cone: VertexId, radius: f64, near: &mut VertexData<bool>) {
+    if radius <= 0.0 {
+        return;
+    }
+    let lengths = view.lengths();
+    let mut dist: HashMap<VertexId, f64> = HashMap::from([(cone, 0.0)]);
+    let mut heap = BinaryHeap::from([Reverse((Ordered(0.0), cone))]);
+    while let Some(Reverse((Ordered(d), v))) = heap.pop() {
+        if d > dist[&v] {
+            continue;
+        }
+        near[v] = true;
+        for h in mesh.outgoing(v) {
+            let (w, nd) = (mesh.head(h), d + lengths[mesh.edge(h)]);
+            if nd < radius && dist.get(&w).is_none_or(|&old| nd < old) {
+                dist.insert(w, nd);
+                heap.push(Reverse((Ordered(nd), w)));
+            }
+        }
+    }
+}
+
+/// A distance ordered by `total_cmp`, for the heap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Ordered(f64);
+
+impl Eq for Ordered {}
+
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Ordered {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
 }

@@ -66,12 +66,20 @@ pub struct ConeOptions {
     pub max_log_scale: f64,
     /// [`ConeStrategy::LowDistortion`]: at most this many cones.
     pub max_cones: usize,
+    /// [`ConeStrategy::LowDistortion`]: no cone within this distance (shortest edge paths, in
+    /// the mesh's units) of another (0: none). For remeshing about one to two output edges:
+    /// cones closer than an edge are what the quantization's rounding folds.
+    pub min_separation: f64,
 }
 
 impl ConeOptions {
     /// N = 4, the smoothest field's cones, pairs within 3 rings merged.
     pub const DEFAULT: Self =
-        Self { n: 4, strategy: ConeStrategy::SmoothestField, merge_rings: 3, max_log_scale: 1.0, max_cones: 400 };
+        Self { n: 4, strategy: ConeStrategy::SmoothestField, merge_rings: 3,
+        max_log_scale: 1.0,
+        max_cones: 400,
+        min_separation: 0.0,
+    };
 
     /// The default options for order `n`.
     pub fn for_order(n: u32) -> Self {
@@ -95,6 +103,11 @@ impl ConeOptions {
     /// With this distortion bound for [`ConeStrategy::LowDistortion`].
     pub fn with_max_log_scale(mut self, bound: f64) -> Self {
         self.max_log_scale = bound;
+        self
+    }
+    /// With cones at least `distance` apart for [`ConeStrategy::LowDistortion`].
+    pub fn with_min_separation(mut self, distance: f64) -> Self {
+        self.min_separation = distance;
         self
     }
     /// With at most this many cones for [`ConeStrategy::LowDistortion`].
@@ -129,6 +142,16 @@ pub enum ConeError {
     /// The smoothest field's system could not be factored.
     #[error("the connection Laplacian could not be factored")]
     Factorization,
+    /// An option of [`ConeStrategy::LowDistortion`] is out of its range.
+    #[error("the option {name} = {value} is not {range}")]
+    Option {
+        /// The option's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        range: &'static str,
+    },
 }
 
 /// Cones chosen by [`auto_cones`], and why.
@@ -149,7 +172,8 @@ pub struct AutoCones {
     /// field with the remaining cones would exceed it.
     pub smoothest_energy: f64,
     /// [`ConeStrategy::LowDistortion`]: the largest `|log scale|` of the flat metric with the
-    /// chosen cones before rounding (NaN for the other strategy).
+    /// chosen cones before rounding, anywhere (above the bound only inside the separation discs
+    /// or when `max_cones` stopped the greedy; NaN for the other strategy).
     pub max_log_scale: f64,
 }
 
@@ -210,8 +234,15 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
     }
     let view = MetricView::of_embedding(mesh)?;
     if options.strategy == ConeStrategy::LowDistortion {
-        let (found, worst) =
-            distortion::low_distortion(mesh, &view, options.n, options.max_log_scale, options.max_cones)?;
+        let bound = options.max_log_scale;
+        if !(bound.is_finite() && bound > 0.0) {
+            return Err(ConeError::Option { name: "max_log_scale", value: bound, range: "positive and finite" });
+        }
+        let apart = options.min_separation;
+        if !(apart.is_finite() && apart >= 0.0) {
+            return Err(ConeError::Option { name: "min_separation", value: apart, range: "finite and ≥ 0" });
+        }
+        let (found, worst) = distortion::low_distortion(mesh, &view, options.n, bound, options.max_cones, apart)?;
         let pairs = merge::opposite_pairs(mesh, &found, options.merge_rings);
         let (singularities, merged_pairs) = merge::without_all(mesh, &found, &pairs);
         return Ok(AutoCones {
