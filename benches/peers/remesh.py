@@ -280,8 +280,16 @@ def table(argv):
             m = measure(os.path.join(d, "remesh.obj"), in_v, in_tris, diag)
             tm = rep["timings_s"]
             core = sum(tm[k] for k in ("metric", "layout", "quantize", "extract")) + (tm.get("auto_cones") or 0)
+            core += tm.get("refused_tries") or 0  # tighter bounds whose quantization folded
             cones = len(rep["cones"])
-            rows.append((label, tool, m, f"{core:.2f} ({wall:.2f})", f"{cones} cones"))
+            note = f"{cones} cones"
+            auto = rep.get("auto_cones") or {}
+            if auto.get("max_log_scale_bound") is not None:
+                note += f", \\|log scale\\| ≤ {auto['max_log_scale_bound']:g}"
+                folded = [f"{t['max_log_scale']:g} ({t['cones']} cones)" for t in auto.get("refused_tries", [])]
+                if folded:
+                    note += "; folded first: " + ", ".join(folded)
+            rows.append((label, tool, m, f"{core:.2f} ({wall:.2f})", note))
         for peer, tool in (("instant", "Instant Meshes (pure quad, extrinsic)"), ("quadriflow", "QuadriFlow")):
             if have[peer]:
                 rows.append((label, tool, None, None, have[peer]))
@@ -302,7 +310,8 @@ def table(argv):
         f"{HAUSDORFF_SAMPLES} area-spread samples plus all vertices per side to the exact nearest of "
         f"{CANDIDATES} candidate triangles, as a fraction of the input's bounding-box diagonal; manifold = every "
         "edge in two faces, once each way, one fan of faces around each vertex). Time: metrosy's is the sum of "
-        "its stages from report.json (automatic cones, metric, layout, quantization, extraction) and, in "
+        "its stages from report.json (automatic cones, metric, layout, quantization, extraction, and the tries "
+        "of tighter `--max-log-scale` bounds refused because the quantization folded) and, in "
         "brackets, the wall time of the whole command (load, its own measures, the picture); the peers' is "
         "their Python call (Instant Meshes reads and writes the files itself; QuadriFlow's includes the ctypes "
         "conversions). One run on a shared 2-core machine.",

@@ -15,8 +15,12 @@ use std::collections::HashSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// `--max-log-scale` when not given.
-const DEFAULT_MAX_LOG_SCALE: f64 = 1.0;
+/// `--max-log-scale` when not given: chosen by measurement (docs/REMESH.md, automatic cones):
+/// 0.5 halves the Hausdorff distance of 1.0 on fertility_9k and keeps amphora's, but folds in the
+/// quantization on botijo, which then takes 0.8.
+const DEFAULT_MAX_LOG_SCALES: [f64; 3] = [0.5, 0.8, 1.0];
+/// Stiffening rounds of a try that is not the last (the successes measured needed at most 5).
+const EARLY_STIFFENING: usize = 5;
 
 /// The lattice of `--lattice`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -42,10 +46,12 @@ pub(crate) struct RemeshArgs {
     /// smoothest field's singularities.
     #[arg(long, value_enum, default_value = "low-distortion", conflicts_with = "spec")]
     cones: ConeArg,
-    /// Low-distortion cones: add cones until the flat metric's |log scale| is at most this
-    /// (quads then vary in size by at most e^bound either way).
-    #[arg(long, default_value_t = DEFAULT_MAX_LOG_SCALE, conflicts_with = "spec")]
-    max_log_scale: f64,
+    /// Low-distortion cones: add cones until the flat metric's |log scale| is at most this (the
+    /// cone metric's quads then differ in size by at most e^bound from the cones'). A list is
+    /// tried in order: the next bound when the quantization folds (closer cones fold more often),
+    /// the earlier tries with few stiffening rounds so that a fold is found fast.
+    #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_MAX_LOG_SCALES, conflicts_with = "spec")]
+    max_log_scale: Vec<f64>,
     /// The lattice.
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
@@ -78,39 +84,34 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         LatticeArg::Quad => Lattice::Square,
         LatticeArg::Triangle => Lattice::Triangular,
     };
-    let mut cones_time = None;
-    let (n, singularities, auto) = match &args.spec {
-        Some(path) => {
-            let sings = spec::read_sings(path, &mesh)?;
-            (sings.n, sings.singularities, None)
-        }
-        None => {
-            let start = std::time::Instant::now();
-            let auto = automatic_cones(&mesh, lattice, args.cones, args.max_log_scale)?;
-            cones_time = Some(start.elapsed().as_secs_f64());
-            if !quiet {
-                outln!("cones: {} by {:?} ({})", auto.singularities.len(), auto.strategy, auto.summary().why);
-            }
-            (auto.n, auto.singularities.clone(), Some(auto))
-        }
-    };
-    // Index k/N at the lattice's own order is curvature 2πk/N, a multiple of π/2 (π/3): the check
-    // below cannot refuse automatic cones, and still names the vertex if it ever did.
-    let (cone_spec, _) = lattice.spec_from_sings(&mesh, n, &singularities).map_err(failure)?;
     let size = match (args.size, args.faces) {
         (Some(h), _) => Size::Length(h),
         (None, Some(n)) => Size::Faces(n),
         (None, None) => Size::Faces(2000),
     };
-    let r =
-        remesh(&mesh, &cone_spec, &RemeshOptions::default().with_lattice(lattice).with_size(size)).map_err(failure)?;
+    let (r, auto) = match &args.spec {
+        Some(path) => {
+            let sings = spec::read_sings(path, &mesh)?;
+            let (cone_spec, _) = lattice.spec_from_sings(&mesh, sings.n, &sings.singularities).map_err(failure)?;
+            let options = RemeshOptions::default().with_lattice(lattice).with_size(size);
+            (remesh(&mesh, &cone_spec, &options).map_err(failure)?, None)
+        }
+        None => {
+            let (r, auto) = remesh_auto(&mesh, lattice, size, args, quiet)?;
+            (r, Some(auto))
+        }
+    };
     let mut out = Outputs::default();
     out.add("remesh.obj", output::remesh_obj(&r.mesh));
     out.add("param.obj", output::param_obj_on(&mesh, &r.flat.connectivity, &r.layout, &r.quantized));
     let mut report = report(&mesh, &r, lattice);
-    if let Some(a) = &auto {
+    if let Some(tried) = &auto {
+        let a = &tried.cones;
         report["auto_cones"] = serde_json::to_value(a.summary())?;
-        report["timings_s"]["auto_cones"] = serde_json::json!(cones_time);
+        report["auto_cones"]["max_log_scale_bound"] = serde_json::json!(tried.bound);
+        report["auto_cones"]["refused_tries"] = serde_json::to_value(&tried.refused)?;
+        report["timings_s"]["auto_cones"] = serde_json::json!(tried.cones_time);
+        report["timings_s"]["refused_tries"] = serde_json::json!(tried.refused.iter().map(|t| t.seconds).sum::<f64>());
         out.add("spec.sings", format_sings(a.n, &a.singularities));
     }
     out.add("report.json", serde_json::to_string_pretty(&report)?);
@@ -135,6 +136,73 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     Ok(ExitCode::SUCCESS)
 }
 
+/// The automatic cones a remesh was made with, and the tries refused before.
+struct AutoTried {
+    /// The cones used.
+    cones: AutoCones,
+    /// Their distortion bound.
+    bound: f64,
+    /// Seconds placing them.
+    cones_time: f64,
+    /// Tries with tighter bounds whose remesh was refused.
+    refused: Vec<RefusedTry>,
+}
+
+/// A try of `--max-log-scale` refused by the remesher.
+#[derive(serde::Serialize)]
+struct RefusedTry {
+    /// The bound.
+    max_log_scale: f64,
+    /// How many cones it gave.
+    cones: usize,
+    /// Why the remesher refused.
+    error: String,
+    /// Seconds spent (cones and remesh).
+    seconds: f64,
+}
+
+/// Remeshes with automatic cones, trying the bounds of `--max-log-scale` in order: a fold of the
+/// quantization (the one refusal that closer cones make more likely) moves on to the next bound;
+/// any other refusal, or one at the last bound, is the command's error.
+fn remesh_auto(
+    mesh: &SurfaceMesh,
+    lattice: Lattice,
+    size: Size,
+    args: &RemeshArgs,
+    quiet: bool,
+) -> Result<(metrosy::remesh::Remesh, AutoTried), CliError> {
+    let mut refused = Vec::new();
+    for (i, &bound) in args.max_log_scale.iter().enumerate() {
+        let last = i + 1 == args.max_log_scale.len();
+        let start = std::time::Instant::now();
+        let auto = automatic_cones(mesh, lattice, args.cones, bound)?;
+        let cones_time = start.elapsed().as_secs_f64();
+        if !quiet {
+            outln!("cones: {} by {:?} ({})", auto.singularities.len(), auto.strategy, auto.summary().why);
+        }
+        // Index k/N at the lattice's own order is curvature 2πk/N, a multiple of π/2 (π/3): the
+        // check cannot refuse automatic cones, and still names the vertex if it ever did.
+        let (cone_spec, _) = lattice.spec_from_sings(mesh, auto.n, &auto.singularities).map_err(failure)?;
+        let mut options = RemeshOptions::default().with_lattice(lattice).with_size(size);
+        if !last {
+            options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
+        }
+        match remesh(mesh, &cone_spec, &options) {
+            Ok(r) => return Ok((r, AutoTried { cones: auto, bound, cones_time, refused })),
+            Err(e @ RemeshError::FlippedTriangles { .. }) if !last => {
+                if !quiet {
+                    outln!("remesh: {e}: trying the next --max-log-scale");
+                }
+                let cones = auto.singularities.len();
+                let seconds = start.elapsed().as_secs_f64();
+                refused.push(RefusedTry { max_log_scale: bound, cones, error: e.to_string(), seconds });
+            }
+            Err(e) => return Err(failure(e)),
+        }
+    }
+    Err(CliError::input("remesh: --max-log-scale needs at least one bound"))
+}
+
 /// Cones for `lattice` by the strategy of `--cones`, at the lattice's order N (4 or 6), so that
 /// every cone's index k/N is a lattice curvature.
 fn automatic_cones(
@@ -148,7 +216,9 @@ fn automatic_cones(
         ConeArg::LowDistortion => ConeStrategy::LowDistortion,
     };
     let n = lattice.order();
-    let options = ConeOptions::for_order(n).with_strategy(strategy).with_max_log_scale(max_log_scale);
+    let options = ConeOptions::for_order(n)
+        .with_strategy(strategy)
+        .with_max_log_scale(max_log_scale);
     let auto = auto_cones(mesh, &options)
         .map_err(|e| CliError::input(format!("remesh: automatic cones: {e}")))?;
     if auto.n != n {
