@@ -113,31 +113,62 @@ fn obj_valences(obj: &str) -> (usize, Vec<Vec<usize>>, HashMap<usize, usize>) {
 
 #[test]
 fn without_a_spec_low_distortion_quad_cones_are_the_only_irregular_vertices() {
-    automatic_cones_are_the_only_irregular_vertices("quad", 4);
+    let Some((report, _)) = automatic_cones_are_the_only_irregular_vertices("quad", 4, &[]) else { return };
+    // The default bounds are tried in order; the one used is one of them, after the refused ones.
+    let bound = report["auto_cones"]["max_log_scale_bound"].as_f64().unwrap();
+    let refused = report["auto_cones"]["refused_tries"].as_array().unwrap();
+    assert_eq!(bound, [0.5, 0.8, 1.0][refused.len()]);
 }
 
 #[test]
 fn without_a_spec_low_distortion_triangle_cones_are_the_only_irregular_vertices() {
-    automatic_cones_are_the_only_irregular_vertices("triangle", 6);
+    automatic_cones_are_the_only_irregular_vertices("triangle", 6, &[]);
 }
 
-/// spot_low remeshed without a spec on `lattice` (order `n`: 4 or 6): the cones
-/// of spec.sings are of order n, Σ k = n χ, and they are exactly the irregular vertices of
-/// remesh.obj, each of valence (regular valence) − k.
-fn automatic_cones_are_the_only_irregular_vertices(lattice: &str, n: usize) {
-    let Some(mesh) = metrosy_tests::mesh_file("spot_low.obj") else { return };
-    let dir = scratch(&format!("auto-{lattice}"));
+/// `--max-log-scale`: a tighter bound places more cones (counted from spec.sings), and they are
+/// still exactly the irregular vertices of the output; the report names the bound.
+#[test]
+fn a_tighter_max_log_scale_places_more_cones_still_the_only_irregular_vertices() {
+    let Some((loose, few)) = automatic_cones_are_the_only_irregular_vertices("quad", 4, &["--max-log-scale", "1.5"])
+    else {
+        return;
+    };
+    let Some((tight, many)) = automatic_cones_are_the_only_irregular_vertices("quad", 4, &["--max-log-scale", "0.6"])
+    else {
+        return;
+    };
+    assert_eq!(loose["auto_cones"]["max_log_scale_bound"], 1.5);
+    assert_eq!(tight["auto_cones"]["max_log_scale_bound"], 0.6);
+    assert!(many > few, "{many} cones at 0.6, {few} at 1.5");
+}
+
+#[test]
+fn a_bound_that_is_not_positive_exits_with_code_two_naming_it() {
+    let dir = scratch("bad-bound");
     let out = dir.0.join("out");
-    let o = metrosy(&[
-        "remesh",
-        mesh.to_str().unwrap(),
-        "--lattice",
-        lattice,
-        "--faces",
-        "1500",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = metrosy(&["remesh", "builtin:sphere", "--max-log-scale", "0", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("max_log_scale = 0"), "{err}");
+    assert!(!out.exists());
+}
+
+/// spot_low remeshed without a spec on `lattice` (order `n`: 4 or 6) with `extra` options: the
+/// cones of spec.sings are of order n, Σ k = n χ, and they are exactly the irregular vertices of
+/// remesh.obj, each of valence (regular valence) − k. The report and the number of cones in
+/// spec.sings, or `None` without the shared meshes.
+fn automatic_cones_are_the_only_irregular_vertices(
+    lattice: &str,
+    n: usize,
+    extra: &[&str],
+) -> Option<(serde_json::Value, usize)> {
+    let mesh = metrosy_tests::mesh_file("spot_low.obj")?;
+    let dir = scratch(&format!("auto-{lattice}{}", extra.join("")));
+    let out = dir.0.join("out");
+    let mut args = vec!["remesh", mesh.to_str().unwrap(), "--lattice", lattice, "--faces", "1500"];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    let o = metrosy(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // The regular valence and face size of the lattice: 4 and 4 (quads), 6 and 3 (triangles).
     let (regular, sides) = if n == 4 { (4, 4) } else { (6, 3) };
@@ -184,6 +215,7 @@ fn automatic_cones_are_the_only_irregular_vertices(lattice: &str, n: usize) {
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["auto_cones"]["strategy"], "low_distortion");
     assert!(report["auto_cones"]["why"].as_str().is_some_and(|w| !w.is_empty()));
+    Some((report, cones.len()))
 }
 
 fn parse_v(l: &str) -> [f64; 3] {

@@ -26,6 +26,66 @@ pub(crate) fn low_distortion(
     max_cones: usize,
     min_separation: f64,
 ) -> Result<(Vec<(VertexId, i32)>, f64), ConeError> {
+    let Some(Greedy { cones, u, weights, worst }) = greedy(mesh, view, max_log_scale, max_cones, min_separation)?
+    else {
+        return Ok((Vec::new(), 0.0));
+    };
+    let defects = view.defects();
+    // K̂_c = K_c + (L u)_c at the cones.
+    let mut lu = mesh.vertex_data(0.0);
+    for e in mesh.edges() {
+        let h = mesh.edge_halfedge(e);
+        let (i, j) = (mesh.tail(h), mesh.head(h));
+        let d = weights[e] * (u[i.index()] - u[j.index()]);
+        lu[i] += d;
+        lu[j] -= d;
+    }
+    let unit = TAU / f64::from(n);
+    let mut rounded: Vec<(VertexId, i32, f64)> = cones
+        .iter()
+        .map(|&c| {
+            let x = (defects[c] + lu[c]) / unit;
+            (c, x.round() as i32, x - x.round())
+        })
+        .collect();
+    // Gauss–Bonnet exactly on a closed surface: Σ k = N χ, moving the cones whose rounding left
+    // the most behind.
+    if mesh.boundary_loops().is_empty() {
+        let want = i64::from(n) * mesh.euler_characteristic();
+        let mut have: i64 = rounded.iter().map(|r| i64::from(r.1)).sum();
+        while have != want {
+            let up = want > have;
+            let pick = rounded
+                .iter_mut()
+                .max_by(|a, b| if up { a.2.total_cmp(&b.2) } else { b.2.total_cmp(&a.2) })
+                .expect("at least one cone");
+            pick.1 += if up { 1 } else { -1 };
+            pick.2 -= if up { 1.0 } else { -1.0 };
+            have += if up { 1 } else { -1 };
+        }
+    }
+    let mut out: Vec<(VertexId, i32)> = rounded.into_iter().filter(|r| r.1 != 0).map(|r| (r.0, r.1)).collect();
+    out.sort();
+    Ok((out, worst))
+}
+
+/// The greedy's result: the cones in the order chosen, the log scale `u` of the linear scaling
+/// with them (0 at the cones), the Laplacian's (floored) weights, and the largest `|u|`.
+struct Greedy {
+    cones: Vec<VertexId>,
+    u: Vec<f64>,
+    weights: EdgeData<f64>,
+    worst: f64,
+}
+
+/// The greedy placement (module docs); `None` without interior vertices.
+fn greedy(
+    mesh: &SurfaceMesh,
+    view: &MetricView,
+    max_log_scale: f64,
+    max_cones: usize,
+    min_separation: f64,
+) -> Result<Option<Greedy>, ConeError> {
     let angles = intrinsic::corner_angles(mesh, view.lengths())?;
     // Negative cotan weights (non-Delaunay edges) would make L indefinite; for choosing where the
     // distortion is, a small positive floor is as good and keeps the solve definite.
@@ -37,7 +97,7 @@ pub(crate) fn low_distortion(
     let defects = view.defects();
     let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
     let Some(&first) = interior.iter().max_by(|a, b| defects[**a].abs().total_cmp(&defects[**b].abs())) else {
-        return Ok((Vec::new(), 0.0));
+        return Ok(None);
     };
     // Boundary vertices are free (natural boundary): only interior vertices become cones.
     let mut cones = vec![first];
@@ -89,42 +149,7 @@ pub(crate) fn low_distortion(
     // The bound is met outside the separation discs; what the report says is the largest |u|
     // anywhere.
     let worst = interior.iter().map(|v| u[v.index()].abs()).fold(worst, f64::max);
-    // K̂_c = K_c + (L u)_c at the cones.
-    let mut lu = mesh.vertex_data(0.0);
-    for e in mesh.edges() {
-        let h = mesh.edge_halfedge(e);
-        let (i, j) = (mesh.tail(h), mesh.head(h));
-        let d = weights[e] * (u[i.index()] - u[j.index()]);
-        lu[i] += d;
-        lu[j] -= d;
-    }
-    let unit = TAU / f64::from(n);
-    let mut rounded: Vec<(VertexId, i32, f64)> = cones
-        .iter()
-        .map(|&c| {
-            let x = (defects[c] + lu[c]) / unit;
-            (c, x.round() as i32, x - x.round())
-        })
-        .collect();
-    // Gauss–Bonnet exactly on a closed surface: Σ k = N χ, moving the cones whose rounding left
-    // the most behind.
-    if mesh.boundary_loops().is_empty() {
-        let want = i64::from(n) * mesh.euler_characteristic();
-        let mut have: i64 = rounded.iter().map(|r| i64::from(r.1)).sum();
-        while have != want {
-            let up = want > have;
-            let pick = rounded
-                .iter_mut()
-                .max_by(|a, b| if up { a.2.total_cmp(&b.2) } else { b.2.total_cmp(&a.2) })
-                .expect("at least one cone");
-            pick.1 += if up { 1 } else { -1 };
-            pick.2 -= if up { 1.0 } else { -1.0 };
-            have += if up { 1 } else { -1 };
-        }
-    }
-    let mut out: Vec<(VertexId, i32)> = rounded.into_iter().filter(|r| r.1 != 0).map(|r| (r.0, r.1)).collect();
-    out.sort();
-    Ok((out, worst))
+    Ok(Some(Greedy { cones, u, weights, worst }))
 }
 
 /// Marks the vertices within `radius` of `cone` (shortest edge paths) in `near`: no further cone
@@ -168,5 +193,81 @@ impl PartialOrd for Ordered {
 impl Ord for Ordered {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         self.0.total_cmp(&other.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    /// A torus: its curvature changes sign, so that the greedy needs several cones for a tight bound.
+    fn torus() -> (SurfaceMesh, MetricView) {
+        let mesh = shapes::torus(2.0, 1.0, 48, 24);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        (mesh, view)
+    }
+
+    /// The greedy's `u` (one factorization and multipliers) is the linear scaling with `u = 0`
+    /// at every cone: the residual of `L u = −K` at every other vertex, summed here edge by edge,
+    /// vanishes, and `|u|` is within the bound there.
+    #[test]
+    fn multipliers_give_the_pinned_scaling_within_the_bound() {
+        let (mesh, view) = torus();
+        let g = greedy(&mesh, &view, 0.05, 400, 0.0).unwrap().unwrap();
+        assert!(g.cones.len() >= 3, "{} cones", g.cones.len());
+        let mut residual = mesh.vertex_data(0.0);
+        for v in mesh.vertices() {
+            residual[v] = view.defects()[v];
+        }
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let (i, j) = (mesh.tail(h), mesh.head(h));
+            let d = g.weights[e] * (g.u[i.index()] - g.u[j.index()]);
+            residual[i] += d;
+            residual[j] -= d;
+        }
+        for v in mesh.vertices() {
+            if g.cones.contains(&v) {
+                assert!(g.u[v.index()].abs() < 1e-12, "u = {} at cone {v}", g.u[v.index()]);
+            } else {
+                assert!(residual[v].abs() < 1e-9, "residual {} at {v}", residual[v]);
+                assert!(g.u[v.index()].abs() <= 0.05 + 1e-12);
+            }
+        }
+        assert!(g.worst <= 0.05);
+    }
+
+    /// With a separation, no two cones are closer than it along edge paths (measured here by a
+    /// plain Dijkstra over all vertices from each cone), and it takes fewer cones than without.
+    #[test]
+    fn separated_cones_stay_apart() {
+        let (mesh, view) = torus();
+        let apart = 1.5;
+        let free = greedy(&mesh, &view, 0.05, 400, 0.0).unwrap().unwrap();
+        let g = greedy(&mesh, &view, 0.05, 400, apart).unwrap().unwrap();
+        assert!(g.cones.len() >= 2 && g.cones.len() < free.cones.len(), "{} vs {}", g.cones.len(), free.cones.len());
+        let lengths = view.lengths();
+        for &c in &g.cones {
+            let mut dist = vec![f64::INFINITY; mesh.num_vertices()];
+            dist[c.index()] = 0.0;
+            let mut done = vec![false; mesh.num_vertices()];
+            // O(V²) is fine for the test's 1152 vertices: no heap to share with the code tested.
+            for _ in 0..mesh.num_vertices() {
+                let Some(v) = (0..dist.len()).filter(|&i| !done[i]).min_by(|&a, &b| dist[a].total_cmp(&dist[b])) else {
+                    break;
+                };
+                done[v] = true;
+                for h in mesh.outgoing(VertexId(v as u32)) {
+                    let w = mesh.head(h).index();
+                    dist[w] = dist[w].min(dist[v] + lengths[mesh.edge(h)]);
+                }
+            }
+            for &d in &g.cones {
+                if d != c {
+                    assert!(dist[d.index()] >= apart, "cones {c} and {d} are {} apart", dist[d.index()]);
+                }
+            }
+        }
     }
 }
