@@ -89,7 +89,11 @@ fn main() -> Result<(), String> {
                 .collect::<Result<_, _>>()
                 .map_err(|e| format!("{path} line {}: {e}", n + 1))?;
             let [x, y, z] = c[..] else { return Err(format!("{path} line {}: want x y z", n + 1)) };
-            scene = scene.with_marker(Marker { position: Point3::new(x, y, z), color: Rgba::rgb(20, 200, 60), radius: 4.0 });
+            scene = scene.with_marker(Marker {
+                position: Point3::new(x, y, z),
+                color: Rgba::rgb(20, 200, 60),
+                radius: 4.0,
+            });
         }
     }
     let image = render(&scene, &RenderOptions::default().with_size(1600, 800)).map_err(|e| e.to_string())?;

@@ -246,10 +246,8 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
                 ConeArg::Smoothest => ConeStrategy::SmoothestField,
                 ConeArg::LowDistortion => ConeStrategy::LowDistortion,
             };
-            let options =
-                ConeOptions::for_order(args.n).with_strategy(strategy).with_max_log_scale(args.max_log_scale);
-            let auto = auto_cones(&mesh, &options)
-                .map_err(|e| CliError::input(format!("automatic cones: {e}")))?;
+            let options = ConeOptions::for_order(args.n).with_strategy(strategy).with_max_log_scale(args.max_log_scale);
+            let auto = auto_cones(&mesh, &options).map_err(|e| CliError::input(format!("automatic cones: {e}")))?;
             let spec = auto.spec();
             cones = Some(auto);
             (name, mesh, (spec, false))

@@ -140,8 +140,8 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
 struct AutoTried {
     /// The cones used.
     cones: AutoCones,
-    /// Their distortion bound.
-    bound: f64,
+    /// Their distortion bound (low-distortion cones only).
+    bound: Option<f64>,
     /// Seconds placing them.
     cones_time: f64,
     /// Tries with tighter bounds whose remesh was refused.
@@ -172,8 +172,12 @@ fn remesh_auto(
     quiet: bool,
 ) -> Result<(metrosy::remesh::Remesh, AutoTried), CliError> {
     let mut refused = Vec::new();
-    for (i, &bound) in args.max_log_scale.iter().enumerate() {
-        let last = i + 1 == args.max_log_scale.len();
+    // The bound only matters to the low-distortion greedy: the smoothest field's cones are tried
+    // once.
+    let low = matches!(args.cones, ConeArg::LowDistortion);
+    let bounds = if low { &args.max_log_scale[..] } else { &args.max_log_scale[..args.max_log_scale.len().min(1)] };
+    for (i, &bound) in bounds.iter().enumerate() {
+        let last = i + 1 == bounds.len();
         let start = std::time::Instant::now();
         let auto = automatic_cones(mesh, lattice, args.cones, bound)?;
         let cones_time = start.elapsed().as_secs_f64();
@@ -188,7 +192,7 @@ fn remesh_auto(
             options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
         }
         match remesh(mesh, &cone_spec, &options) {
-            Ok(r) => return Ok((r, AutoTried { cones: auto, bound, cones_time, refused })),
+            Ok(r) => return Ok((r, AutoTried { cones: auto, bound: low.then_some(bound), cones_time, refused })),
             Err(e @ RemeshError::FlippedTriangles { .. }) if !last => {
                 if !quiet {
                     outln!("remesh: {e}: trying the next --max-log-scale");
@@ -216,11 +220,8 @@ fn automatic_cones(
         ConeArg::LowDistortion => ConeStrategy::LowDistortion,
     };
     let n = lattice.order();
-    let options = ConeOptions::for_order(n)
-        .with_strategy(strategy)
-        .with_max_log_scale(max_log_scale);
-    let auto = auto_cones(mesh, &options)
-        .map_err(|e| CliError::input(format!("remesh: automatic cones: {e}")))?;
+    let options = ConeOptions::for_order(n).with_strategy(strategy).with_max_log_scale(max_log_scale);
+    let auto = auto_cones(mesh, &options).map_err(|e| CliError::input(format!("remesh: automatic cones: {e}")))?;
     if auto.n != n {
         return Err(CliError::input(format!("remesh: automatic cones of order {} for a lattice of order {n}", auto.n)));
     }

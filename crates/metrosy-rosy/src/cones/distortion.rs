@@ -10,11 +10,11 @@
 use super::ConeError;
 use crate::metric_view::MetricView;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic};
-use std::collections::HashMap;
 use metrosy_sparse::{LaplacianPattern, SpdSolver};
 use nalgebra::{DMatrix, DVector};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 /// The cones `(v, k)` (curvature `2πk/N`), in vertex order, and the largest |u| left.
@@ -108,7 +108,8 @@ fn greedy(
     // λ_c on the right-hand side (u = L₀⁻¹(b + Σ λ_c e_c) with u_c = 0), found from the small
     // dense system of the Green's function's values between the cones: two solves per cone
     // instead of a factorization.
-    let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[first.index()]).map_err(|_| ConeError::Factorization)?;
+    let mut solver =
+        SpdSolver::new(pattern.matrix().symbolic(), &[first.index()]).map_err(|_| ConeError::Factorization)?;
     solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
     let solve = |b: &[f64]| solver.solve(b).map_err(|_| ConeError::Factorization);
     let u0 = solve(&rhs)?;

@@ -74,8 +74,10 @@ pub struct ConeOptions {
 
 impl ConeOptions {
     /// N = 4, the smoothest field's cones, pairs within 3 rings merged.
-    pub const DEFAULT: Self =
-        Self { n: 4, strategy: ConeStrategy::SmoothestField, merge_rings: 3,
+    pub const DEFAULT: Self = Self {
+        n: 4,
+        strategy: ConeStrategy::SmoothestField,
+        merge_rings: 3,
         max_log_scale: 1.0,
         max_cones: 400,
         min_separation: 0.0,
