@@ -111,7 +111,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         report["auto_cones"]["max_log_scale_bound"] = serde_json::json!(tried.bound);
         report["auto_cones"]["refused_tries"] = serde_json::to_value(&tried.refused)?;
         report["timings_s"]["auto_cones"] = serde_json::json!(tried.cones_time);
-        report["timings_s"]["refused_tries"] = serde_json::json!(tried.refused.iter().map(|t| t.seconds).sum::<f64>());
+        report["timings_s"]["refused_tries"] = serde_json::json!(tried.refused.iter().fold(0.0, |s, t| s + t.seconds));
         out.add("spec.sings", format_sings(a.n, &a.singularities));
     }
     out.add("report.json", serde_json::to_string_pretty(&report)?);
