@@ -280,3 +280,26 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         field: Some(field),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    #[test]
+    fn a_bound_or_separation_out_of_range_is_a_typed_error_naming_it() {
+        let mesh = shapes::icosphere(2);
+        let low = ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion);
+        for bound in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            match auto_cones(&mesh, &low.with_max_log_scale(bound)) {
+                Err(ConeError::Option { name: "max_log_scale", value, .. }) => {
+                    assert!(value == bound || value.is_nan() && bound.is_nan())
+                }
+                other => panic!("bound {bound}: {other:?}"),
+            }
+        }
+        let e = auto_cones(&mesh, &low.with_min_separation(-0.5)).unwrap_err();
+        assert_eq!(e, ConeError::Option { name: "min_separation", value: -0.5, range: "finite and ≥ 0" });
+        assert!(e.to_string().contains("min_separation = -0.5"));
+    }
+}
