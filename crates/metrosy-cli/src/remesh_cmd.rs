@@ -15,9 +15,10 @@ use std::collections::HashSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// `--max-log-scale` when not given: chosen by measurement (docs/REMESH.md, automatic cones):
-/// 0.5 halves the Hausdorff distance of 1.0 on fertility_9k and keeps amphora's, but folds in the
-/// quantization on botijo, which then takes 0.8.
+/// `--max-log-scale` when not given: chosen by measurement at 5000 quads (docs/REMESH.md,
+/// automatic cones): 0.5 brings fertility_9k's Hausdorff distance from 0.0229 (at 1) to 0.0078 and
+/// leaves amphora's within QuadriFlow's (0.0118; 0.0089 at 1), but folds in the quantization on
+/// botijo, which then takes 0.8 (0.0144; 0.0203 at 1).
 const DEFAULT_MAX_LOG_SCALES: [f64; 3] = [0.5, 0.8, 1.0];
 /// Stiffening rounds of a try that is not the last (the successes measured needed at most 5).
 const EARLY_STIFFENING: usize = 5;
