@@ -1,14 +1,20 @@
 //! Low-distortion cones (Ben-Chen, Gotsman, Bunin 2008, greedy): the flat metric with cones at
 //! the vertices chosen so far is the linear scaling `L u = −K` with `u = 0` at the cones (the
 //! cotan Laplacian `L`, angle defects `K`); the next cone goes where `|u|` — the log of the
-//! length scaling, the distortion — is largest, until it is at most the bound. The cones'
+//! length scaling, the distortion — is largest, until it is at most the bound. With a
+//! separation, no cone goes within that distance of another (the bound is then met outside
+//! those discs). The cones'
 //! curvatures `K̂_c = K_c + (L u)_c` (they sum to 2πχ) are then rounded to multiples of 2π/N with
 //! Gauss–Bonnet kept exactly.
 
 use super::ConeError;
 use crate::metric_view::MetricView;
-use metrosy_mesh::{EdgeData, SurfaceMesh, VertexId, intrinsic};
+use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic};
 use metrosy_sparse::{LaplacianPattern, SpdSolver};
+use nalgebra::{DMatrix, DVector};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 /// The cones `(v, k)` (curvature `2πk/N`), in vertex order, and the largest |u| left.
@@ -18,44 +24,13 @@ pub(crate) fn low_distortion(
     n: u32,
     max_log_scale: f64,
     max_cones: usize,
+    min_separation: f64,
 ) -> Result<(Vec<(VertexId, i32)>, f64), ConeError> {
-    let angles = intrinsic::corner_angles(mesh, view.lengths())?;
-    // Negative cotan weights (non-Delaunay edges) would make L indefinite; for choosing where the
-    // distortion is, a small positive floor is as good and keeps the solve definite.
-    let w = intrinsic::cotan_weights(mesh, &angles);
-    let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
-    let weights: EdgeData<f64> = w.iter().map(|(_, &x)| x.max(1e-3 * mean)).collect();
-    let mut pattern = LaplacianPattern::new(mesh);
-    pattern.fill(&weights);
-    let defects = view.defects();
-    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
-    let Some(&first) = interior.iter().max_by(|a, b| defects[**a].abs().total_cmp(&defects[**b].abs())) else {
+    let Some(Greedy { cones, u, weights, worst }) = greedy(mesh, view, max_log_scale, max_cones, min_separation)?
+    else {
         return Ok((Vec::new(), 0.0));
     };
-    // Boundary vertices are free (natural boundary): only interior vertices become cones.
-    let mut cones = vec![first];
-    let mut is_cone = mesh.vertex_data(false);
-    is_cone[first] = true;
-    let rhs: Vec<f64> = mesh.vertices().map(|v| if mesh.is_interior_vertex(v) { -defects[v] } else { 0.0 }).collect();
-    let (u, worst) = loop {
-        let pinned: Vec<usize> = cones.iter().map(|c| c.index()).collect();
-        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &pinned).map_err(|_| ConeError::Factorization)?;
-        solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
-        let u = solver.solve(&rhs).map_err(|_| ConeError::Factorization)?;
-        let next = interior
-            .iter()
-            .copied()
-            .filter(|&v| !is_cone[v])
-            .max_by(|a, b| u[a.index()].abs().total_cmp(&u[b.index()].abs()));
-        let worst = next.map_or(0.0, |v| u[v.index()].abs());
-        match next {
-            Some(v) if worst > max_log_scale && cones.len() < max_cones => {
-                is_cone[v] = true;
-                cones.push(v);
-            }
-            _ => break (u, worst),
-        }
-    };
+    let defects = view.defects();
     // K̂_c = K_c + (L u)_c at the cones.
     let mut lu = mesh.vertex_data(0.0);
     for e in mesh.edges() {
@@ -92,4 +67,208 @@ pub(crate) fn low_distortion(
     let mut out: Vec<(VertexId, i32)> = rounded.into_iter().filter(|r| r.1 != 0).map(|r| (r.0, r.1)).collect();
     out.sort();
     Ok((out, worst))
+}
+
+/// The greedy's result: the cones in the order chosen, the log scale `u` of the linear scaling
+/// with them (0 at the cones), the Laplacian's (floored) weights, and the largest `|u|`.
+struct Greedy {
+    cones: Vec<VertexId>,
+    u: Vec<f64>,
+    weights: EdgeData<f64>,
+    worst: f64,
+}
+
+/// The greedy placement (module docs); `None` without interior vertices.
+fn greedy(
+    mesh: &SurfaceMesh,
+    view: &MetricView,
+    max_log_scale: f64,
+    max_cones: usize,
+    min_separation: f64,
+) -> Result<Option<Greedy>, ConeError> {
+    let angles = intrinsic::corner_angles(mesh, view.lengths())?;
+    // Negative cotan weights (non-Delaunay edges) would make L indefinite; for choosing where the
+    // distortion is, a small positive floor is as good and keeps the solve definite.
+    let w = intrinsic::cotan_weights(mesh, &angles);
+    let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
+    let weights: EdgeData<f64> = w.iter().map(|(_, &x)| x.max(1e-3 * mean)).collect();
+    let mut pattern = LaplacianPattern::new(mesh);
+    pattern.fill(&weights);
+    let defects = view.defects();
+    let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
+    let Some(&first) = interior.iter().max_by(|a, b| defects[**a].abs().total_cmp(&defects[**b].abs())) else {
+        return Ok(None);
+    };
+    // Boundary vertices are free (natural boundary): only interior vertices become cones.
+    let mut cones = vec![first];
+    let mut is_cone = mesh.vertex_data(false);
+    is_cone[first] = true;
+    let rhs: Vec<f64> = mesh.vertices().map(|v| if mesh.is_interior_vertex(v) { -defects[v] } else { 0.0 }).collect();
+    // One factorization, pinned at the first cone; every further cone c is a Lagrange multiplier
+    // λ_c on the right-hand side (u = L₀⁻¹(b + Σ λ_c e_c) with u_c = 0), found from the small
+    // dense system of the Green's function's values between the cones: two solves per cone
+    // instead of a factorization.
+    let mut solver =
+        SpdSolver::new(pattern.matrix().symbolic(), &[first.index()]).map_err(|_| ConeError::Factorization)?;
+    solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
+    let solve = |b: &[f64]| solver.solve(b).map_err(|_| ConeError::Factorization);
+    let u0 = solve(&rhs)?;
+    let mut near = mesh.vertex_data(false);
+    mark_near(mesh, view, first, min_separation, &mut near);
+    // Green's function values G[i][j] = g_j(c_i) between the cones after the first.
+    let mut green: Vec<Vec<f64>> = Vec::new();
+    let mut u = u0.clone();
+    let worst = loop {
+        let next = interior
+            .iter()
+            .copied()
+            .filter(|&v| !is_cone[v] && !near[v])
+            .max_by(|a, b| u[a.index()].abs().total_cmp(&u[b.index()].abs()));
+        let worst = next.map_or(0.0, |v| u[v.index()].abs());
+        let Some(v) = next.filter(|_| worst > max_log_scale && cones.len() < max_cones) else { break worst };
+        is_cone[v] = true;
+        cones.push(v);
+        mark_near(mesh, view, v, min_separation, &mut near);
+        let mut e = vec![0.0; rhs.len()];
+        e[v.index()] = 1.0;
+        let g = solve(&e)?;
+        let later = &cones[1..];
+        for (row, &c) in green.iter_mut().zip(later) {
+            row.push(g[c.index()]);
+        }
+        green.push(later.iter().map(|c| g[c.index()]).collect());
+        let m = later.len();
+        let matrix = DMatrix::from_fn(m, m, |i, j| green[i][j]);
+        let target = DVector::from_iterator(m, later.iter().map(|c| -u0[c.index()]));
+        let lambda = matrix.cholesky().ok_or(ConeError::Factorization)?.solve(&target);
+        let mut b = rhs.clone();
+        for (c, l) in later.iter().zip(lambda.iter()) {
+            b[c.index()] += l;
+        }
+        u = solve(&b)?;
+    };
+    // The bound is met outside the separation discs; what the report says is the largest |u|
+    // anywhere.
+    let worst = interior.iter().map(|v| u[v.index()].abs()).fold(worst, f64::max);
+    Ok(Some(Greedy { cones, u, weights, worst }))
+}
+
+/// Marks the vertices within `radius` of `cone` (shortest edge paths) in `near`: no further cone
+/// goes there, so that cones stay apart at the output's scale (two cones closer than about one
+/// output edge are what the rounding of the quantization folds). A bounded Dijkstra: it visits
+/// only the disc it marks.
+fn mark_near(mesh: &SurfaceMesh, view: &MetricView, cone: VertexId, radius: f64, near: &mut VertexData<bool>) {
+    if radius <= 0.0 {
+        return;
+    }
+    let lengths = view.lengths();
+    let mut dist: HashMap<VertexId, f64> = HashMap::from([(cone, 0.0)]);
+    let mut heap = BinaryHeap::from([Reverse((Ordered(0.0), cone))]);
+    while let Some(Reverse((Ordered(d), v))) = heap.pop() {
+        if d > dist[&v] {
+            continue;
+        }
+        near[v] = true;
+        for h in mesh.outgoing(v) {
+            let (w, nd) = (mesh.head(h), d + lengths[mesh.edge(h)]);
+            if nd < radius && dist.get(&w).is_none_or(|&old| nd < old) {
+                dist.insert(w, nd);
+                heap.push(Reverse((Ordered(nd), w)));
+            }
+        }
+    }
+}
+
+/// A distance ordered by `total_cmp`, for the heap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Ordered(f64);
+
+impl Eq for Ordered {}
+
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Ordered {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+
+    /// A torus: its curvature changes sign, so that the greedy needs several cones for a tight bound.
+    fn torus() -> (SurfaceMesh, MetricView) {
+        let mesh = shapes::torus(2.0, 1.0, 48, 24);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        (mesh, view)
+    }
+
+    /// The greedy's `u` (one factorization and multipliers) is the linear scaling with `u = 0`
+    /// at every cone: the residual of `L u = −K` at every other vertex, summed here edge by edge,
+    /// vanishes, and `|u|` is within the bound there.
+    #[test]
+    fn multipliers_give_the_pinned_scaling_within_the_bound() {
+        let (mesh, view) = torus();
+        let g = greedy(&mesh, &view, 0.05, 400, 0.0).unwrap().unwrap();
+        assert!(g.cones.len() >= 3, "{} cones", g.cones.len());
+        let mut residual = mesh.vertex_data(0.0);
+        for v in mesh.vertices() {
+            residual[v] = view.defects()[v];
+        }
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let (i, j) = (mesh.tail(h), mesh.head(h));
+            let d = g.weights[e] * (g.u[i.index()] - g.u[j.index()]);
+            residual[i] += d;
+            residual[j] -= d;
+        }
+        for v in mesh.vertices() {
+            if g.cones.contains(&v) {
+                assert!(g.u[v.index()].abs() < 1e-12, "u = {} at cone {v}", g.u[v.index()]);
+            } else {
+                assert!(residual[v].abs() < 1e-9, "residual {} at {v}", residual[v]);
+                assert!(g.u[v.index()].abs() <= 0.05 + 1e-12);
+            }
+        }
+        assert!(g.worst <= 0.05);
+    }
+
+    /// With a separation, no two cones are closer than it along edge paths (measured here by a
+    /// plain Dijkstra over all vertices from each cone), and it takes fewer cones than without.
+    #[test]
+    fn separated_cones_stay_apart() {
+        let (mesh, view) = torus();
+        let apart = 1.5;
+        let free = greedy(&mesh, &view, 0.05, 400, 0.0).unwrap().unwrap();
+        let g = greedy(&mesh, &view, 0.05, 400, apart).unwrap().unwrap();
+        assert!(g.cones.len() >= 2 && g.cones.len() < free.cones.len(), "{} vs {}", g.cones.len(), free.cones.len());
+        let lengths = view.lengths();
+        for &c in &g.cones {
+            let mut dist = vec![f64::INFINITY; mesh.num_vertices()];
+            dist[c.index()] = 0.0;
+            let mut done = vec![false; mesh.num_vertices()];
+            // O(V²) is fine for the test's 1152 vertices: no heap to share with the code tested.
+            for _ in 0..mesh.num_vertices() {
+                let Some(v) = (0..dist.len()).filter(|&i| !done[i]).min_by(|&a, &b| dist[a].total_cmp(&dist[b])) else {
+                    break;
+                };
+                done[v] = true;
+                for h in mesh.outgoing(VertexId(v as u32)) {
+                    let w = mesh.head(h).index();
+                    dist[w] = dist[w].min(dist[v] + lengths[mesh.edge(h)]);
+                }
+            }
+            for &d in &g.cones {
+                if d != c {
+                    assert!(dist[d.index()] >= apart, "cones {c} and {d} are {} apart", dist[d.index()]);
+                }
+            }
+        }
+    }
 }
