@@ -312,9 +312,15 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
     let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
     // The shaded surface does not depend on the field: it is rasterized on another thread while
-    // the field is designed (the design itself runs on one thread).
+    // the field is designed, on one thread of its own so that the design (one thread) keeps its
+    // core (with both, the design took 15 % longer on amphora and the whole process as long).
     let (d, early) = std::thread::scope(|s| {
-        let early = (!args.no_pictures).then(|| s.spawn(|| Surfaces::new(&mesh, &args.picture)));
+        let early = (!args.no_pictures).then(|| {
+            s.spawn(|| match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+                Ok(pool) => pool.install(|| Surfaces::new(&mesh, &args.picture)),
+                Err(_) => Surfaces::new(&mesh, &args.picture),
+            })
+        });
         let d = run_design(&mesh, &spec, &options, quiet);
         let early = early.map(|h| h.join().unwrap_or_else(|_| Err(CliError::input("the picture thread failed"))));
         (d, early)

@@ -127,17 +127,26 @@ impl Grid {
     /// Whether a point of another line running roughly parallel to `direction` (lines of the
     /// other families may cross) lies within `r`.
     fn near(&self, p: &Point3<f64>, direction: &Vector3<f64>, r: f64, line: u32) -> bool {
+        let hit = |cell: &[i64; 3]| {
+            self.cells.get(cell).is_some_and(|points| {
+                points.iter().any(|(q, d, l)| *l != line && d.dot(direction).abs() > 0.7 && (q - p).norm() < r)
+            })
+        };
+        // The cell of p first: most seeds near a line are rejected there, before the others.
         let k = self.key(p);
-        let reach = (r / self.cell).ceil() as i64;
-        for dx in -reach..=reach {
-            for dy in -reach..=reach {
-                for dz in -reach..=reach {
-                    if let Some(points) = self.cells.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
-                        for (q, d, l) in points {
-                            if *l != line && d.dot(direction).abs() > 0.7 && (q - p).norm() < r {
-                                return true;
-                            }
-                        }
+        if hit(&k) {
+            return true;
+        }
+        // Only the cells the ball's bounding box meets (a stop test's ball, half a cell wide,
+        // meets 1 to 8 of them, not 27).
+        let lo = self.key(&(p - Vector3::repeat(r)));
+        let hi = self.key(&(p + Vector3::repeat(r)));
+        for x in lo[0]..=hi[0] {
+            for y in lo[1]..=hi[1] {
+                for z in lo[2]..=hi[2] {
+                    let c = [x, y, z];
+                    if c != k && hit(&c) {
+                        return true;
                     }
                 }
             }
