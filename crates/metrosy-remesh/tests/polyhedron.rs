@@ -25,6 +25,25 @@ fn nearest(mesh: &SurfaceMesh, d: Vector3<f64>) -> u64 {
     mesh.vertices().max_by(|&a, &b| score(a).total_cmp(&score(b))).unwrap().0 as u64
 }
 
+/// An octahedron P on `mesh`: its six cones at the vertices nearest ±x, ±y, ±z (in that order),
+/// and its eight triangles, counter-clockwise from outside.
+fn octahedron(mesh: &SurfaceMesh) -> ([u64; 6], Vec<Vec<u64>>) {
+    let d = [(1., 0., 0.), (-1., 0., 0.), (0., 1., 0.), (0., -1., 0.), (0., 0., 1.), (0., 0., -1.)];
+    let cones = d.map(|(x, y, z)| nearest(mesh, Vector3::new(x, y, z)));
+    let [px, mx, py, my, pz, mz] = cones;
+    let faces = vec![
+        vec![px, py, pz],
+        vec![py, mx, pz],
+        vec![mx, my, pz],
+        vec![my, px, pz],
+        vec![py, px, mz],
+        vec![mx, py, mz],
+        vec![my, mx, mz],
+        vec![px, my, mz],
+    ];
+    (cones, faces)
+}
+
 /// The obelisk: a square prism (bottom b0..b3, top t0..t3) capped by a pyramid of four
 /// triangles with apex a, along the box's axis `axis` (0, 1, 2). Returns the faces and the
 /// expected K̂ in twelfths of 2π per cone: apex 4, top ring 2, bottom ring 3.
@@ -262,18 +281,7 @@ fn a_cube_gives_the_subdivided_cube() {
 #[test]
 fn an_octahedron_gives_the_subdivided_octahedron() {
     let sphere = shapes::icosphere(3);
-    let d = [(1., 0., 0.), (-1., 0., 0.), (0., 1., 0.), (0., -1., 0.), (0., 0., 1.), (0., 0., -1.)];
-    let [px, mx, py, my, pz, mz] = d.map(|(x, y, z)| nearest(&sphere, Vector3::new(x, y, z)));
-    let faces = vec![
-        vec![px, py, pz],
-        vec![py, mx, pz],
-        vec![mx, my, pz],
-        vec![my, px, pz],
-        vec![py, px, mz],
-        vec![mx, py, mz],
-        vec![my, mx, mz],
-        vec![px, my, mz],
-    ];
+    let ([px, mx, py, my, pz, mz], faces) = octahedron(&sphere);
     let p = Polyhedron::new(&faces, &sphere).unwrap();
     assert!(p.cones.iter().all(|c| c.twelfths == 4));
     let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2))).unwrap();
@@ -427,18 +435,7 @@ fn cube_and_octahedron_match_the_lattice_remeshers_structure() {
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     assert!(quad.mesh.faces.iter().all(|f| f.len() == 4) && ours.tessellation.mesh.faces.iter().all(|f| f.len() == 4));
     // The octahedron: the triangle remesher with 6 cones of 2π/3 (index 2/6).
-    let d = [(1., 0., 0.), (-1., 0., 0.), (0., 1., 0.), (0., -1., 0.), (0., 0., 1.), (0., 0., -1.)];
-    let [px, mx, py, my, pz, mz] = d.map(|(x, y, z)| nearest(&sphere, Vector3::new(x, y, z)));
-    let faces = vec![
-        vec![px, py, pz],
-        vec![py, mx, pz],
-        vec![mx, my, pz],
-        vec![my, px, pz],
-        vec![py, px, mz],
-        vec![mx, py, mz],
-        vec![my, mx, mz],
-        vec![px, my, mz],
-    ];
+    let ([px, mx, py, my, pz, mz], faces) = octahedron(&sphere);
     let ours = mixed_remesh(
         &sphere,
         &Polyhedron::new(&faces, &sphere).unwrap(),
