@@ -140,10 +140,13 @@ fn main() {
         let _ = writeln!(md, "| {goal} | {measured} | {} |", if *met { "yes" } else { "**no**" });
     }
     let out = root.join("docs/BENCHMARKS.md");
-    // The pictures section is another tool's (`--bin pictures`): kept as it was.
+    // The sections of other tools (`--bin pictures`, `--bin remesh_100k`) are kept as they were.
     let old = std::fs::read_to_string(&out).unwrap_or_default();
-    if let (Some(a), Some(b)) = (old.find("<!-- pictures:begin -->"), old.find("<!-- pictures:end -->")) {
-        let _ = writeln!(md, "\n{}", &old[a..b + "<!-- pictures:end -->".len()]);
+    for name in ["pictures", "remesh"] {
+        let (begin, end) = (format!("<!-- {name}:begin -->"), format!("<!-- {name}:end -->"));
+        if let (Some(a), Some(b)) = (old.find(&begin), old.find(&end)) {
+            let _ = writeln!(md, "\n{}", &old[a..b + end.len()]);
+        }
     }
     std::fs::write(&out, md).expect("docs/ is writable");
     println!("wrote {} ({} groups)", out.display(), groups.len());

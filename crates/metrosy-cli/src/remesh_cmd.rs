@@ -129,9 +129,22 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         report["timings_s"]["refused_tries"] = serde_json::json!(tried.refused.iter().fold(0.0, |s, t| s + t.seconds));
         out.add("spec.sings", format_sings(a.n, &a.singularities));
     }
+    let problems = problems(&mesh, &report);
+    report["problems"] = serde_json::json!(problems);
     out.add("report.json", serde_json::to_string_pretty(&report)?);
     out.add("remesh.png", picture(&mesh, &r)?);
     out.commit(&args.out)?;
+    if !problems.is_empty() {
+        // Written for inspection, but not a remesh whose only irregular vertices are the cones.
+        return Err(CliError {
+            message: format!(
+                "remesh: the output is not a valid remesh: {} (written to {} for inspection)",
+                problems.join("; "),
+                args.out.display()
+            ),
+            code: 1,
+        });
+    }
     if !quiet {
         let m = &r.measures;
         outln!(
@@ -235,12 +248,43 @@ fn automatic_cones(
         ConeArg::LowDistortion => ConeStrategy::LowDistortion,
     };
     let n = lattice.order();
-    let options = ConeOptions::for_order(n).with_strategy(strategy).with_max_log_scale(max_log_scale);
+    // No cone of valence below 2 in the remesh (order − k ≥ 2): venus_100k's rounding once made a
+    // cone of 3π/2, a vertex of valence 1, and the output was not manifold.
+    let options =
+        ConeOptions::for_order(n).with_strategy(strategy).with_max_log_scale(max_log_scale).with_max_k(n as i32 - 2);
     let auto = auto_cones(mesh, &options).map_err(|e| CliError::input(format!("remesh: automatic cones: {e}")))?;
     if auto.n != n {
         return Err(CliError::input(format!("remesh: automatic cones of order {} for a lattice of order {n}", auto.n)));
     }
     Ok(auto)
+}
+
+/// What makes a written remesh not the one promised, read from its report: edges not in exactly
+/// two faces, faces that disagree on orientation, another Euler characteristic than the input's,
+/// a cone of another valence than `order − k`, irregular vertices that are not cones.
+fn problems(mesh: &SurfaceMesh, report: &serde_json::Value) -> Vec<String> {
+    let o = &report["output"];
+    let count = |v: &serde_json::Value| v.as_i64().unwrap_or(-1);
+    let mut out = Vec::new();
+    for (key, what) in [("non_manifold_edges", "non-manifold edges"), ("misoriented_edges", "misoriented edges")] {
+        if count(&o[key]) != 0 {
+            out.push(format!("{} {what}", o[key]));
+        }
+    }
+    if count(&o["euler_characteristic"]) != mesh.euler_characteristic() {
+        out.push(format!("χ = {} (the input's is {})", o["euler_characteristic"], mesh.euler_characteristic()));
+    }
+    let cones = report["cones"].as_array().map_or(&[][..], Vec::as_slice);
+    for c in cones.iter().filter(|c| c["valence"] != c["expected_valence"]) {
+        out.push(format!(
+            "the cone at v{} (k = {}) has valence {} instead of {}",
+            c["vertex"], c["k"], c["valence"], c["expected_valence"]
+        ));
+    }
+    if count(&o["irregular_vertices"]) != cones.len() as i64 {
+        out.push(format!("{} irregular vertices for {} cones", o["irregular_vertices"], cones.len()));
+    }
+    out
 }
 
 fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> serde_json::Value {
@@ -350,4 +394,34 @@ fn picture(input: &SurfaceMesh, r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, 
     let image = render(&scene, &RenderOptions::default().with_size(1600, 800))
         .map_err(|e| CliError::input(format!("cannot render: {e}")))?;
     image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the venus_100k run without a spec wrote before cones were capped at k = 2: a cone
+    /// of valence 1, a non-manifold edge, χ = 3 — each named, so that the command fails.
+    #[test]
+    fn an_invalid_remesh_is_named_by_each_of_its_problems() {
+        let mesh = metrosy::mesh::shapes::icosphere(1);
+        let report = serde_json::json!({
+            "output": { "non_manifold_edges": 1, "misoriented_edges": 2, "euler_characteristic": 3, "irregular_vertices": 3 },
+            "cones": [
+                { "vertex": 5, "k": 3, "expected_valence": 1, "valence": 2 },
+                { "vertex": 9, "k": 1, "expected_valence": 3, "valence": 3 },
+            ],
+        });
+        let p = problems(&mesh, &report);
+        assert_eq!(p.len(), 5, "{p:?}");
+        assert!(p[0].contains("1 non-manifold edges") && p[1].contains("2 misoriented edges"), "{p:?}");
+        assert!(p[2].contains("χ = 3 (the input's is 2)"), "{p:?}");
+        assert!(p[3].contains("v5") && p[3].contains("valence 2 instead of 1"), "{p:?}");
+        assert!(p[4].contains("3 irregular vertices for 2 cones"), "{p:?}");
+        let good = serde_json::json!({
+            "output": { "non_manifold_edges": 0, "misoriented_edges": 0, "euler_characteristic": 2, "irregular_vertices": 1 },
+            "cones": [{ "vertex": 9, "k": 1, "expected_valence": 3, "valence": 3 }],
+        });
+        assert!(problems(&mesh, &good).is_empty());
+    }
 }

@@ -18,6 +18,20 @@ pub enum RemeshError {
     /// A cone's curvature is not a multiple of the lattice's rotation angle.
     #[error(transparent)]
     Cone(#[from] ConeNotInLattice),
+    /// A cone so curved that its vertex would have fewer than two edges in the remesh (valence
+    /// `order − k`): no manifold polygon mesh has such a vertex.
+    #[error(
+        "{vertex} has a cone of k = {k} lattice steps: its valence in the remesh would be {valence}, and a vertex of \
+         a manifold polygon mesh has at least 2 edges (split its curvature over several vertices)"
+    )]
+    ConeValence {
+        /// The vertex.
+        vertex: VertexId,
+        /// Its curvature in lattice steps (π/2 or π/3).
+        k: i32,
+        /// `order − k`.
+        valence: i64,
+    },
     /// Boundaries are not aligned by this crate yet: refused rather than trimmed.
     #[error(
         "the mesh has {loops} boundary loops; remeshing needs a closed surface (boundary alignment is not implemented)"

@@ -146,6 +146,9 @@ pub struct Remesh {
 pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> Result<Remesh, RemeshError> {
     check_surface(mesh.connectivity())?;
     let cones = options.lattice.check_spec(spec)?;
+    if let Some(&(vertex, k)) = cones.iter().find(|c| options.lattice.cone_valence(c.1) < 2) {
+        return Err(RemeshError::ConeValence { vertex, k, valence: options.lattice.cone_valence(k) });
+    }
     let t0 = Instant::now();
     let routed = flat_metric(mesh, spec, options.lattice, !cones.is_empty(), options.metric_limit)?;
     let metric = t0.elapsed().as_secs_f64();

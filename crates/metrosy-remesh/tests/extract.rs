@@ -176,3 +176,24 @@ fn negative_cones_get_valence_five_on_quads_and_seven_on_triangles() {
     assert_eq!(c.valences.get(&7), Some(&1));
     assert_eq!(c.valences.keys().copied().collect::<Vec<_>>(), vec![5, 6, 7]);
 }
+
+/// A cone of 3π/2 would be a vertex of valence 1 in a quad remesh (and of 5π/3 one of valence 1
+/// in a triangle remesh): refused with the vertex named, before anything is solved.
+#[test]
+fn a_cone_of_valence_below_two_is_refused() {
+    let mesh = shapes::icosphere(2);
+    for (lattice, k) in [(Lattice::Square, 3), (Lattice::Triangular, 5)] {
+        let n = lattice.order();
+        // Σ k = nχ = 2n: the rest on cones of k = 1.
+        let mut cones = vec![(VertexId(0), k)];
+        cones.extend((1..=(2 * n as i32 - k)).map(|i| (VertexId(7 * i as u32), 1)));
+        let (spec, _) = lattice.spec_from_sings(&mesh, n, &cones).unwrap();
+        let options = metrosy_remesh::RemeshOptions::default().with_lattice(lattice);
+        match metrosy_remesh::remesh(&mesh, &spec, &options) {
+            Err(metrosy_remesh::RemeshError::ConeValence { vertex, k: got, valence }) => {
+                assert_eq!((vertex, got, valence), (VertexId(0), k, 1));
+            }
+            other => panic!("{lattice:?}: {:?}", other.map(|r| r.measures)),
+        }
+    }
+}

@@ -7,7 +7,7 @@
 //! curvatures `K̂_c = K_c + (L u)_c` (they sum to 2πχ) are then rounded to multiples of 2π/N with
 //! Gauss–Bonnet kept exactly.
 
-use super::ConeError;
+use super::{ConeError, ConeOptions};
 use crate::metric_view::MetricView;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic};
 use metrosy_sparse::{LaplacianPattern, SpdSolver};
@@ -21,12 +21,13 @@ use std::f64::consts::TAU;
 pub(crate) fn low_distortion(
     mesh: &SurfaceMesh,
     view: &MetricView,
-    n: u32,
+    options: &ConeOptions,
     max_log_scale: f64,
-    max_cones: usize,
     min_separation: f64,
 ) -> Result<(Vec<(VertexId, i32)>, f64), ConeError> {
-    let Some(Greedy { cones, u, weights, worst }) = greedy(mesh, view, max_log_scale, max_cones, min_separation)?
+    let (n, max_k) = (options.n, options.max_k);
+    let Some(Greedy { cones, u, weights, worst }) =
+        greedy(mesh, view, max_log_scale, options.max_cones, min_separation)?
     else {
         return Ok((Vec::new(), 0.0));
     };
@@ -45,7 +46,8 @@ pub(crate) fn low_distortion(
         .iter()
         .map(|&c| {
             let x = (defects[c] + lu[c]) / unit;
-            (c, x.round() as i32, x - x.round())
+            let k = (x.round() as i32).min(max_k);
+            (c, k, x - f64::from(k))
         })
         .collect();
     // Gauss–Bonnet exactly on a closed surface: Σ k = N χ, moving the cones whose rounding left
@@ -55,10 +57,15 @@ pub(crate) fn low_distortion(
         let mut have: i64 = rounded.iter().map(|r| i64::from(r.1)).sum();
         while have != want {
             let up = want > have;
-            let pick = rounded
+            // Never above the cap: a closed surface's Σ k = Nχ ≤ 2N is reached below it by the
+            // cones not at the cap (there is one, or Σ k would be at least 2·max_k).
+            let Some(pick) = rounded
                 .iter_mut()
+                .filter(|r| !up || r.1 < max_k)
                 .max_by(|a, b| if up { a.2.total_cmp(&b.2) } else { b.2.total_cmp(&a.2) })
-                .expect("at least one cone");
+            else {
+                return Err(ConeError::Capped { max_k, cones: cones.len() });
+            };
             pick.1 += if up { 1 } else { -1 };
             pick.2 -= if up { 1.0 } else { -1.0 };
             have += if up { 1 } else { -1 };

@@ -70,6 +70,10 @@ pub struct ConeOptions {
     /// the mesh's units) of another (0: none). For remeshing about one to two output edges:
     /// cones closer than an edge are what the quantization's rounding folds.
     pub min_separation: f64,
+    /// [`ConeStrategy::LowDistortion`]: no cone of index above `max_k / N` (curvature above
+    /// `2π·max_k/N`); the rounding puts the rest on other cones. For a quad remesh 2 (a cone of
+    /// curvature 3π/2 would be a vertex of valence 1, which no manifold quad mesh has).
+    pub max_k: i32,
 }
 
 impl ConeOptions {
@@ -81,6 +85,7 @@ impl ConeOptions {
         max_log_scale: 1.0,
         max_cones: 400,
         min_separation: 0.0,
+        max_k: i32::MAX,
     };
 
     /// The default options for order `n`.
@@ -112,6 +117,11 @@ impl ConeOptions {
         self.min_separation = distance;
         self
     }
+    /// With no cone of index above `max_k / N` for [`ConeStrategy::LowDistortion`].
+    pub fn with_max_k(mut self, max_k: i32) -> Self {
+        self.max_k = max_k;
+        self
+    }
     /// With at most this many cones for [`ConeStrategy::LowDistortion`].
     pub fn with_max_cones(mut self, count: usize) -> Self {
         self.max_cones = count;
@@ -132,6 +142,14 @@ pub enum ConeError {
     /// N = 0.
     #[error("symmetry order N = 0")]
     ZeroOrder,
+    /// Gauss–Bonnet cannot be met with every cone at most `max_k`.
+    #[error("{cones} cones at most k = {max_k} each cannot carry the surface's total curvature")]
+    Capped {
+        /// The cap.
+        max_k: i32,
+        /// How many cones there were.
+        cones: usize,
+    },
     /// The mesh has a degenerate triangle.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
@@ -244,7 +262,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         if !(apart.is_finite() && apart >= 0.0) {
             return Err(ConeError::Option { name: "min_separation", value: apart, range: "finite and ≥ 0" });
         }
-        let (found, worst) = distortion::low_distortion(mesh, &view, options.n, bound, options.max_cones, apart)?;
+        let (found, worst) = distortion::low_distortion(mesh, &view, options, bound, apart)?;
         let pairs = merge::opposite_pairs(mesh, &found, options.merge_rings);
         let (singularities, merged_pairs) = merge::without_all(mesh, &found, &pairs);
         return Ok(AutoCones {
@@ -301,5 +319,25 @@ mod tests {
         let e = auto_cones(&mesh, &low.with_min_separation(-0.5)).unwrap_err();
         assert_eq!(e, ConeError::Option { name: "min_separation", value: -0.5, range: "finite and ≥ 0" });
         assert!(e.to_string().contains("min_separation = -0.5"));
+    }
+
+    /// A cap on k holds after the rounding and Gauss–Bonnet's correction (which then puts the
+    /// total on the other cones), or the placement says it cannot.
+    #[test]
+    fn a_cap_on_k_holds_and_gauss_bonnet_still_does() {
+        let mesh = shapes::icosphere(3);
+        let low = ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.3);
+        for cap in [1, 2] {
+            let a = auto_cones(&mesh, &low.with_max_k(cap)).unwrap();
+            assert!(a.singularities.iter().all(|s| s.1 <= cap), "cap {cap}: {:?}", a.singularities);
+            let total: i32 = a.singularities.iter().map(|s| s.1).sum();
+            assert_eq!(i64::from(total), 4 * mesh.euler_characteristic(), "cap {cap}");
+        }
+        // Eight units of curvature (χ = 2, N = 4) cannot sit on fewer than 8 cones of k ≤ 1.
+        let few = low.with_max_log_scale(50.0).with_max_k(1);
+        match auto_cones(&mesh, &few) {
+            Ok(a) => assert!(a.singularities.iter().all(|s| s.1 <= 1)),
+            Err(e) => assert!(matches!(e, ConeError::Capped { max_k: 1, .. }), "{e}"),
+        }
     }
 }
