@@ -14,8 +14,8 @@ use std::process::Command;
 
 const REPS: usize = 3;
 
-/// One run: (wall s, peak MiB, report.json).
-fn run(bin: &Path, args: &[&str], out: &Path) -> (f64, f64, Value) {
+/// One run: (wall s, peak MiB, report.json), or the command's error line when it refused.
+fn run(bin: &Path, args: &[&str], out: &Path) -> Result<(f64, f64, Value), String> {
     let _ = std::fs::remove_dir_all(out);
     let o = Command::new("/usr/bin/time")
         .arg("-v")
@@ -27,7 +27,14 @@ fn run(bin: &Path, args: &[&str], out: &Path) -> (f64, f64, Value) {
         .output()
         .expect("/usr/bin/time and metrosy run");
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "metrosy remesh failed: {err}");
+    if !o.status.success() {
+        let line = err.lines().find(|l| l.starts_with("error:")).unwrap_or("no message");
+        return Err(format!(
+            "refused (exit {}): {}",
+            o.status.code().unwrap_or(-1),
+            line.trim_start_matches("error: ")
+        ));
+    }
     let field = |name: &str| err.lines().find_map(|l| l.trim().strip_prefix(name).map(str::trim).map(str::to_string));
     let kb: f64 = field("Maximum resident set size (kbytes):").and_then(|x| x.parse().ok()).expect("peak RSS");
     let wall = field("Elapsed (wall clock) time (h:mm:ss or m:ss):").expect("wall time");
@@ -37,7 +44,7 @@ fn run(bin: &Path, args: &[&str], out: &Path) -> (f64, f64, Value) {
     }
     let report =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report")).expect("json");
-    (secs, kb / 1024.0, report)
+    Ok((secs, kb / 1024.0, report))
 }
 
 fn main() {
@@ -70,7 +77,13 @@ fn main() {
     for (what, args) in &cases {
         let mut args = args.clone();
         args.extend(["--lattice", "quad", "--faces", "5000"]);
-        let mut runs: Vec<(f64, f64, Value)> = (0..REPS).map(|_| run(&bin, &args, &out)).collect();
+        let mut runs: Vec<(f64, f64, Value)> = match (0..REPS).map(|_| run(&bin, &args, &out)).collect() {
+            Ok(runs) => runs,
+            Err(refused) => {
+                let _ = writeln!(md, "| {what} | | | | | {refused} |");
+                continue;
+            }
+        };
         runs.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (wall, _, report) = &runs[REPS / 2];
         let peak = runs.iter().map(|r| r.1).fold(0.0, f64::max);
