@@ -231,7 +231,14 @@ fn field_picture(mesh: &SurfaceMesh, r: &MixedRemesh, field: &[Option<FaceField>
         let points = p.iter().map(|&v| *refined.position(v)).collect();
         scene = scene.with_polyline(Polyline { points, color: Rgba::rgb(200, 30, 30), width: 2.5, closed: false });
     }
-    // About 700 glyphs at most: every k-th face.
+    scene = mixed_glyphs(scene, mesh, field);
+    scene = cone_markers(scene, mesh, r);
+    png(&scene)
+}
+
+/// A mixed field's glyphs on `mesh` (one face's field per face, `None` where there is none):
+/// crosses where N = 4, asterisks where N = 6, on about 700 faces at most (every k-th).
+pub(crate) fn mixed_glyphs<'a>(mut scene: Scene<'a>, mesh: &SurfaceMesh, field: &[Option<FaceField>]) -> Scene<'a> {
     let step = mesh.num_faces().div_ceil(700).max(1);
     let area = mesh.faces().map(|f| face_area(mesh, f)).sum::<f64>() / mesh.num_faces().max(1) as f64;
     for (f, ff) in mesh.faces().zip(field).step_by(step) {
@@ -242,8 +249,7 @@ fn field_picture(mesh: &SurfaceMesh, r: &MixedRemesh, field: &[Option<FaceField>
         let normal = (ps[1] - ps[0]).cross(&(ps[2] - ps[0]));
         scene = glyph(scene, c, normal, ff, 0.4 * (area * step as f64).sqrt());
     }
-    scene = cone_markers(scene, mesh, r);
-    png(&scene)
+    scene
 }
 
 /// The patch maps unfolded into P's net: the input's triangles through the maps (grey), the

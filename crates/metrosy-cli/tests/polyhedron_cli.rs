@@ -54,6 +54,27 @@ fn the_obelisk_on_the_sphere() {
         field.lines().filter(|l| !l.starts_with('#')).skip(1).map(|l| l.split(' ').next().unwrap()).collect();
     assert_eq!(ns.len(), sides.len());
     assert!(ns.iter().zip(&sides).all(|(n, &s)| (*n == "4") == (s == 4) && (*n == "6") == (s == 3)));
+    // `metrosy render` draws the mixed field on the input mesh, and refuses it on another mesh.
+    let (drawn, bare) = (dir.0.join("drawn.png"), dir.0.join("bare.png"));
+    let field = out.join("field_input.txt");
+    let o = metrosy(&[
+        "render",
+        "builtin:sphere",
+        field.to_str().unwrap(),
+        "--out",
+        drawn.to_str().unwrap(),
+        "--size",
+        "320x160",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = metrosy(&["render", "builtin:sphere", "--out", bare.to_str().unwrap(), "--size", "320x160"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_ne!(std::fs::read(&drawn).unwrap(), std::fs::read(&bare).unwrap(), "the glyphs changed nothing");
+    let on_remesh = out.join("field_remesh.txt");
+    let o = metrosy(&["render", "builtin:sphere", on_remesh.to_str().unwrap(), "--out", drawn.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&format!("the field has {} faces, the mesh 1280", sides.len())), "{err}");
 }
 
 #[test]
