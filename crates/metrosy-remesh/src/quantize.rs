@@ -175,10 +175,7 @@ pub fn quantize(
         let hs = mesh.face_halfedges(f);
         let pts = layout.corners[f];
         for (i, &h) in hs.iter().enumerate() {
-            // Edge from corner i to corner i+1, weight cot(angle at corner i+2) / 2.
-            let (pa, pb, pc) = (pts[i], pts[(i + 1) % 3], pts[(i + 2) % 3]);
-            let (u, v) = (pa - pc, pb - pc);
-            let w = 0.5 * u.dot(&v) / (u.x * v.y - u.y * v.x);
+            let w = edge_weight(&pts, i);
             let ci = layout.copy_of_corner[h.index()] as usize;
             let cj = layout.copy_of_corner[mesh.next(h).index()] as usize;
             let d0 = target[cj] - target[ci];
@@ -437,6 +434,14 @@ fn difference(a: &Form, b: &Form, index: &[usize]) -> (Vec<(usize, f64)>, f64) {
     (merged, a.constant - b.constant)
 }
 
+/// The cotangent weight of a developed face's edge from corner `i` to corner `i + 1`:
+/// cot(angle at corner `i + 2`) / 2.
+fn edge_weight(pts: &[Point2<f64>; 3], i: usize) -> f64 {
+    let (pa, pb, pc) = (pts[i], pts[(i + 1) % 3], pts[(i + 2) % 3]);
+    let (u, v) = (pa - pc, pb - pc);
+    0.5 * u.dot(&v) / (u.x * v.y - u.y * v.x)
+}
+
 /// The Dirichlet energy of `u − s·u⁰` (lattice coordinates, Gram matrix `gram`).
 fn dirichlet(
     mesh: &HalfedgeMesh,
@@ -450,9 +455,7 @@ fn dirichlet(
         let hs = mesh.face_halfedges(f);
         let pts = layout.corners[f];
         for (i, &h) in hs.iter().enumerate() {
-            let (pa, pb, pc) = (pts[i], pts[(i + 1) % 3], pts[(i + 2) % 3]);
-            let (u, v) = (pa - pc, pb - pc);
-            let w = 0.5 * u.dot(&v) / (u.x * v.y - u.y * v.x);
+            let w = edge_weight(&pts, i);
             let ci = layout.copy_of_corner[h.index()] as usize;
             let cj = layout.copy_of_corner[mesh.next(h).index()] as usize;
             let d = (q.copy_lattice[cj] - q.copy_lattice[ci]) - (target[cj] - target[ci]);
