@@ -182,7 +182,11 @@ fn develop(flat: &FlatTriangulation, cut: &Cut, root: FaceId) -> Result<(FaceDat
         face: f,
         lengths: metrosy_mesh::intrinsic::face_lengths(mesh, &flat.lengths, f),
     };
-    let angles = metrosy_mesh::intrinsic::corner_angles(mesh, &flat.lengths).map_err(|_| bad(root))?;
+    let angles = metrosy_mesh::intrinsic::corner_angles(mesh, &flat.lengths).map_err(|e| match e {
+        // The face that breaks the triangle inequality, not the root.
+        metrosy_mesh::intrinsic::GeometryError::Triangle(t) => bad(t.face),
+        _ => bad(root),
+    })?;
     let mut directions = vec![0.0f64; 3 * mesh.num_faces()];
     // Face halfedge k runs from corner k to corner k + 1; the corner angle at its tail is the
     // turn's complement from halfedge k − 1.
