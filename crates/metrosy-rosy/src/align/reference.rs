@@ -123,7 +123,7 @@ pub(crate) struct LoopSnap<'a> {
 
 impl LoopSnap<'_> {
     /// The snap of every face at rotation c and its cost: `r_j = s_j − δ_j − c` with `s_j` the
-    /// nearest whole number or up to [`WINDOW`] off it (the first face, where the loop's tie
+    /// nearest whole number or one (where that cannot, two) off it (the first face, where the loop's tie
     /// ends, the nearest), chosen by dynamic programming around the loop to minimise the fans' loads
     /// `|F_j + unit·(r_{j+1} − r_j)| / capacity_j` (squared, and steeply beyond [`SPARE`]).
     /// The nearest snap alone must put every whole turn where δ happens to cross a half, which
@@ -136,19 +136,19 @@ impl LoopSnap<'_> {
     /// moving a corner's unit past them needs two. Two is not the default, since every unit a
     /// face leaves the reference by is turned back inside, where no fan cost sees it.
     pub(crate) fn snap(&self, c: f64) -> (f64, Vec<f64>) {
-        let near = self.snap_within::<1, 3>(c);
+        let near = self.snap_within(c, 1);
         if near.0 < INFEASIBLE {
             return near;
         }
-        let wide = self.snap_within::<2, 5>(c);
+        let wide = self.snap_within(c, 2);
         if wide.0 < near.0 { wide } else { near }
     }
 
-    /// [`LoopSnap::snap`] with each face at most `WINDOW` units off its nearest snap (`W` = 2 ·
-    /// `WINDOW` + 1 choices).
-    fn snap_within<const WINDOW: usize, const W: usize>(&self, c: f64) -> (f64, Vec<f64>) {
+    /// [`LoopSnap::snap`] with each face at most `window` units off its nearest snap.
+    fn snap_within(&self, c: f64, window: usize) -> (f64, Vec<f64>) {
+        let choices = 2 * window + 1;
         let len = self.delta.len();
-        let r = |j: usize, d: usize| (self.delta[j] + c).round() + d as f64 - WINDOW as f64 - self.delta[j] - c;
+        let r = |j: usize, d: usize| (self.delta[j] + c).round() + d as f64 - window as f64 - self.delta[j] - c;
         let fan_cost = |j: usize, from: f64, to: f64| {
             let load = (self.fan[j] + self.unit * (to - from)).abs() / self.capacity[j];
             // Beyond its full capacity a fan cannot show its corner at all (principal matching
@@ -157,13 +157,13 @@ impl LoopSnap<'_> {
             load * load + 1e3 * (load - SPARE).max(0.0).powi(2) + beyond
         };
         // Leaving the nearest snap costs a little, so that it is kept where nothing is gained.
-        let off = |d: usize| d.abs_diff(WINDOW) as f64 * 1e-3;
-        let mut best = vec![[f64::INFINITY; W]; len];
-        let mut came = vec![[WINDOW; W]; len];
-        best[0][WINDOW] = 0.0;
+        let off = |d: usize| d.abs_diff(window) as f64 * 1e-3;
+        let mut best = vec![vec![f64::INFINITY; choices]; len];
+        let mut came = vec![vec![window; choices]; len];
+        best[0][window] = 0.0;
         for j in 1..len {
-            for d in 0..W {
-                for e in 0..W {
+            for d in 0..choices {
+                for e in 0..choices {
                     let v = best[j - 1][e] + fan_cost(j - 1, r(j - 1, e), r(j, d)) + off(d);
                     if v < best[j][d] {
                         best[j][d] = v;
@@ -172,9 +172,9 @@ impl LoopSnap<'_> {
                 }
             }
         }
-        let (mut total, mut d) = (f64::INFINITY, WINDOW);
+        let (mut total, mut d) = (f64::INFINITY, window);
         for (e, b) in best[len - 1].iter().enumerate() {
-            let v = b + fan_cost(len - 1, r(len - 1, e), r(0, WINDOW));
+            let v = b + fan_cost(len - 1, r(len - 1, e), r(0, window));
             if v < total {
                 (total, d) = (v, e);
             }
