@@ -2,26 +2,14 @@
 
 mod common;
 
-use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic, shapes};
-use metrosy_remesh::cut::Cut;
+use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, shapes};
 use metrosy_remesh::extract::{ExtractOptions, PolyMesh, extract};
-use metrosy_remesh::layout::{LayoutOptions, SeamlessLayout};
 use metrosy_remesh::quantize::{QuantizeOptions, quantize};
 use metrosy_remesh::{FlatTriangulation, InputSurface, Lattice};
 use std::collections::{BTreeMap, HashMap};
 
 fn remesh(mesh: &SurfaceMesh, lattice: Lattice, cones: &[(VertexId, i32)], faces: f64) -> PolyMesh {
-    let (spec, _) = lattice.spec_from_sings(mesh, lattice.order(), cones).unwrap();
-    let flat = FlatTriangulation::on_input(mesh, &spec, 1e-9).unwrap();
-    let vs: Vec<_> = cones.iter().map(|c| c.0).collect();
-    let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs).unwrap();
-    let layout = SeamlessLayout::new(&flat, cut, lattice, FaceId(0), &LayoutOptions::default()).unwrap();
-    let area: f64 = intrinsic::face_areas(mesh, &flat.lengths).unwrap().as_slice().iter().sum();
-    let cell = match lattice {
-        Lattice::Square => 1.0,
-        Lattice::Triangular => 3f64.sqrt() / 4.0,
-    };
-    let h = (area / (faces * cell)).sqrt();
+    let (layout, vs, h) = common::layout_for(mesh, lattice, cones, faces);
     let q = quantize(mesh, &layout, &vs, &QuantizeOptions::default().with_size(h)).unwrap();
     extract(mesh, &layout, &q, &vs, &InputSurface::new(mesh), &ExtractOptions::default()).unwrap()
 }

@@ -2,7 +2,10 @@
 #![allow(dead_code)]
 
 use metrosy_mesh::nalgebra::Vector3;
-use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
+use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic, shapes};
+use metrosy_remesh::cut::Cut;
+use metrosy_remesh::layout::{LayoutOptions, SeamlessLayout};
+use metrosy_remesh::{FlatTriangulation, Lattice};
 use metrosy_testkit::Rng;
 use std::f64::consts::TAU;
 
@@ -84,4 +87,26 @@ pub(crate) fn random_cones(mesh: &SurfaceMesh, rng: &mut Rng, count: usize) -> V
         i += 1;
     }
     order.into_iter().take(count).map(VertexId::new).zip(ks).filter(|c| c.1 != 0).collect()
+}
+
+/// The seamless layout of the flat cone metric with `cones` (index k/order) on the input
+/// triangulation, rooted at face 0, the cone vertices, and the lattice spacing H that gives about
+/// `faces` output faces (unit cell area 1 for squares, √3/4 per triangle).
+pub(crate) fn layout_for(
+    mesh: &SurfaceMesh,
+    lattice: Lattice,
+    cones: &[(VertexId, i32)],
+    faces: f64,
+) -> (SeamlessLayout, Vec<VertexId>, f64) {
+    let (spec, _) = lattice.spec_from_sings(mesh, lattice.order(), cones).unwrap();
+    let flat = FlatTriangulation::on_input(mesh, &spec, 1e-9).unwrap();
+    let vs: Vec<_> = cones.iter().map(|c| c.0).collect();
+    let cut = Cut::new(&flat.connectivity, &flat.lengths, &vs).unwrap();
+    let layout = SeamlessLayout::new(&flat, cut, lattice, FaceId(0), &LayoutOptions::default()).unwrap();
+    let area: f64 = intrinsic::face_areas(mesh, &flat.lengths).unwrap().as_slice().iter().sum();
+    let cell = match lattice {
+        Lattice::Square => 1.0,
+        Lattice::Triangular => 3f64.sqrt() / 4.0,
+    };
+    (layout, vs, (area / (faces * cell)).sqrt())
 }
