@@ -7,6 +7,8 @@
 //!
 //! - `torus`: the 1M-face torus of `bench_report`'s memory table (`torus(3, 1, 250, 500)`
 //!   subdivided once) with its two ±1/4 pairs;
+//! - `peers:NAME`: the shared mesh `NAME.obj` with its peers spec `peers/NAME.sings` (the meshes of
+//!   `--bin directional`), as they are;
 //! - `amphora`: amphora.obj subdivided three times (1.3M faces, as the last level of
 //!   `scaling`), with the minimal spec of `scaling` (4|χ| singularities spread out).
 //!
@@ -19,7 +21,9 @@
 use metrosy_benches::{load_shared_mesh, spread_out};
 use metrosy_mesh::{SurfaceMesh, VertexId, intrinsic, io, shapes};
 use metrosy_metric::{LaplacianPattern, SpdSolver};
+use metrosy_rosy::io::read_sings;
 use metrosy_rosy::{DesignOptions, RosySpec, design_with};
+use metrosy_tests::shared_file;
 use std::time::Instant;
 
 fn torus() -> (SurfaceMesh, RosySpec) {
@@ -39,6 +43,13 @@ fn amphora() -> Option<(SurfaceMesh, RosySpec)> {
     Some((mesh, RosySpec::new(4, sings)))
 }
 
+fn peers(name: &str) -> Option<(SurfaceMesh, RosySpec)> {
+    let mesh = load_shared_mesh(&format!("{name}.obj"))?;
+    let path = shared_file(&format!("peers/{name}.sings"))?;
+    let sings = read_sings(&path, Some(&mesh)).expect("peers spec reads");
+    Some((mesh, RosySpec::new(sings.n, sings.singularities)))
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let which = args.first().map_or("torus", String::as_str);
@@ -52,8 +63,12 @@ fn main() {
             Some(x) => x,
             None => std::process::exit(2),
         },
+        other if other.starts_with("peers:") => match peers(&other["peers:".len()..]) {
+            Some(x) => x,
+            None => std::process::exit(2),
+        },
         other => {
-            eprintln!("unknown mesh {other:?}: torus or amphora");
+            eprintln!("unknown mesh {other:?}: torus, amphora or peers:NAME");
             std::process::exit(2);
         }
     };
@@ -84,7 +99,7 @@ fn main() {
         let wall = start.elapsed().as_secs_f64();
         let t = &d.timings;
         println!(
-            "rep {rep}: wall {wall:.2} s | metric {:.2} s, basis {:.2} s, compensation {:.2} s, field {:.2} s | \
+            "rep {rep}: wall {wall:.4} s | metric {:.4} s, basis {:.4} s, compensation {:.4} s, field {:.4} s | \
              source {:?}, exact {}, rounds {}",
             t.metric,
             t.basis,

@@ -4,7 +4,9 @@
 use crate::outputs::Outputs;
 use crate::progress::Progress;
 use crate::{CliError, input, spec};
-use metrosy::metric::{ConeMetric, ConeSpec, Convergence, Flips, Method, MetricError, NewtonOptions, cone_metric};
+use metrosy::metric::{
+    ConeMetric, ConeSpec, Convergence, Flips, LineSearch, Merit, Method, MetricError, NewtonOptions, cone_metric,
+};
 use metrosy::rosy::design::{IterationSummary, TriangulationSummary};
 use serde::Serialize;
 use std::fmt::Write;
@@ -71,7 +73,9 @@ pub(crate) fn run(args: &MetricArgs, quiet: bool) -> Result<ExitCode, CliError> 
         .map_err(|e| CliError::input(format!("spec {}: {e}", args.spec.display())))?;
     let lengths = mesh.edge_lengths();
     let flips = if args.no_flips { Flips::None } else { Flips::Delaunay };
-    let options = NewtonOptions::default().with_flips(flips);
+    // The energy's line search: this command shows the energy of every iteration.
+    let options =
+        NewtonOptions::default().with_flips(flips).with_line_search(LineSearch::default().with_merit(Merit::Energy));
     let mut progress = Progress::new(quiet);
     let method = match args.method {
         MethodArg::Linear => Method::LinearScaling,

@@ -10,9 +10,12 @@
 //! convex on the set of `u` where every triangle is valid, so Newton with a backtracking
 //! line search on `E` converges wherever the solution keeps every triangle valid.
 //!
-//! The line search tests Armijo's condition on `E` while the predicted decrease is above the
-//! rounding error of `E` (a sum over all faces); closer to the solution, where energy
-//! differences drown in rounding, it tests sufficient decrease of the residual norm instead.
+//! The line search tests sufficient decrease of the residual norm (the default
+//! [`crate::Merit::Residual`]: a trial then needs only the angles, not the energy's Lobachevsky
+//! terms, and on the shared meshes it takes the steps the energy takes); an iteration where
+//! that finds no step is searched again on `E` — Armijo's condition while the predicted decrease
+//! is above the rounding error of `E` (a sum over all faces), the residual below it — which
+//! [`crate::Merit::Energy`] does throughout.
 //! Without flips ([`Flips::None`]) every trial step keeps all triangles of the input valid; when
 //! the triangle inequality keeps cutting the step short (the minimiser lies where some triangle
 //! degenerates), the solver stops with [`MetricError::DegenerateTriangles`] naming the blocking
@@ -32,7 +35,7 @@ use crate::options::{Flips, NewtonOptions};
 use crate::scheme::Model;
 use crate::setup::Setup;
 use crate::spec::ConeSpec;
-use metrosy_mesh::intrinsic::{check_triangles, triangle_area};
+use metrosy_mesh::intrinsic::check_triangles;
 use metrosy_mesh::{EdgeData, HalfedgeMesh};
 use std::f64::consts::FRAC_PI_2;
 
@@ -42,8 +45,8 @@ pub(crate) const DELAUNAY_TOLERANCE: f64 = 1e-12;
 /// The vertex-scaling scheme: `ℓ̃_ij = e^{(λ_ij + u_i + u_j)/2}` on the triangulation's
 /// coordinates `λ = 2 log ℓ`, Ptolemy flips.
 pub(crate) struct VertexScaling {
-    /// Whether to compute the energy (its Lobachevsky terms dominate a face pass; linear
-    /// scaling does not need them).
+    /// Whether the scheme offers its energy to the line search (linear scaling, one Newton
+    /// step, does not need it).
     pub energy: bool,
 }
 
@@ -57,8 +60,17 @@ impl Model for VertexScaling {
         ((0.5 * log_l).exp(), log_l)
     }
 
-    fn face(&self, _: [usize; 3], _: [f64; 3], l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64) {
-        face_terms(l, log_l, opposite, self.energy)
+    fn face(
+        &self,
+        _: [usize; 3],
+        _: [f64; 3],
+        _: [f64; 3],
+        log_l: [f64; 3],
+        opposite: [f64; 3],
+        cot: [f64; 3],
+        with_energy: bool,
+    ) -> ([f64; 3], f64) {
+        face_terms(log_l, opposite, cot, with_energy)
     }
 
     fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64> {
@@ -66,21 +78,15 @@ impl Model for VertexScaling {
     }
 }
 
-/// A valid triangle's cotan weights `½ cot α_k` (per side `k`) and energy term, from its lengths
-/// `l`, log-lengths `λ̃ = 2 log l` and opposite angles.
-pub(crate) fn face_terms(l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3], with_energy: bool) -> ([f64; 3], f64) {
-    let mut energy = 0.0;
-    let mut w = [0.0; 3];
-    // ½ cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (8 A): no trigonometry for the weights.
-    let sq = l.map(|x| x * x);
-    let inv_8a = triangle_area(l[0], l[1], l[2]).map_or(f64::NAN, |a| 0.125 / a);
-    for k in 0..3 {
-        w[k] = (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_8a;
-        if with_energy {
-            energy += (opposite[k] - FRAC_PI_2) * log_l[k] + 2.0 * lobachevsky(opposite[k]);
-        }
+/// A valid triangle's cotan weights `½ cot α_k` (per side `k`) and energy term, from its
+/// log-lengths `λ̃ = 2 log l`, opposite angles and their cotangents.
+pub(crate) fn face_terms(log_l: [f64; 3], opposite: [f64; 3], cot: [f64; 3], with_energy: bool) -> ([f64; 3], f64) {
+    let w = cot.map(|c| 0.5 * c);
+    if !with_energy {
+        return (w, f64::NAN);
     }
-    (w, if with_energy { energy } else { f64::NAN })
+    let energy = (0..3).map(|k| (opposite[k] - FRAC_PI_2) * log_l[k] + 2.0 * lobachevsky(opposite[k])).sum();
+    (w, energy)
 }
 
 /// Exact vertex scaling: the metric conformal to `lengths` (by vertex scaling) whose curvature

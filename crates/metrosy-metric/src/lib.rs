@@ -90,7 +90,7 @@ pub use linear::linear_scaling;
 pub use metric::{ConeMetric, Convergence, InvalidTriangles, IterationRecord, Method, STALL_ACCEPTANCE, Triangulation};
 /// The sparse solver underneath, from `metrosy-sparse` (re-exported: it is part of this crate's API).
 pub use metrosy_sparse::{LaplacianPattern, LaplacianSolver, SolverError, SpdSolver};
-pub use options::{Flips, LineSearch, NewtonOptions};
+pub use options::{Flips, LineSearch, Merit, NewtonOptions};
 pub use ricci::ricci_flow;
 pub use solve::cone_metric;
 pub use spec::{Boundary, ConeSpec, SpecError};

@@ -69,8 +69,10 @@ pub struct IterationRecord {
     pub iteration: usize,
     /// `max |K̂ − K|` over the free vertices after the step.
     pub max_residual: f64,
-    /// The convex energy after the step (vertex scaling); `NaN` for Ricci flow, whose energy has
-    /// no closed form, and for linear scaling, which does not evaluate it.
+    /// The convex energy after the step (vertex scaling with [`crate::Merit::Energy`], or an
+    /// iteration that the default line search took on the energy); `NaN` otherwise — the default
+    /// line search does not evaluate it —, for Ricci flow, whose energy has no closed form, and for
+    /// linear scaling.
     pub energy: f64,
     /// The step length accepted by the line search (1 = full Newton step).
     pub step: f64,

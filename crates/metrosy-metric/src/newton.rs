@@ -9,12 +9,12 @@
 use crate::delaunay::IntrinsicTriangulation;
 use crate::error::MetricError;
 use crate::metric::{ConeMetric, Convergence, IterationRecord, STALL_ACCEPTANCE};
-use crate::options::{LineSearch, NewtonOptions};
-use crate::scheme::{Model, RoundOff, State, evaluate};
+use crate::options::{LineSearch, Merit, NewtonOptions};
+use crate::scheme::{Model, RoundOff, State, evaluate, evaluate_with};
 use crate::setup::Setup;
 use metrosy_mesh::FaceId;
 use metrosy_sparse::LaplacianPattern;
-use metrosy_sparse::SpdSolver;
+use metrosy_sparse::{Ordering, SpdSolver};
 
 /// A scheme on its triangulation: the model, and whether it flips before each evaluation.
 pub(crate) struct Solve<M> {
@@ -40,6 +40,10 @@ impl<M: Model> Solve<M> {
     }
     pub(crate) fn evaluate(&self, setup: &Setup, u: Vec<f64>) -> State {
         evaluate(&self.model, &self.tri, setup, u)
+    }
+    /// [`Solve::evaluate`], with the energy only if `with_energy`.
+    pub(crate) fn evaluate_with(&self, setup: &Setup, u: Vec<f64>, with_energy: bool) -> State {
+        evaluate_with(&self.model, &self.tri, setup, u, with_energy)
     }
 }
 
@@ -95,19 +99,34 @@ impl Record {
 
 /// The Hessian on the current connectivity, re-analysed only after flips. (A pattern holding every
 /// vertex pair seen, which would spare re-analyses, was tried: on a 1M-face torus its extra fill
-/// cost more time and memory than the analyses it saved.)
+/// cost more time and memory than the analyses it saved.) A re-analysis keeps the fill-reducing
+/// ordering of the first one, which was most of an analysis's time: flips change the pattern
+/// locally, so the old ordering stays good; should the fill still grow past
+/// [`Hessian::REORDER_FILL`] times the ordering's own, a new ordering is made.
 struct Hessian {
     flips: usize,
     pattern: LaplacianPattern,
     solver: SpdSolver,
+    ordering: Option<Ordering>,
 }
 
 impl Hessian {
-    fn new(tri: &IntrinsicTriangulation, setup: &Setup) -> Result<Self, MetricError> {
+    /// How much more fill than its own analysis had an ordering may give before it is replaced.
+    const REORDER_FILL: f64 = 1.2;
+
+    fn new(tri: &IntrinsicTriangulation, setup: &Setup, ordering: Option<Ordering>) -> Result<Self, MetricError> {
         let edges: Vec<[usize; 2]> = (0..tri.num_edges()).map(|e| tri.edge_vertices(e)).collect();
         let pattern = LaplacianPattern::from_edges(tri.num_vertices(), &edges);
-        let solver = SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?;
-        Ok(Self { flips: tri.flips(), pattern, solver })
+        let symbolic = pattern.matrix().symbolic();
+        if let Some(ordering) = ordering {
+            let solver = SpdSolver::with_ordering(symbolic, &setup.pinned, &ordering)?;
+            if (solver.factor_len() as f64) <= Self::REORDER_FILL * ordering.factor_len() as f64 {
+                return Ok(Self { flips: tri.flips(), pattern, solver, ordering: Some(ordering) });
+            }
+        }
+        let solver = SpdSolver::new(symbolic, &setup.pinned)?;
+        let ordering = solver.ordering();
+        Ok(Self { flips: tri.flips(), pattern, solver, ordering })
     }
 
     /// The Newton step `δ` with `H(u) δ = K̂ − K(u)`, `δ = 0` at pinned vertices.
@@ -119,8 +138,8 @@ impl Hessian {
     ) -> Result<Vec<f64>, MetricError> {
         if this.as_ref().is_none_or(|h| h.flips != tri.flips()) {
             // The old factor goes first: two factors of a large mesh need not coexist.
-            *this = None;
-            *this = Some(Self::new(tri, setup)?);
+            let ordering = this.take().and_then(|h| h.ordering);
+            *this = Some(Self::new(tri, setup, ordering)?);
         }
         let h = this.as_mut().expect("just built");
         h.pattern.fill_slice(&state.weights);
@@ -158,21 +177,22 @@ pub(crate) fn check_options(options: &NewtonOptions) -> Result<(), MetricError> 
     Ok(())
 }
 
-/// Armijo's test for step `t` along a direction of slope `∇E·δ = slope`: on the energy while
-/// its decrease is above its rounding error; below that (close to the solution), or without an
-/// energy, on the residual norm `‖r(u + tδ)‖ ≤ (1 − c t) ‖r(u)‖` (the Newton direction decreases
-/// `‖r‖²` at rate `−2‖r‖²`, so this holds for small `t` whenever the Jacobian is non-singular).
+/// Armijo's test for step `t` along a direction of slope `∇E·δ = slope`: on the energy (if
+/// `on_energy`) while its decrease is above its rounding error; below that (close to the
+/// solution), or off the energy, on the residual norm `‖r(u + tδ)‖ ≤ (1 − c t) ‖r(u)‖` (the
+/// Newton direction decreases `‖r‖²` at rate `−2‖r‖²`, so this holds for small `t` whenever the
+/// Jacobian is non-singular).
 fn sufficient_decrease(
     ls: &LineSearch,
     t: f64,
     slope: f64,
-    has_energy: bool,
+    on_energy: bool,
     before: &State,
     after: &State,
     setup: &Setup,
 ) -> bool {
     let armijo = ls.sufficient_decrease * t * slope;
-    if has_energy && -armijo > 1e3 * f64::EPSILON * (before.energy_scale + after.energy_scale) {
+    if on_energy && -armijo > 1e3 * f64::EPSILON * (before.energy_scale + after.energy_scale) {
         after.energy <= before.energy + armijo
     } else {
         norm(&after.rhs(setup)) <= (1.0 - ls.sufficient_decrease * t) * norm(&before.rhs(setup))
@@ -185,6 +205,10 @@ fn sufficient_decrease(
 /// Within the bound a step is tried at full length only, and a step that does not halve the
 /// residual ends the solve: below its own evaluation error the residual only moves by noise, and
 /// backtracking there would spend up to `max_backtracks` evaluations finding nothing.
+///
+/// The line search tests the merit of [`LineSearch::merit`]; on [`Merit::Residual`] an
+/// iteration whose search finds no step is searched again on the energy (when the scheme has
+/// one), from the same state evaluated with it: the energy's convexity is what guarantees a step.
 pub(crate) fn newton<M: Model>(
     mut solve: Solve<M>,
     setup: &Setup,
@@ -193,21 +217,17 @@ pub(crate) fn newton<M: Model>(
 ) -> Result<Run<M>, MetricError> {
     check_options(options)?;
     let ls = options.line_search;
+    let has_energy = solve.model.has_energy();
+    // Whether each iteration starts its line search on the energy.
+    let energy_first = has_energy && ls.merit == Merit::Energy;
     let u0 = vec![0.0; solve.tri.num_vertices()];
     solve.prepare(&u0)?;
-    let mut state = solve.evaluate(setup, u0);
+    let mut state = solve.evaluate_with(setup, u0, energy_first);
     let mut hessian = None;
-    let has_energy = solve.model.has_energy();
-    let energy_of = |s: &State| if has_energy { s.energy } else { f64::NAN };
     let mut residual = state.max_free_residual(setup);
     let mut bound = state.round_off(setup);
-    let first = IterationRecord {
-        iteration: 0,
-        max_residual: residual,
-        energy: energy_of(&state),
-        step: 0.0,
-        round_off: bound.all,
-    };
+    let first =
+        IterationRecord { iteration: 0, max_residual: residual, energy: state.energy, step: 0.0, round_off: bound.all };
     progress(&first);
     let mut history = vec![first];
     let mut iteration = 0;
@@ -222,37 +242,23 @@ pub(crate) fn newton<M: Model>(
         if iteration == options.max_iterations {
             break if within { Stop::RoundOff } else { Stop::IterationLimit };
         }
-        let delta = Hessian::step(&mut hessian, &solve.tri, &state, setup)?;
-        // ∇E·δ = −(K̂ − K)·δ = −δᵀHδ.
-        let slope = -state.rhs(setup).iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
-        let mut t = 1.0;
-        let mut accepted = None;
-        // Faces invalid at the shortest step the triangle inequality rejected, and whether the
-        // last rejection was theirs.
-        let mut blocking = Vec::new();
-        let mut last_invalid = false;
-        for _ in 0..=if within { 0 } else { ls.max_backtracks } {
-            let u: Vec<f64> = state.u.iter().zip(&delta).map(|(u, d)| u + t * d).collect();
-            // A step so long that lengths overflow, or whose flips hit the cap, is rejected like
-            // one that decreases too little; the next trial flips from wherever this one left.
-            if !u.iter().all(|x| x.is_finite()) || solve.prepare(&u).is_err() {
-                t *= ls.shrink;
-                continue;
+        let mut on_energy = energy_first;
+        let search = loop {
+            let delta = Hessian::step(&mut hessian, &solve.tri, &state, setup)?;
+            let found = line_search(&mut solve, setup, &ls, &state, &delta, on_energy, within);
+            let retry = found.accepted.is_none() && !on_energy && has_energy && !within;
+            if !retry {
+                break found;
             }
-            let trial = solve.evaluate(setup, u);
-            if !trial.invalid.is_empty() {
-                last_invalid = true;
-                blocking = trial.invalid;
-                t *= ls.shrink;
-                continue;
+            // Searched again on the energy, from the state on its own Delaunay triangulation.
+            on_energy = true;
+            if solve.tri.flips() != state_flips {
+                solve.prepare(&state.u)?;
+                state_flips = solve.tri.flips();
             }
-            if sufficient_decrease(&ls, t, slope, has_energy, &state, &trial, setup) {
-                accepted = Some(trial);
-                break;
-            }
-            last_invalid = false;
-            t *= ls.shrink;
-        }
+            state = solve.evaluate_with(setup, state.u, true);
+        };
+        let Search { accepted, t, blocking, last_invalid } = search;
         let faces = || blocking.iter().map(|&f| FaceId::new(f)).collect::<Vec<_>>();
         let Some(next) = accepted else {
             if !within && last_invalid && !solve.flips {
@@ -262,7 +268,7 @@ pub(crate) fn newton<M: Model>(
                 // Rejected trials flipped the triangulation: back to a Delaunay one at the state's
                 // factors (the same metric, up to ties), and the state evaluated on it.
                 solve.prepare(&state.u)?;
-                state = solve.evaluate(setup, state.u);
+                state = solve.evaluate_with(setup, state.u, on_energy);
             }
             break if within { Stop::RoundOff } else { Stop::NoDecrease };
         };
@@ -274,16 +280,15 @@ pub(crate) fn newton<M: Model>(
         }
         let previous = residual;
         state = next;
+        if on_energy && !energy_first {
+            // Back to the residual from the next iteration on: the energy is not carried.
+            state.energy = f64::NAN;
+        }
         state_flips = solve.tri.flips();
         residual = state.max_free_residual(setup);
         bound = state.round_off(setup);
-        let record = IterationRecord {
-            iteration,
-            max_residual: residual,
-            energy: energy_of(&state),
-            step: t,
-            round_off: bound.all,
-        };
+        let record =
+            IterationRecord { iteration, max_residual: residual, energy: state.energy, step: t, round_off: bound.all };
         progress(&record);
         history.push(record);
         if within && residual > options.tolerance && residual > 0.5 * previous {
@@ -291,6 +296,57 @@ pub(crate) fn newton<M: Model>(
         }
     };
     Ok(Run { solve, state, record: Record { iterations: iteration, history, stop, round_off: bound } })
+}
+
+/// What one line search found.
+struct Search {
+    /// The first trial that decreased the merit enough.
+    accepted: Option<State>,
+    /// Its step length.
+    t: f64,
+    /// Faces invalid at the shortest step the triangle inequality rejected.
+    blocking: Vec<usize>,
+    /// Whether the last rejection was the triangle inequality's.
+    last_invalid: bool,
+}
+
+/// Backtracking from `state` along `delta`, on the energy if `on_energy`, else on the residual.
+fn line_search<M: Model>(
+    solve: &mut Solve<M>,
+    setup: &Setup,
+    ls: &LineSearch,
+    state: &State,
+    delta: &[f64],
+    on_energy: bool,
+    within: bool,
+) -> Search {
+    // ∇E·δ = −(K̂ − K)·δ = −δᵀHδ.
+    let slope = -state.rhs(setup).iter().zip(delta).map(|(a, b)| a * b).sum::<f64>();
+    let mut t = 1.0;
+    let mut blocking = Vec::new();
+    let mut last_invalid = false;
+    for _ in 0..=if within { 0 } else { ls.max_backtracks } {
+        let u: Vec<f64> = state.u.iter().zip(delta).map(|(u, d)| u + t * d).collect();
+        // A step so long that lengths overflow, or whose flips hit the cap, is rejected like
+        // one that decreases too little; the next trial flips from wherever this one left.
+        if !u.iter().all(|x| x.is_finite()) || solve.prepare(&u).is_err() {
+            t *= ls.shrink;
+            continue;
+        }
+        let trial = solve.evaluate_with(setup, u, on_energy);
+        if !trial.invalid.is_empty() {
+            last_invalid = true;
+            blocking = trial.invalid;
+            t *= ls.shrink;
+            continue;
+        }
+        if sufficient_decrease(ls, t, slope, on_energy, state, &trial, setup) {
+            return Search { accepted: Some(trial), t, blocking, last_invalid };
+        }
+        last_invalid = false;
+        t *= ls.shrink;
+    }
+    Search { accepted: None, t, blocking, last_invalid }
 }
 
 #[cfg(test)]

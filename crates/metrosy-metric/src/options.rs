@@ -17,6 +17,25 @@ pub struct LineSearch {
     /// different triangulation: [`crate::MetricError::DegenerateTriangles`]. (Newton then creeps
     /// towards the boundary of the set of valid metrics, where the minimiser lies.)
     pub blocked_iterations: usize,
+    /// What a trial step must decrease.
+    pub merit: Merit,
+}
+
+/// What the line search's trial steps must decrease ([`LineSearch::merit`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Merit {
+    /// The residual norm `‖K̂ − K‖`: each trial needs only the angle sums. Newton's direction
+    /// lowers it wherever the Hessian is non-singular; an iteration whose search finds no step
+    /// is searched again on the energy. The default: on the shared meshes it takes the same
+    /// steps as [`Merit::Energy`] at half the cost per trial (the energy's Lobachevsky terms
+    /// are half of a pass over the faces), and the iteration history then has no energy.
+    #[default]
+    Residual,
+    /// The scheme's convex energy (Armijo's condition), for schemes that have one, while its
+    /// decrease is above its rounding error, the residual below: the line search whose
+    /// convergence the energy's convexity guarantees, with the energy in the history.
+    Energy,
 }
 
 impl Default for LineSearch {
@@ -27,6 +46,7 @@ impl Default for LineSearch {
             max_backtracks: 40,
             blocked_step: 1.0 / 16.0,
             blocked_iterations: 6,
+            merit: Merit::Residual,
         }
     }
 }
@@ -46,6 +66,11 @@ impl LineSearch {
     pub fn with_blocking(mut self, step: f64, iterations: usize) -> Self {
         self.blocked_step = step;
         self.blocked_iterations = iterations;
+        self
+    }
+    /// Sets [`LineSearch::merit`].
+    pub fn with_merit(mut self, merit: Merit) -> Self {
+        self.merit = merit;
         self
     }
     /// Sets [`LineSearch::max_backtracks`].

@@ -132,7 +132,16 @@ impl Model for InversiveDistance {
         (l, 2.0 * l.ln())
     }
 
-    fn face(&self, v: [usize; 3], u: [f64; 3], l: [f64; 3], _: [f64; 3], _: [f64; 3]) -> ([f64; 3], f64) {
+    fn face(
+        &self,
+        v: [usize; 3],
+        u: [f64; 3],
+        l: [f64; 3],
+        _: [f64; 3],
+        _: [f64; 3],
+        _: [f64; 3],
+        _: bool,
+    ) -> ([f64; 3], f64) {
         let r = [0, 1, 2].map(|k| u[k].exp() * self.gamma[v[k]]);
         let d = power_distances(r, l).unwrap_or([f64::NAN; 3]);
         ([d[0] / l[0], d[1] / l[1], d[2] / l[2]], f64::NAN)

@@ -8,7 +8,7 @@
 use crate::delaunay::IntrinsicTriangulation;
 use crate::delaunay::edge;
 use crate::setup::Setup;
-use metrosy_mesh::intrinsic::triangle_angles;
+use metrosy_mesh::intrinsic::{triangle_angles, triangle_area};
 
 /// How a scheme's factors act on an intrinsic triangulation's edges.
 pub(crate) trait Model {
@@ -18,9 +18,20 @@ pub(crate) trait Model {
     /// Length `ℓ_e` and log-length `2 log ℓ_e` of edge `e` at `u` (`NaN` when there is none).
     fn edge(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> (f64, f64);
     /// For a valid face with corners `v`, factors `u`, lengths `l` and log-lengths `log_l` (by
-    /// halfedge) and angles `opposite` (opposite each halfedge): the Hessian weight contributed
-    /// to the edge of each halfedge, and the face's energy term.
-    fn face(&self, v: [usize; 3], u: [f64; 3], l: [f64; 3], log_l: [f64; 3], opposite: [f64; 3]) -> ([f64; 3], f64);
+    /// halfedge), angles `opposite` (opposite each halfedge) and their cotangents `cot`: the
+    /// Hessian weight contributed to the edge of each halfedge, and the face's energy term if
+    /// `with_energy` (`NaN` otherwise).
+    #[allow(clippy::too_many_arguments)]
+    fn face(
+        &self,
+        v: [usize; 3],
+        u: [f64; 3],
+        l: [f64; 3],
+        log_l: [f64; 3],
+        opposite: [f64; 3],
+        cot: [f64; 3],
+        with_energy: bool,
+    ) -> ([f64; 3], f64);
     /// When interior edge `e` is not Delaunay for the scheme at `u`: the coordinate its flip
     /// gives the new diagonal.
     fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64>;
@@ -54,8 +65,22 @@ pub(crate) struct RoundOff {
     pub all: f64,
 }
 
-/// One pass over the faces of `tri` at `u`.
+/// One pass over the faces of `tri` at `u`, with the energy when the model has one.
 pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup: &Setup, u: Vec<f64>) -> State {
+    evaluate_with(model, tri, setup, u, model.has_energy())
+}
+
+/// [`evaluate`], with the energy only if `with_energy` (and the model has one; `NaN`
+/// otherwise): its Lobachevsky terms are half of a pass, and a line search on the residual
+/// does not need them.
+pub(crate) fn evaluate_with<M: Model>(
+    model: &M,
+    tri: &IntrinsicTriangulation,
+    setup: &Setup,
+    u: Vec<f64>,
+    with_energy: bool,
+) -> State {
+    let with_energy = with_energy && model.has_energy();
     let (ne, nv) = (tri.num_edges(), tri.num_vertices());
     let mut lengths = vec![0.0; ne];
     let mut log_lengths = vec![0.0; ne];
@@ -82,7 +107,7 @@ pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup:
             continue;
         };
         let v = tri.face_vertices(f);
-        let cot = opposite.map(|a| 1.0 / a.tan());
+        let cot = cotangents(l, opposite);
         for i in 0..3 {
             // The corner at v[i] is opposite halfedge m = i + 1, between halfedges i and i + 2.
             let (m, k) = ((i + 1) % 3, (i + 2) % 3);
@@ -91,16 +116,23 @@ pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup:
             sensitivity[v[i]] +=
                 (cot[i] + cot[k]).abs() * delta[e[m]] + cot[k].abs() * delta[e[i]] + cot[i].abs() * delta[e[k]];
         }
-        let (w, en) = model.face(v, v.map(|i| u[i]), l, e.map(|e| log_lengths[e]), opposite);
+        let (w, en) = model.face(v, v.map(|i| u[i]), l, e.map(|e| log_lengths[e]), opposite, cot, with_energy);
         for i in 0..3 {
             weights[e[i]] += w[i];
         }
-        energy += en;
-        energy_scale += en.abs();
+        if with_energy {
+            energy += en;
+            energy_scale += en.abs();
+        }
     }
-    let (e, scale) = setup.target_energy(&u);
-    energy += e;
-    energy_scale += scale;
+    if with_energy {
+        let (e, scale) = setup.target_energy(&u);
+        energy += e;
+        energy_scale += scale;
+    } else {
+        energy = f64::NAN;
+        energy_scale = f64::NAN;
+    }
     let noise = (0..nv)
         .map(|i| {
             let target = setup.target_angle[i];
@@ -112,6 +144,18 @@ pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup:
         })
         .collect();
     State { u, lengths, angle_sum, weights, energy, energy_scale, invalid, noise }
+}
+
+/// The cotangents of a valid triangle's angles (opposite its sides `l`), without trigonometry:
+/// `cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (4 A)`, with Kahan's area; from the angles' tangents in the
+/// rare triangle whose rounded area vanishes although its angles exist.
+fn cotangents(l: [f64; 3], opposite: [f64; 3]) -> [f64; 3] {
+    let Some(area) = triangle_area(l[0], l[1], l[2]) else {
+        return opposite.map(|a| 1.0 / a.tan());
+    };
+    let sq = l.map(|x| x * x);
+    let inv_4a = 0.25 / area;
+    [0, 1, 2].map(|k| (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]) * inv_4a)
 }
 
 impl State {

@@ -3,8 +3,8 @@
 use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic, shapes};
 use metrosy_metric::{
-    Boundary, ConeMetric, ConeSpec, Flips, Method, MetricError, NewtonOptions, SpecError, linear_scaling, ricci_flow,
-    vertex_scaling,
+    Boundary, ConeMetric, ConeSpec, Flips, LineSearch, Merit, Method, MetricError, NewtonOptions, SpecError,
+    linear_scaling, ricci_flow, vertex_scaling,
 };
 use proptest::prelude::*;
 use std::f64::consts::TAU;
@@ -264,12 +264,22 @@ fn progress_sees_every_iteration() {
     let mesh = shapes::torus(3.0, 1.0, 16, 8);
     let l = mesh.edge_lengths();
     let spec = ConeSpec::from_cones(&mesh, &[], 4).unwrap();
+    // The default line search (on the residual) records no energy; the energy's does.
+    let mut plain = Vec::new();
+    let m = metrosy_metric::cone_metric(Method::VertexScaling, &mesh, &l, &spec, &NewtonOptions::default(), |r| {
+        plain.push(*r)
+    })
+    .unwrap();
+    assert_eq!(plain.len(), m.iterations + 1);
+    assert!(plain.iter().zip(&m.history).all(|(a, b)| a.max_residual == b.max_residual && a.energy.is_nan()));
     let mut seen = Vec::new();
-    let options = NewtonOptions::default();
+    let options = NewtonOptions::default().with_line_search(LineSearch::default().with_merit(Merit::Energy));
     let m = metrosy_metric::cone_metric(Method::VertexScaling, &mesh, &l, &spec, &options, |r| seen.push(*r)).unwrap();
     assert!(m.iterations >= 2);
     assert_eq!(seen, m.history);
     assert_eq!(seen.len(), m.iterations + 1);
+    // Both searches take the same steps here.
+    assert_eq!(seen.iter().map(|r| r.step).collect::<Vec<_>>(), plain.iter().map(|r| r.step).collect::<Vec<_>>());
     // The energy decreases, up to its rounding error in the last steps (where the line search
     // tests the residual instead).
     assert!(seen.windows(2).all(|w| w[1].energy < w[0].energy + 1e-12 * w[0].energy.abs()));
@@ -303,4 +313,26 @@ fn unreferenced_vertices_keep_u_zero() {
         assert_eq!(m.curvature[stray], 0.0);
         assert_gauss_bonnet(&mesh, &m);
     }
+}
+
+/// A full Newton step that raises the residual but lowers the energy (the first step of a
+/// k = 3 cone on a torus): with no backtracking allowed, the residual's search finds nothing,
+/// and the iteration is searched again on the energy, which takes it — as the energy's own
+/// search does, step for step.
+#[test]
+fn a_step_the_residual_rejects_is_searched_again_on_the_energy() {
+    let mesh = shapes::torus(3.0, 1.0, 24, 12);
+    let l = mesh.edge_lengths();
+    let spec = ConeSpec::from_cones(&mesh, &[(VertexId(0), 3), (VertexId(144), -3)], 4).unwrap();
+    let strict = LineSearch::default().with_max_backtracks(0);
+    let on =
+        |merit| vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default().with_line_search(strict.with_merit(merit)));
+    let residual = on(Merit::Residual).unwrap();
+    let energy = on(Merit::Energy).unwrap();
+    assert!(residual.max_residual <= 1e-10);
+    let steps = |m: &ConeMetric| m.history.iter().map(|r| r.step).collect::<Vec<_>>();
+    assert_eq!(steps(&residual), steps(&energy));
+    // With backtracking, the residual's search halves the first step instead.
+    let free = vertex_scaling(&mesh, &l, &spec, &NewtonOptions::default()).unwrap();
+    assert_eq!(free.history[1].step, 0.5);
 }

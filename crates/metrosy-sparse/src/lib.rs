@@ -29,4 +29,4 @@ mod pattern;
 mod solver;
 
 pub use pattern::LaplacianPattern;
-pub use solver::{LaplacianSolver, SolverError, SpdSolver};
+pub use solver::{LaplacianSolver, Ordering, SolverError, SpdSolver};
