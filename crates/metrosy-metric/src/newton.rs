@@ -70,6 +70,10 @@ pub(crate) struct Run<M> {
 /// The driver's bookkeeping of a run.
 pub(crate) struct Record {
     pub iterations: usize,
+    /// Numeric factorizations of the Hessian (fewer than `iterations` when chord steps reused one);
+    /// read by the driver's tests only.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub factorizations: usize,
     pub history: Vec<IterationRecord>,
     pub stop: Stop,
     pub round_off: RoundOff,
@@ -79,7 +83,7 @@ impl Record {
     /// The solver's result from the metric built at the run's last state: the bookkeeping, and
     /// [`MetricError::NotConverged`] unless it converged or stalled at `≤ STALL_ACCEPTANCE`.
     pub(crate) fn conclude(self, mut metric: ConeMetric) -> Result<ConeMetric, MetricError> {
-        let Self { iterations, history, stop, round_off } = self;
+        let Self { iterations, history, stop, round_off, .. } = self;
         let residual = history.last().map_or(f64::INFINITY, |r| r.max_residual);
         metric.iterations = iterations;
         metric.history = history;
@@ -108,6 +112,8 @@ struct Hessian {
     pattern: LaplacianPattern,
     solver: SpdSolver,
     ordering: Option<Ordering>,
+    /// Whether the solver holds a factor (of the last state [`Hessian::step`] was given).
+    factorized: bool,
 }
 
 impl Hessian {
@@ -121,12 +127,12 @@ impl Hessian {
         if let Some(ordering) = ordering {
             let solver = SpdSolver::with_ordering(symbolic, &setup.pinned, &ordering)?;
             if (solver.factor_len() as f64) <= Self::REORDER_FILL * ordering.factor_len() as f64 {
-                return Ok(Self { flips: tri.flips(), pattern, solver, ordering: Some(ordering) });
+                return Ok(Self { flips: tri.flips(), pattern, solver, ordering: Some(ordering), factorized: false });
             }
         }
         let solver = SpdSolver::new(symbolic, &setup.pinned)?;
         let ordering = solver.ordering();
-        Ok(Self { flips: tri.flips(), pattern, solver, ordering })
+        Ok(Self { flips: tri.flips(), pattern, solver, ordering, factorized: false })
     }
 
     /// The Newton step `δ` with `H(u) δ = K̂ − K(u)`, `δ = 0` at pinned vertices.
@@ -143,10 +149,25 @@ impl Hessian {
         }
         let h = this.as_mut().expect("just built");
         h.pattern.fill_slice(&state.weights);
+        h.factorized = false;
         h.solver.factorize_values(h.pattern.values())?;
+        h.factorized = true;
         Ok(h.solver.solve(&state.rhs(setup))?)
     }
+
+    /// The chord step `H(u_old) δ = K̂ − K(u)` with the last factor, if there is one on `tri`'s
+    /// connectivity.
+    fn chord(this: &Option<Self>, tri: &IntrinsicTriangulation, state: &State, setup: &Setup) -> Option<Vec<f64>> {
+        let h = this.as_ref().filter(|h| h.flips == tri.flips() && h.factorized)?;
+        h.solver.solve(&state.rhs(setup)).ok()
+    }
 }
+
+/// Below this residual (`max |K̂ − K|`, radians) the next step first reuses the last factor (a
+/// chord step): Newton has converged quadratically to here, the Hessian has moved by about the
+/// last step, and one chord step then meets the tolerance for the price of a solve. A chord step
+/// the line search rejects is taken again as a Newton step.
+const CHORD_RESIDUAL: f64 = 1e-6;
 
 /// The Newton step of one state, without a line search (linear scaling).
 pub(crate) fn newton_step<M: Model>(solve: &Solve<M>, state: &State, setup: &Setup) -> Result<Vec<f64>, MetricError> {
@@ -224,6 +245,7 @@ pub(crate) fn newton<M: Model>(
     solve.prepare(&u0)?;
     let mut state = solve.evaluate_with(setup, u0, energy_first);
     let mut hessian = None;
+    let mut factorizations = 0;
     let mut residual = state.max_free_residual(setup);
     let mut bound = state.round_off(setup);
     let first =
@@ -243,10 +265,31 @@ pub(crate) fn newton<M: Model>(
             break if within { Stop::RoundOff } else { Stop::IterationLimit };
         }
         let mut on_energy = energy_first;
+        let mut chord = residual <= CHORD_RESIDUAL;
         let search = loop {
-            let delta = Hessian::step(&mut hessian, &solve.tri, &state, setup)?;
-            let found = line_search(&mut solve, setup, &ls, &state, &delta, on_energy, within);
-            let retry = found.accepted.is_none() && !on_energy && has_energy && !within;
+            let delta = match chord.then(|| Hessian::chord(&hessian, &solve.tri, &state, setup)).flatten() {
+                Some(delta) => delta,
+                None => {
+                    chord = false;
+                    factorizations += 1;
+                    Hessian::step(&mut hessian, &solve.tri, &state, setup)?
+                }
+            };
+            let found = line_search(&mut solve, setup, &ls, &state, &delta, on_energy, within || chord);
+            if found.accepted.is_some() {
+                break found;
+            }
+            if chord {
+                // Taken again as a Newton step, from the state on its own triangulation.
+                chord = false;
+                if solve.tri.flips() != state_flips {
+                    solve.prepare(&state.u)?;
+                    state_flips = solve.tri.flips();
+                    state = solve.evaluate_with(setup, state.u, on_energy);
+                }
+                continue;
+            }
+            let retry = !on_energy && has_energy && !within;
             if !retry {
                 break found;
             }
@@ -295,7 +338,7 @@ pub(crate) fn newton<M: Model>(
             break Stop::RoundOff;
         }
     };
-    Ok(Run { solve, state, record: Record { iterations: iteration, history, stop, round_off: bound } })
+    Ok(Run { solve, state, record: Record { iterations: iteration, history, stop, round_off: bound, factorizations } })
 }
 
 /// What one line search found.
@@ -310,7 +353,8 @@ struct Search {
     last_invalid: bool,
 }
 
-/// Backtracking from `state` along `delta`, on the energy if `on_energy`, else on the residual.
+/// Backtracking from `state` along `delta`, on the energy if `on_energy`, else on the residual;
+/// only the full step if `single_trial`.
 fn line_search<M: Model>(
     solve: &mut Solve<M>,
     setup: &Setup,
@@ -318,14 +362,14 @@ fn line_search<M: Model>(
     state: &State,
     delta: &[f64],
     on_energy: bool,
-    within: bool,
+    single_trial: bool,
 ) -> Search {
     // ∇E·δ = −(K̂ − K)·δ = −δᵀHδ.
     let slope = -state.rhs(setup).iter().zip(delta).map(|(a, b)| a * b).sum::<f64>();
     let mut t = 1.0;
     let mut blocking = Vec::new();
     let mut last_invalid = false;
-    for _ in 0..=if within { 0 } else { ls.max_backtracks } {
+    for _ in 0..=if single_trial { 0 } else { ls.max_backtracks } {
         let u: Vec<f64> = state.u.iter().zip(delta).map(|(u, d)| u + t * d).collect();
         // A step so long that lengths overflow, or whose flips hit the cap, is rejected like
         // one that decreases too little; the next trial flips from wherever this one left.
@@ -437,6 +481,27 @@ pub(crate) mod tests {
             ("vertex scaling without flips", crate::vertex_scaling, Flips::None),
             ("Ricci flow", crate::ricci_flow, Flips::Delaunay),
         ]
+    }
+
+    /// Once Newton is within [`CHORD_RESIDUAL`], the next step reuses the last factor: the hard
+    /// case meets the tolerance with one factorization fewer than steps.
+    #[test]
+    fn the_last_step_reuses_the_factor() {
+        let (mesh, spec) = hard_case();
+        let setup = Setup::new(&mesh, &spec);
+        let mut tri = IntrinsicTriangulation::new(&mesh, &mesh.edge_lengths());
+        let zeros = vec![0.0; mesh.num_vertices()];
+        tri.make_delaunay(&zeros, crate::delaunay::FlipKind::Euclidean, crate::cetm::DELAUNAY_TOLERANCE, 1 << 20)
+            .unwrap();
+        let solve = Solve { tri, model: crate::cetm::VertexScaling { energy: true }, flips: true };
+        let options = NewtonOptions::default();
+        let run = newton(solve, &setup, &options, &mut |_| {}).unwrap();
+        let history = &run.record.history;
+        assert_eq!(run.record.stop, Stop::Tolerance);
+        assert!(history.last().unwrap().max_residual <= options.tolerance);
+        // The step before the last ended within the chord's reach, and the last was a chord step.
+        assert!(history[history.len() - 2].max_residual <= CHORD_RESIDUAL, "{history:?}");
+        assert_eq!(run.record.factorizations + 1, run.record.iterations, "{history:?}");
     }
 
     #[test]
