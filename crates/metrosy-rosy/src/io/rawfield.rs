@@ -5,7 +5,6 @@ use crate::field::{FieldError, RosyField};
 use crate::matching::red_n;
 use metrosy_mesh::{FaceData, FaceId, SurfaceMesh};
 use std::f64::consts::TAU;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Tolerances for reading a `.rawfield`.
@@ -155,10 +154,18 @@ pub fn format_rawfield(field: &RosyField, mesh: &SurfaceMesh) -> Result<String, 
     let vectors = field.vectors(mesh)?;
     let n = field.n() as usize;
     let mut s = format!("{} {}\n", field.n(), mesh.num_faces());
+    // Shortest round-trip digits, as `{}` would give but a few times faster (a 20k-face 4-RoSy
+    // field is 240k numbers): zmij writes exponents (`1e-7`) where `{}` writes zeros, which
+    // every rawfield reader parses alike.
+    s.reserve(vectors.len() * 3 * 21);
+    let mut digits = zmij::Buffer::new();
     for face in vectors.chunks_exact(n.max(1)) {
         let mut sep = "";
         for v in face {
-            let _ = write!(s, "{sep}{} {} {}", v.x, v.y, v.z);
+            for (k, x) in [v.x, v.y, v.z].into_iter().enumerate() {
+                s.push_str(if k == 0 { sep } else { " " });
+                s.push_str(digits.format(x));
+            }
             sep = " ";
         }
         s.push('\n');
