@@ -12,7 +12,8 @@
 //! - `amphora`: amphora.obj subdivided three times (1.3M faces, as the last level of
 //!   `scaling`), with the minimal spec of `scaling` (4|χ| singularities spread out).
 //!
-//! `design` prints the design's own stage timings, every progress message with the seconds since
+//! `design` runs with `THREADS` threads (a rayon pool of that size; the metric's passes over
+//! the faces and its factorizations on it) and prints the design's own stage timings, every progress message with the seconds since
 //! the design started, and the wall time of each repetition; `cholesky` times the three parts of
 //! the baseline unit (symbolic analysis, numeric factorization, one solve) of the mesh's cotan
 //! Laplacian, with `THREADS` threads for the numeric factorization and the solve (1, the
@@ -89,10 +90,17 @@ fn main() {
         cholesky(&mesh, reps, par);
         return;
     }
-    let options = DesignOptions::default();
+    let mut options = DesignOptions::default();
+    options.newton = options.newton.with_parallelism(par);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("a thread pool");
+    pool.install(|| designs(&mesh, &spec, &options, reps));
+}
+
+/// `reps` designs, each timed stage by stage.
+fn designs(mesh: &SurfaceMesh, spec: &RosySpec, options: &DesignOptions, reps: usize) {
     for rep in 0..reps.max(1) {
         let start = Instant::now();
-        let d = design_with(&mesh, &spec, &options, |m| {
+        let d = design_with(mesh, spec, options, |m| {
             println!("  {:7.2} s  {m}", start.elapsed().as_secs_f64());
         })
         .expect("design");

@@ -5,6 +5,7 @@ use crate::picture::{self, FieldLayer, PictureArgs, Surfaces};
 use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
+use metrosy::metric::Par;
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::design::{DesignReport, FieldObjective};
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
@@ -72,6 +73,10 @@ pub(crate) struct DesignArgs {
     /// the report only, for batch use.
     #[arg(long, conflicts_with = "hatch")]
     no_pictures: bool,
+    /// Threads for the flat cone metric (its passes over the faces and its factorizations; the
+    /// result does not depend on it). 1, the default, keeps the second core for the pictures.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: u16,
     /// Print the report JSON to stdout.
     #[arg(long)]
     json: bool,
@@ -310,7 +315,17 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
     // Refused before the design rather than after it.
     outputs::DESIGN_FOLDER.check(&args.out)?;
     let objective = if args.near_source { FieldObjective::NearSource } else { FieldObjective::Smoothest };
-    let options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
+    let mut options = DesignOptions::default().with_refine(refine || args.refine).with_objective(objective);
+    let threads = usize::from(args.threads);
+    // The metric's parallel passes run on a pool of their own size (rayon's global one would
+    // take every core).
+    let pool = if threads > 1 {
+        options.newton = options.newton.with_parallelism(Par::rayon(threads));
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+        Some(pool.map_err(|e| CliError::input(format!("cannot start {threads} threads: {e}")))?)
+    } else {
+        None
+    };
     // The shaded surface does not depend on the field: it is rasterized on another thread while
     // the field is designed, on one thread of its own so that the design (one thread) keeps its
     // core (with both, the design took 15 % longer on amphora and the whole process as long).
@@ -321,7 +336,11 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
                 Err(_) => Surfaces::new(&mesh, &args.picture),
             })
         });
-        let d = run_design(&mesh, &spec, &options, quiet);
+        let design = || run_design(&mesh, &spec, &options, quiet);
+        let d = match &pool {
+            Some(pool) => pool.install(design),
+            None => design(),
+        };
         let early = early.map(|h| h.join().unwrap_or_else(|_| Err(CliError::input("the picture thread failed"))));
         (d, early)
     });

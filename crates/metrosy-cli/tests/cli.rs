@@ -572,3 +572,17 @@ fn no_pictures_writes_the_field_and_report_only() {
     assert_eq!(report["exact"], Value::Bool(true));
     assert!(report.get("streamlines").is_none(), "no streamlines were drawn");
 }
+
+#[test]
+fn threads_change_nothing_but_the_time() {
+    let (one, two) = (scratch("threads-1"), scratch("threads-2"));
+    for (out, threads) in [(&one, "1"), (&two, "2")] {
+        let o = metrosy(&["--quiet", "design", "--no-pictures", "--threads", threads, "--out", s(out)]);
+        assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    }
+    let read = |dir: &Path, name: &str| std::fs::read(dir.join(name)).unwrap();
+    assert_eq!(read(&one, "field.rawfield"), read(&two, "field.rawfield"));
+    assert_eq!(read(&one, "singularities.sings"), read(&two, "singularities.sings"));
+    let o = metrosy(&["design", "--threads", "0", "--out", s(&scratch("threads-0"))]);
+    assert_eq!(o.status.code(), Some(2), "--threads 0 is refused: {}", stderr(&o));
+}

@@ -88,6 +88,7 @@ pub use delaunay::{ChordStart, IntrinsicTriangulation};
 pub use error::MetricError;
 pub use linear::linear_scaling;
 pub use metric::{ConeMetric, Convergence, InvalidTriangles, IterationRecord, Method, STALL_ACCEPTANCE, Triangulation};
+pub use metrosy_sparse::Par;
 /// The sparse solver underneath, from `metrosy-sparse` (re-exported: it is part of this crate's API).
 pub use metrosy_sparse::{LaplacianPattern, LaplacianSolver, SolverError, SpdSolver};
 pub use options::{Flips, LineSearch, Merit, NewtonOptions};

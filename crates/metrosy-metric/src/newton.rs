@@ -14,7 +14,7 @@ use crate::scheme::{Model, RoundOff, State, evaluate, evaluate_with};
 use crate::setup::Setup;
 use metrosy_mesh::FaceId;
 use metrosy_sparse::LaplacianPattern;
-use metrosy_sparse::{Ordering, SpdSolver};
+use metrosy_sparse::{Ordering, Par, SpdSolver};
 
 /// A scheme on its triangulation: the model, and whether it flips before each evaluation.
 pub(crate) struct Solve<M> {
@@ -41,9 +41,9 @@ impl<M: Model> Solve<M> {
     pub(crate) fn evaluate(&self, setup: &Setup, u: Vec<f64>) -> State {
         evaluate(&self.model, &self.tri, setup, u)
     }
-    /// [`Solve::evaluate`], with the energy only if `with_energy`.
-    pub(crate) fn evaluate_with(&self, setup: &Setup, u: Vec<f64>, with_energy: bool) -> State {
-        evaluate_with(&self.model, &self.tri, setup, u, with_energy)
+    /// [`Solve::evaluate`], with the energy only if `with_energy`, with parallelism `par`.
+    pub(crate) fn evaluate_with(&self, setup: &Setup, u: Vec<f64>, with_energy: bool, par: Par) -> State {
+        evaluate_with(&self.model, &self.tri, setup, u, with_energy, par)
     }
 }
 
@@ -141,6 +141,7 @@ impl Hessian {
         tri: &IntrinsicTriangulation,
         state: &State,
         setup: &Setup,
+        par: Par,
     ) -> Result<Vec<f64>, MetricError> {
         if this.as_ref().is_none_or(|h| h.flips != tri.flips()) {
             // The old factor goes first: two factors of a large mesh need not coexist.
@@ -148,6 +149,7 @@ impl Hessian {
             *this = Some(Self::new(tri, setup, ordering)?);
         }
         let h = this.as_mut().expect("just built");
+        h.solver.set_parallelism(par);
         h.pattern.fill_slice(&state.weights);
         h.factorized = false;
         h.solver.factorize_values(h.pattern.values())?;
@@ -171,7 +173,7 @@ const CHORD_RESIDUAL: f64 = 1e-6;
 
 /// The Newton step of one state, without a line search (linear scaling).
 pub(crate) fn newton_step<M: Model>(solve: &Solve<M>, state: &State, setup: &Setup) -> Result<Vec<f64>, MetricError> {
-    Hessian::step(&mut None, &solve.tri, state, setup)
+    Hessian::step(&mut None, &solve.tri, state, setup, Par::Seq)
 }
 
 pub(crate) fn norm(r: &[f64]) -> f64 {
@@ -238,12 +240,13 @@ pub(crate) fn newton<M: Model>(
 ) -> Result<Run<M>, MetricError> {
     check_options(options)?;
     let ls = options.line_search;
+    let par = options.parallelism;
     let has_energy = solve.model.has_energy();
     // Whether each iteration starts its line search on the energy.
     let energy_first = has_energy && ls.merit == Merit::Energy;
     let u0 = vec![0.0; solve.tri.num_vertices()];
     solve.prepare(&u0)?;
-    let mut state = solve.evaluate_with(setup, u0, energy_first);
+    let mut state = solve.evaluate_with(setup, u0, energy_first, par);
     let mut hessian = None;
     let mut factorizations = 0;
     let mut residual = state.max_free_residual(setup);
@@ -272,10 +275,10 @@ pub(crate) fn newton<M: Model>(
                 None => {
                     chord = false;
                     factorizations += 1;
-                    Hessian::step(&mut hessian, &solve.tri, &state, setup)?
+                    Hessian::step(&mut hessian, &solve.tri, &state, setup, par)?
                 }
             };
-            let found = line_search(&mut solve, setup, &ls, &state, &delta, on_energy, within || chord);
+            let found = line_search(&mut solve, setup, &ls, &state, &delta, (on_energy, par), within || chord);
             if found.accepted.is_some() {
                 break found;
             }
@@ -285,7 +288,7 @@ pub(crate) fn newton<M: Model>(
                 if solve.tri.flips() != state_flips {
                     solve.prepare(&state.u)?;
                     state_flips = solve.tri.flips();
-                    state = solve.evaluate_with(setup, state.u, on_energy);
+                    state = solve.evaluate_with(setup, state.u, on_energy, par);
                 }
                 continue;
             }
@@ -299,7 +302,7 @@ pub(crate) fn newton<M: Model>(
                 solve.prepare(&state.u)?;
                 state_flips = solve.tri.flips();
             }
-            state = solve.evaluate_with(setup, state.u, true);
+            state = solve.evaluate_with(setup, state.u, true, par);
         };
         let Search { accepted, t, blocking, last_invalid } = search;
         let faces = || blocking.iter().map(|&f| FaceId::new(f)).collect::<Vec<_>>();
@@ -311,7 +314,7 @@ pub(crate) fn newton<M: Model>(
                 // Rejected trials flipped the triangulation: back to a Delaunay one at the state's
                 // factors (the same metric, up to ties), and the state evaluated on it.
                 solve.prepare(&state.u)?;
-                state = solve.evaluate_with(setup, state.u, on_energy);
+                state = solve.evaluate_with(setup, state.u, on_energy, par);
             }
             break if within { Stop::RoundOff } else { Stop::NoDecrease };
         };
@@ -361,7 +364,7 @@ fn line_search<M: Model>(
     ls: &LineSearch,
     state: &State,
     delta: &[f64],
-    on_energy: bool,
+    (on_energy, par): (bool, Par),
     single_trial: bool,
 ) -> Search {
     // ∇E·δ = −(K̂ − K)·δ = −δᵀHδ.
@@ -377,7 +380,7 @@ fn line_search<M: Model>(
             t *= ls.shrink;
             continue;
         }
-        let trial = solve.evaluate_with(setup, u, on_energy);
+        let trial = solve.evaluate_with(setup, u, on_energy, par);
         if !trial.invalid.is_empty() {
             last_invalid = true;
             blocking = trial.invalid;

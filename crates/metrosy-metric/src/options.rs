@@ -1,5 +1,7 @@
 //! Options of the Newton solvers.
 
+use metrosy_sparse::Par;
+
 /// Backtracking line search: try steps `1, shrink, shrink², …` and accept the first that keeps
 /// every triangle valid and decreases enough (Armijo on the energy, or on the residual norm).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,11 +117,23 @@ pub struct NewtonOptions {
     /// Whether the solver flips edges: intrinsic Delaunay flips for vertex scaling, weighted
     /// Delaunay flips for Ricci flow.
     pub flips: Flips,
+    /// Threads for the passes over the faces and the Hessian's factorization: `Par::Seq` (the
+    /// default) for one, `Par::rayon(n)` for `n` tasks on the current rayon pool (the caller
+    /// sizes the pool, e.g. with `rayon::ThreadPoolBuilder::install`; `n = 0` for all of it).
+    /// The result does not depend on it: faces are computed in parallel and summed in their
+    /// order.
+    pub parallelism: Par,
 }
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        Self { tolerance: 1e-10, max_iterations: 100, line_search: LineSearch::default(), flips: Flips::default() }
+        Self {
+            tolerance: 1e-10,
+            max_iterations: 100,
+            line_search: LineSearch::default(),
+            flips: Flips::default(),
+            parallelism: Par::Seq,
+        }
     }
 }
 
@@ -137,6 +151,11 @@ impl NewtonOptions {
     /// Sets [`NewtonOptions::flips`].
     pub fn with_flips(mut self, flips: Flips) -> Self {
         self.flips = flips;
+        self
+    }
+    /// Sets [`NewtonOptions::parallelism`].
+    pub fn with_parallelism(mut self, parallelism: Par) -> Self {
+        self.parallelism = parallelism;
         self
     }
     /// Sets [`NewtonOptions::line_search`].

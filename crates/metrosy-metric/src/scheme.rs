@@ -9,9 +9,11 @@ use crate::delaunay::IntrinsicTriangulation;
 use crate::delaunay::edge;
 use crate::setup::Setup;
 use metrosy_mesh::intrinsic::{triangle_angles, triangle_area};
+use metrosy_sparse::Par;
+use rayon::prelude::*;
 
 /// How a scheme's factors act on an intrinsic triangulation's edges.
-pub(crate) trait Model {
+pub(crate) trait Model: Sync {
     /// Whether [`Model::face`] returns the terms of a convex energy (then the line search tests
     /// Armijo's condition on it).
     fn has_energy(&self) -> bool;
@@ -67,62 +69,118 @@ pub(crate) struct RoundOff {
 
 /// One pass over the faces of `tri` at `u`, with the energy when the model has one.
 pub(crate) fn evaluate<M: Model>(model: &M, tri: &IntrinsicTriangulation, setup: &Setup, u: Vec<f64>) -> State {
-    evaluate_with(model, tri, setup, u, model.has_energy())
+    evaluate_with(model, tri, setup, u, model.has_energy(), Par::Seq)
+}
+
+/// Faces computed per parallel block: their terms are held until summed, so the block bounds
+/// the memory a parallel pass adds (about 1 MB).
+const BLOCK: usize = 1 << 14;
+
+/// What one face adds to the sums of a pass.
+#[derive(Clone, Copy, Debug)]
+struct FaceTerms {
+    /// Angles opposite the face's halfedges.
+    opposite: [f64; 3],
+    /// Per corner (at `face_vertices[i]`), its term of the round-off sensitivity.
+    sensitivity: [f64; 3],
+    /// Hessian weight per halfedge.
+    weights: [f64; 3],
+    energy: f64,
 }
 
 /// [`evaluate`], with the energy only if `with_energy` (and the model has one; `NaN`
 /// otherwise): its Lobachevsky terms are half of a pass, and a line search on the residual
-/// does not need them.
+/// does not need them. With `par` the edges and faces are computed on the current rayon pool;
+/// the faces' terms are summed in face order either way, so the state does not depend on it.
 pub(crate) fn evaluate_with<M: Model>(
     model: &M,
     tri: &IntrinsicTriangulation,
     setup: &Setup,
     u: Vec<f64>,
     with_energy: bool,
+    par: Par,
 ) -> State {
     let with_energy = with_energy && model.has_energy();
+    let parallel = !matches!(par, Par::Seq);
     let (ne, nv) = (tri.num_edges(), tri.num_vertices());
     let mut lengths = vec![0.0; ne];
     let mut log_lengths = vec![0.0; ne];
     // Relative rounding of each length, in units of ε (δ_e of the crate docs).
     let mut delta = vec![0.0; ne];
-    for e in 0..ne {
-        let (l, log_l) = model.edge(tri, e, &u);
+    let edge_terms = |e: usize, (l, log_l, d): (&mut f64, &mut f64, &mut f64)| {
+        let (length, log_length) = model.edge(tri, e, &u);
         let [i, j] = tri.edge_vertices(e);
-        lengths[e] = l;
-        log_lengths[e] = log_l;
-        delta[e] = 4.0 + log_l.abs() + 2.0 * (u[i].abs() + u[j].abs());
+        *l = length;
+        *log_l = log_length;
+        *d = 4.0 + log_length.abs() + 2.0 * (u[i].abs() + u[j].abs());
+    };
+    if parallel {
+        lengths
+            .par_iter_mut()
+            .zip(log_lengths.par_iter_mut())
+            .zip(delta.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(e, ((l, log_l), d))| edge_terms(e, (l, log_l, d)));
+    } else {
+        for (e, ((l, log_l), d)) in lengths.iter_mut().zip(&mut log_lengths).zip(&mut delta).enumerate() {
+            edge_terms(e, (l, log_l, d));
+        }
     }
+    let terms = |f: usize| -> Option<FaceTerms> {
+        let e = tri.face_halfedges(f).map(edge);
+        let l = e.map(|e| lengths[e]);
+        let opposite = triangle_angles(l[0], l[1], l[2])?;
+        let v = tri.face_vertices(f);
+        let cot = cotangents(l, opposite);
+        let sensitivity = [0, 1, 2].map(|i| {
+            // The corner at v[i] is opposite halfedge m = i + 1, between halfedges i and i + 2.
+            let (m, k) = ((i + 1) % 3, (i + 2) % 3);
+            (cot[i] + cot[k]).abs() * delta[e[m]] + cot[k].abs() * delta[e[i]] + cot[i].abs() * delta[e[k]]
+        });
+        let (weights, energy) =
+            model.face(v, v.map(|i| u[i]), l, e.map(|e| log_lengths[e]), opposite, cot, with_energy);
+        Some(FaceTerms { opposite, sensitivity, weights, energy })
+    };
     let mut angle_sum = vec![0.0; nv];
     let mut weights = vec![0.0; ne];
     let mut sensitivity = vec![0.0; nv];
     let mut corners = vec![0u32; nv];
     let mut invalid = Vec::new();
     let (mut energy, mut energy_scale) = (0.0, 0.0);
-    for f in 0..tri.num_faces() {
-        let e = tri.face_halfedges(f).map(edge);
-        let l = e.map(|e| lengths[e]);
-        let Some(opposite) = triangle_angles(l[0], l[1], l[2]) else {
+    let mut add = |f: usize, t: Option<FaceTerms>| {
+        let Some(t) = t else {
             invalid.push(f);
-            continue;
+            return;
         };
+        let e = tri.face_halfedges(f).map(edge);
         let v = tri.face_vertices(f);
-        let cot = cotangents(l, opposite);
         for i in 0..3 {
-            // The corner at v[i] is opposite halfedge m = i + 1, between halfedges i and i + 2.
-            let (m, k) = ((i + 1) % 3, (i + 2) % 3);
-            angle_sum[v[i]] += opposite[m];
+            angle_sum[v[i]] += t.opposite[(i + 1) % 3];
             corners[v[i]] += 1;
-            sensitivity[v[i]] +=
-                (cot[i] + cot[k]).abs() * delta[e[m]] + cot[k].abs() * delta[e[i]] + cot[i].abs() * delta[e[k]];
+            sensitivity[v[i]] += t.sensitivity[i];
         }
-        let (w, en) = model.face(v, v.map(|i| u[i]), l, e.map(|e| log_lengths[e]), opposite, cot, with_energy);
         for i in 0..3 {
-            weights[e[i]] += w[i];
+            weights[e[i]] += t.weights[i];
         }
         if with_energy {
-            energy += en;
-            energy_scale += en.abs();
+            energy += t.energy;
+            energy_scale += t.energy.abs();
+        }
+    };
+    let nf = tri.num_faces();
+    if parallel {
+        let mut block = Vec::with_capacity(BLOCK.min(nf));
+        for start in (0..nf).step_by(BLOCK) {
+            let end = (start + BLOCK).min(nf);
+            (start..end).into_par_iter().with_min_len(512).map(terms).collect_into_vec(&mut block);
+            for (f, t) in (start..end).zip(block.drain(..)) {
+                add(f, t);
+            }
+        }
+    } else {
+        for f in 0..nf {
+            add(f, terms(f));
         }
     }
     if with_energy {
@@ -182,5 +240,32 @@ impl State {
             }
         }
         RoundOff { free, all }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cetm::VertexScaling;
+    use crate::newton::tests::{closed_setup, pseudo_random};
+    use metrosy_mesh::shapes;
+
+    /// A pass on the rayon pool is the sequential pass, bit for bit, across several blocks.
+    #[test]
+    fn a_parallel_pass_is_the_sequential_one() {
+        let mesh = shapes::icosphere(5);
+        assert!(mesh.num_faces() > BLOCK);
+        let tri = IntrinsicTriangulation::new(&mesh, &mesh.edge_lengths());
+        let (_, setup) = closed_setup(&mesh);
+        let u = pseudo_random(mesh.num_vertices(), 5, 0.3);
+        let model = VertexScaling { energy: true };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let parallel = pool.install(|| evaluate_with(&model, &tri, &setup, u.clone(), true, Par::rayon(0)));
+        let sequential = evaluate_with(&model, &tri, &setup, u, true, Par::Seq);
+        assert_eq!(parallel.angle_sum, sequential.angle_sum);
+        assert_eq!(parallel.weights, sequential.weights);
+        assert_eq!(parallel.noise, sequential.noise);
+        assert_eq!(parallel.energy.to_bits(), sequential.energy.to_bits());
+        assert!(parallel.invalid.is_empty() && sequential.energy.is_finite());
     }
 }

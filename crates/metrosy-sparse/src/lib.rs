@@ -28,5 +28,6 @@
 mod pattern;
 mod solver;
 
+pub use faer::Par;
 pub use pattern::LaplacianPattern;
 pub use solver::{LaplacianSolver, Ordering, SolverError, SpdSolver};
