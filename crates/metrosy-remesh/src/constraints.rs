@@ -34,6 +34,8 @@ pub struct Elimination {
     /// For every free variable, the eliminated variables whose expressions may mention it.
     users: Vec<Vec<u32>>,
     constraints: usize,
+    /// Integer-only rows pivot on their last unit coefficient instead of their first.
+    pivot_last: bool,
 }
 
 /// Coefficients below this (relative to 1) are taken as zero: every coefficient here is a small
@@ -48,7 +50,14 @@ impl Elimination {
     /// `integer.len()` variables, `integer[i]` telling whether variable `i` must be an integer.
     pub fn new(integer: Vec<bool>) -> Self {
         let n = integer.len();
-        Self { integer, eliminated: vec![None; n], users: vec![Vec::new(); n], constraints: 0 }
+        Self { integer, eliminated: vec![None; n], users: vec![Vec::new(); n], constraints: 0, pivot_last: false }
+    }
+
+    /// From now on, a row with integer unknowns only eliminates its highest-numbered unknown of
+    /// unit coefficient (not its lowest): rows about auxiliary integers numbered last then
+    /// eliminate those first, so that the original unknowns stay free where they can.
+    pub fn set_pivot_last(&mut self, last: bool) {
+        self.pivot_last = last;
     }
 
     /// The number of variables.
@@ -147,7 +156,9 @@ impl Elimination {
                     form.terms.iter_mut().for_each(|t| t.1 = (t.1 / g as f64).round());
                     form.constant = k.round();
                 }
-                match form.terms.iter().find(|t| (t.1.abs() - 1.0).abs() <= 1e-12) {
+                let unit = |t: &&(u32, f64)| (t.1.abs() - 1.0).abs() <= 1e-12;
+                let found = if self.pivot_last { form.terms.iter().rev().find(unit) } else { form.terms.iter().find(unit) };
+                match found {
                     Some(&t) => t,
                     None => return Err(RemeshError::NonUnimodular { constraint: index }),
                 }

@@ -155,6 +155,9 @@ pub enum RemeshError {
     /// Metric compensation of the handle loops' rotations failed (genus ≥ 1 with cones).
     #[error("metric compensation of the handle loops: {0}")]
     Compensation(#[from] CompensationError),
+    /// The T-mesh quantization (QGP) failed.
+    #[error("T-mesh quantization: {0}")]
+    Qgp(#[from] crate::quantize::qgp::QgpError),
     /// The sparse solver failed.
     #[error(transparent)]
     Solver(#[from] SolverError),

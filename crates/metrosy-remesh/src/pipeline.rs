@@ -82,6 +82,11 @@ impl RemeshOptions {
         self.quantize = quantize;
         self
     }
+    /// Sets how the quantization chooses its integers ([`QuantizeOptions::quantization`]).
+    pub fn with_quantization(mut self, quantization: crate::quantize::Quantization) -> Self {
+        self.quantize = self.quantize.with_quantization(quantization);
+        self
+    }
     /// Sets [`RemeshOptions::extract`].
     pub fn with_extract(mut self, extract: ExtractOptions) -> Self {
         self.extract = extract;

@@ -17,6 +17,13 @@
 //! kept (a refactorization of the same pattern), up to [`QuantizeOptions::stiffening`] rounds.
 //! Then every parameter triangle is checked with the exact `orient2d`; flipped ones are reported
 //! as [`RemeshError::FlippedTriangles`], not repaired.
+//!
+//! [`Quantization::Qgp`] chooses the integers differently ([`qgp`]): from the T-mesh of the
+//! cones' separatrices in the unquantized map, with integer T-arc lengths that cannot collapse
+//! two cones; those lengths become integer rows eliminated with the seamless constraints, and
+//! the reals are re-solved as above (greedy rounding only for integers the T-mesh leaves free).
+
+pub mod qgp;
 
 use crate::RemeshError;
 use crate::constraints::{Elimination, Form};
@@ -26,10 +33,23 @@ use metrosy_mesh::{FaceData, FaceId, HalfedgeMesh, VertexId};
 use metrosy_sparse::SpdSolver;
 use std::collections::BTreeMap;
 
+/// How the integer unknowns are chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Quantization {
+    /// Greedy rounding with re-solves (mixed-integer quadrangulation); any lattice.
+    #[default]
+    Greedy,
+    /// Integer lengths of the separatrices' T-mesh (QGP, [`qgp`]); square lattice, ≥ 1 cone.
+    Qgp,
+}
+
 /// Options of [`quantize`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct QuantizeOptions {
+    /// How the integers are chosen.
+    pub quantization: Quantization,
     /// Target edge length `H` of the output, in the flat metric's units.
     pub size: f64,
     /// Variables within this distance of an integer are fixed together in one round.
@@ -40,7 +60,12 @@ pub struct QuantizeOptions {
 
 impl QuantizeOptions {
     /// Size 1, batch distance 1e-6, 30 stiffening rounds.
-    pub const DEFAULT: Self = Self { size: 1.0, batch_distance: 1e-6, stiffening: 30 };
+    pub const DEFAULT: Self = Self { quantization: Quantization::Greedy, size: 1.0, batch_distance: 1e-6, stiffening: 30 };
+    /// Sets [`QuantizeOptions::quantization`].
+    pub fn with_quantization(mut self, quantization: Quantization) -> Self {
+        self.quantization = quantization;
+        self
+    }
     /// Sets [`QuantizeOptions::size`].
     pub fn with_size(mut self, size: f64) -> Self {
         self.size = size;
@@ -86,6 +111,8 @@ pub struct Quantized {
     pub stiffening: usize,
     /// Dirichlet energy of `u − s·u⁰` after rounding, relative to that of `s·u⁰`.
     pub relative_energy: f64,
+    /// The T-mesh and its lengths, with [`Quantization::Qgp`].
+    pub qgp: Option<qgp::QgpReport>,
 }
 
 impl Quantized {
@@ -103,7 +130,7 @@ impl Quantized {
 }
 
 /// Quantizes `layout` of `mesh` (the flat triangulation's connectivity) with `cones` (the first is
-/// pinned at the origin).
+/// pinned at the origin), by [`QuantizeOptions::quantization`].
 pub fn quantize(
     mesh: &HalfedgeMesh,
     layout: &SeamlessLayout,
@@ -113,13 +140,32 @@ pub fn quantize(
     if !(options.size.is_finite() && options.size > 0.0) {
         return Err(RemeshError::Option { name: "size", value: options.size, range: "positive and finite" });
     }
+    match options.quantization {
+        Quantization::Greedy => solve(mesh, layout, cones, options, None),
+        Quantization::Qgp => {
+            let (report, rows) = qgp::prepare(mesh, layout, cones, 1.0 / options.size)?;
+            let q = solve(mesh, layout, cones, options, Some(&rows))?;
+            Ok(Quantized { qgp: Some(report), ..q })
+        }
+    }
+}
+
+/// The quantization with the seamless constraints and, if given, `extra` integer rows (on
+/// auxiliary integer unknowns numbered after the layout's).
+fn solve(
+    mesh: &HalfedgeMesh,
+    layout: &SeamlessLayout,
+    cones: &[VertexId],
+    options: &QuantizeOptions,
+    extra: Option<&qgp::integrate::IntegerRows>,
+) -> Result<Quantized, RemeshError> {
     let lattice = layout.lattice;
     let s = 1.0 / options.size;
     let nc = layout.num_copies();
     let na = layout.cut.arcs.len();
     let y = |c: usize, k: usize| 2 * c + k;
     let tau = |a: usize, k: usize| 2 * nc + 2 * a + k;
-    let mut integer = vec![false; 2 * nc + 2 * na];
+    let mut integer = vec![false; 2 * nc + 2 * na + extra.map_or(0, |e| e.extra)];
     integer[2 * nc..].iter_mut().for_each(|x| *x = true);
     let mut is_cone = vec![false; mesh.num_vertices()];
     for &c in cones {
@@ -151,6 +197,13 @@ pub fn quantize(
     let pin = cones.first().and_then(|&c| layout.copy_vertex.iter().position(|&v| v == c)).unwrap_or(0);
     for k in 0..2 {
         elim.add(&[(y(pin, k), 1.0)], 0.0)?;
+    }
+    // The T-mesh's rows eliminate its auxiliary unknowns (numbered last) first.
+    if let Some(extra) = extra {
+        elim.set_pivot_last(true);
+        for (row, b) in &extra.rows {
+            elim.add(row, *b)?;
+        }
     }
 
     // Targets in lattice coordinates: g_c = s E⁻¹ (u⁰_c − u⁰_pin).
@@ -351,6 +404,7 @@ pub fn quantize(
         rounds,
         stiffening,
         relative_energy: 0.0,
+        qgp: None,
     };
     let corners = q.corners(mesh, layout);
     let energy = dirichlet(mesh, layout, &q, &target, &gram);

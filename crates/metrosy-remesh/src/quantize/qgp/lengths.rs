@@ -1,0 +1,169 @@
+//! Integer T-arc lengths (QGP's quantization): per T-face the opposite sides' sums equal, every
+//! length ≥ 0, no chain of zero-length arcs joining two cones (that would put two cones on one
+//! lattice point), as close as found to the unquantized lengths in least squares.
+//!
+//! The face constraints are eliminated exactly (unit pivots, [`Elimination`]), leaving free
+//! lengths of which every length is an integer combination. Those are rounded greedily with
+//! re-solves on the dense normal matrix of the free lengths (a few hundred at most: the T-mesh
+//! is cone-sized, not mesh-sized). The inequalities are enforced by repair rounds, a
+//! simplification of the paper's solver: a negative length, or the longest arc of a zero chain
+//! between two cones, gets a larger weight and a target of at least 1/2 (resp. 1), and the
+//! rounding is redone, at most [`REPAIR_ROUNDS`] times.
+
+use super::error::QgpError;
+use super::tmesh::{TMesh, TNode};
+use crate::RemeshError;
+use crate::constraints::{Elimination, Form};
+use metrosy_mesh::nalgebra::{DMatrix, DVector};
+use std::collections::VecDeque;
+
+/// Repair rounds of the inequalities before giving up.
+pub const REPAIR_ROUNDS: usize = 40;
+
+/// Integer lengths of a T-mesh's arcs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lengths {
+    /// One per T-arc.
+    pub lengths: Vec<i64>,
+    /// Free lengths left by the face constraints.
+    pub free: usize,
+    /// Repair rounds made (0: the first rounding was valid).
+    pub repairs: usize,
+}
+
+/// A violated inequality: the arc to repair, its value and what it is.
+fn violation(tmesh: &TMesh, lengths: &[i64]) -> Option<(usize, i64, &'static str, f64)> {
+    if let Some(a) = (0..lengths.len()).find(|&a| lengths[a] < 0) {
+        return Some((a, lengths[a], "a negative length", 0.5));
+    }
+    // Zero chains: breadth-first through zero arcs from every cone.
+    let n = tmesh.nodes.len();
+    let mut adj: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+    for (a, arc) in tmesh.arcs.iter().enumerate() {
+        if lengths[a] == 0 {
+            adj[arc.from].push((arc.to, a));
+            adj[arc.to].push((arc.from, a));
+        }
+    }
+    let mut seen: Vec<Option<(usize, usize)>> = vec![None; n]; // (root, arc reached by)
+    for (root, node) in tmesh.nodes.iter().enumerate() {
+        if !matches!(node, TNode::Cone { .. }) || seen[root].is_some() {
+            continue;
+        }
+        seen[root] = Some((root, usize::MAX));
+        let mut queue = VecDeque::from([root]);
+        while let Some(x) = queue.pop_front() {
+            for &(y, a) in &adj[x] {
+                if seen[y].is_some() {
+                    continue;
+                }
+                seen[y] = Some((root, a));
+                if matches!(tmesh.nodes[y], TNode::Cone { .. }) {
+                    // The chain back to the root: repair its longest unquantized arc.
+                    let mut best = a;
+                    let mut z = y;
+                    while let Some((_, b)) = seen[z].filter(|s| s.1 != usize::MAX) {
+                        if tmesh.arcs[b].length > tmesh.arcs[best].length {
+                            best = b;
+                        }
+                        let arc = &tmesh.arcs[b];
+                        z = if arc.from == z { arc.to } else { arc.from };
+                    }
+                    return Some((best, 0, "a zero chain joins two cones", 1.0));
+                }
+                queue.push_back(y);
+            }
+        }
+    }
+    None
+}
+
+/// Chooses integer lengths for `tmesh`.
+pub fn integer_lengths(tmesh: &TMesh) -> Result<Lengths, RemeshError> {
+    let na = tmesh.arcs.len();
+    let mut elim = Elimination::new(vec![true; na]);
+    for f in &tmesh.faces {
+        for s in 0..2 {
+            let mut row: Vec<(usize, f64)> = f.sides[s].iter().map(|&(a, _)| (a, 1.0)).collect();
+            row.extend(f.sides[s + 2].iter().map(|&(a, _)| (a, -1.0)));
+            elim.add(&row, 0.0)?;
+        }
+    }
+    let free = elim.free();
+    let mut index = vec![usize::MAX; na];
+    for (i, &v) in free.iter().enumerate() {
+        index[v] = i;
+    }
+    let forms: Vec<Form> = (0..na).map(|a| elim.form(a)).collect();
+    let mut weight = vec![1.0; na];
+    let mut target: Vec<f64> = tmesh.arcs.iter().map(|a| a.length).collect();
+    let mut repairs = 0;
+    loop {
+        let values = round_greedily(&forms, &index, free.len(), &weight, &target)?;
+        let mut x = vec![0.0; na];
+        for (i, &v) in free.iter().enumerate() {
+            x[v] = values[i];
+        }
+        let lengths: Vec<i64> = forms.iter().map(|f| f.eval(&x).round() as i64).collect();
+        match violation(tmesh, &lengths) {
+            None => return Ok(Lengths { lengths, free: free.len(), repairs }),
+            Some((a, value, what, at_least)) => {
+                if repairs == REPAIR_ROUNDS {
+                    return Err(QgpError::Lengths { rounds: repairs, what, arc: a, value }.into());
+                }
+                weight[a] *= 8.0;
+                target[a] = target[a].max(at_least);
+                repairs += 1;
+            }
+        }
+    }
+}
+
+/// Greedy rounding of the free lengths (one per `index` slot) of
+/// `Σ_a weight_a (form_a − target_a)²`: solve, fix the value nearest to an integer, re-solve.
+fn round_greedily(
+    forms: &[Form],
+    index: &[usize],
+    n: usize,
+    weight: &[f64],
+    target: &[f64],
+) -> Result<Vec<f64>, RemeshError> {
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    let mut b = DVector::<f64>::zeros(n);
+    for (k, f) in forms.iter().enumerate() {
+        let terms: Vec<(usize, f64)> = f.terms.iter().map(|&(j, c)| (index[j as usize], c)).collect();
+        for &(p, cp) in &terms {
+            b[p] += weight[k] * cp * (target[k] - f.constant);
+            for &(q, cq) in &terms {
+                a[(p, q)] += weight[k] * cp * cq;
+            }
+        }
+    }
+    let mut fixed: Vec<Option<f64>> = vec![None; n];
+    loop {
+        let open: Vec<usize> = (0..n).filter(|&j| fixed[j].is_none()).collect();
+        let mut cur: Vec<f64> = fixed.iter().map(|x| x.unwrap_or(0.0)).collect();
+        if open.is_empty() {
+            return Ok(cur);
+        }
+        let m = open.len();
+        let mut sub = DMatrix::<f64>::zeros(m, m);
+        let mut r = DVector::<f64>::zeros(m);
+        for (p, &j) in open.iter().enumerate() {
+            r[p] = b[j] - (0..n).filter_map(|l| fixed[l].map(|x| a[(j, l)] * x)).sum::<f64>();
+            for (q, &l) in open.iter().enumerate() {
+                sub[(p, q)] = a[(j, l)];
+            }
+        }
+        let sol = sub.cholesky().ok_or(QgpError::Singular { free: n })?.solve(&r);
+        for (p, &j) in open.iter().enumerate() {
+            cur[j] = sol[p];
+        }
+        let best = open.iter().map(|&j| (cur[j] - cur[j].round()).abs()).fold(f64::INFINITY, f64::min);
+        for &j in &open {
+            if (cur[j] - cur[j].round()).abs() <= best.max(1e-6) {
+                fixed[j] = Some(cur[j].round());
+            }
+        }
+    }
+}
