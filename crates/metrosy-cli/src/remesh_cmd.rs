@@ -7,6 +7,7 @@ use crate::design_cmd::ConeArg;
 use crate::{CliError, input, outputs::Outputs, spec};
 use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::Point3;
+use metrosy::remesh::quantize::Quantization;
 use metrosy::remesh::{Lattice, RemeshError, RemeshOptions, Size, output, remesh};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::io::format_sings;
@@ -30,6 +31,25 @@ pub(crate) enum LatticeArg {
     Quad,
     /// Triangular lattice: triangles, cones of curvature kπ/3 (a `.sings` with N = 6).
     Triangle,
+}
+
+/// The quantization of `--quantization`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub(crate) enum QuantizationArg {
+    /// Greedy rounding with re-solves (mixed-integer quadrangulation); quads and triangles.
+    Greedy,
+    /// Integer lengths of the cones' separatrix T-mesh (QGP): cannot collapse two cones; quads
+    /// only, at least one cone.
+    Qgp,
+}
+
+impl QuantizationArg {
+    fn strategy(self) -> Quantization {
+        match self {
+            QuantizationArg::Greedy => Quantization::Greedy,
+            QuantizationArg::Qgp => Quantization::Qgp,
+        }
+    }
 }
 
 /// Arguments of `metrosy remesh`.
@@ -56,6 +76,9 @@ pub(crate) struct RemeshArgs {
     /// The lattice.
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
+    /// How the quantization chooses the integer unknowns (seam translations, cone positions).
+    #[arg(long, value_enum, default_value = "greedy")]
+    quantization: QuantizationArg,
     /// Target edge length, in the mesh's units.
     #[arg(long, conflicts_with = "faces")]
     size: Option<f64>,
@@ -108,7 +131,10 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         Some(path) => {
             let sings = spec::read_sings(path, &mesh)?;
             let (cone_spec, _) = lattice.spec_from_sings(&mesh, sings.n, &sings.singularities).map_err(failure)?;
-            let options = RemeshOptions::default().with_lattice(lattice).with_size(size);
+            let options = RemeshOptions::default()
+                .with_lattice(lattice)
+                .with_size(size)
+                .with_quantization(args.quantization.strategy());
             (remesh(&mesh, &cone_spec, &options).map_err(failure)?, None)
         }
         None => {
@@ -215,7 +241,10 @@ fn remesh_auto(
         // Index k/N at the lattice's own order is curvature 2πk/N, a multiple of π/2 (π/3): the
         // check cannot refuse automatic cones, and still names the vertex if it ever did.
         let (cone_spec, _) = lattice.spec_from_sings(mesh, auto.n, &auto.singularities).map_err(failure)?;
-        let mut options = RemeshOptions::default().with_lattice(lattice).with_size(size);
+        let mut options = RemeshOptions::default()
+            .with_lattice(lattice)
+            .with_size(size)
+            .with_quantization(args.quantization.strategy());
         if !last {
             options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
         }
@@ -341,12 +370,32 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
             "quantized_max_transition_residual": r.quantized.max_transition_residual,
             "quantized_relative_energy": r.quantized.relative_energy,
         },
-        "quantization": { "integer_unknowns": r.quantized.integer_unknowns, "solves": r.quantized.rounds, "stiffening_rounds": r.quantized.stiffening, "seam_arcs": r.layout.cut.arcs.len() },
+        "quantization": quantization(r),
         "timings_s": {
             "metric": r.timings.metric, "layout": r.timings.layout, "quantize": r.timings.quantize,
             "extract": r.timings.extract, "measure": r.timings.measure,
         },
     })
+}
+
+/// The quantization's counts, and with QGP its T-mesh's.
+fn quantization(r: &metrosy::remesh::Remesh) -> serde_json::Value {
+    let q = &r.quantized;
+    let mut v = serde_json::json!({
+        "strategy": if q.qgp.is_some() { "qgp" } else { "greedy" },
+        "integer_unknowns": q.integer_unknowns, "solves": q.rounds, "stiffening_rounds": q.stiffening,
+        "seam_arcs": r.layout.cut.arcs.len(),
+    });
+    if let Some(t) = &q.qgp {
+        let zero = t.lengths.lengths.iter().filter(|&&l| l == 0).count();
+        v["tmesh"] = serde_json::json!({
+            "separatrices": t.separatrices, "triangle_steps": t.steps, "nodes": t.tmesh.nodes.len(),
+            "arcs": t.tmesh.arcs.len(), "faces": t.tmesh.faces.len(), "zero_length_arcs": zero,
+            "free_lengths": t.lengths.free, "repair_rounds": t.lengths.repairs,
+            "max_unquantized_imbalance": t.max_imbalance,
+        });
+    }
+    v
 }
 
 /// How the flat metric was made: input triangulation / intrinsic / compensated, with residuals.

@@ -110,3 +110,35 @@ pub(crate) fn layout_for(
     };
     (layout, vs, (area / (faces * cell)).sqrt())
 }
+
+/// Counts of a polygon face list, made from the faces alone: whether every edge is used by
+/// exactly two faces once each way, V − E + F over the vertices used, and each vertex's number
+/// of distinct neighbours.
+pub(crate) struct FaceCounts {
+    pub(crate) manifold: bool,
+    pub(crate) euler: i64,
+    pub(crate) valence: std::collections::HashMap<u32, usize>,
+}
+
+pub(crate) fn face_counts(faces: &[Vec<u32>]) -> FaceCounts {
+    use std::collections::{BTreeSet, HashMap};
+    let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut manifold = true;
+    for f in faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            manifold &= a != b;
+            *uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            *directed.entry((a, b)).or_insert(0) += 1;
+        }
+    }
+    manifold &= uses.values().all(|&u| u == 2) && directed.values().all(|&u| u == 1);
+    let mut nbrs: HashMap<u32, BTreeSet<u32>> = HashMap::new();
+    for &(a, b) in uses.keys() {
+        nbrs.entry(a).or_default().insert(b);
+        nbrs.entry(b).or_default().insert(a);
+    }
+    let euler = nbrs.len() as i64 - uses.len() as i64 + faces.len() as i64;
+    FaceCounts { manifold, euler, valence: nbrs.into_iter().map(|(v, n)| (v, n.len())).collect() }
+}

@@ -6,9 +6,9 @@
 //! lengths of which every length is an integer combination. Those are rounded greedily with
 //! re-solves on the dense normal matrix of the free lengths (a few hundred at most: the T-mesh
 //! is cone-sized, not mesh-sized). The inequalities are enforced by repair rounds, a
-//! simplification of the paper's solver: a negative length, or the longest arc of a zero chain
-//! between two cones, gets a larger weight and a target of at least 1/2 (resp. 1), and the
-//! rounding is redone, at most [`REPAIR_ROUNDS`] times.
+//! simplification of the paper's solver: every negative length, or (when none is) the longest
+//! arc of every zero chain between two cones, gets 8× the weight and a target of at least 1/2
+//! (resp. 1), and the rounding is redone, at most [`REPAIR_ROUNDS`] times.
 
 use super::error::QgpError;
 use super::tmesh::{TMesh, TNode};
@@ -31,10 +31,14 @@ pub struct Lengths {
     pub repairs: usize,
 }
 
-/// A violated inequality: the arc to repair, its value and what it is.
-fn violation(tmesh: &TMesh, lengths: &[i64]) -> Option<(usize, i64, &'static str, f64)> {
-    if let Some(a) = (0..lengths.len()).find(|&a| lengths[a] < 0) {
-        return Some((a, lengths[a], "a negative length", 0.5));
+/// The violated inequalities: every negative length, and (when there is none) one arc of every
+/// zero chain found from a cone to another — the chain's longest unquantized arc — with the value
+/// and what is violated, and the least target the repair gives the arc.
+fn violations(tmesh: &TMesh, lengths: &[i64]) -> Vec<(usize, i64, &'static str, f64)> {
+    let negative: Vec<_> =
+        (0..lengths.len()).filter(|&a| lengths[a] < 0).map(|a| (a, lengths[a], "a negative length", 0.5)).collect();
+    if !negative.is_empty() {
+        return negative;
     }
     // Zero chains: breadth-first through zero arcs from every cone.
     let n = tmesh.nodes.len();
@@ -45,37 +49,46 @@ fn violation(tmesh: &TMesh, lengths: &[i64]) -> Option<(usize, i64, &'static str
             adj[arc.to].push((arc.from, a));
         }
     }
-    let mut seen: Vec<Option<(usize, usize)>> = vec![None; n]; // (root, arc reached by)
+    let mut out = Vec::new();
+    // (arc reached by) per node, for the current root's search.
+    let mut seen: Vec<Option<usize>> = vec![None; n];
+    let mut done = vec![false; n];
     for (root, node) in tmesh.nodes.iter().enumerate() {
-        if !matches!(node, TNode::Cone { .. }) || seen[root].is_some() {
+        if !matches!(node, TNode::Cone { .. }) || done[root] {
             continue;
         }
-        seen[root] = Some((root, usize::MAX));
+        let mut visited = vec![root];
+        seen[root] = Some(usize::MAX);
         let mut queue = VecDeque::from([root]);
         while let Some(x) = queue.pop_front() {
             for &(y, a) in &adj[x] {
                 if seen[y].is_some() {
                     continue;
                 }
-                seen[y] = Some((root, a));
+                seen[y] = Some(a);
+                visited.push(y);
                 if matches!(tmesh.nodes[y], TNode::Cone { .. }) {
                     // The chain back to the root: repair its longest unquantized arc.
                     let mut best = a;
                     let mut z = y;
-                    while let Some((_, b)) = seen[z].filter(|s| s.1 != usize::MAX) {
+                    while let Some(b) = seen[z].filter(|&b| b != usize::MAX) {
                         if tmesh.arcs[b].length > tmesh.arcs[best].length {
                             best = b;
                         }
                         let arc = &tmesh.arcs[b];
                         z = if arc.from == z { arc.to } else { arc.from };
                     }
-                    return Some((best, 0, "a zero chain joins two cones", 1.0));
+                    out.push((best, 0, "a zero chain joins two cones", 1.0));
                 }
                 queue.push_back(y);
             }
         }
+        for v in visited {
+            done[v] = true;
+            seen[v] = None;
+        }
     }
-    None
+    out
 }
 
 /// Chooses integer lengths for `tmesh`.
@@ -105,17 +118,18 @@ pub fn integer_lengths(tmesh: &TMesh) -> Result<Lengths, RemeshError> {
             x[v] = values[i];
         }
         let lengths: Vec<i64> = forms.iter().map(|f| f.eval(&x).round() as i64).collect();
-        match violation(tmesh, &lengths) {
-            None => return Ok(Lengths { lengths, free: free.len(), repairs }),
-            Some((a, value, what, at_least)) => {
-                if repairs == REPAIR_ROUNDS {
-                    return Err(QgpError::Lengths { rounds: repairs, what, arc: a, value }.into());
-                }
-                weight[a] *= 8.0;
-                target[a] = target[a].max(at_least);
-                repairs += 1;
-            }
+        let bad = violations(tmesh, &lengths);
+        let Some(&(arc, value, what, _)) = bad.first() else {
+            return Ok(Lengths { lengths, free: free.len(), repairs });
+        };
+        if repairs == REPAIR_ROUNDS {
+            return Err(QgpError::Lengths { rounds: repairs, what, arc, value }.into());
         }
+        for (a, _, _, at_least) in bad {
+            weight[a] *= 8.0;
+            target[a] = target[a].max(at_least);
+        }
+        repairs += 1;
     }
 }
 

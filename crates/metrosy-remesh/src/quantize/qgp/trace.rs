@@ -64,6 +64,14 @@ pub(crate) struct Across {
     pub(crate) seam: Option<Seam>,
 }
 
+/// The charts are turned by this angle (radians) before tracing. A rotated seamless map is
+/// seamless (the transitions' rotations are lattice rotations, which commute with it), and its
+/// T-mesh has the same combinatorics wherever the map is in general position; but the layout is
+/// not: its root edge lies exactly on `e₁` from the pinned cone, and symmetric shapes put other
+/// edges and cones exactly on iso-lines, where a separatrix along an edge meets a vertex within
+/// round-off on the wrong side in a neighbouring chart and the traced graph stops being planar.
+const GENERIC_ROTATION: f64 = 3.3e-7;
+
 /// The scaled layout: corner positions per halfedge and the maps across every halfedge.
 #[derive(Clone, Debug)]
 pub(crate) struct Charts {
@@ -72,16 +80,18 @@ pub(crate) struct Charts {
 }
 
 impl Charts {
-    /// `s·u⁰` of `layout` (square lattice: lattice coordinates are Cartesian).
+    /// `s·u⁰` of `layout` (square lattice: lattice coordinates are Cartesian), turned by
+    /// [`GENERIC_ROTATION`].
     pub(crate) fn new(mesh: &HalfedgeMesh, layout: &SeamlessLayout, s: f64) -> Self {
         let n = 3 * mesh.num_faces();
-        let corner = (0..n).map(|h| layout.copy_uv[layout.copy_of_corner[h] as usize] * s).collect();
+        let turn = metrosy_mesh::nalgebra::Rotation2::new(GENERIC_ROTATION);
+        let corner = (0..n).map(|h| turn * (layout.copy_uv[layout.copy_of_corner[h] as usize] * s)).collect();
         let id = Across { rot: 0, t: Vector2::zeros(), seam: None };
         let mut across = vec![id; n];
         for (a, arc) in layout.cut.arcs.iter().enumerate() {
             let tr = layout.transitions[a];
             let r = tr.rotation.rem_euclid(4) as u8;
-            let t = tr.translation * s;
+            let t = turn * (tr.translation * s);
             for &h in &arc.halfedges {
                 // u_left = R^r u_right + t, so u_right = R^{−r} (u_left − t).
                 let inv = (4 - r) % 4;
@@ -155,31 +165,50 @@ pub struct Motorcycles {
 }
 
 /// The ports of cone `v` counter-clockwise: `(corner, direction in the corner's face chart)`.
+///
+/// The corners' angles are unwrapped into one frame around the cone (the first corner's chart;
+/// the charts of the others differ from it by the seams' lattice rotations, carried exactly), and
+/// the ports are the multiples of π/2 in `[θ₀, θ₀ + total)`, `total / (π/2)` of them, each in the
+/// corner whose half-open sector holds it. Testing every corner in its own chart instead can lose
+/// or double a port lying along a seam edge, whose two sides' coordinates differ by round-off.
 fn cone_ports(mesh: &HalfedgeMesh, charts: &Charts, v: VertexId) -> Vec<(HalfedgeId, u8)> {
-    let mut out = Vec::new();
-    let Some(start) = mesh.vertex_halfedge(v) else { return out };
-    let mut c = start;
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let Some(start) = mesh.vertex_halfedge(v) else { return Vec::new() };
+    // (corner, its chart's rotation from the first, frame angle of its first edge)
+    let mut corners: Vec<(HalfedgeId, u8, f64)> = Vec::new();
+    let (mut c, mut rho) = (start, 0u8);
+    let mut theta = {
+        let a = charts.corner[mesh.next(c).index()] - charts.corner[c.index()];
+        a.y.atan2(a.x)
+    };
     for _ in 0..=mesh.valence(v) {
+        corners.push((c, rho, theta));
         let p = charts.corner[c.index()];
         let a = charts.corner[mesh.next(c).index()] - p;
         let b = charts.corner[mesh.prev(c).index()] - p;
-        // The half-open sector [a, b) of the corner (less than π).
-        let mut here: Vec<(f64, u8)> = (0..4u8)
-            .filter(|&d| {
-                let ca = -across(d, a);
-                (ca > 0.0 || (ca == 0.0 && along(d, a) > 0.0)) && across(d, b) > 0.0
-            })
-            .map(|d| {
-                let e = direction(d);
-                ((a.x * e.y - a.y * e.x).atan2(a.dot(&e)).rem_euclid(std::f64::consts::TAU), d)
-            })
-            .collect();
-        here.sort_by(|x, y| x.0.total_cmp(&y.0));
-        out.extend(here.into_iter().map(|(_, d)| (c, d)));
+        theta += (a.x * b.y - a.y * b.x).atan2(a.dot(&b));
+        let step = charts.across[mesh.prev(c).index()];
+        rho = (rho + step.rot) % 4;
         c = mesh.twin(mesh.prev(c));
         if c == start {
             break;
         }
+    }
+    let total = theta - corners[0].2;
+    let count = (total / quarter).round().max(0.0) as i64;
+    // The first multiple of π/2 at or after θ₀ (one within round-off of θ₀ is θ₀'s).
+    let q0 = corners[0].2 / quarter;
+    let n0 = if (q0 - q0.round()).abs() <= 1e-9 { q0.round() } else { q0.ceil() } as i64;
+    let mut out = Vec::with_capacity(count as usize);
+    let mut i = 0;
+    for n in n0..n0 + count {
+        let phi = n as f64 * quarter;
+        // The last corner whose first edge is at or before φ (within round-off).
+        while i + 1 < corners.len() && corners[i + 1].2 <= phi + 1e-12 {
+            i += 1;
+        }
+        let (corner, rho, _) = corners[i];
+        out.push((corner, (n.rem_euclid(4) as u8 + rho) % 4));
     }
     out
 }
