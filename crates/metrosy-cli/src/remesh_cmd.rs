@@ -36,6 +36,8 @@ pub(crate) enum LatticeArg {
 /// The quantization of `--quantization`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
 pub(crate) enum QuantizationArg {
+    /// QGP for quads with cones, greedy otherwise (triangles, no cones).
+    Auto,
     /// Greedy rounding with re-solves (mixed-integer quadrangulation); quads and triangles.
     Greedy,
     /// Integer lengths of the cones' separatrix T-mesh (QGP): cannot collapse two cones; quads
@@ -46,6 +48,7 @@ pub(crate) enum QuantizationArg {
 impl QuantizationArg {
     fn strategy(self) -> Quantization {
         match self {
+            QuantizationArg::Auto => Quantization::Auto,
             QuantizationArg::Greedy => Quantization::Greedy,
             QuantizationArg::Qgp => Quantization::Qgp,
         }
@@ -77,7 +80,7 @@ pub(crate) struct RemeshArgs {
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
     /// How the quantization chooses the integer unknowns (seam translations, cone positions).
-    #[arg(long, value_enum, default_value = "greedy")]
+    #[arg(long, value_enum, default_value = "auto")]
     quantization: QuantizationArg,
     /// Target edge length, in the mesh's units.
     #[arg(long, conflicts_with = "faces")]
@@ -385,6 +388,7 @@ fn quantization(r: &metrosy::remesh::Remesh) -> serde_json::Value {
         "strategy": if q.qgp.is_some() { "qgp" } else { "greedy" },
         "integer_unknowns": q.integer_unknowns, "solves": q.rounds, "stiffening_rounds": q.stiffening,
         "seam_arcs": r.layout.cut.arcs.len(),
+        "qgp_refusal": q.qgp_refusal.as_ref().map(|e| e.to_string()),
     });
     if let Some(t) = &q.qgp {
         let zero = t.lengths.lengths.iter().filter(|&&l| l == 0).count();
@@ -392,7 +396,7 @@ fn quantization(r: &metrosy::remesh::Remesh) -> serde_json::Value {
             "separatrices": t.separatrices, "triangle_steps": t.steps, "nodes": t.tmesh.nodes.len(),
             "arcs": t.tmesh.arcs.len(), "faces": t.tmesh.faces.len(), "zero_length_arcs": zero,
             "free_lengths": t.lengths.free, "repair_rounds": t.lengths.repairs,
-            "max_unquantized_imbalance": t.max_imbalance,
+            "max_unquantized_imbalance": t.max_imbalance, "skipped_rows": t.skipped_rows,
         });
     }
     v

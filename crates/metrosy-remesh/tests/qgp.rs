@@ -219,7 +219,8 @@ fn amphora_peers_spec_quantizes_without_folds() {
     for faces in [2000.0, 5000.0] {
         let h = (input_area / faces).sqrt();
         let label = format!("amphora peers spec at {faces} faces");
-        let greedy = quantize(&flat.connectivity, &layout, &vs, &QuantizeOptions::default().with_size(h));
+        let greedy_options = QuantizeOptions::default().with_size(h).with_quantization(Quantization::Greedy);
+        let greedy = quantize(&flat.connectivity, &layout, &vs, &greedy_options);
         println!("{label}, greedy: {:?}", greedy.as_ref().map(|q| q.stiffening).map_err(|e| e.to_string()));
         let options = QuantizeOptions::default().with_size(h).with_quantization(Quantization::Qgp);
         let q = quantize(&flat.connectivity, &layout, &vs, &options).unwrap_or_else(|e| panic!("{label}: {e}"));

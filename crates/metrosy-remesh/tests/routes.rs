@@ -155,7 +155,7 @@ fn torus_with_quarter_cone_pairs_is_compensated() {
 /// The peers' minimal genus-2 spec (8 cones of −π/2): the compensated metric meets its
 /// residuals, but the flat cone metric of so few cones scales edges by up to e^8.5, and greedy
 /// rounding folds parameter triangles at every size tried; the run is refused with the flipped
-/// faces named, not hidden.
+/// faces named, not hidden. (QGP quantizes it without a fold: tests/qgp.rs.)
 #[test]
 fn amphora_peers_spec_is_compensated_then_refused_by_quantization() {
     let (Some(path), Some(spec_path)) =
@@ -173,7 +173,10 @@ fn amphora_peers_spec_is_compensated_then_refused_by_quantization() {
     assert_eq!(report.kind, RouteKind::Compensated);
     assert_eq!(report.loops, 4);
     assert!(report.max_angle_residual <= 1e-10 && report.max_loop_residual.is_some_and(|l| l <= 1e-10));
-    let options = RemeshOptions::default().with_size(Size::Faces(2000)).with_hausdorff_samples(0);
+    let options = RemeshOptions::default()
+        .with_size(Size::Faces(2000))
+        .with_hausdorff_samples(0)
+        .with_quantization(metrosy_remesh::quantize::Quantization::Greedy);
     match metrosy_remesh::remesh_flat(&mesh, routed.flat, &routed.surface, &sings, &options) {
         Err(RemeshError::FlippedTriangles { stage, faces }) => println!("refused: {stage}, {} faces", faces.len()),
         Ok(r) => check(&mesh, &r, Lattice::Square, "amphora peers spec"),

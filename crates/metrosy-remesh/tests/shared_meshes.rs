@@ -2,7 +2,6 @@
 //! quads, 12 of index 1/6 for triangles) at two sizes. Counts are made here from the face list.
 
 use metrosy_mesh::{SurfaceMesh, VertexId, io, sampling};
-use metrosy_remesh::quantize::QuantizeOptions;
 use metrosy_remesh::{Lattice, RemeshError, RemeshOptions, Size, remesh};
 use std::collections::{HashMap, HashSet};
 
@@ -77,9 +76,11 @@ fn bunny_quads_are_refused_by_rounding_alone_and_made_by_stiffening() {
     let Some(path) = metrosy_testkit::mesh_file("bunny.obj") else { return };
     let mesh = io::load(path).unwrap();
     let s = spec(&mesh, Lattice::Square);
-    let options = RemeshOptions::default().with_size(Size::Faces(2000));
+    let options = RemeshOptions::default()
+        .with_size(Size::Faces(2000))
+        .with_quantization(metrosy_remesh::quantize::Quantization::Greedy);
     // Greedy rounding alone folds parameter triangles here; they are reported, not hidden.
-    let plain = options.with_quantize(QuantizeOptions::default().with_stiffening(0));
+    let plain = options.with_quantize(options.quantize.with_stiffening(0));
     match remesh(&mesh, &s, &plain) {
         Err(RemeshError::FlippedTriangles { stage, faces }) => {
             assert_eq!(stage, "quantization");

@@ -37,11 +37,27 @@ use std::collections::BTreeMap;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Quantization {
-    /// Greedy rounding with re-solves (mixed-integer quadrangulation); any lattice.
+    /// [`Quantization::Qgp`] on the square lattice with at least one cone, and
+    /// [`Quantization::Greedy`] if QGP is refused there (the refusal kept in
+    /// [`Quantized::qgp_refusal`]) or on other layouts.
     #[default]
+    Auto,
+    /// Greedy rounding with re-solves (mixed-integer quadrangulation); any lattice.
     Greedy,
-    /// Integer lengths of the separatrices' T-mesh (QGP, [`qgp`]); square lattice, ≥ 1 cone.
+    /// Integer lengths of the separatrices' T-mesh (QGP, [`qgp`]); square lattice, ≥ 1 cone
+    /// (anything else is refused with [`qgp::QgpError`]).
     Qgp,
+}
+
+impl Quantization {
+    /// The strategy used for `lattice` with `cones` cones.
+    pub fn resolve(self, lattice: crate::Lattice, cones: usize) -> Self {
+        match self {
+            Quantization::Auto if lattice == crate::Lattice::Square && cones > 0 => Quantization::Qgp,
+            Quantization::Auto => Quantization::Greedy,
+            other => other,
+        }
+    }
 }
 
 /// Options of [`quantize`].
@@ -59,8 +75,8 @@ pub struct QuantizeOptions {
 }
 
 impl QuantizeOptions {
-    /// Size 1, batch distance 1e-6, 30 stiffening rounds.
-    pub const DEFAULT: Self = Self { quantization: Quantization::Greedy, size: 1.0, batch_distance: 1e-6, stiffening: 30 };
+    /// [`Quantization::Auto`], size 1, batch distance 1e-6, 30 stiffening rounds.
+    pub const DEFAULT: Self = Self { quantization: Quantization::Auto, size: 1.0, batch_distance: 1e-6, stiffening: 30 };
     /// Sets [`QuantizeOptions::quantization`].
     pub fn with_quantization(mut self, quantization: Quantization) -> Self {
         self.quantization = quantization;
@@ -113,6 +129,8 @@ pub struct Quantized {
     pub relative_energy: f64,
     /// The T-mesh and its lengths, with [`Quantization::Qgp`].
     pub qgp: Option<qgp::QgpReport>,
+    /// Why QGP was refused, when [`Quantization::Auto`] fell back to greedy rounding.
+    pub qgp_refusal: Option<Box<RemeshError>>,
 }
 
 impl Quantized {
@@ -140,25 +158,40 @@ pub fn quantize(
     if !(options.size.is_finite() && options.size > 0.0) {
         return Err(RemeshError::Option { name: "size", value: options.size, range: "positive and finite" });
     }
-    match options.quantization {
-        Quantization::Greedy => solve(mesh, layout, cones, options, None),
-        Quantization::Qgp => {
-            let (report, rows) = qgp::prepare(mesh, layout, cones, 1.0 / options.size)?;
-            let q = solve(mesh, layout, cones, options, Some(&rows))?;
-            Ok(Quantized { qgp: Some(report), ..q })
-        }
+    let with_qgp = || -> Result<Quantized, RemeshError> {
+        let (report, rows) = qgp::prepare(mesh, layout, cones, 1.0 / options.size)?;
+        let (q, skipped_rows) = solve(mesh, layout, cones, options, Some(&rows))?;
+        Ok(Quantized { qgp: Some(qgp::QgpReport { skipped_rows, ..report }), ..q })
+    };
+    let greedy = || Ok(solve(mesh, layout, cones, options, None)?.0);
+    match (options.quantization, options.quantization.resolve(layout.lattice, cones.len())) {
+        (Quantization::Qgp, _) => with_qgp(),
+        (Quantization::Auto, Quantization::Qgp) => match with_qgp() {
+            Ok(q) => Ok(q),
+            // Both refused: a fold is reported as QGP's (fewer flips, in every case measured),
+            // anything else as greedy's, whose refusals callers know (a fold makes the command
+            // try other cones).
+            Err(e) => match greedy() {
+                Ok(q) => Ok(Quantized { qgp_refusal: Some(Box::new(e)), ..q }),
+                Err(_) if matches!(e, RemeshError::FlippedTriangles { .. }) => Err(e),
+                Err(g) => Err(g),
+            },
+        },
+        _ => greedy(),
     }
 }
 
 /// The quantization with the seamless constraints and, if given, `extra` integer rows (on
-/// auxiliary integer unknowns numbered after the layout's).
+/// auxiliary integer unknowns numbered after the layout's); also the number of extra rows left
+/// out because, expanded in the free unknowns, they had no unit pivot (their integers are then
+/// rounded greedily).
 fn solve(
     mesh: &HalfedgeMesh,
     layout: &SeamlessLayout,
     cones: &[VertexId],
     options: &QuantizeOptions,
     extra: Option<&qgp::integrate::IntegerRows>,
-) -> Result<Quantized, RemeshError> {
+) -> Result<(Quantized, usize), RemeshError> {
     let lattice = layout.lattice;
     let s = 1.0 / options.size;
     let nc = layout.num_copies();
@@ -199,10 +232,16 @@ fn solve(
         elim.add(&[(y(pin, k), 1.0)], 0.0)?;
     }
     // The T-mesh's rows eliminate its auxiliary unknowns (numbered last) first.
+    let mut skipped_rows = 0;
     if let Some(extra) = extra {
         elim.set_pivot_last(true);
         for (row, b) in &extra.rows {
-            elim.add(row, *b)?;
+            match elim.add(row, *b) {
+                Err(RemeshError::NonUnimodular { .. }) => skipped_rows += 1,
+                other => {
+                    other?;
+                }
+            }
         }
     }
 
@@ -405,6 +444,7 @@ fn solve(
         stiffening,
         relative_energy: 0.0,
         qgp: None,
+        qgp_refusal: None,
     };
     let corners = q.corners(mesh, layout);
     let energy = dirichlet(mesh, layout, &q, &target, &gram);
@@ -413,7 +453,7 @@ fn solve(
         return Err(RemeshError::FlippedTriangles { stage: "quantization", faces: flipped });
     }
     debug_assert!(mesh.faces().all(|f: FaceId| orient(&corners[f]) > 0.0));
-    Ok(Quantized { relative_energy: if base_energy > 0.0 { energy / base_energy } else { 0.0 }, ..q })
+    Ok((Quantized { relative_energy: if base_energy > 0.0 { energy / base_energy } else { 0.0 }, ..q }, skipped_rows))
 }
 
 /// Compressed columns of a symmetric pattern: column pointers and row indices.

@@ -51,6 +51,10 @@ pub struct QgpReport {
     pub steps: usize,
     /// Largest difference of opposite sides of an unquantized T-face (lattice units).
     pub max_imbalance: f64,
+    /// T-arc rows left out of the elimination: expanded in the unknowns still free they had no
+    /// unit pivot (a T-arc crossing seams so that its translations add up with a factor), so
+    /// their integers were rounded greedily instead.
+    pub skipped_rows: usize,
 }
 
 /// The motorcycle graph of `layout` scaled by `s` with `cones` (their port count is read from
@@ -88,6 +92,7 @@ pub fn prepare(
     let lengths = integer_lengths(&tmesh)?;
     let rows = integer_rows(layout, &tmesh, &lengths.lengths);
     let steps = graph.separatrices.iter().map(|s| s.steps.len()).sum();
-    let report = QgpReport { separatrices: graph.separatrices.len(), steps, tmesh, lengths, max_imbalance };
+    let report =
+        QgpReport { separatrices: graph.separatrices.len(), steps, tmesh, lengths, max_imbalance, skipped_rows: 0 };
     Ok((report, rows))
 }
