@@ -222,3 +222,58 @@ fn parse_v(l: &str) -> [f64; 3] {
     let t: Vec<f64> = l.split_whitespace().skip(1).take(3).map(|t| t.parse().unwrap()).collect();
     [t[0], t[1], t[2]]
 }
+
+/// `--quantization`: the default (`auto`) and `qgp` quantize quads with cones by the T-mesh,
+/// `greedy` by rounding — read back from report.json, with the T-mesh's separatrices (3 per
+/// cone of curvature π/2) and the irregular vertices counted; `qgp` on triangles is refused.
+#[test]
+fn quantization_flag_selects_the_strategy() {
+    let dir = scratch("quantization");
+    let spec = dir.0.join("cube.sings");
+    std::fs::write(&spec, metrosy(&["sample", "builtin:sphere", "--n", "4"]).stdout).unwrap();
+    let run = |flag: Option<&str>, name: &str| -> serde_json::Value {
+        let out = dir.0.join(name);
+        let mut args = vec!["remesh", "builtin:sphere", "--spec", spec.to_str().unwrap(), "--faces", "300"];
+        if let Some(q) = flag {
+            args.extend(["--quantization", q]);
+        }
+        args.extend(["--out", out.to_str().unwrap()]);
+        let o = metrosy(&args);
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+    };
+    for (flag, strategy) in [(None, "qgp"), (Some("qgp"), "qgp"), (Some("greedy"), "greedy"), (Some("auto"), "qgp")] {
+        let r = run(flag, &format!("{flag:?}").replace(['"', '(', ')'], ""));
+        assert_eq!(r["quantization"]["strategy"], strategy, "{flag:?}");
+        assert_eq!(r["output"]["irregular_vertices"], 8, "{flag:?}");
+        if strategy == "qgp" {
+            assert_eq!(r["quantization"]["tmesh"]["separatrices"], 24, "{flag:?}");
+            assert_eq!(r["quantization"]["integer_unknowns"], 0, "{flag:?}");
+        } else {
+            assert!(r["quantization"]["tmesh"].is_null());
+        }
+    }
+    let tri = dir.0.join("tri.sings");
+    std::fs::write(&tri, metrosy(&["sample", "builtin:sphere", "--n", "6"]).stdout).unwrap();
+    let out = dir.0.join("tri");
+    let o = metrosy(&[
+        "remesh",
+        "builtin:sphere",
+        "--spec",
+        tri.to_str().unwrap(),
+        "--lattice",
+        "triangle",
+        "--faces",
+        "300",
+        "--quantization",
+        "qgp",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("T-mesh quantization"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -157,7 +157,8 @@ impl Elimination {
                     form.constant = k.round();
                 }
                 let unit = |t: &&(u32, f64)| (t.1.abs() - 1.0).abs() <= 1e-12;
-                let found = if self.pivot_last { form.terms.iter().rev().find(unit) } else { form.terms.iter().find(unit) };
+                let found =
+                    if self.pivot_last { form.terms.iter().rev().find(unit) } else { form.terms.iter().find(unit) };
                 match found {
                     Some(&t) => t,
                     None => return Err(RemeshError::NonUnimodular { constraint: index }),

@@ -76,7 +76,8 @@ pub struct QuantizeOptions {
 
 impl QuantizeOptions {
     /// [`Quantization::Auto`], size 1, batch distance 1e-6, 30 stiffening rounds.
-    pub const DEFAULT: Self = Self { quantization: Quantization::Auto, size: 1.0, batch_distance: 1e-6, stiffening: 30 };
+    pub const DEFAULT: Self =
+        Self { quantization: Quantization::Auto, size: 1.0, batch_distance: 1e-6, stiffening: 30 };
     /// Sets [`QuantizeOptions::quantization`].
     pub fn with_quantization(mut self, quantization: Quantization) -> Self {
         self.quantization = quantization;

@@ -86,7 +86,7 @@ pub fn prepare(
     let tmesh = TMesh::new(&graph, cones)?;
     let real: Vec<f64> = tmesh.arcs.iter().map(|a| a.length).collect();
     let (face, max_imbalance) = tmesh.max_imbalance(&real);
-    if !(max_imbalance <= BALANCE_TOLERANCE) {
+    if max_imbalance.is_nan() || max_imbalance > BALANCE_TOLERANCE {
         return Err(QgpError::Unbalanced { face, difference: max_imbalance }.into());
     }
     let lengths = integer_lengths(&tmesh)?;

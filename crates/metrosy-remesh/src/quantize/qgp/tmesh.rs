@@ -70,7 +70,8 @@ impl TMesh {
     /// Builds the T-mesh of `graph` (`cones` as given to the tracing).
     pub(crate) fn new(graph: &Motorcycles, cones: &[VertexId]) -> Result<Self, QgpError> {
         let nc = cones.len();
-        let mut nodes: Vec<TNode> = cones.iter().enumerate().map(|(i, c)| TNode::Cone { vertex: *c, index: i }).collect();
+        let mut nodes: Vec<TNode> =
+            cones.iter().enumerate().map(|(i, c)| TNode::Cone { vertex: *c, index: i }).collect();
         nodes.extend(graph.junctions.iter().map(|j| TNode::Junction { face: j.face }));
         // The junctions on every separatrix, by position along it.
         let mut on: Vec<Vec<usize>> = vec![Vec::new(); graph.separatrices.len()];

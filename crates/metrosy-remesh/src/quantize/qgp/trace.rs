@@ -97,7 +97,8 @@ impl Charts {
                 let inv = (4 - r) % 4;
                 across[h.index()] =
                     Across { rot: inv, t: -rotate(inv, t), seam: Some(Seam { arc: a as u32, to_right: true }) };
-                across[mesh.twin(h).index()] = Across { rot: r, t, seam: Some(Seam { arc: a as u32, to_right: false }) };
+                across[mesh.twin(h).index()] =
+                    Across { rot: r, t, seam: Some(Seam { arc: a as u32, to_right: false }) };
             }
         }
         Self { corner, across }
