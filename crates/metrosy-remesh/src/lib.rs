@@ -13,7 +13,7 @@
 //! | [`cut`] | the cut graph through the cones and the handles, and its seam arcs |
 //! | [`layout`] | development into per-corner coordinates, transitions per arc |
 //! | [`constraints`] | exact elimination of the seamless constraints (integer pivots) |
-//! | [`quantize`] | integer translations and cone positions by greedy rounding with re-solves |
+//! | [`quantize`] | integer translations and cone positions: from the cones' separatrix T-mesh (QGP) or by greedy rounding |
 //! | [`extract`] | lattice points, traced iso-lines and faces of the quantized map (QEx-like) |
 //! | [`measure`] | counts, valences, angle and edge-length errors, Hausdorff distance |
 //! | [`output`] | OBJ text of the remesh and of the parametrization |

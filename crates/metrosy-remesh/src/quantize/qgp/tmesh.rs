@@ -84,6 +84,9 @@ impl TMesh {
             list.sort_by(|&a, &b| graph.junctions[a].on_at.total_cmp(&graph.junctions[b].on_at));
             // (node, length along, step, angle of the end pointing forward)
             let first = sep.steps.first().ok_or(QgpError::Lost { separatrix: i, face: FaceId(0) })?;
+            if sep.end >= graph.junctions.len() {
+                return Err(QgpError::Lost { separatrix: i, face: first.face });
+            }
             let mut cur = (sep.cone, 0.0, 0usize, sep.port as u8, Some(sep.corner), first.dir);
             for &k in list.iter() {
                 let j = &graph.junctions[k];
