@@ -181,3 +181,43 @@ fn round_greedily(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quantize::qgp::tmesh::{TArc, TFace};
+    use metrosy_mesh::VertexId;
+
+    fn arc(from: usize, to: usize, length: f64) -> TArc {
+        TArc {
+            from,
+            to,
+            from_angle: 0,
+            to_angle: 0,
+            length,
+            dir: 0,
+            from_corner: None,
+            seams: Vec::new(),
+            separatrix: 0,
+        }
+    }
+
+    /// One rectangle whose corners are four cones, 0.3 × 2: rounding alone makes the short
+    /// sides 0, a zero chain between two cones; the repair makes them 1.
+    #[test]
+    fn a_zero_chain_between_cones_is_repaired() {
+        let nodes = (0..4).map(|i| TNode::Cone { vertex: VertexId::new(i), index: i }).collect();
+        let arcs = vec![arc(0, 1, 0.3), arc(1, 2, 2.0), arc(3, 2, 0.3), arc(0, 3, 2.0)];
+        let faces = vec![TFace { sides: [vec![(0, true)], vec![(1, true)], vec![(2, false)], vec![(3, false)]] }];
+        let t = TMesh { nodes, arcs, faces };
+        let l = integer_lengths(&t).unwrap();
+        assert_eq!(l.lengths, vec![1, 2, 1, 2]);
+        assert!(l.repairs >= 1);
+        // Without cones at its ends the same short side may be 0.
+        let mut junctions = t.clone();
+        junctions.nodes[1] = TNode::Junction { face: metrosy_mesh::FaceId(0) };
+        junctions.nodes[2] = TNode::Junction { face: metrosy_mesh::FaceId(0) };
+        let l = integer_lengths(&junctions).unwrap();
+        assert_eq!((l.lengths, l.repairs), (vec![0, 2, 0, 2], 0));
+    }
+}
