@@ -191,15 +191,7 @@ fn amphora_peers_spec_quantizes_without_folds() {
         return;
     };
     let mesh = io::load(path).unwrap();
-    let text = std::fs::read_to_string(spec_path).unwrap();
-    let sings: Vec<(VertexId, i32)> = text
-        .lines()
-        .skip(1)
-        .filter_map(|l| {
-            let mut it = l.split_whitespace();
-            Some((VertexId::new(it.next()?.parse().ok()?), it.next()?.parse().ok()?))
-        })
-        .collect();
+    let (_, sings) = common::read_sings(&spec_path);
     assert_eq!(sings.len(), 8);
     let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, &sings).unwrap();
     let routed = metrosy_remesh::route::flat_metric(&mesh, &spec, Lattice::Square, true, 1e-9).unwrap();

@@ -14,6 +14,8 @@ use metrosy_rosy::cones::{ConeOptions, ConeStrategy, auto_cones};
 use nalgebra::Vector2;
 use std::collections::{HashMap, HashSet};
 
+mod common;
+
 /// Independent checks of a remesh; prints and returns nothing.
 fn check(mesh: &SurfaceMesh, r: &metrosy_remesh::Remesh, lattice: Lattice, label: &str) {
     // The face list: closed, oriented, χ, valences.
@@ -99,20 +101,6 @@ fn check(mesh: &SurfaceMesh, r: &metrosy_remesh::Remesh, lattice: Lattice, label
     }
 }
 
-/// A spec file's singularities `(vertex, index numerator)` over `n`.
-fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
-    let head: Vec<u32> = lines.next().unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();
-    let sings = lines
-        .map(|l| {
-            let w: Vec<i64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            (VertexId(w[0] as u32), w[1] as i32)
-        })
-        .collect();
-    (head[0], sings)
-}
-
 /// Remeshes a shared mesh with the peers' spec at the given sizes; `None` when absent.
 fn shared(name: &str, sizes: &[usize], expected: RouteKind) {
     let (Some(path), Some(spec_path)) = (
@@ -123,7 +111,7 @@ fn shared(name: &str, sizes: &[usize], expected: RouteKind) {
         return;
     };
     let mesh = io::load(path).unwrap();
-    let (n, sings) = read_sings(&spec_path);
+    let (n, sings) = common::read_sings(&spec_path);
     let (spec, _) = Lattice::Square.spec_from_sings(&mesh, n, &sings).unwrap();
     for &faces in sizes {
         let options = RemeshOptions::default().with_size(Size::Faces(faces));
@@ -165,7 +153,7 @@ fn amphora_peers_spec_is_compensated_then_refused_by_quantization() {
         return;
     };
     let mesh = io::load(path).unwrap();
-    let (n, sings) = read_sings(&spec_path);
+    let (n, sings) = common::read_sings(&spec_path);
     let (spec, _) = Lattice::Square.spec_from_sings(&mesh, n, &sings).unwrap();
     let routed = metrosy_remesh::route::flat_metric(&mesh, &spec, Lattice::Square, true, 1e-9).unwrap();
     let report = &routed.report;

@@ -142,3 +142,17 @@ pub(crate) fn face_counts(faces: &[Vec<u32>]) -> FaceCounts {
     let euler = nbrs.len() as i64 - uses.len() as i64 + faces.len() as i64;
     FaceCounts { manifold, euler, valence: nbrs.into_iter().map(|(v, n)| (v, n.len())).collect() }
 }
+
+/// A spec file's singularities `(vertex, index numerator)` over `n`.
+pub(crate) fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
+    let head: Vec<u32> = lines.next().unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let sings = lines
+        .map(|l| {
+            let w: Vec<i64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            (VertexId(w[0] as u32), w[1] as i32)
+        })
+        .collect();
+    (head[0], sings)
+}
