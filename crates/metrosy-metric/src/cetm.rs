@@ -76,6 +76,10 @@ impl Model for VertexScaling {
     fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64> {
         (tri.delaunay_value(e, u) < -DELAUNAY_TOLERANCE).then(|| tri.flipped_coordinate(e, FlipKind::Ptolemy))
     }
+
+    fn make_delaunay(&self, tri: &mut IntrinsicTriangulation, u: &[f64], max_flips: usize) -> Option<usize> {
+        tri.make_delaunay_scaled(u, DELAUNAY_TOLERANCE, max_flips)
+    }
 }
 
 /// A valid triangle's cotan weights `½ cot α_k` (per side `k`) and energy term, from its

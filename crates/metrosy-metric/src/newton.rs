@@ -32,11 +32,7 @@ impl<M: Model> Solve<M> {
         // Each flip strictly lowers a bounded quantity in exact arithmetic; the cap only guards
         // against rounding cycles.
         let cap = 100 * self.tri.num_edges() + 1000;
-        let model = &self.model;
-        self.tri
-            .flip_while(cap, |tri, e| model.flip(tri, e, u))
-            .map(|_| ())
-            .ok_or(MetricError::FlipLimit { flips: cap })
+        self.model.make_delaunay(&mut self.tri, u, cap).map(|_| ()).ok_or(MetricError::FlipLimit { flips: cap })
     }
     pub(crate) fn evaluate(&self, setup: &Setup, u: Vec<f64>) -> State {
         evaluate(&self.model, &self.tri, setup, u)

@@ -37,6 +37,11 @@ pub(crate) trait Model: Sync {
     /// When interior edge `e` is not Delaunay for the scheme at `u`: the coordinate its flip
     /// gives the new diagonal.
     fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64>;
+    /// Flips `tri` until no edge is flipped by [`Model::flip`] at `u` (at most `max_flips`;
+    /// `None` at the limit).
+    fn make_delaunay(&self, tri: &mut IntrinsicTriangulation, u: &[f64], max_flips: usize) -> Option<usize> {
+        tri.flip_while(max_flips, |tri, e| self.flip(tri, e, u))
+    }
 }
 
 /// Everything one pass over the faces gives at one `u`.

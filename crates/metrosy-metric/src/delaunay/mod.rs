@@ -3,6 +3,7 @@
 
 mod carry;
 mod correspondence;
+mod scaled;
 mod triangulation;
 
 pub(crate) use carry::carry_back;

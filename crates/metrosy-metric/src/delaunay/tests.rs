@@ -181,3 +181,20 @@ fn flips_at_overflowing_factors_leave_a_triangulation_that_recovers() {
     }
     assert!(tri.coordinate.iter().all(|x| x.is_finite()));
 }
+
+/// Ptolemy flips to the Delaunay triangulation of a strongly scaled metric: lengths computed once
+/// per pass flip exactly the edges the edge-by-edge test flips, and leave a Delaunay triangulation.
+#[test]
+fn scaled_lengths_once_flip_as_the_edge_by_edge_test() {
+    let mesh = jittered_sphere(3, 0.08, 3);
+    let u = pseudo_random(mesh.num_vertices(), 9, 1.5);
+    let mut once = IntrinsicTriangulation::new(&mesh, &mesh.edge_lengths());
+    let mut each = once.clone();
+    let a = once.make_delaunay_scaled(&u, 1e-12, 1_000_000).unwrap();
+    let b = each.make_delaunay(&u, FlipKind::Ptolemy, 1e-12, 1_000_000).unwrap();
+    assert!(a > 50, "a strong scaling should flip ({a} flips)");
+    assert_eq!(a, b);
+    assert_eq!(once.next, each.next);
+    assert_eq!(once.coordinate, each.coordinate);
+    assert!((0..once.num_edges()).all(|e| !once.flippable(e) || once.delaunay_value(e, &u) >= -1e-12));
+}
