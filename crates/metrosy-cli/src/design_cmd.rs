@@ -74,7 +74,8 @@ pub(crate) struct DesignArgs {
     #[arg(long, conflicts_with = "hatch")]
     no_pictures: bool,
     /// Threads for the flat cone metric (its passes over the faces and its factorizations; the
-    /// result does not depend on it). 1, the default, keeps the second core for the pictures.
+    /// metric can differ in its last digits, the field's topology cannot). 1, the default, keeps
+    /// the second core for the pictures.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: u16,
     /// Print the report JSON to stdout.

@@ -574,15 +574,19 @@ fn no_pictures_writes_the_field_and_report_only() {
 }
 
 #[test]
-fn threads_change_nothing_but_the_time() {
+fn threads_change_the_time_not_the_design() {
     let (one, two) = (scratch("threads-1"), scratch("threads-2"));
     for (out, threads) in [(&one, "1"), (&two, "2")] {
         let o = metrosy(&["--quiet", "design", "--no-pictures", "--threads", threads, "--out", s(out)]);
         assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
     }
-    let read = |dir: &Path, name: &str| std::fs::read(dir.join(name)).unwrap();
-    assert_eq!(read(&one, "field.rawfield"), read(&two, "field.rawfield"));
+    let read = |dir: &Path, name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    // The same singularities; the same field up to the rounding of faer's parallel factorization.
     assert_eq!(read(&one, "singularities.sings"), read(&two, "singularities.sings"));
+    let numbers = |text: String| text.split_whitespace().map(|x| x.parse::<f64>().unwrap()).collect::<Vec<_>>();
+    let (a, b) = (numbers(read(&one, "field.rawfield")), numbers(read(&two, "field.rawfield")));
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-9), "the fields differ beyond rounding");
     let o = metrosy(&["design", "--threads", "0", "--out", s(&scratch("threads-0"))]);
     assert_eq!(o.status.code(), Some(2), "--threads 0 is refused: {}", stderr(&o));
 }

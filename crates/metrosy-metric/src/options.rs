@@ -120,8 +120,9 @@ pub struct NewtonOptions {
     /// Threads for the passes over the faces and the Hessian's factorization: `Par::Seq` (the
     /// default) for one, `Par::rayon(n)` for `n` tasks on the current rayon pool (the caller
     /// sizes the pool, e.g. with `rayon::ThreadPoolBuilder::install`; `n = 0` for all of it).
-    /// The result does not depend on it: faces are computed in parallel and summed in their
-    /// order.
+    /// The passes do not change the result (faces are computed in parallel and summed in their
+    /// order); faer's parallel factorization rounds differently from the sequential one, so
+    /// the metric can differ in its last digits (1e-14 of the residual on a 1.3M-face mesh).
     pub parallelism: Par,
 }
 
