@@ -212,4 +212,62 @@ pub enum PolyhedronError {
         /// Second lattice coordinate.
         j: usize,
     },
+    /// An edge path of P could not be straightened into a geodesic of the flat cone metric.
+    #[error(
+        "polyhedron edge {edge} ({from} → {to}) could not be straightened into a geodesic of the flat metric at mesh vertex {vertex}: {why} (MixedOptions::with_straighten(false) keeps the edge paths)"
+    )]
+    Straighten {
+        /// The polyhedron edge.
+        edge: usize,
+        /// One end.
+        from: u32,
+        /// The other end.
+        to: u32,
+        /// The mesh vertex (of the refined mesh) where it failed.
+        vertex: u32,
+        /// What went wrong.
+        why: StraightenFailure,
+    },
+}
+
+/// Why an edge of P could not be straightened ([`PolyhedronError::Straighten`]).
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StraightenFailure {
+    /// The geodesic passes through a cone that is not its end (it would turn about it).
+    #[error("the shortest path runs through a cone")]
+    ThroughCone,
+    /// The geodesic touches the path of another edge of P.
+    #[error("the shortest path touches the path of polyhedron edge {other}")]
+    TouchesEdge {
+        /// The other edge.
+        other: usize,
+    },
+    /// Rounds ran out with a vertex still bending.
+    #[error("after {rounds} rounds the path still bends with an angle of {angle} rad on one side")]
+    NotConverged {
+        /// Rounds made.
+        rounds: usize,
+        /// The smallest side angle left.
+        angle: f64,
+    },
+    /// The inserted crossings did not make consecutive path vertices neighbours (the triangle
+    /// strip overlaps itself).
+    #[error("the straightened path's next vertex {next} is not joined to it by an edge")]
+    NotAnEdgePath {
+        /// The next vertex.
+        next: u32,
+    },
+    /// The straightened path visits a vertex twice.
+    #[error("the straightened path visits it twice")]
+    NotSimple,
+    /// A triangle there has no valid flat shape, or a neighbour was missing.
+    #[error("a triangle at it is degenerate in the flat metric")]
+    Degenerate,
+    /// The flat metric folds some input faces (it lives on an intrinsic triangulation only).
+    #[error("the flat metric folds {faces} input faces, so the mesh's triangles do not carry it")]
+    FoldedMetric {
+        /// Folded faces.
+        faces: usize,
+    },
 }

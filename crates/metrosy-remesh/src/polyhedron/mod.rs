@@ -59,14 +59,19 @@ pub mod chart;
 pub mod classes;
 mod error;
 pub mod field;
+mod funnel;
 pub mod net;
 pub mod patches;
 mod paths;
+mod polyline;
 pub mod spec;
+mod splitmesh;
+pub mod straighten;
 pub mod tessellate;
 
 pub use classes::Classes;
-pub use error::PolyhedronError;
+pub use error::{PolyhedronError, StraightenFailure};
+pub use straighten::Straightening;
 pub use spec::{ConeRow, PolyEdge, Polyhedron};
 
 use crate::Size;
@@ -88,11 +93,14 @@ pub struct MixedOptions {
     pub max_refinements: usize,
     /// Newton options of the flat cone metric.
     pub newton: NewtonOptions,
+    /// Whether P's edge paths are straightened into geodesics of the flat cone metric
+    /// ([`straighten`]) before the patches are cut; without it they stay shortest edge paths.
+    pub straighten: bool,
 }
 
 impl Default for MixedOptions {
     fn default() -> Self {
-        Self { size: Size::Faces(2000), max_refinements: 2, newton: NewtonOptions::default() }
+        Self { size: Size::Faces(2000), max_refinements: 2, newton: NewtonOptions::default(), straighten: true }
     }
 }
 
@@ -110,6 +118,11 @@ impl MixedOptions {
     /// Sets [`MixedOptions::newton`].
     pub fn with_newton(mut self, newton: NewtonOptions) -> Self {
         self.newton = newton;
+        self
+    }
+    /// Sets [`MixedOptions::straighten`].
+    pub fn with_straighten(mut self, straighten: bool) -> Self {
+        self.straighten = straighten;
         self
     }
 }
@@ -133,6 +146,12 @@ pub struct MixedRemesh {
     pub metric_residual: f64,
     /// One path per edge of P (vertices of the refined mesh), from its `a` to its `b`.
     pub paths: Vec<Vec<VertexId>>,
+    /// The flat cone metric on the refined mesh: one length per edge of `refinement.mesh`
+    /// (with straightening exact through the splits, without it the conformal factors of split
+    /// edges' midpoints interpolated).
+    pub flat: metrosy_mesh::EdgeData<f64>,
+    /// What the straightening did (`None` when it was off).
+    pub straightening: Option<Straightening>,
     /// Every path's length in the flat cone metric, scaled so that their sum is the paths' total
     /// 3D length (the classes' `n_c` are made from these).
     pub metric_lengths: Vec<f64>,
@@ -215,8 +234,10 @@ struct Found {
     segments: Vec<Vec<f64>>,
     /// Rounds of chord splits a blocked path needed.
     rounds: usize,
-    /// The conformal factor per vertex of the final (split) mesh.
-    u: Vec<f64>,
+    /// The flat metric's lengths on the final (split) mesh.
+    flat: metrosy_mesh::EdgeData<f64>,
+    /// The straightening's report.
+    straightening: Option<Straightening>,
 }
 
 /// One attempt on `refinement`'s mesh: the flat cone metric with P's curvatures, the paths —
@@ -232,12 +253,13 @@ fn attempt(
     level: usize,
 ) -> Result<(Found, Refinement, usize, Vec<Patch>), PolyhedronError> {
     let refine_err = |e: metrosy_mesh::refine::RefineError| PolyhedronError::Refine(e.to_string());
-    let conn = refinement.mesh.connectivity();
-    let spec = ConeSpec::from_cones(conn, cones, 12)?;
-    let metric =
-        cone_metric(Method::VertexScaling, conn, &refinement.mesh.edge_lengths(), &spec, &options.newton, |_| {})?;
+    let (base, metric) = if options.straighten {
+        unfolded(refinement, cones, options)?
+    } else {
+        (refinement.clone(), solve(refinement, cones, options)?)
+    };
     let mut u: Vec<f64> = metric.u.as_slice().to_vec();
-    let mut current = refinement.clone();
+    let mut current = base;
     let mut prefix: Vec<Vec<VertexId>> = Vec::new();
     let mut round = 0;
     let paths = loop {
@@ -256,22 +278,116 @@ fn attempt(
             }
         }
     };
-    let conn = current.mesh.connectivity();
-    paths::check_order(conn, poly, &paths)?;
-    let lengths = metric_lengths(&current.mesh, &u);
+    paths::check_order(current.mesh.connectivity(), poly, &paths)?;
+    let residual = metric.max_residual;
+    let (split, flat, paths, chords_split, straightening) = if options.straighten {
+        // The metric's own lengths on the mesh the paths live on: solved again when chords
+        // were split for blocked paths (midpoint factors would only approximate it).
+        let exact = if round == 0 { metric } else { solve(&current, cones, options)? };
+        straightened(&current, &exact, poly, paths)?
+    } else {
+        let conn = current.mesh.connectivity();
+        let chords = patches::chords(conn, &paths);
+        extend_u(&mut u, &current.mesh, &chords);
+        let split = if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
+        let flat = metric_lengths(&split.mesh, &u);
+        (split, flat, paths, chords.len(), None)
+    };
+    let conn = split.mesh.connectivity();
     // Segment lengths of every path in the metric (paths follow mesh edges by construction).
     let along = |p: &Vec<VertexId>| -> Vec<f64> {
-        p.windows(2)
-            .map(|w| patches::halfedge_between(conn, w[0], w[1]).map_or(0.0, |h| lengths[conn.edge(h)]))
-            .collect()
+        p.windows(2).map(|w| patches::halfedge_between(conn, w[0], w[1]).map_or(0.0, |h| flat[conn.edge(h)])).collect()
     };
     let segments = paths.iter().map(along).collect();
-    let chords = patches::chords(conn, &paths);
-    extend_u(&mut u, &current.mesh, &chords);
-    let found = Found { paths, residual: metric.max_residual, segments, rounds: round, u };
-    let split = if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
-    let patches = patches::patches(split.mesh.connectivity(), poly, &found.paths)?;
-    Ok((found, split, chords.len(), patches))
+    let patches = patches::patches(conn, poly, &paths)?;
+    let found = Found { paths, residual, segments, rounds: round, flat, straightening };
+    Ok((found, split, chords_split, patches))
+}
+
+/// The paths straightened on `mesh` in the metric `exact`, the chords between path vertices
+/// split (exactly in the metric too), the order at the cones checked again.
+#[allow(clippy::type_complexity)]
+fn straightened(
+    mesh: &Refinement,
+    exact: &metrosy_metric::ConeMetric,
+    poly: &Polyhedron,
+    mut paths: Vec<Vec<VertexId>>,
+) -> Result<(Refinement, metrosy_mesh::EdgeData<f64>, Vec<Vec<VertexId>>, usize, Option<Straightening>), PolyhedronError>
+{
+    if !exact.folded_faces.is_empty() {
+        let first = paths.iter().position(|p| p.len() > 2).unwrap_or(0);
+        return Err(PolyhedronError::Straighten {
+            edge: first,
+            from: poly.edges.get(first).map_or(0, |e| e.a),
+            to: poly.edges.get(first).map_or(0, |e| e.b),
+            vertex: exact.folded_faces[0].0,
+            why: StraightenFailure::FoldedMetric { faces: exact.folded_faces.len() },
+        });
+    }
+    let mut split = splitmesh::SplitMesh::new(mesh, &exact.lengths);
+    let report = straighten::straighten(&mut split, poly, &mut paths)?;
+    let chords = split_chords(&mut split, &paths);
+    let (refined, flat) = split.into_refinement().map_err(PolyhedronError::Refine)?;
+    paths::check_order(refined.mesh.connectivity(), poly, &paths)?;
+    Ok((refined, flat, paths, chords, Some(report)))
+}
+
+/// Splits every edge between two path vertices that is not a path edge at its midpoint (see
+/// [`patches::chords`]); returns how many.
+fn split_chords(mesh: &mut splitmesh::SplitMesh, paths: &[Vec<VertexId>]) -> usize {
+    let mut on = vec![false; mesh.num_vertices()];
+    let mut path_edges = std::collections::HashSet::new();
+    for p in paths {
+        for v in p {
+            on[v.index()] = true;
+        }
+        for w in p.windows(2) {
+            path_edges.insert((w[0].0.min(w[1].0), w[0].0.max(w[1].0)));
+        }
+    }
+    let mut chords: Vec<(u32, u32)> =
+        mesh.edges().filter(|&(a, b)| on[a as usize] && on[b as usize] && !path_edges.contains(&(a, b))).collect();
+    // Sorted: the split order numbers the new vertices, which should not depend on hashing.
+    chords.sort_unstable();
+    chords.into_iter().filter(|&(a, b)| mesh.split(a, b, 0.5).is_some()).count()
+}
+
+/// The flat cone metric with P's curvatures on `mesh`.
+fn solve(
+    mesh: &Refinement,
+    cones: &[(VertexId, i32)],
+    options: &MixedOptions,
+) -> Result<metrosy_metric::ConeMetric, PolyhedronError> {
+    let conn = mesh.mesh.connectivity();
+    let spec = ConeSpec::from_cones(conn, cones, 12)?;
+    Ok(cone_metric(Method::VertexScaling, conn, &mesh.mesh.edge_lengths(), &spec, &options.newton, |_| {})?)
+}
+
+/// How often the edges of folded faces are split before the straightener gives up on a mesh.
+const FOLD_ROUNDS: usize = 4;
+
+/// The metric on `mesh`, refined where it folds: when the solve needed intrinsic flips that fold
+/// some input faces (their chords in the metric are not a positive triangle), the lengths of the
+/// mesh do not carry the metric there and the straightener, which develops triangles from their
+/// lengths, cannot use them. Splitting the folded faces' edges and solving again gives a mesh
+/// whose triangles carry its metric (on bimba one round).
+fn unfolded(
+    mesh: &Refinement,
+    cones: &[(VertexId, i32)],
+    options: &MixedOptions,
+) -> Result<(Refinement, metrosy_metric::ConeMetric), PolyhedronError> {
+    let mut mesh = mesh.clone();
+    let mut metric = solve(&mesh, cones, options)?;
+    for _ in 0..FOLD_ROUNDS {
+        if metric.folded_faces.is_empty() {
+            break;
+        }
+        let conn = mesh.mesh.connectivity();
+        let edges: Vec<_> = metric.folded_faces.iter().flat_map(|&f| conn.face_edges(f)).collect();
+        mesh = mesh.then_split(&edges).map_err(|e| PolyhedronError::Refine(e.to_string()))?;
+        metric = solve(&mesh, cones, options)?;
+    }
+    Ok((mesh, metric))
 }
 
 /// A split edge's midpoint takes the mean conformal factor of its ends, in the order
@@ -288,11 +404,6 @@ fn extend_u(u: &mut Vec<f64>, mesh: &SurfaceMesh, split: &[metrosy_mesh::EdgeId]
 }
 
 /// Vertex scaling: the metric length of a mesh edge is `e^{(u_i + u_j)/2} ℓ_ij`.
-fn metric_lengths_of(mesh: &SurfaceMesh, u: &[f64]) -> metrosy_mesh::EdgeData<f64> {
-    metric_lengths(mesh, u)
-}
-
-/// See [`metric_lengths_of`].
 fn metric_lengths(mesh: &SurfaceMesh, u: &[f64]) -> metrosy_mesh::EdgeData<f64> {
     let conn = mesh.connectivity();
     let mut lengths = mesh.edge_lengths();
@@ -313,7 +424,7 @@ fn finish(
     found: Found,
     patches: Vec<Patch>,
 ) -> Result<MixedRemesh, PolyhedronError> {
-    let Found { paths, residual: metric_residual, segments, rounds: blocked_rounds, u } = found;
+    let Found { paths, residual: metric_residual, segments, rounds: blocked_rounds, flat, straightening } = found;
     let mesh = &refinement.mesh;
     let path_length =
         |p: &Vec<VertexId>| p.windows(2).map(|w| (mesh.position(w[1]) - mesh.position(w[0])).norm()).sum();
@@ -329,7 +440,6 @@ fn finish(
         Size::Faces(target) => size_for_faces(poly, &metric_lengths, target),
     };
     let classes = Classes::new(poly, &metric_lengths, h);
-    let flat = metric_lengths_of(mesh, &u);
     let charts = patches
         .iter()
         .map(|p| chart::chart(mesh, &flat, poly, &classes, &paths, &arc, p))
@@ -350,6 +460,8 @@ fn finish(
         charts,
         tessellation,
         paths,
+        flat,
+        straightening,
         refinement,
     })
 }

@@ -1,0 +1,337 @@
+//! P's edge paths straightened into geodesics of the flat cone metric, made edges of the mesh by
+//! edge splits.
+//!
+//! Why this works without flips: away from the cones the metric is flat, so a strip of triangles
+//! along a path develops into the plane and the shortest path through it is a polyline (the
+//! funnel algorithm, [`super::funnel`]). Each round takes every interior vertex of the path,
+//! puts into the strip its fan of triangles on the side where the path turns (the side whose
+//! angle is below π), finds the strip's shortest path, and inserts the points where it crosses
+//! mesh edges by splits ([`super::splitmesh`], exact in the metric). The new path bends only at
+//! strip vertices, turning away from the strip; the next round opens the fans on those sides.
+//! It stops when at every interior vertex the angles on both sides are at least π − [`TOL`]:
+//! a straight line of the flat metric (a geodesic, locally shortest). The length falls with
+//! every round, and the result is the shortest path in the path's homotopy class among the
+//! cones (the metric's universal cover over the cone-punctured surface is CAT(0), so that
+//! geodesic is unique and two of them meet minimally: disjoint paths stay disjoint, Sharp and
+//! Crane 2020, §3).
+//!
+//! Cones and the other paths are obstacles: a strip never contains them inside (its triangles
+//! are around this path's vertices only, and its portals are edges at this path's vertices, so
+//! the new path cannot cross another path's edge), and a bend at one is refused with a typed
+//! error (the geodesic would pass through a cone or touch another edge of P).
+
+use super::polyline::{self, Ev, Fail};
+use super::splitmesh::{Located, SplitMesh};
+use super::{Polyhedron, PolyhedronError, StraightenFailure};
+use metrosy_mesh::VertexId;
+use std::f64::consts::PI;
+
+/// How far below π an angle on either side of a straightened path may be (radians).
+pub const TOL: f64 = 1e-9;
+
+/// Crossings within this fraction of an edge's end are that end (a split there would make
+/// needle triangles for nothing: the angle it changes is below round-off).
+const SNAP: f64 = 1e-12;
+
+/// A vertex whose smaller side angle is this close to π counts as straight when the fans'
+/// sides are chosen ([`fan_sides`]).
+const STRAIGHT: f64 = 1e-7;
+
+/// Rounds per path before giving up.
+const MAX_ROUNDS: usize = 200;
+
+/// What the straightening did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Straightening {
+    /// Rounds of the funnel over all paths.
+    pub rounds: usize,
+    /// Edges split at crossings.
+    pub splits: usize,
+    /// The smallest angle on either side of any interior vertex of any path, after all splits
+    /// (π for a path that crosses edges only; `None` when no path has an interior vertex).
+    pub min_side_angle: Option<f64>,
+    /// Sum of the paths' flat lengths before and after (the metric of the split mesh).
+    pub length_before: f64,
+    /// See `length_before`.
+    pub length_after: f64,
+}
+
+/// Who a vertex belongs to.
+const FREE: u32 = u32::MAX;
+const CONE: u32 = u32::MAX - 1;
+
+/// Straightens every path of `paths` (one per edge of P, vertex paths of `mesh`) in place.
+pub(crate) fn straighten(
+    mesh: &mut SplitMesh,
+    poly: &Polyhedron,
+    paths: &mut [Vec<VertexId>],
+) -> Result<Straightening, PolyhedronError> {
+    let mut owner = vec![FREE; mesh.num_vertices()];
+    for c in &poly.cones {
+        owner[c.vertex as usize] = CONE;
+    }
+    for (e, p) in paths.iter().enumerate() {
+        for v in &p[1..p.len().saturating_sub(1)] {
+            owner[v.index()] = e as u32;
+        }
+    }
+    let mut report = Straightening {
+        rounds: 0,
+        splits: 0,
+        min_side_angle: None,
+        length_before: total_length(mesh, paths),
+        length_after: 0.0,
+    };
+    for e in 0..paths.len() {
+        let path: Vec<u32> = paths[e].iter().map(|v| v.0).collect();
+        let (path, rounds) = straighten_path(mesh, path, &mut owner, e as u32, &mut report.splits).map_err(|(vertex, why)| {
+            PolyhedronError::Straighten { edge: e, from: poly.edges[e].a, to: poly.edges[e].b, vertex, why }
+        })?;
+        report.rounds += rounds;
+        paths[e] = path.into_iter().map(VertexId).collect();
+    }
+    // Checked again for all paths at the end: later paths' splits cut the triangles at earlier
+    // paths' vertices (which keeps their angles, up to round-off).
+    let mut min = None::<f64>;
+    for (e, p) in paths.iter().enumerate() {
+        let p: Vec<u32> = p.iter().map(|v| v.0).collect();
+        let fail = |vertex: u32, why| PolyhedronError::Straighten {
+            edge: e,
+            from: poly.edges[e].a,
+            to: poly.edges[e].b,
+            vertex,
+            why,
+        };
+        let sides = side_angles(mesh, &p).map_err(|v| fail(v, StraightenFailure::Degenerate))?;
+        for (i, s) in sides.iter().enumerate() {
+            let a = s[0].min(s[1]);
+            if a < PI - TOL {
+                return Err(fail(p[i + 1], StraightenFailure::NotConverged { rounds: report.rounds, angle: a }));
+            }
+            min = Some(min.map_or(a, |m| m.min(a)));
+        }
+    }
+    report.min_side_angle = min;
+    report.length_after = total_length(mesh, paths);
+    Ok(report)
+}
+
+/// Straightens one path (`me` in `owner`, which follows the splits); returns it and the rounds.
+/// The rounds run on a polyline over the fixed mesh; only the straight result is inserted.
+fn straighten_path(
+    mesh: &mut SplitMesh,
+    path: Vec<u32>,
+    owner: &mut Vec<u32>,
+    me: u32,
+    splits: &mut usize,
+) -> Result<(Vec<u32>, usize), Fail> {
+    let mut line: Vec<Ev> = path.iter().map(|&v| Ev::V(v)).collect();
+    let mut rounds = 0;
+    loop {
+        let turns = polyline::turns(mesh, &line)?;
+        let worst = turns.iter().map(|t| (t.at, t.sides[0].min(t.sides[1]))).min_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((at, angle)) = worst else { break };
+        if angle >= PI - TOL {
+            break;
+        }
+        let Ev::V(vertex) = line[at] else { break };
+        if rounds == MAX_ROUNDS {
+            return Err((vertex, StraightenFailure::NotConverged { rounds, angle }));
+        }
+        rounds += 1;
+        let sides: Vec<[f64; 2]> = turns.iter().map(|t| t.sides).collect();
+        line = polyline::round(mesh, &line, &turns, &fan_sides(&sides), SNAP)?;
+        for ev in &line[1..line.len() - 1] {
+            if let Ev::V(v) = *ev {
+                obstacle(owner, v, me)?;
+            }
+        }
+    }
+    let path = insert(mesh, &line, &path, owner, me, splits)?;
+    Ok((path, rounds))
+}
+
+/// Refuses a vertex of the new path that is a cone or another path's.
+fn obstacle(owner: &[u32], v: u32, me: u32) -> Result<(), Fail> {
+    match owner.get(v as usize).copied().unwrap_or(FREE) {
+        CONE => Err((v, StraightenFailure::ThroughCone)),
+        who if who != FREE && who != me => Err((v, StraightenFailure::TouchesEdge { other: who as usize })),
+        _ => Ok(()),
+    }
+}
+
+/// The polyline's crossings made vertices by splits, in order: each lies on an edge of the
+/// triangle the previous point ends in, so consecutive points become neighbours. Returns the
+/// edge path and marks it in `owner` instead of the `old` one.
+fn insert(
+    mesh: &mut SplitMesh,
+    line: &[Ev],
+    old: &[u32],
+    owner: &mut Vec<u32>,
+    me: u32,
+    splits: &mut usize,
+) -> Result<Vec<u32>, Fail> {
+    let mut next: Vec<u32> = Vec::with_capacity(line.len());
+    for &ev in line {
+        let v = match ev {
+            Ev::V(v) => v,
+            Ev::X(a, b, t) => match mesh.locate(a, b, t, SNAP) {
+                Located::Vertex(v) => v,
+                Located::Edge(a, b, t) => {
+                    *splits += 1;
+                    mesh.split(a, b, t).ok_or((a, StraightenFailure::Degenerate))?
+                }
+            },
+        };
+        if next.last() == Some(&v) {
+            continue;
+        }
+        if let Some(&u) = next.last() {
+            if !mesh.has_edge(u, v) {
+                return Err((u, StraightenFailure::NotAnEdgePath { next: v }));
+            }
+        }
+        next.push(v);
+    }
+    let mut seen = std::collections::HashSet::new();
+    if let Some(&v) = next.iter().find(|&&v| !seen.insert(v)) {
+        return Err((v, StraightenFailure::NotSimple));
+    }
+    owner.resize(mesh.num_vertices(), FREE);
+    for (i, &v) in next.iter().enumerate() {
+        let inner = i > 0 && i + 1 < next.len();
+        if inner {
+            obstacle(owner, v, me)?;
+        }
+    }
+    for &v in old {
+        if owner[v as usize] == me {
+            owner[v as usize] = FREE;
+        }
+    }
+    for &v in &next[1..next.len().saturating_sub(1)] {
+        owner[v as usize] = me;
+    }
+    Ok(next)
+}
+
+/// Which side's fan each interior vertex puts into the strip (`true`: left). A vertex where the
+/// path bends opens the side it bends towards (the angle below π), so the path can move there.
+/// A vertex where it goes straight (both sides π, as at every inserted crossing) takes the side
+/// of the nearest bending vertex along the path: the path moves towards that side around it, and
+/// a straight vertex whose fan were on the other side would hold it back (it would become a bend
+/// of its own, and the path would creep one fan per round).
+fn fan_sides(sides: &[[f64; 2]]) -> Vec<bool> {
+    let bending = |s: &[f64; 2]| s[0].min(s[1]) < PI - STRAIGHT;
+    let n = sides.len();
+    // The nearest bending vertex's side from the left and from the right, with its distance.
+    let mut from_before: Vec<Option<(usize, bool)>> = vec![None; n];
+    let mut last = None;
+    for i in 0..n {
+        if bending(&sides[i]) {
+            last = Some((i, sides[i][0] <= sides[i][1]));
+        }
+        from_before[i] = last.map(|(j, side)| (i - j, side));
+    }
+    let mut out = vec![true; n];
+    let mut next = None;
+    for i in (0..n).rev() {
+        if bending(&sides[i]) {
+            next = Some((i, sides[i][0] <= sides[i][1]));
+        }
+        let after = next.map(|(j, side)| (j - i, side));
+        out[i] = match (from_before[i], after) {
+            (Some((d0, s0)), Some((d1, s1))) => {
+                if d0 <= d1 {
+                    s0
+                } else {
+                    s1
+                }
+            }
+            (Some((_, s)), None) | (None, Some((_, s))) => s,
+            (None, None) => sides[i][0] <= sides[i][1],
+        };
+    }
+    out
+}
+
+/// The flat length of all paths.
+fn total_length(mesh: &SplitMesh, paths: &[Vec<VertexId>]) -> f64 {
+    paths.iter().flat_map(|p| p.windows(2)).map(|w| mesh.length(w[0].0, w[1].0).unwrap_or(f64::NAN)).sum()
+}
+
+/// The angles `[left, right]` at every interior vertex of `path` (left: counter-clockwise from
+/// the next vertex to the previous one); `Err(vertex)` where one cannot be measured.
+pub(crate) fn side_angles(mesh: &SplitMesh, path: &[u32]) -> Result<Vec<[f64; 2]>, u32> {
+    path.windows(3)
+        .map(|w| {
+            let (p, v, q) = (w[0], w[1], w[2]);
+            match (mesh.sweep(v, q, p), mesh.sweep(v, p, q)) {
+                (Some(l), Some(r)) => Ok([l, r]),
+                _ => Err(v),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::nalgebra::Point3;
+    use metrosy_mesh::refine::Refinement;
+    use metrosy_mesh::SurfaceMesh;
+
+    /// A planar n × n grid of unit squares, each cut by the diagonal of alternating direction.
+    fn grid(n: u32) -> SurfaceMesh {
+        let mut p = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                p.push(Point3::new(i as f64, j as f64, 0.0));
+            }
+        }
+        let id = |i: u32, j: u32| j * (n + 1) + i;
+        let mut t = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                if (i + j) % 2 == 0 {
+                    t.push([a, b, c]);
+                    t.push([a, c, d]);
+                } else {
+                    t.push([a, b, d]);
+                    t.push([b, c, d]);
+                }
+            }
+        }
+        SurfaceMesh::new(p, t).unwrap()
+    }
+
+    #[test]
+    fn a_staircase_on_a_flat_grid_becomes_the_straight_segment() {
+        let n = 10;
+        let mesh = grid(n);
+        let id = |i: u32, j: u32| j * (n + 1) + i;
+        // From (1, 1) to (8, 5) by a staircase of edges: right, up, right, ….
+        let mut path = vec![id(1, 1)];
+        let (mut i, mut j) = (1, 1);
+        while (i, j) != (8, 5) {
+            if i < 8 && (j == 5 || (i - 1) * 4 <= (j - 1) * 7) {
+                i += 1;
+            } else {
+                j += 1;
+            }
+            path.push(id(i, j));
+        }
+        let mut m = SplitMesh::new(&Refinement::identity(&mesh), &mesh.edge_lengths());
+        let mut owner = vec![FREE; m.num_vertices()];
+        let mut splits = 0;
+        let (p, rounds) = straighten_path(&mut m, path, &mut owner, 0, &mut splits).unwrap();
+        let length: f64 = p.windows(2).map(|w| m.length(w[0], w[1]).unwrap()).sum();
+        let straight = (7.0f64 * 7.0 + 4.0 * 4.0).sqrt();
+        assert!((length - straight).abs() < 1e-12, "{length} vs {straight} after {rounds} rounds");
+        for s in side_angles(&m, &p).unwrap() {
+            assert!((s[0] - PI).abs() < 1e-12 && (s[1] - PI).abs() < 1e-12, "{s:?}");
+        }
+        assert!(splits > 0);
+    }
+}
