@@ -120,9 +120,7 @@ impl SplitMesh {
     /// missing or the triangle is degenerate).
     pub(crate) fn corner(&self, v: u32, a: u32, b: u32) -> Option<f64> {
         let (va, vb, ab) = (self.length(v, a)?, self.length(v, b)?, self.length(a, b)?);
-        let r = metrosy_mesh::intrinsic::triangle_angles(ab, vb, va).map(|t| t[0]);
-        if r.is_none() { eprintln!("DBG corner {v} {a} {b}: {va:e} {vb:e} {ab:e}"); }
-        r
+        metrosy_mesh::intrinsic::triangle_angles(ab, vb, va).map(|t| t[0])
     }
 
     /// The angle swept counter-clockwise at `v` from neighbour `from` to neighbour `to` (the sum

@@ -29,9 +29,15 @@ use std::f64::consts::PI;
 /// How far below π an angle on either side of a straightened path may be (radians).
 pub const TOL: f64 = 1e-9;
 
-/// Crossings within this fraction of an edge's end are that end (a split there would make
-/// needle triangles for nothing: the angle it changes is below round-off).
-const SNAP: f64 = 1e-12;
+/// Crossings within this fraction of an edge's end are that end. Why: a flat triangle is held by
+/// its lengths, and a needle with a side `t` times the others holds its angles only to about
+/// `ε / t` (ε the round-off of a length): a split at `t = 10⁻¹¹`, which is where a geodesic
+/// through a vertex of a symmetric mesh crosses its edges, would leave angles off by 10⁻⁵.
+/// Moving the path onto the vertex instead bends it by about `t` times the edge over the
+/// distance to its next corner, below [`TOL`] here. (Between the two, `t` about 10⁻⁸, neither
+/// meets [`TOL`]: the final check refuses such a path; on generic meshes about one crossing in
+/// 10⁸ falls there.)
+const SNAP: f64 = 1e-9;
 
 /// A vertex whose smaller side angle is this close to π counts as straight when the fans'
 /// sides are chosen ([`fan_sides`]).
