@@ -6,6 +6,7 @@ use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::{Point2, Point3, Rotation3, Unit, Vector3};
 use metrosy::remesh::polyhedron::field::{FaceField, field_text, input_field, output_field};
 use metrosy::remesh::polyhedron::net::net;
+use metrosy::remesh::polyhedron::straighten::patch_corner_angles;
 use metrosy::remesh::polyhedron::{MixedOptions, MixedRemesh, Polyhedron, PolyhedronError, mixed_remesh};
 use metrosy::remesh::{Lattice, Size, measure, output};
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
@@ -35,12 +36,19 @@ fn failure(e: PolyhedronError) -> CliError {
 }
 
 /// Runs the polyhedron remesh of `mesh_arg` by the spec at `spec`.
-pub(crate) fn run(mesh_arg: &str, spec: &Path, size: Size, out_dir: &Path, quiet: bool) -> Result<ExitCode, CliError> {
+pub(crate) fn run(
+    mesh_arg: &str,
+    spec: &Path,
+    size: Size,
+    straighten: bool,
+    out_dir: &Path,
+    quiet: bool,
+) -> Result<ExitCode, CliError> {
     let (_, mesh) = input::load_mesh(mesh_arg)?;
     let text = std::fs::read_to_string(spec)
         .map_err(|e| CliError::input(format!("cannot read the polyhedron {}: {e}", spec.display())))?;
     let poly = Polyhedron::from_json(&text, &mesh).map_err(failure)?;
-    let r = mixed_remesh(&mesh, &poly, &MixedOptions::default().with_size(size)).map_err(failure)?;
+    let r = mixed_remesh(&mesh, &poly, &MixedOptions::default().with_size(size).with_straighten(straighten)).map_err(failure)?;
     let on_output: Vec<Option<FaceField>> = output_field(&r).into_iter().map(Some).collect();
     let on_input = input_field(&mesh, &r);
     let mut out = Outputs::default();
@@ -78,6 +86,7 @@ fn face_kinds(r: &MixedRemesh) -> (usize, usize) {
 fn angle_errors(r: &MixedRemesh) -> serde_json::Value {
     let m = &r.tessellation.mesh;
     let mut e = [(0.0f64, 0.0f64, 0usize); 2];
+    let mut all: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     for f in &m.faces {
         let (slot, target) = if f.len() == 4 { (0, 90.0) } else { (1, 60.0) };
         for k in 0..f.len() {
@@ -86,14 +95,45 @@ fn angle_errors(r: &MixedRemesh) -> serde_json::Value {
             let b = m.positions[f[(k + 1) % f.len()] as usize] - p;
             let d = (a.angle(&b).to_degrees() - target).abs();
             if d.is_finite() {
+                all[slot].push(d);
                 e[slot].0 += d;
                 e[slot].1 = e[slot].1.max(d);
                 e[slot].2 += 1;
             }
         }
     }
-    let one = |x: (f64, f64, usize)| json!({"mean_deg": x.0 / x.2.max(1) as f64, "max_deg": x.1, "corners": x.2});
-    json!({"quads_vs_90": one(e[0]), "triangles_vs_60": one(e[1])})
+    let p95 = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(((v.len() as f64 * 0.95).ceil() as usize).saturating_sub(1)).copied().unwrap_or(0.0)
+    };
+    let (p0, p1) = (p95(&mut all[0]), p95(&mut all[1]));
+    let one = |x: (f64, f64, usize), p: f64| {
+        json!({"mean_deg": x.0 / x.2.max(1) as f64, "p95_deg": p, "max_deg": x.1, "corners": x.2})
+    };
+    json!({"quads_vs_90": one(e[0], p0), "triangles_vs_60": one(e[1], p1)})
+}
+
+/// P's corner angles in the flat metric (of the patches the maps start from) against P's own
+/// (π/2, π/3), and what the straightening did.
+fn patch_corners(r: &MixedRemesh) -> serde_json::Value {
+    let angles = patch_corner_angles(&r.refinement.mesh, &r.flat, &r.polyhedron, &r.paths);
+    let mut errors = Vec::new();
+    let rows: Vec<_> = angles
+        .iter()
+        .enumerate()
+        .map(|(f, a)| {
+            let target = if a.len() == 4 { 90.0 } else { 60.0 };
+            let deg: Vec<Option<f64>> = a.iter().map(|x| x.map(f64::to_degrees)).collect();
+            errors.extend(deg.iter().flatten().map(|d| (d - target).abs()));
+            json!({"face": f, "corners_deg": deg})
+        })
+        .collect();
+    let mean = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
+    let straight = r.straightening.map(|s| {
+        json!({"rounds": s.rounds, "splits": s.splits, "min_side_angle": s.min_side_angle,
+               "length_before": s.length_before, "length_after": s.length_after})
+    });
+    json!({"mean_error_deg": mean, "faces": rows, "straightening": straight})
 }
 
 fn report(mesh: &SurfaceMesh, r: &MixedRemesh) -> serde_json::Value {
@@ -143,6 +183,7 @@ fn report(mesh: &SurfaceMesh, r: &MixedRemesh) -> serde_json::Value {
         "mesh_refinements": r.refinements,
         "chords_split": r.chords_split,
         "blocked_path_rounds": r.blocked_rounds,
+        "flat_corners": patch_corners(r),
         "output": {"quads": q, "triangles": t, "vertices": m.vertices, "edges": m.edges,
                    "euler_characteristic": m.euler_characteristic, "valences": m.valences,
                    "non_manifold_edges": m.non_manifold_edges, "misoriented_edges": m.misoriented_edges,

@@ -68,6 +68,10 @@ pub(crate) struct RemeshArgs {
     /// field.png, net.png, field_remesh.txt and field_input.txt.
     #[arg(long, conflicts_with_all = ["spec", "lattice", "cones"])]
     polyhedron: Option<PathBuf>,
+    /// With --polyhedron: keep P's edges as shortest edge paths of the mesh instead of
+    /// straightening them into geodesics of the flat cone metric.
+    #[arg(long, requires = "polyhedron")]
+    edge_paths: bool,
     /// Output folder: remesh.obj, param.obj, report.json, remesh.png (and spec.sings without --spec).
     #[arg(long)]
     out: PathBuf,
@@ -92,7 +96,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
             (None, Some(n)) => Size::Faces(n),
             (None, None) => Size::Faces(2000),
         };
-        return crate::polyhedron_cmd::run(&args.mesh, p, size, &args.out, quiet);
+        return crate::polyhedron_cmd::run(&args.mesh, p, size, !args.edge_paths, &args.out, quiet);
     }
     let (_, mesh) = input::load_mesh(&args.mesh)?;
     let lattice = match args.lattice {

@@ -261,6 +261,51 @@ fn fan_sides(sides: &[[f64; 2]]) -> Vec<bool> {
     out
 }
 
+/// Every face of P's corner angles in the flat metric, at its corners in order: the angle at
+/// the cone swept counter-clockwise from the face's side to the next corner to its side from the
+/// previous corner (the face lies on the left of its sides). P's own angles are π/2 (squares)
+/// and π/3 (triangles); with straight sides the patch maps' distortion is what these differ by.
+/// `None` where a side's first step is not an edge at the cone or a triangle is degenerate.
+pub fn patch_corner_angles(
+    mesh: &metrosy_mesh::SurfaceMesh,
+    flat: &metrosy_mesh::EdgeData<f64>,
+    poly: &Polyhedron,
+    paths: &[Vec<VertexId>],
+) -> Vec<Vec<Option<f64>>> {
+    let conn = mesh.connectivity();
+    let corner = |h: metrosy_mesh::HalfedgeId| {
+        // The angle at tail(h) in face(h), from the lengths.
+        let n = conn.next(h);
+        let (a, b, c) = (flat[conn.edge(h)], flat[conn.edge(n)], flat[conn.edge(conn.next(n))]);
+        metrosy_mesh::intrinsic::triangle_angles(b, c, a).map(|t| t[0])
+    };
+    (0..poly.faces.len())
+        .map(|f| {
+            let n = poly.faces[f].len();
+            (0..n)
+                .map(|k| {
+                    let out = super::patches::side_path(poly, paths, f, k);
+                    let back = super::patches::side_path(poly, paths, f, (k + n - 1) % n);
+                    let (c, to, from) = (out[0], *out.get(1)?, back[back.len().checked_sub(2)?]);
+                    // Counter-clockwise about c from `to` until `from`.
+                    let mut h = super::patches::halfedge_between(conn, c, to)?;
+                    let mut sum = 0.0;
+                    for _ in 0..conn.valence(c) {
+                        if conn.head(h) == from {
+                            return Some(sum);
+                        }
+                        conn.face(h)?;
+                        sum += corner(h)?;
+                        // The next outgoing halfedge counter-clockwise: c → x of face (c, to, x).
+                        h = conn.twin(conn.prev(h));
+                    }
+                    None
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The flat length of all paths.
 fn total_length(mesh: &SplitMesh, paths: &[Vec<VertexId>]) -> f64 {
     paths.iter().flat_map(|p| p.windows(2)).map(|w| mesh.length(w[0].0, w[1].0).unwrap_or(f64::NAN)).sum()
