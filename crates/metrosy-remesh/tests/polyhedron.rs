@@ -455,3 +455,103 @@ fn cube_and_octahedron_match_the_lattice_remeshers_structure() {
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     assert!(tri.mesh.faces.iter().all(|f| f.len() == 3) && ours.tessellation.mesh.faces.iter().all(|f| f.len() == 3));
 }
+
+/// The angle opposite side `a` of a triangle with sides `a, b, c` (half-angle formula, stable
+/// for needles), made here independently of the crate.
+fn opposite_angle(a: f64, b: f64, c: f64) -> f64 {
+    let s = (a + b + c) / 2.0;
+    2.0 * ((s - b) * (s - c)).max(0.0).sqrt().atan2((s * (s - a)).max(0.0).sqrt())
+}
+
+/// The smallest angle on either side of any interior vertex of P's edges, measured from the
+/// refined mesh's flat lengths: at each vertex the corners of its triangles are summed
+/// counter-clockwise from the next path vertex to the previous one (left) and back (right).
+/// Also checks that the paths meet only at cones and leave every cone in P's order.
+fn straightness(r: &MixedRemesh) -> f64 {
+    use metrosy_mesh::VertexId;
+    let mesh = r.refinement.mesh.connectivity();
+    let len = |a: VertexId, b: VertexId| {
+        let h = mesh.outgoing(a).find(|&h| mesh.head(h) == b).expect("consecutive path vertices are joined");
+        r.flat[mesh.edge(h)]
+    };
+    // Neighbours of v counter-clockwise from `from` up to `to`, summing the corners at v.
+    let sweep = |v: VertexId, from: VertexId, to: VertexId| {
+        let ring: Vec<VertexId> = mesh.outgoing(v).map(|h| mesh.head(h)).collect();
+        let k = ring.iter().position(|&w| w == from).unwrap();
+        let mut sum = 0.0;
+        let mut i = k;
+        loop {
+            let (a, b) = (ring[i % ring.len()], ring[(i + 1) % ring.len()]);
+            sum += opposite_angle(len(a, b), len(v, a), len(v, b));
+            i += 1;
+            if b == to {
+                return sum;
+            }
+        }
+    };
+    let mut worst = std::f64::consts::PI;
+    let mut owner: HashMap<VertexId, usize> = HashMap::new();
+    let cones: HashSet<u32> = r.polyhedron.cones.iter().map(|c| c.vertex).collect();
+    for (e, p) in r.paths.iter().enumerate() {
+        for w in p.windows(3) {
+            let (a, v, b) = (w[0], w[1], w[2]);
+            assert!(!cones.contains(&v.0), "path {e} runs through cone {}", v.0);
+            assert!(owner.insert(v, e).is_none(), "vertex {} is on two paths", v.0);
+            worst = worst.min(sweep(v, b, a)).min(sweep(v, a, b));
+        }
+    }
+    // P's order at every cone: the paths' first steps in the mesh's counter-clockwise ring.
+    for (i, c) in r.polyhedron.cones.iter().enumerate() {
+        let v = VertexId(c.vertex);
+        let mut first: HashMap<VertexId, u32> = HashMap::new();
+        for (e, p) in r.paths.iter().enumerate() {
+            let pe = r.polyhedron.edges[e];
+            if p[0] == v {
+                first.insert(p[1], pe.b);
+            }
+            if p[p.len() - 1] == v {
+                first.insert(p[p.len() - 2], pe.a);
+            }
+        }
+        let order: Vec<u32> = mesh.outgoing(v).filter_map(|h| first.get(&mesh.head(h)).copied()).collect();
+        let rot = &r.polyhedron.rotation[i];
+        let s = order.iter().position(|&x| x == rot[0]).unwrap();
+        let turned: Vec<u32> = (0..order.len()).map(|k| order[(s + k) % order.len()]).collect();
+        assert_eq!(&turned, rot, "the paths' order at cone {}", c.vertex);
+    }
+    worst
+}
+
+#[test]
+fn the_obelisks_edges_are_geodesics_of_the_flat_metric() {
+    let Some(path) = metrosy_testkit::mesh_file("bimba_1k.obj") else {
+        eprintln!("bimba_1k.obj absent: skipped");
+        return;
+    };
+    let mesh = metrosy_mesh::io::load(path).unwrap();
+    let r = check_obelisk(&mesh, 1, 0.045);
+    let worst = straightness(&r);
+    eprintln!("straightened: smallest side angle π − {:e}", std::f64::consts::PI - worst);
+    assert!(worst >= std::f64::consts::PI - 1e-9, "a path bends: π − {:e}", std::f64::consts::PI - worst);
+    let s = r.straightening.expect("straightening is on by default");
+    assert!(s.length_after < s.length_before);
+    // Without it the edge paths bend (so the measurement above can fail).
+    let (faces, _) = obelisk(&mesh, 1);
+    let p = Polyhedron::new(&faces, &mesh).unwrap();
+    let options = MixedOptions::default().with_size(Size::Length(0.045)).with_straighten(false);
+    let edge_paths = mixed_remesh(&mesh, &p, &options).unwrap();
+    assert!(edge_paths.straightening.is_none());
+    assert!(straightness(&edge_paths) < std::f64::consts::PI - 0.1);
+}
+
+#[test]
+fn straightened_edges_on_the_icosphere() {
+    // The icosphere: geodesics through vertices of a symmetric mesh (crossings snap onto them).
+    let sphere = shapes::icosphere(3);
+    let r = check_obelisk(&sphere, 2, 0.2);
+    assert!(straightness(&r) >= std::f64::consts::PI - 1e-9);
+    let ([_, _, _, _, _, _], faces) = octahedron(&sphere);
+    let p = Polyhedron::new(&faces, &sphere).unwrap();
+    let r = mixed_remesh(&sphere, &p, &MixedOptions::default().with_size(Size::Length(0.2))).unwrap();
+    assert!(straightness(&r) >= std::f64::consts::PI - 1e-9);
+}
