@@ -129,9 +129,11 @@ fn patch_corners(r: &MixedRemesh) -> serde_json::Value {
         })
         .collect();
     let mean = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
-    let straight = r.straightening.map(|s| {
+    let straight = r.straightening.as_ref().map(|s| {
+        let kept: Vec<_> =
+            s.kept.iter().map(|(e, v, why)| json!({"edge": e, "vertex": v, "why": why.to_string()})).collect();
         json!({"rounds": s.rounds, "splits": s.splits, "min_side_angle": s.min_side_angle,
-               "length_before": s.length_before, "length_after": s.length_after})
+               "length_before": s.length_before, "length_after": s.length_after, "kept_edge_paths": kept})
     });
     json!({"mean_error_deg": mean, "faces": rows, "straightening": straight})
 }

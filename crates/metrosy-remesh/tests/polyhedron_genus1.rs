@@ -107,8 +107,15 @@ fn a_square_frame_torus_on_bob() {
         eprintln!("bob_small.obj absent: skipped");
         return;
     };
-    let mesh = metrosy_mesh::io::load(path).unwrap();
-    assert_eq!(mesh.euler_characteristic(), 0);
+    let bob = metrosy_mesh::io::load(path).unwrap();
+    assert_eq!(bob.euler_characteristic(), 0);
+    // Bob has about 25 vertices around its ring, too few to put 12 cones around it in order
+    // (neighbouring ones are 0.47 rad apart): every edge split twice, the same surface.
+    let mut mesh = bob;
+    for _ in 0..2 {
+        let all: Vec<_> = mesh.edges().collect();
+        mesh = metrosy_mesh::refine::split_edges(&mesh, &all).unwrap().mesh;
+    }
     let (verts, frame_faces) = frame();
     // The frame's orientation against the mesh's: the axis sign that makes P counter-clockwise.
     let (cones, p) = [false, true]

@@ -43,11 +43,14 @@ const SNAP: f64 = 1e-9;
 /// sides are chosen ([`fan_sides`]).
 const STRAIGHT: f64 = 1e-7;
 
+/// Passes over the edges that could not be straightened yet.
+const PASSES: usize = 4;
+
 /// Rounds per path before giving up.
 const MAX_ROUNDS: usize = 200;
 
 /// What the straightening did.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Straightening {
     /// Rounds of the funnel over all paths.
     pub rounds: usize,
@@ -60,6 +63,11 @@ pub struct Straightening {
     pub length_before: f64,
     /// See `length_before`.
     pub length_after: f64,
+    /// The edges of P kept as edge paths: those whose shortest path in their class would run
+    /// through a cone or touch another edge of P (no geodesic edge of P exists there in this
+    /// metric: a cone of negative curvature, angle above 2π, can hold a shortest path), with
+    /// the vertex and the reason. Every other edge is straight.
+    pub kept: Vec<(usize, u32, StraightenFailure)>,
 }
 
 /// Who a vertex belongs to.
@@ -87,19 +95,44 @@ pub(crate) fn straighten(
         min_side_angle: None,
         length_before: total_length(mesh, paths),
         length_after: 0.0,
+        kept: Vec::new(),
     };
-    for e in 0..paths.len() {
-        let path: Vec<u32> = paths[e].iter().map(|v| v.0).collect();
-        let (path, rounds) = straighten_path(mesh, path, &mut owner, e as u32, &mut report.splits).map_err(|(vertex, why)| {
-            PolyhedronError::Straighten { edge: e, from: poly.edges[e].a, to: poly.edges[e].b, vertex, why }
-        })?;
-        report.rounds += rounds;
-        paths[e] = path.into_iter().map(VertexId).collect();
+    // Passes over the edges not yet straight: an edge refused because it would touch another
+    // one's edge path may pass once that one is straight (it has moved); the passes stop when
+    // one straightens nothing.
+    let mut todo: Vec<usize> = (0..paths.len()).collect();
+    for _ in 0..PASSES {
+        report.kept.clear();
+        let before = todo.len();
+        for &e in &todo {
+            let path: Vec<u32> = paths[e].iter().map(|v| v.0).collect();
+            let (path, rounds) = match straighten_path(mesh, path, &mut owner, e as u32, &mut report.splits) {
+                Ok(done) => done,
+                // The rounds leave the mesh as it was; the edge path stays (and stays an obstacle).
+                Err((vertex, why @ (StraightenFailure::ThroughCone | StraightenFailure::TouchesEdge { .. }))) => {
+                    report.kept.push((e, vertex, why));
+                    continue;
+                }
+                Err((vertex, why)) => {
+                    let (from, to) = (poly.edges[e].a, poly.edges[e].b);
+                    return Err(PolyhedronError::Straighten { edge: e, from, to, vertex, why });
+                }
+            };
+            report.rounds += rounds;
+            paths[e] = path.into_iter().map(VertexId).collect();
+        }
+        todo = report.kept.iter().map(|k| k.0).collect();
+        if todo.is_empty() || todo.len() == before {
+            break;
+        }
     }
     // Checked again for all paths at the end: later paths' splits cut the triangles at earlier
     // paths' vertices (which keeps their angles, up to round-off).
     let mut min = None::<f64>;
     for (e, p) in paths.iter().enumerate() {
+        if report.kept.iter().any(|k| k.0 == e) {
+            continue;
+        }
         let p: Vec<u32> = p.iter().map(|v| v.0).collect();
         let fail = |vertex: u32, why| PolyhedronError::Straighten {
             edge: e,
