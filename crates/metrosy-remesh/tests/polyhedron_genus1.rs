@@ -126,12 +126,14 @@ fn a_square_frame_torus_on_bob() {
             Polyhedron::new(&faces, &mesh).ok().map(|p| (cones, p))
         })
         .expect("the frame is accepted with one of the axis signs");
-    // P.json, as `metrosy remesh --polyhedron` reads it.
+    // P.json and the mesh its ids refer to, as `metrosy remesh --polyhedron` reads them
+    // (scripts/guide_images.sh draws the GUIDE's pictures from these).
     let faces: Vec<Vec<u64>> = p.faces.iter().map(|f| f.iter().map(|&v| v as u64).collect()).collect();
     let json = format!("{{\"faces\": {faces:?}}}\n");
-    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("frame_bob.json");
-    std::fs::write(&out, &json).unwrap();
-    eprintln!("wrote {}: {json}", out.display());
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    std::fs::write(dir.join("frame_bob.json"), &json).unwrap();
+    let tris: Vec<[u32; 3]> = mesh.faces().map(|f| mesh.face_vertices(f).map(|v| v.0)).collect();
+    metrosy_mesh::io::save(dir.join("frame_bob.obj"), mesh.positions().as_slice(), &tris).unwrap();
     // The cone table: 8 outer corners of 3 squares, 8 inner corners of 5, 16 of 4.
     let mut table: HashMap<i32, usize> = HashMap::new();
     for c in &p.cones {
@@ -157,6 +159,41 @@ fn a_square_frame_torus_on_bob() {
         "refinements {}, blocked rounds {}, straightening {:?}, steps {:?}",
         r.refinements, r.blocked_rounds, r.straightening, r.classes.steps
     );
+    // The straightened edges are straight, measured here from the refined mesh's flat lengths;
+    // the kept ones are those whose geodesic would run through a cone or touch another edge.
+    let s = r.straightening.as_ref().expect("straightening is on by default");
+    let kept: HashSet<usize> = s.kept.iter().map(|k| k.0).collect();
+    let straight = (0..p.edges.len()).filter(|e| !kept.contains(e)).count();
+    eprintln!("{straight} of {} edges of P straight; kept {:?}", p.edges.len(), s.kept);
+    assert!(straight * 4 >= p.edges.len() * 3, "fewer than three quarters of P's edges are straight");
+    let conn = r.refinement.mesh.connectivity();
+    let len = |a: VertexId, b: VertexId| r.flat[conn.edge(conn.outgoing(a).find(|&h| conn.head(h) == b).unwrap())];
+    // The angle opposite side a (half-angle formula: stable for needles).
+    let corner = |a: f64, b: f64, c: f64| {
+        let s = (a + b + c) / 2.0;
+        2.0 * ((s - b) * (s - c)).max(0.0).sqrt().atan2((s * (s - a)).max(0.0).sqrt())
+    };
+    for e in (0..p.edges.len()).filter(|e| !kept.contains(e)) {
+        for w in r.paths[e].windows(3) {
+            let (prev, v, next) = (w[0], w[1], w[2]);
+            let ring: Vec<VertexId> = conn.outgoing(v).map(|h| conn.head(h)).collect();
+            // Counter-clockwise from `from` to `to`, summing the corners at v.
+            let sweep = |from: VertexId, to: VertexId| {
+                let k = ring.iter().position(|&x| x == from).unwrap();
+                let mut sum = 0.0;
+                for i in k..k + ring.len() {
+                    let (a, b) = (ring[i % ring.len()], ring[(i + 1) % ring.len()]);
+                    sum += corner(len(a, b), len(v, a), len(v, b));
+                    if b == to {
+                        break;
+                    }
+                }
+                sum
+            };
+            let side = sweep(next, prev).min(sweep(prev, next));
+            assert!(side >= PI - 1e-9, "edge {e} bends at {}: π − {:e}", v.0, PI - side);
+        }
+    }
     let out = &r.tessellation.mesh;
     // Counted from the face list: all quads, Σ over P's faces of n × m of them.
     let expected: usize = p
