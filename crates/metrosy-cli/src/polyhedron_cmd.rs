@@ -48,7 +48,8 @@ pub(crate) fn run(
     let text = std::fs::read_to_string(spec)
         .map_err(|e| CliError::input(format!("cannot read the polyhedron {}: {e}", spec.display())))?;
     let poly = Polyhedron::from_json(&text, &mesh).map_err(failure)?;
-    let r = mixed_remesh(&mesh, &poly, &MixedOptions::default().with_size(size).with_straighten(straighten)).map_err(failure)?;
+    let r = mixed_remesh(&mesh, &poly, &MixedOptions::default().with_size(size).with_straighten(straighten))
+        .map_err(failure)?;
     let on_output: Vec<Option<FaceField>> = output_field(&r).into_iter().map(Some).collect();
     let on_input = input_field(&mesh, &r);
     let mut out = Outputs::default();
@@ -107,9 +108,7 @@ fn angle_errors(r: &MixedRemesh) -> serde_json::Value {
         v.get(((v.len() as f64 * 0.95).ceil() as usize).saturating_sub(1)).copied().unwrap_or(0.0)
     };
     let (p0, p1) = (p95(&mut all[0]), p95(&mut all[1]));
-    let one = |x: (f64, f64, usize), p: f64| {
-        json!({"mean_deg": x.0 / x.2.max(1) as f64, "p95_deg": p, "max_deg": x.1, "corners": x.2})
-    };
+    let one = |x: (f64, f64, usize), p: f64| json!({"mean_deg": x.0 / x.2.max(1) as f64, "p95_deg": p, "max_deg": x.1, "corners": x.2});
     json!({"quads_vs_90": one(e[0], p0), "triangles_vs_60": one(e[1], p1)})
 }
 

@@ -1,13 +1,13 @@
 //! A genus-1 polycube-like P on a shared torus: the surface of eight unit cubes around a square
 //! hole (a square frame), 32 squares — outer corners of three squares (K̂ = π/2), inner corners
 //! of five (K̂ = −π/2), the rest of four (K̂ = 0) — with its cones picked on bob from the mesh's
-//! geometry, and remeshed: the output counted here from its face list when the edge paths can
-//! be made, and today the typed error when they cannot (they cannot on bob: docs/REMESH.md).
+//! geometry, remeshed end to end, P's straightened edges measured straight and the output
+//! counted here from its face list.
 
 use metrosy_mesh::nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_remesh::Size;
-use metrosy_remesh::polyhedron::{MixedOptions, Polyhedron, PolyhedronError, mixed_remesh};
+use metrosy_remesh::polyhedron::{MixedOptions, Polyhedron, mixed_remesh};
 use std::collections::{HashMap, HashSet};
 use std::f64::consts::PI;
 
@@ -75,7 +75,8 @@ fn pick(mesh: &SurfaceMesh, verts: &[(i32, i32, i32)], flip: bool) -> Vec<u64> {
     let all: Vec<(VertexId, (f64, f64, f64))> = mesh.vertices().map(|v| (v, coords(v))).collect();
     let mean_r = all.iter().map(|x| x.1.1).sum::<f64>() / n;
     let mean_z = all.iter().map(|x| x.1.2).sum::<f64>() / n;
-    let (r_half, z_half) = all.iter().fold((0.0f64, 0.0f64), |(a, b), x| (a.max((x.1.1 - mean_r).abs()), b.max((x.1.2 - mean_z).abs())));
+    let (r_half, z_half) =
+        all.iter().fold((0.0f64, 0.0f64), |(a, b), x| (a.max((x.1.1 - mean_r).abs()), b.max((x.1.2 - mean_z).abs())));
     let mut used = HashSet::new();
     verts
         .iter()
@@ -118,7 +119,7 @@ fn a_square_frame_torus_on_bob() {
     }
     let (verts, frame_faces) = frame();
     // The frame's orientation against the mesh's: the axis sign that makes P counter-clockwise.
-    let (cones, p) = [false, true]
+    let (_, p) = [false, true]
         .iter()
         .find_map(|&flip| {
             let cones = pick(&mesh, &verts, flip);
@@ -140,21 +141,8 @@ fn a_square_frame_torus_on_bob() {
         *table.entry(c.twelfths).or_insert(0) += 1;
     }
     assert_eq!(table, HashMap::from([(3, 8), (-3, 8), (0, 16)]));
-    let options = MixedOptions::default().with_size(Size::Length(0.25)).with_max_refinements(3);
-    let r = match mixed_remesh(&mesh, &p, &options) {
-        Ok(r) => r,
-        // What happens today (docs/REMESH.md): the edge paths, made as a spanning tree of P and
-        // then the other edges with sector limits at the cones, do not control which way a
-        // cycle winds around the handle; on bob a later path finds no way between the earlier
-        // ones, however often the mesh is refined. The error names the edge and its cones.
-        Err(PolyhedronError::PathBlocked { edge, from, to, earlier, refinements }) => {
-            eprintln!("blocked: edge {edge} ({from} → {to}) after {earlier} paths, {refinements} refinements");
-            assert_eq!((p.edges[edge].a, p.edges[edge].b), (from, to));
-            assert!(earlier > 0 && refinements == 3);
-            return;
-        }
-        Err(e) => panic!("{e}"),
-    };
+    let options = MixedOptions::default().with_size(Size::Length(0.25));
+    let r = mixed_remesh(&mesh, &p, &options).unwrap();
     eprintln!(
         "refinements {}, blocked rounds {}, straightening {:?}, steps {:?}",
         r.refinements, r.blocked_rounds, r.straightening, r.classes.steps
@@ -196,11 +184,7 @@ fn a_square_frame_torus_on_bob() {
     }
     let out = &r.tessellation.mesh;
     // Counted from the face list: all quads, Σ over P's faces of n × m of them.
-    let expected: usize = p
-        .face_edges
-        .iter()
-        .map(|s| r.classes.steps_of(s[0].0) * r.classes.steps_of(s[1].0))
-        .sum();
+    let expected: usize = p.face_edges.iter().map(|s| r.classes.steps_of(s[0].0) * r.classes.steps_of(s[1].0)).sum();
     assert!(out.faces.iter().all(|f| f.len() == 4));
     assert_eq!(out.faces.len(), expected);
     let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
@@ -240,5 +224,4 @@ fn a_square_frame_torus_on_bob() {
         assert_eq!(nbrs.len(), want, "output vertex {v}");
     }
     assert_eq!(seen, 32, "every cone is an output vertex");
-    let _ = cones;
 }

@@ -71,8 +71,8 @@ pub mod tessellate;
 
 pub use classes::Classes;
 pub use error::{PolyhedronError, StraightenFailure};
-pub use straighten::Straightening;
 pub use spec::{ConeRow, PolyEdge, Polyhedron};
+pub use straighten::Straightening;
 
 use crate::Size;
 use chart::Chart;
@@ -289,7 +289,8 @@ fn attempt(
         let conn = current.mesh.connectivity();
         let chords = patches::chords(conn, &paths);
         extend_u(&mut u, &current.mesh, &chords);
-        let split = if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
+        let split =
+            if chords.is_empty() { current.clone() } else { current.then_split(&chords).map_err(refine_err)? };
         let flat = metric_lengths(&split.mesh, &u);
         (split, flat, paths, chords.len(), None)
     };

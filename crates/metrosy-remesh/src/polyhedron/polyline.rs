@@ -236,8 +236,7 @@ fn develop(mesh: &SplitMesh, strip: &[u32], start: u32, end: u32) -> Result<(Poi
     let lab = mesh.length(a, b).ok_or(bad(a))?;
     let alpha = mesh.corner(a, b, c).ok_or(bad(a))?;
     let lac = mesh.length(a, c).ok_or(bad(a))?;
-    let mut pos: [(u32, [f64; 2]); 3] =
-        [(a, [0.0, 0.0]), (b, [lab, 0.0]), (c, [lac * alpha.cos(), lac * alpha.sin()])];
+    let mut pos: [(u32, [f64; 2]); 3] = [(a, [0.0, 0.0]), (b, [lab, 0.0]), (c, [lac * alpha.cos(), lac * alpha.sin()])];
     let at = |pos: &[(u32, [f64; 2]); 3], v: u32| pos.iter().find(|x| x.0 == v).map(|x| x.1);
     let start_p = Point { p: at(&pos, start).ok_or(bad(start))?, v: start };
     let mut portals = Vec::with_capacity(strip.len());

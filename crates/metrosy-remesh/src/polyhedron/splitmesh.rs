@@ -64,7 +64,8 @@ impl SplitMesh {
             faces.push(v);
             parent.push(refinement.parent[f]);
         }
-        let len = conn.edges().map(|e| (conn.edge_vertices(e), flat[e])).map(|([a, b], l)| (key(a.0, b.0), l)).collect();
+        let len =
+            conn.edges().map(|e| (conn.edge_vertices(e), flat[e])).map(|([a, b], l)| (key(a.0, b.0), l)).collect();
         Self {
             positions: mesh.positions().as_slice().to_vec(),
             faces,

@@ -361,9 +361,9 @@ pub(crate) fn side_angles(mesh: &SplitMesh, path: &[u32]) -> Result<Vec<[f64; 2]
 #[cfg(test)]
 mod tests {
     use super::*;
+    use metrosy_mesh::SurfaceMesh;
     use metrosy_mesh::nalgebra::Point3;
     use metrosy_mesh::refine::Refinement;
-    use metrosy_mesh::SurfaceMesh;
 
     /// A planar n × n grid of unit squares, each cut by the diagonal of alternating direction.
     fn grid(n: u32) -> SurfaceMesh {
