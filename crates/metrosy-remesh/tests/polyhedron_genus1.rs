@@ -11,10 +11,13 @@ use metrosy_remesh::polyhedron::{MixedOptions, Polyhedron, mixed_remesh};
 use std::collections::{HashMap, HashSet};
 use std::f64::consts::PI;
 
+/// A frame vertex `(i, j, layer)`.
+type GridPoint = (i32, i32, i32);
+
 /// The square frame's vertices `(i, j, layer)`: the 4 × 4 grid points of the 3 × 3 ring of cells
 /// around the hole cell (1, 1), at the bottom (0) and top (1). Its faces counter-clockwise about
 /// the outward normal, as indices into that list.
-fn frame() -> (Vec<(i32, i32, i32)>, Vec<[usize; 4]>) {
+fn frame() -> (Vec<GridPoint>, Vec<[usize; 4]>) {
     let mut verts = Vec::new();
     for layer in 0..2 {
         for j in 0..4 {
@@ -53,7 +56,7 @@ fn frame() -> (Vec<(i32, i32, i32)>, Vec<[usize; 4]>) {
 /// grid point around the ring, and the position in the tube's cross-section (outside or inside
 /// the ring's mean radius, above or below the mean height) its corner of the frame's square
 /// section. The vertex whose angle and cross-section direction are nearest is taken (each once).
-fn pick(mesh: &SurfaceMesh, verts: &[(i32, i32, i32)], flip: bool) -> Vec<u64> {
+fn pick(mesh: &SurfaceMesh, verts: &[GridPoint], flip: bool) -> Vec<u64> {
     let n = mesh.num_vertices() as f64;
     let c = mesh.vertices().map(|v| mesh.position(v).coords).sum::<Vector3<f64>>() / n;
     let cov = mesh.vertices().fold(Matrix3::zeros(), |m, v| {

@@ -14,6 +14,7 @@
 //! |---|---|
 //! | [`spec`] | [`Polyhedron`]: parse and validate P, its edges, the rotation at every cone, the cone table |
 //! | `paths` | P's edges as disjoint shortest edge paths in the flat cone metric, their order at every cone |
+//! | [`straighten`] | the paths straightened into geodesics of the metric, their crossings made vertices (with `funnel`, `polyline`, `splitmesh`) |
 //! | [`patches`] | the mesh cut along the paths into one disk per face of P |
 //! | [`classes`] | integer classes of P's edges (union-find) and their lattice steps `n_c` |
 //! | [`chart`] | every patch mapped onto its convex target (Tutte, bijective by construction) |
@@ -21,11 +22,12 @@
 //! | [`field`] | the mixed field per output face and per input face |
 //! | [`net`] | the patch maps unfolded into P's net (for pictures) |
 //!
-//! What is *not* done (see `docs/REMESH.md`): P's edges are shortest edge paths of the
-//! (refined) mesh in the flat metric, not straightened geodesics, and the patch maps are Tutte
-//! maps into the targets, not the developed flat metric itself — so the output's faces are
-//! squares and equilateral triangles up to the patch maps' distortion, while the counts,
-//! valences and angle sums below are exact.
+//! What is *not* done (see `docs/REMESH.md`): the flat cone metric with P's curvatures is
+//! conformal to the surface, so its patches are flat polygons with straight sides but not
+//! squares and equilateral triangles (their corner angles differ from π/2 and π/3), and the
+//! patch maps are Tutte maps into the targets — so the output's faces are squares and
+//! equilateral triangles up to that distortion, while the counts, valences and angle sums below
+//! are exact. An edge of P whose geodesic would run through a cone keeps its edge path.
 //!
 //! ```
 //! use metrosy_mesh::shapes;

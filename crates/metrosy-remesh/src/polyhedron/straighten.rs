@@ -3,22 +3,26 @@
 //!
 //! Why this works without flips: away from the cones the metric is flat, so a strip of triangles
 //! along a path develops into the plane and the shortest path through it is a polyline (the
-//! funnel algorithm, [`super::funnel`]). Each round takes every interior vertex of the path,
-//! puts into the strip its fan of triangles on the side where the path turns (the side whose
-//! angle is below π), finds the strip's shortest path, and inserts the points where it crosses
-//! mesh edges by splits ([`super::splitmesh`], exact in the metric). The new path bends only at
-//! strip vertices, turning away from the strip; the next round opens the fans on those sides.
-//! It stops when at every interior vertex the angles on both sides are at least π − [`TOL`]:
-//! a straight line of the flat metric (a geodesic, locally shortest). The length falls with
-//! every round, and the result is the shortest path in the path's homotopy class among the
+//! funnel algorithm). Each round takes the path as a polyline over the fixed mesh (the vertices
+//! it passes and the points where it crosses edges), puts into the strip the triangles it runs
+//! through and, at every vertex it passes, the fan on the side it turns to (the side whose angle
+//! is below π), and replaces it by the strip's shortest path. That path bends only at strip
+//! vertices, turning away from the strip; the next round opens the fans on those sides. It stops
+//! when at every vertex passed the angles on both sides are at least π − [`TOL`]: a straight
+//! line of the flat metric (a geodesic, locally shortest). Only then are its crossings inserted
+//! as vertices, by edge splits that carry the metric exactly (Stewart's theorem on the split
+//! triangles' lengths), and the angles are measured again on the split mesh. The length falls
+//! with every round, and the result is the shortest path in the path's homotopy class among the
 //! cones (the metric's universal cover over the cone-punctured surface is CAT(0), so that
 //! geodesic is unique and two of them meet minimally: disjoint paths stay disjoint, Sharp and
 //! Crane 2020, §3).
 //!
-//! Cones and the other paths are obstacles: a strip never contains them inside (its triangles
-//! are around this path's vertices only, and its portals are edges at this path's vertices, so
-//! the new path cannot cross another path's edge), and a bend at one is refused with a typed
-//! error (the geodesic would pass through a cone or touch another edge of P).
+//! Cones and the other paths are obstacles: a strip's portals are edges the path crosses or
+//! edges at vertices it passes, never another path's edge, so the new path cannot cross one;
+//! a new path through a cone or another path's vertex is refused. Then that edge of P keeps its
+//! edge path ([`Straightening::kept`]): in its homotopy class the geodesic would run through the
+//! cone (a cone of negative curvature, angle above 2π, can hold a shortest path) or lean on the
+//! other edge.
 
 use super::polyline::{self, Ev, Fail};
 use super::splitmesh::{Located, SplitMesh};
