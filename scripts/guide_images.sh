@@ -81,6 +81,13 @@ cp out/obelisk_bimba/remesh.png "$img/obelisk_bimba_remesh.png"
 cp out/obelisk_bimba/field.png "$img/obelisk_bimba_field.png"
 cp out/obelisk_bimba/net.png "$img/obelisk_bimba_net.png"
 
+# A genus-1 polycube-like P: the square-frame torus on bob split twice (the test picks the cones
+# and writes the mesh and P.json into target/tmp).
+(cd "$root" && METROSY_MESHES="$S" cargo test --release -q -p metrosy-remesh --test polyhedron_genus1 >/dev/null)
+$m remesh "$root/target/tmp/frame_bob.obj" --polyhedron "$root/target/tmp/frame_bob.json" --size 0.1 --out out/frame_bob
+cp out/frame_bob/remesh.png "$img/frame_bob_remesh.png"
+cp out/frame_bob/field.png "$img/frame_bob_field.png"
+
 $m knot builtin:plait-8x5 --out out/plait --size 900x600
 cp out/plait/knot.png "$img/knot_plait.png"
 $m knot builtin:cube-4 --out out/cube --size 1200x600 --view -1,-0.8,-0.6
