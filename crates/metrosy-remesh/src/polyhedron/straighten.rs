@@ -21,8 +21,8 @@
 //! edges at vertices it passes, never another path's edge, so the new path cannot cross one;
 //! a new path through a cone or another path's vertex is refused. Then that edge of P keeps its
 //! edge path ([`Straightening::kept`]): in its homotopy class the geodesic would run through the
-//! cone (a cone of negative curvature, angle above 2π, can hold a shortest path) or lean on the
-//! other edge.
+//! cone (the class is the edge path's among the cones, and a taut path can catch on a cone the
+//! edge path went round) or lean on the other edge.
 
 use super::polyline::{self, Ev, Fail};
 use super::splitmesh::{Located, SplitMesh};
@@ -68,9 +68,9 @@ pub struct Straightening {
     /// See `length_before`.
     pub length_after: f64,
     /// The edges of P kept as edge paths: those whose shortest path in their class would run
-    /// through a cone or touch another edge of P (no geodesic edge of P exists there in this
-    /// metric: a cone of negative curvature, angle above 2π, can hold a shortest path), with
-    /// the vertex and the reason. Every other edge is straight.
+    /// through a cone or touch another edge of P (in the edge path's class among the cones a taut
+    /// path can catch on a cone the edge path went round), with the vertex and the reason. Every
+    /// other edge is straight.
     pub kept: Vec<(usize, u32, StraightenFailure)>,
 }
 
@@ -89,7 +89,7 @@ pub(crate) fn straighten(
         owner[c.vertex as usize] = CONE;
     }
     for (e, p) in paths.iter().enumerate() {
-        for v in &p[1..p.len().saturating_sub(1)] {
+        for v in p.get(1..p.len().saturating_sub(1)).unwrap_or(&[]) {
             owner[v.index()] = e as u32;
         }
     }
@@ -184,7 +184,7 @@ fn straighten_path(
         rounds += 1;
         let sides: Vec<[f64; 2]> = turns.iter().map(|t| t.sides).collect();
         line = polyline::round(mesh, &line, &turns, &fan_sides(&sides), SNAP)?;
-        for ev in &line[1..line.len() - 1] {
+        for ev in line.get(1..line.len().saturating_sub(1)).unwrap_or(&[]) {
             if let Ev::V(v) = *ev {
                 obstacle(owner, v, me)?;
             }
@@ -252,7 +252,7 @@ fn insert(
             owner[v as usize] = FREE;
         }
     }
-    for &v in &next[1..next.len().saturating_sub(1)] {
+    for &v in next.get(1..next.len().saturating_sub(1)).unwrap_or(&[]) {
         owner[v as usize] = me;
     }
     Ok(next)
@@ -310,20 +310,29 @@ pub fn patch_corner_angles(
     paths: &[Vec<VertexId>],
 ) -> Vec<Vec<Option<f64>>> {
     let conn = mesh.connectivity();
+    let len = |h: metrosy_mesh::HalfedgeId| flat.get(conn.edge(h)).copied();
     let corner = |h: metrosy_mesh::HalfedgeId| {
         // The angle at tail(h) in face(h), from the lengths.
         let n = conn.next(h);
-        let (a, b, c) = (flat[conn.edge(h)], flat[conn.edge(n)], flat[conn.edge(conn.next(n))]);
+        let (a, b, c) = (len(h)?, len(n)?, len(conn.next(n))?);
         metrosy_mesh::intrinsic::triangle_angles(b, c, a).map(|t| t[0])
+    };
+    // Side k of face f from its corner k, as vertices (None where P and the paths disagree).
+    let side = |f: usize, k: usize| -> Option<Vec<VertexId>> {
+        let &(e, forward) = poly.face_edges.get(f)?.get(k)?;
+        let mut p = paths.get(e)?.clone();
+        if !forward {
+            p.reverse();
+        }
+        (p.len() >= 2 && p.iter().all(|v| v.index() < mesh.num_vertices())).then_some(p)
     };
     (0..poly.faces.len())
         .map(|f| {
             let n = poly.faces[f].len();
             (0..n)
                 .map(|k| {
-                    let out = super::patches::side_path(poly, paths, f, k);
-                    let back = super::patches::side_path(poly, paths, f, (k + n - 1) % n);
-                    let (c, to, from) = (out[0], *out.get(1)?, back[back.len().checked_sub(2)?]);
+                    let (out, back) = (side(f, k)?, side(f, (k + n - 1) % n)?);
+                    let (c, to, from) = (out[0], out[1], back[back.len() - 2]);
                     // Counter-clockwise about c from `to` until `from`.
                     let mut h = super::patches::halfedge_between(conn, c, to)?;
                     let mut sum = 0.0;
