@@ -96,3 +96,31 @@ fn a_bad_polyhedron_is_refused_with_its_face() {
     assert!(err.contains("face 0") && err.contains("5 corners"), "{err}");
     assert!(!out.0.exists(), "no output for a refused spec");
 }
+
+#[test]
+fn the_report_tells_the_straightening_and_edge_paths_turn_it_off() {
+    let dir = scratch_dir("polyhedron_cli", "straighten");
+    let spec = dir.0.join("obelisk.json");
+    std::fs::write(&spec, OBELISK).unwrap();
+    let run = |name: &str, extra: &[&str]| -> serde_json::Value {
+        let out = dir.0.join(name);
+        let mut args =
+            vec!["remesh", "builtin:sphere", "--polyhedron", spec.to_str().unwrap(), "--size", "0.2", "--quiet"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        let o = metrosy(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+    };
+    let geodesic = run("geodesic", &[]);
+    let s = &geodesic["flat_corners"]["straightening"];
+    let min = s["min_side_angle"].as_f64().unwrap();
+    assert!(min >= std::f64::consts::PI - 1e-9, "{min}");
+    assert!(s["length_after"].as_f64().unwrap() < s["length_before"].as_f64().unwrap());
+    // Nine faces of P, each with its corners' angles in the flat metric.
+    let faces = geodesic["flat_corners"]["faces"].as_array().unwrap();
+    assert_eq!(faces.len(), 9);
+    assert!(geodesic["output"]["angle_error"]["quads_vs_90"]["p95_deg"].as_f64().is_some());
+    let edge_paths = run("edge_paths", &["--edge-paths"]);
+    assert!(edge_paths["flat_corners"]["straightening"].is_null());
+}
