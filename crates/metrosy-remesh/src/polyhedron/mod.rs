@@ -285,8 +285,13 @@ fn attempt(
     let (split, flat, paths, chords_split, straightening) = if options.straighten {
         // The metric's own lengths on the mesh the paths live on: solved again when chords
         // were split for blocked paths (midpoint factors would only approximate it).
-        let exact = if round == 0 { metric } else { solve(&current, cones, options)? };
-        straightened(&current, &exact, poly, paths)?
+        if round == 0 {
+            straightened(&current, &metric, poly, paths)?
+        } else {
+            let mut paths = paths;
+            let exact = unfolded_with_paths(&mut current, &mut paths, cones, options)?;
+            straightened(&current, &exact, poly, paths)?
+        }
     } else {
         let conn = current.mesh.connectivity();
         let chords = patches::chords(conn, &paths);
@@ -391,6 +396,53 @@ fn unfolded(
         metric = solve(&mesh, cones, options)?;
     }
     Ok((mesh, metric))
+}
+
+/// The metric solved again on `mesh` (after chord splits for blocked paths), refined where it
+/// folds as [`unfolded`] does; a split path edge takes its midpoint into the path.
+fn unfolded_with_paths(
+    mesh: &mut Refinement,
+    paths: &mut [Vec<VertexId>],
+    cones: &[(VertexId, i32)],
+    options: &MixedOptions,
+) -> Result<metrosy_metric::ConeMetric, PolyhedronError> {
+    let mut metric = solve(mesh, cones, options)?;
+    for _ in 0..FOLD_ROUNDS {
+        if metric.folded_faces.is_empty() {
+            break;
+        }
+        let conn = mesh.mesh.connectivity();
+        // The split numbers the midpoints after the old vertices, in the order of first use.
+        let mut midpoint = std::collections::HashMap::new();
+        let mut edges = Vec::new();
+        for &f in &metric.folded_faces {
+            for e in conn.face_edges(f) {
+                let [a, b] = conn.edge_vertices(e);
+                let next = (mesh.mesh.num_vertices() + midpoint.len()) as u32;
+                midpoint.entry((a.0.min(b.0), a.0.max(b.0))).or_insert_with(|| {
+                    edges.push(e);
+                    VertexId(next)
+                });
+            }
+        }
+        *mesh = mesh.then_split(&edges).map_err(|e| PolyhedronError::Refine(e.to_string()))?;
+        for p in paths.iter_mut() {
+            let mut out = Vec::with_capacity(p.len() + 2);
+            for (i, &v) in p.iter().enumerate() {
+                if let Some(&w) = p.get(i + 1) {
+                    out.push(v);
+                    if let Some(&m) = midpoint.get(&(v.0.min(w.0), v.0.max(w.0))) {
+                        out.push(m);
+                    }
+                } else {
+                    out.push(v);
+                }
+            }
+            *p = out;
+        }
+        metric = solve(mesh, cones, options)?;
+    }
+    Ok(metric)
 }
 
 /// A split edge's midpoint takes the mean conformal factor of its ends, in the order
