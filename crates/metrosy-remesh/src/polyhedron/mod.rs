@@ -314,14 +314,12 @@ fn attempt(
 
 /// The paths straightened on `mesh` in the metric `exact`, the chords between path vertices
 /// split (exactly in the metric too), the order at the cones checked again.
-#[allow(clippy::type_complexity)]
 fn straightened(
     mesh: &Refinement,
     exact: &metrosy_metric::ConeMetric,
     poly: &Polyhedron,
     mut paths: Vec<Vec<VertexId>>,
-) -> Result<(Refinement, metrosy_mesh::EdgeData<f64>, Vec<Vec<VertexId>>, usize, Option<Straightening>), PolyhedronError>
-{
+) -> Result<Cut, PolyhedronError> {
     if !exact.folded_faces.is_empty() {
         let first = paths.iter().position(|p| p.len() > 2).unwrap_or(0);
         return Err(PolyhedronError::Straighten {
@@ -339,6 +337,10 @@ fn straightened(
     paths::check_order(refined.mesh.connectivity(), poly, &paths)?;
     Ok((refined, flat, paths, chords, Some(report)))
 }
+
+/// The mesh the patches are cut from: the refined mesh, its flat lengths, the paths on it, the
+/// chords split and the straightening's report.
+type Cut = (Refinement, metrosy_mesh::EdgeData<f64>, Vec<Vec<VertexId>>, usize, Option<Straightening>);
 
 /// Splits every edge between two path vertices that is not a path edge at its midpoint (see
 /// [`patches::chords`]); returns how many.

@@ -431,4 +431,11 @@ mod tests {
         }
         assert!(splits > 0);
     }
+
+    #[test]
+    fn straight_vertices_open_the_side_of_the_nearest_bend() {
+        // Bends left at 0 and right at 4; the straight vertices between follow the nearer one.
+        let sides = [[2.0, 2.0 * PI - 2.0], [PI, PI], [PI, PI], [PI, PI], [2.0 * PI - 2.5, 2.5]];
+        assert_eq!(fan_sides(&sides), vec![true, true, true, false, false]);
+    }
 }
