@@ -53,7 +53,8 @@ fn frame() -> (Vec<GridPoint>, Vec<[usize; 4]>) {
 
 /// Picks every frame vertex on a torus-like mesh: the hole's axis is the direction of least
 /// spread (the normal of the best-fit plane through the vertices), the angle about it places a
-/// grid point around the ring, and the position in the tube's cross-section (outside or inside
+/// grid point around the ring (the frame turned to put an outer corner along the direction of
+/// largest spread), and the position in the tube's cross-section (outside or inside
 /// the ring's mean radius, above or below the mean height) its corner of the frame's square
 /// section. The vertex whose angle and cross-section direction are nearest is taken (each once).
 fn pick(mesh: &SurfaceMesh, verts: &[GridPoint], flip: bool) -> Vec<u64> {
@@ -84,7 +85,9 @@ fn pick(mesh: &SurfaceMesh, verts: &[GridPoint], flip: bool) -> Vec<u64> {
     verts
         .iter()
         .map(|&(i, j, layer)| {
-            let theta = (j as f64 - 1.5).atan2(i as f64 - 1.5);
+            // Turned by π/4: an outer corner (the square's farthest point from its centre) along
+            // the direction of largest spread (on bob its beak).
+            let theta = (j as f64 - 1.5).atan2(i as f64 - 1.5) - PI / 4.0;
             let outside = i == 0 || i == 3 || j == 0 || j == 3;
             let phi = (if layer == 1 { 1.0f64 } else { -1.0 }).atan2(if outside { 1.0 } else { -1.0 });
             let score = |x: &(f64, f64, f64)| {
@@ -156,7 +159,7 @@ fn a_square_frame_torus_on_bob() {
     let kept: HashSet<usize> = s.kept.iter().map(|k| k.0).collect();
     let straight = (0..p.edges.len()).filter(|e| !kept.contains(e)).count();
     eprintln!("{straight} of {} edges of P straight; kept {:?}", p.edges.len(), s.kept);
-    assert!(straight * 4 >= p.edges.len() * 3, "fewer than three quarters of P's edges are straight");
+    assert_eq!(straight, p.edges.len(), "kept edge paths: {:?}", s.kept);
     let conn = r.refinement.mesh.connectivity();
     let len = |a: VertexId, b: VertexId| r.flat[conn.edge(conn.outgoing(a).find(|&h| conn.head(h) == b).unwrap())];
     // The angle opposite side a (half-angle formula: stable for needles).
