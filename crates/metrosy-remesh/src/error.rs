@@ -155,6 +155,9 @@ pub enum RemeshError {
     /// Metric compensation of the handle loops' rotations failed (genus ≥ 1 with cones).
     #[error("metric compensation of the handle loops: {0}")]
     Compensation(#[from] CompensationError),
+    /// The loops' turning numbers cannot be given to the compensation.
+    #[error("loop turning numbers: {0}")]
+    LoopTurning(#[from] crate::loop_turning::LoopTurningError),
     /// The T-mesh quantization (QGP) failed.
     #[error("T-mesh quantization: {0}")]
     Qgp(#[from] crate::quantize::qgp::QgpError),

@@ -21,6 +21,7 @@
 //! | [`compensation`] | metric compensation: the handles' rotations into the lattice's group (with or without flips) |
 //! | [`locate`] | where a point of an intrinsic (flipped) triangulation lies on the input surface |
 //! | [`intrinsic`] | the intrinsic route: a flat triangulation from an intrinsic one, its surface map |
+//! | [`loop_turning`] | loop targets of the compensation from a designed field's turning numbers |
 //! | [`route`] | which metric the pipeline lays out: input triangulation, intrinsic, compensated |
 //! | [`polyhedron`] | mixed triangle–quad remeshing from a user polyhedron (the paper's obelisk, Fig. 1 c–d) |
 //!
@@ -53,6 +54,7 @@ pub mod intrinsic;
 pub mod lattice;
 pub mod layout;
 pub mod locate;
+pub mod loop_turning;
 pub mod measure;
 pub mod output;
 pub mod pipeline;
@@ -63,4 +65,5 @@ pub mod route;
 pub use error::RemeshError;
 pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};
 pub use lattice::Lattice;
-pub use pipeline::{Remesh, RemeshOptions, Size, remesh, remesh_flat};
+pub use loop_turning::{LoopTurning, LoopTurningError};
+pub use pipeline::{Remesh, RemeshOptions, Size, remesh, remesh_flat, remesh_with_loops};

@@ -8,7 +8,8 @@ use crate::flat::{FlatTriangulation, SurfaceMap};
 use crate::lattice::Lattice;
 use crate::layout::{LayoutOptions, SeamlessLayout};
 use crate::quantize::{QuantizeOptions, Quantized, quantize};
-use crate::route::{RouteReport, flat_metric};
+use crate::loop_turning::LoopTurning;
+use crate::route::{RouteReport, flat_metric_with_loops};
 use crate::{RemeshError, measure};
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic};
 use metrosy_metric::ConeSpec;
@@ -149,13 +150,27 @@ pub struct Remesh {
 /// ([`crate::route`]); output vertices are placed on the input surface by barycentric
 /// interpolation or by point location through the intrinsic triangulation.
 pub fn remesh(mesh: &SurfaceMesh, spec: &ConeSpec, options: &RemeshOptions) -> Result<Remesh, RemeshError> {
+    remesh_with_loops(mesh, spec, &[], options)
+}
+
+/// [`remesh`] with the lattice frame's turning number prescribed along each of `loops` (dual
+/// loops of `mesh`, e.g. a designed field's spec loops; [`crate::loop_turning`]): on genus ≥ 1
+/// the compensation gives each its rotation, the remaining handle loops the nearest multiple.
+/// Loops on genus 0, more than `2g`, dependent in homology, or with a turning number the lattice
+/// or the compensation cannot reach are refused ([`crate::LoopTurningError`], naming the loop).
+pub fn remesh_with_loops(
+    mesh: &SurfaceMesh,
+    spec: &ConeSpec,
+    loops: &[LoopTurning],
+    options: &RemeshOptions,
+) -> Result<Remesh, RemeshError> {
     check_surface(mesh.connectivity())?;
     let cones = options.lattice.check_spec(spec)?;
     if let Some(&(vertex, k)) = cones.iter().find(|c| options.lattice.cone_valence(c.1) < 2) {
         return Err(RemeshError::ConeValence { vertex, k, valence: options.lattice.cone_valence(k) });
     }
     let t0 = Instant::now();
-    let routed = flat_metric(mesh, spec, options.lattice, !cones.is_empty(), options.metric_limit)?;
+    let routed = flat_metric_with_loops(mesh, spec, options.lattice, !cones.is_empty(), options.metric_limit, loops)?;
     let metric = t0.elapsed().as_secs_f64();
     let mut r = remesh_flat(mesh, routed.flat, &routed.surface, &cones, options)?;
     r.timings.metric += metric;

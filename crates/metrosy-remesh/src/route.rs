@@ -7,23 +7,26 @@
 //!   and points go to the input surface through [`IntrinsicLocator`].
 //! - **Compensated**: on genus ≥ 1 with cones the handle loops' rotations of a conformal metric
 //!   are not lattice rotations (Theorem 3.5); the metric is compensated with flips
-//!   ([`compensate_with_flips`], each loop to the nearest multiple of `2π/N`), starting from the
+//!   ([`compensate_with_flips`], each loop to the nearest multiple of `2π/N`, or to the turning
+//!   numbers given to [`flat_metric_with_loops`], [`crate::loop_turning`]), starting from the
 //!   flat cone metric on the input triangulation when it exists and from the input's lengths
 //!   otherwise (or when the first start does not converge), and laid out on the compensated
 //!   intrinsic triangulation.
 //!
 //! A surface of genus ≥ 1 without cones needs no compensation: a flat metric without cones has
-//! no rotational holonomy.
+//! no rotational holonomy (with loop turning numbers given it takes the compensated route all the
+//! same, so that they are checked and reported).
 
 use crate::RemeshError;
-use crate::compensation::{CompensationError, CompensationOptions, LoopTargets, compensate_with_flips};
+use crate::compensation::{CompensationError, CompensationOptions, compensate_with_flips};
 use crate::flat::{FlatTriangulation, InputSurface, SurfaceMap};
 use crate::intrinsic::LocatedSurface;
 use crate::lattice::Lattice;
 use crate::locate::IntrinsicLocator;
+use crate::loop_turning::{LoopTurning, plan};
 use metrosy_holonomy::{BasisOptions, DualLoop, HomologyBasis};
 use metrosy_mesh::nalgebra::Point3;
-use metrosy_mesh::{FaceId, SurfaceMesh};
+use metrosy_mesh::{FaceId, HalfedgeId, SurfaceMesh};
 use metrosy_metric::{ConeSpec, Flips, MetricError, NewtonOptions, vertex_scaling};
 
 /// How the flat metric was made.
@@ -74,6 +77,13 @@ pub struct RouteReport {
     pub max_log_change: f64,
     /// Input faces that fold in the metric (no output vertex is located through them).
     pub folded_input_faces: usize,
+    /// Per loop given a turning number ([`flat_metric_with_loops`]), in units of `2π/order`: the
+    /// prescribed turning and the start metric's own `−τ(γ)` (the compensation's loops start
+    /// with these, in this order).
+    pub loop_turning: Vec<(i64, f64)>,
+    /// The compensation's loops carried onto the laid-out triangulation: halfedges of
+    /// [`Routed::flat`]'s connectivity crossed (the given loops first); empty on the other routes.
+    pub layout_loops: Vec<Vec<HalfedgeId>>,
 }
 
 /// The surface map of a route.
@@ -114,9 +124,25 @@ pub fn flat_metric<'a>(
     has_cones: bool,
     limit: f64,
 ) -> Result<Routed<'a>, RemeshError> {
+    flat_metric_with_loops(mesh, spec, lattice, has_cones, limit, &[])
+}
+
+/// [`flat_metric`] whose compensation gives each of `loops` its turning number
+/// ([`crate::loop_turning`]); the other handle loops go to the nearest multiple.
+pub fn flat_metric_with_loops<'a>(
+    mesh: &'a SurfaceMesh,
+    spec: &ConeSpec,
+    lattice: Lattice,
+    has_cones: bool,
+    limit: f64,
+    loops: &[LoopTurning],
+) -> Result<Routed<'a>, RemeshError> {
+    if !loops.is_empty() && mesh.genus() == 0 {
+        return Err(crate::loop_turning::LoopTurningError::GenusZero { count: loops.len() }.into());
+    }
     let on_input = FlatTriangulation::on_input(mesh, spec, limit);
-    if mesh.genus() > 0 && has_cones {
-        return compensated(mesh, spec, lattice, on_input, limit);
+    if mesh.genus() > 0 && (has_cones || !loops.is_empty()) {
+        return compensated(mesh, spec, lattice, on_input, limit, loops, has_cones);
     }
     let refusal = match on_input {
         Ok(flat) => {
@@ -132,6 +158,8 @@ pub fn flat_metric<'a>(
                 flips: 0,
                 max_log_change: 0.0,
                 folded_input_faces: 0,
+                loop_turning: Vec::new(),
+                layout_loops: Vec::new(),
             };
             return Ok(Routed { flat, surface: RouteSurface::Input(InputSurface::new(mesh)), report });
         }
@@ -167,6 +195,8 @@ pub fn flat_metric<'a>(
         flips: tri.flips(),
         max_log_change: 0.0,
         folded_input_faces: locator.folded_faces().len(),
+        loop_turning: Vec::new(),
+        layout_loops: Vec::new(),
     };
     Ok(Routed { flat, surface: RouteSurface::Located(Box::new(LocatedSurface::new(locator))), report })
 }
@@ -179,6 +209,8 @@ fn compensated<'a>(
     lattice: Lattice,
     on_input: Result<FlatTriangulation, RemeshError>,
     limit: f64,
+    given: &[LoopTurning],
+    has_cones: bool,
 ) -> Result<Routed<'a>, RemeshError> {
     let options = CompensationOptions::default().with_order(lattice.order());
     let input_refusal = on_input.as_ref().err().map(ToString::to_string);
@@ -190,8 +222,9 @@ fn compensated<'a>(
     let mut last: Option<CompensationError> = None;
     for (start, lengths) in starts {
         let basis = HomologyBasis::new(mesh, &lengths, &BasisOptions::default())?;
-        let loops: Vec<DualLoop> = basis.handles().map(|g| g.dual_loop.clone()).collect();
-        let c = match compensate_with_flips(mesh, &lengths, spec.target(), &loops, &LoopTargets::Nearest, &options) {
+        let planned = plan(mesh, &lengths, &basis, given, lattice.order(), has_cones)?;
+        let loops: Vec<DualLoop> = planned.loops;
+        let c = match compensate_with_flips(mesh, &lengths, spec.target(), &loops, &planned.targets, &options) {
             Ok(c) => c,
             Err(e) => {
                 last = Some(e);
@@ -217,10 +250,24 @@ fn compensated<'a>(
             flips: c.flips,
             max_log_change: c.max_log_change,
             folded_input_faces: locator.folded_faces().len(),
+            loop_turning: planned.turning,
+            layout_loops: on_glued(&c.triangulation, &c.loops),
         };
         return Ok(Routed { flat, surface: RouteSurface::Located(Box::new(LocatedSurface::new(locator))), report });
     }
     Err(last.map_or(RemeshError::Quantization { reason: "no compensation start" }, RemeshError::Compensation))
+}
+
+/// Intrinsic loops (intrinsic halfedges) as halfedges of the glued mesh of
+/// [`FlatTriangulation::from_intrinsic`] (side `3f + i` for the `i`-th halfedge of face `f`).
+fn on_glued(tri: &metrosy_metric::IntrinsicTriangulation, loops: &[Vec<u32>]) -> Vec<Vec<HalfedgeId>> {
+    let mut side = vec![0u32; 2 * tri.num_edges()];
+    for f in 0..tri.num_faces() {
+        for (i, &h) in tri.face_halfedges(f).iter().enumerate() {
+            side[h as usize] = (3 * f + i) as u32;
+        }
+    }
+    loops.iter().map(|l| l.iter().filter_map(|&h| side.get(h as usize)).map(|&s| HalfedgeId(s)).collect()).collect()
 }
 
 /// Each loop's rotation in the metric `lengths` (before compensation).
