@@ -46,7 +46,9 @@ pub struct LoopTurning {
 pub enum LoopTurningError {
     /// Loops given on a surface of genus 0 (no handle loops: every loop's turning follows from the
     /// cones).
-    #[error("{count} loop turning numbers given for a surface of genus 0: it has no handle loops, every loop's turning follows from the cones")]
+    #[error(
+        "{count} loop turning numbers given for a surface of genus 0: it has no handle loops, every loop's turning follows from the cones"
+    )]
     GenusZero {
         /// Loops given.
         count: usize,
@@ -72,7 +74,9 @@ pub enum LoopTurningError {
         expected: usize,
     },
     /// A turning number the lattice's rotations cannot hold.
-    #[error("loop {index}: turning {turning} (units of 2π/{n}) is not a multiple of 2π/{order}, the lattice's rotations")]
+    #[error(
+        "loop {index}: turning {turning} (units of 2π/{n}) is not a multiple of 2π/{order}, the lattice's rotations"
+    )]
     NotInLattice {
         /// The loop's index.
         index: usize,
@@ -84,7 +88,9 @@ pub enum LoopTurningError {
         order: u32,
     },
     /// Without cones a flat metric has no rotation: every loop turns by a multiple of 2π.
-    #[error("loop {index}: turning {turning} (units of 2π/{n}) is not a multiple of 2π; without cones the lattice frame comes back unturned")]
+    #[error(
+        "loop {index}: turning {turning} (units of 2π/{n}) is not a multiple of 2π; without cones the lattice frame comes back unturned"
+    )]
     NoCones {
         /// The loop's index.
         index: usize,
@@ -94,13 +100,17 @@ pub enum LoopTurningError {
         n: u32,
     },
     /// A loop homologous to a combination of the loops before it (or to zero).
-    #[error("loop {index}: homologous to a combination of the loops before it (or bounding a region); its turning is fixed by theirs and the cones'")]
+    #[error(
+        "loop {index}: homologous to a combination of the loops before it (or bounding a region); its turning is fixed by theirs and the cones'"
+    )]
     Dependent {
         /// The loop's index.
         index: usize,
     },
     /// A turning number half a turn or more from the start metric's own.
-    #[error("loop {index}: turning {turning} (units of 2π/{n}) is half a turn or more from the metric's own {natural:.3}; the compensation reaches the turning numbers within less than half a turn of it")]
+    #[error(
+        "loop {index}: turning {turning} (units of 2π/{n}) is half a turn or more from the metric's own {natural:.3}; the compensation reaches the turning numbers within less than half a turn of it"
+    )]
     OutOfReach {
         /// The loop's index.
         index: usize,
@@ -205,7 +215,12 @@ pub(crate) fn plan(
         let natural = -tau / step;
         // Reached: the T + 2πj nearest −τ_s (module docs); j = 0 only within half a turn.
         if (u - natural).abs() * step >= PI - 1e-9 {
-            return Err(LoopTurningError::OutOfReach { index, turning: g.turning, n: g.n, natural: natural * f64::from(g.n) / f64::from(order) });
+            return Err(LoopTurningError::OutOfReach {
+                index,
+                turning: g.turning,
+                n: g.n,
+                natural: natural * f64::from(g.n) / f64::from(order),
+            });
         }
         targets.push(u * step);
         turning.push((u as i64, natural));

@@ -81,11 +81,8 @@ fn check_output(r: &Remesh, label: &str) {
 /// Remeshes with `turning` on `loops` and returns the measured turning numbers.
 fn run(mesh: &SurfaceMesh, sings: &[(VertexId, i32)], loops: &[DualLoop], turning: &[i64], faces: usize) -> Vec<f64> {
     let (spec, _) = Lattice::Square.spec_from_sings(mesh, 4, sings).unwrap();
-    let given: Vec<LoopTurning> = loops
-        .iter()
-        .zip(turning)
-        .map(|(l, &t)| LoopTurning { dual_loop: l.clone(), turning: t, n: 4 })
-        .collect();
+    let given: Vec<LoopTurning> =
+        loops.iter().zip(turning).map(|(l, &t)| LoopTurning { dual_loop: l.clone(), turning: t, n: 4 }).collect();
     let options = RemeshOptions::default().with_size(Size::Faces(faces)).with_hausdorff_samples(0);
     let r = remesh_with_loops(mesh, &spec, &given, &options).unwrap_or_else(|e| panic!("{turning:?}: {e}"));
     let label = format!("turning {turning:?}");
@@ -104,43 +101,33 @@ fn run(mesh: &SurfaceMesh, sings: &[(VertexId, i32)], loops: &[DualLoop], turnin
         .collect()
 }
 
-/// Two choices (the nearest turning numbers on either side of the metric's own) on the handle
-/// loops of the input's basis; each measured exactly as prescribed, and the choices differ.
-fn two_choices(mesh: &SurfaceMesh, sings: &[(VertexId, i32)], faces: usize, label: &str) {
+/// The given choices of turning numbers on the handle loops of the input's own basis (not the
+/// remesher's, which is built on the start metric): each measured exactly as prescribed, and the
+/// choices differ. The metric's own turning is read from a refusal (3 turns is out of reach).
+fn choices(mesh: &SurfaceMesh, sings: &[(VertexId, i32)], faces: usize, choices: &[[i64; 2]], label: &str) {
     let basis = HomologyBasis::new(mesh, &mesh.edge_lengths(), &BasisOptions::default()).unwrap();
     let loops: Vec<DualLoop> = basis.handles().map(|g| g.dual_loop.clone()).collect();
     assert_eq!(loops.len(), 2, "{label}: genus 1");
-    // The metric's own turning, from a refusal: 3 turns is out of every loop's reach.
     let (spec, _) = Lattice::Square.spec_from_sings(mesh, 4, sings).unwrap();
     let options = RemeshOptions::default().with_size(Size::Faces(faces)).with_hausdorff_samples(0);
-    let mut natural = Vec::new();
     for (i, l) in loops.iter().enumerate() {
         let given = [LoopTurning { dual_loop: l.clone(), turning: 12, n: 4 }];
         match remesh_with_loops(mesh, &spec, &given, &options) {
-            Err(RemeshError::LoopTurning(LoopTurningError::OutOfReach { index: 0, natural: x, .. })) => natural.push(x),
+            Err(RemeshError::LoopTurning(LoopTurningError::OutOfReach { index: 0, natural, .. })) => {
+                println!("{label}: loop {i}: the metric's own turning {natural:.4}");
+            }
             other => panic!("{label}: loop {i}: expected out of reach, got {:?}", other.map(|_| ())),
         }
     }
-    let a: Vec<i64> = natural.iter().map(|x| x.round() as i64).collect();
-    // The second choice: the other neighbour of the metric's own value on the loop where it is
-    // nearest to half-way (the smallest change of the metric), the nearest on the other loop.
-    let far = (0..natural.len())
-        .min_by(|&i, &j| {
-            let d = |k: usize| 0.5 - (natural[k] - a[k] as f64).abs();
-            d(i).total_cmp(&d(j))
-        })
-        .unwrap_or(0);
-    let mut b = a.clone();
-    b[far] = if natural[far] >= a[far] as f64 { a[far] + 1 } else { a[far] - 1 };
-    println!("{label}: natural {natural:?}, choices {a:?} and {b:?}");
-    for choice in [&a, &b] {
+    for choice in choices {
         let measured = run(mesh, sings, &loops, choice, faces);
         println!("{label}: prescribed {choice:?}, measured {measured:?}");
         for (i, (&m, &t)) in measured.iter().zip(choice.iter()).enumerate() {
             assert!((m - t as f64).abs() < 1e-6, "{label}: loop {i}: measured {m}, prescribed {t}");
         }
     }
-    assert_ne!(a, b);
+    let distinct: HashSet<_> = choices.iter().collect();
+    assert_eq!(distinct.len(), choices.len(), "{label}: the choices differ");
 }
 
 fn torus_cones() -> (SurfaceMesh, Vec<(VertexId, i32)>) {
@@ -152,17 +139,28 @@ fn torus_cones() -> (SurfaceMesh, Vec<(VertexId, i32)>) {
 #[test]
 fn torus_turning_numbers_are_the_prescribed_ones() {
     let (t, sings) = torus_cones();
-    two_choices(&t, &sings, 600, "torus");
+    choices(&t, &sings, 600, &[[1, 0], [0, 1]], "torus");
 }
 
 #[test]
 fn rocker_arm_turning_numbers_are_the_prescribed_ones() {
     let Some(path) = metrosy_testkit::mesh_file("rocker_arm_1250.obj") else { return };
     let mesh = io::load(path).unwrap();
-    let options = metrosy_rosy::cones::ConeOptions::for_order(4)
-        .with_strategy(metrosy_rosy::cones::ConeStrategy::LowDistortion);
+    let options =
+        metrosy_rosy::cones::ConeOptions::for_order(4).with_strategy(metrosy_rosy::cones::ConeStrategy::LowDistortion);
     let sings = metrosy_rosy::cones::auto_cones(&mesh, &options).unwrap().singularities;
-    two_choices(&mesh, &sings, 800, "rocker_arm_1250");
+    // Its own turning is (0.011, −0.743): [0, −2] is 1.26 quarter turns from it.
+    choices(&mesh, &sings, 800, &[[0, -1], [-1, -1], [0, -2]], "rocker_arm_1250");
+}
+
+#[test]
+fn bob_small_turning_numbers_are_the_prescribed_ones() {
+    let Some(path) = metrosy_testkit::mesh_file("bob_small.obj") else { return };
+    let mesh = io::load(path).unwrap();
+    let options =
+        metrosy_rosy::cones::ConeOptions::for_order(4).with_strategy(metrosy_rosy::cones::ConeStrategy::LowDistortion);
+    let sings = metrosy_rosy::cones::auto_cones(&mesh, &options).unwrap().singularities;
+    choices(&mesh, &sings, 800, &[[0, -1], [0, 0]], "bob_small");
 }
 
 #[test]
@@ -179,21 +177,18 @@ fn bad_loops_are_refused_with_the_loop_named() {
         Err(RemeshError::LoopTurning(e)) => e,
         other => panic!("expected a loop refusal, got {:?}", other.map(|_| ())),
     };
-    assert_eq!(err(&given(&[&loops[0], &loops[1], &loops[0]], 0, 4)), LoopTurningError::TooMany {
-        given: 3,
-        genus: 1,
-        max: 2
-    });
+    assert_eq!(
+        err(&given(&[&loops[0], &loops[1], &loops[0]], 0, 4)),
+        LoopTurningError::TooMany { given: 3, genus: 1, max: 2 }
+    );
     assert_eq!(err(&given(&[&loops[0], &loops[0]], 0, 4)), LoopTurningError::Dependent { index: 1 });
     let around = DualLoop::around_vertex(&t, VertexId(5)).unwrap();
     assert_eq!(err(&given(&[&around], 0, 4)), LoopTurningError::Dependent { index: 0 });
     // A quarter turn in units of 2π/8 is 1/8 of a turn: not a lattice rotation.
-    assert_eq!(err(&given(&[&loops[1]], 1, 8)), LoopTurningError::NotInLattice {
-        index: 0,
-        turning: 1,
-        n: 8,
-        order: 4
-    });
+    assert_eq!(
+        err(&given(&[&loops[1]], 1, 8)),
+        LoopTurningError::NotInLattice { index: 0, turning: 1, n: 8, order: 4 }
+    );
     let sphere = shapes::icosphere(2);
     let cube: Vec<_> = [0, 3, 5, 7, 12, 20, 30, 40].iter().map(|&i| (VertexId(i), 1)).collect();
     let (sspec, _) = Lattice::Square.spec_from_sings(&sphere, 4, &cube).unwrap();
