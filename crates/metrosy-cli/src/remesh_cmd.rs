@@ -8,7 +8,7 @@ use crate::{CliError, input, outputs::Outputs, spec};
 use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::Point3;
 use metrosy::remesh::quantize::Quantization;
-use metrosy::remesh::{Lattice, RemeshError, RemeshOptions, Size, output, remesh};
+use metrosy::remesh::{Lattice, LoopTurning, RemeshError, RemeshOptions, Size, output, remesh, remesh_with_loops};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::io::format_sings;
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
@@ -60,7 +60,10 @@ impl QuantizationArg {
 pub(crate) struct RemeshArgs {
     /// The mesh (OBJ, OFF, PLY or builtin:NAME); closed.
     mesh: String,
-    /// The cones: a `.sings` (index k/N is curvature 2πk/N) or a JSON spec. Without it the cones
+    /// The cones: a `.sings` (index k/N is curvature 2πk/N) or a JSON spec, whose `loops`
+    /// (`{"faces" | "vertices", "turning"}`, turning in units of 2π/N) give the turning number of
+    /// the lattice frame along each loop (genus ≥ 1; at most 2g independent loops, each within
+    /// half a turn of the metric's own, report.json `route.loop_turning`). Without it the cones
     /// are placed automatically at the lattice's order (N = 4 for quads, 6 for triangles) and
     /// written as spec.sings.
     #[arg(long)]
@@ -105,7 +108,8 @@ fn failure(e: RemeshError) -> CliError {
         | RemeshError::Cone(_)
         | RemeshError::Boundary { .. }
         | RemeshError::Components { .. }
-        | RemeshError::Option { .. } => 2,
+        | RemeshError::Option { .. }
+        | RemeshError::LoopTurning(_) => 2,
         _ => 1,
     };
     CliError { message: format!("remesh: {e}"), code }
@@ -132,13 +136,20 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     };
     let (r, auto) = match &args.spec {
         Some(path) => {
-            let sings = spec::read_sings(path, &mesh)?;
-            let (cone_spec, _) = lattice.spec_from_sings(&mesh, sings.n, &sings.singularities).map_err(failure)?;
+            // A .sings or a JSON spec; the JSON spec's loops (turning numbers in units of 2π/N)
+            // become the compensation's loop targets (metrosy::remesh::loop_turning).
+            let design = spec::read(path, &mesh)?;
+            let (cone_spec, _) = lattice.spec_from_sings(&mesh, design.n, &design.singularities).map_err(failure)?;
+            let loops: Vec<LoopTurning> = design
+                .turning
+                .iter()
+                .map(|c| LoopTurning { dual_loop: c.dual_loop.clone(), turning: c.turning, n: design.n })
+                .collect();
             let options = RemeshOptions::default()
                 .with_lattice(lattice)
                 .with_size(size)
                 .with_quantization(args.quantization.strategy());
-            (remesh(&mesh, &cone_spec, &options).map_err(failure)?, None)
+            (remesh_with_loops(&mesh, &cone_spec, &loops, &options).map_err(failure)?, None)
         }
         None => {
             let (r, auto) = remesh_auto(&mesh, lattice, size, args, quiet)?;
@@ -417,6 +428,9 @@ fn route(r: &metrosy::remesh::Remesh) -> serde_json::Value {
         "flips": t.flips,
         "max_log_change": t.max_log_change,
         "folded_input_faces": t.folded_input_faces,
+        // Per spec loop: the turning number asked for and the start metric's own, in units of
+        // 2π/order (the lattice's).
+        "loop_turning": t.loop_turning.iter().map(|&(p, n)| serde_json::json!({"prescribed": p, "metric_own": n})).collect::<Vec<_>>(),
     })
 }
 
