@@ -44,8 +44,7 @@ fn measured_turning(t: &HalfedgeMesh, uv: &dyn Fn(HalfedgeId) -> Vector2<f64>, h
         d.y.atan2(d.x) - base(h)
     };
     let mut total = 0.0;
-    for i in 0..m {
-        let h = hs[i];
+    for (i, &h) in hs.iter().enumerate() {
         let jump = red(theta(t.twin(h)) - theta(h) - rho(h), 4.0);
         total += jump - red(alpha((i + 1) % m) - alpha(i) - rho(h), 1.0);
     }
