@@ -188,6 +188,12 @@ fn bad_loops_are_refused_with_the_loop_named() {
         err(&given(&[&loops[1]], 1, 8)),
         LoopTurningError::NotInLattice { index: 0, turning: 1, n: 8, order: 4 }
     );
+    // Without cones the frame comes back unturned: a quarter turn is refused.
+    let (flat, _) = Lattice::Square.spec_from_sings(&t, 4, &[]).unwrap();
+    match remesh_with_loops(&t, &flat, &given(&[&loops[0]], 1, 4), &options) {
+        Err(RemeshError::LoopTurning(LoopTurningError::NoCones { index: 0, turning: 1, n: 4 })) => {}
+        other => panic!("no cones: {:?}", other.map(|_| ())),
+    }
     let sphere = shapes::icosphere(2);
     let cube: Vec<_> = [0, 3, 5, 7, 12, 20, 30, 40].iter().map(|&i| (VertexId(i), 1)).collect();
     let (sspec, _) = Lattice::Square.spec_from_sings(&sphere, 4, &cube).unwrap();
