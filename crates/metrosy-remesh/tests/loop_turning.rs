@@ -141,6 +141,20 @@ fn torus_turning_numbers_are_the_prescribed_ones() {
     choices(&t, &sings, 600, &[[1, 0], [0, 1]], "torus");
 }
 
+/// Loops that are not the remesher's: a reversed loop (its turning negated), and one loop alone
+/// (the basis completed by an independent handle loop).
+#[test]
+fn torus_reversed_and_single_loops() {
+    let (t, sings) = torus_cones();
+    let basis = HomologyBasis::new(&t, &t.edge_lengths(), &BasisOptions::default()).unwrap();
+    let loops: Vec<DualLoop> = basis.handles().map(|g| g.dual_loop.clone()).collect();
+    let reversed = [loops[0].reversed(&t), loops[1].clone()];
+    let m = run(&t, &sings, &reversed, &[-1, 0], 600);
+    assert!((m[0] + 1.0).abs() < 1e-6 && m[1].abs() < 1e-6, "reversed: measured {m:?}");
+    let m = run(&t, &sings, &loops[1..], &[1], 600);
+    assert!((m[0] - 1.0).abs() < 1e-6, "single loop: measured {m:?}");
+}
+
 #[test]
 fn rocker_arm_turning_numbers_are_the_prescribed_ones() {
     let Some(path) = metrosy_testkit::mesh_file("rocker_arm_1250.obj") else { return };
