@@ -14,7 +14,7 @@ use crate::scheme::{Model, RoundOff, State, evaluate, evaluate_with};
 use crate::setup::Setup;
 use metrosy_mesh::FaceId;
 use metrosy_sparse::LaplacianPattern;
-use metrosy_sparse::{Ordering, Par, SpdSolver};
+use metrosy_sparse::{Par, SpdSolver};
 
 /// A scheme on its triangulation: the model, and whether it flips before each evaluation.
 pub(crate) struct Solve<M> {
@@ -99,36 +99,23 @@ impl Record {
 
 /// The Hessian on the current connectivity, re-analysed only after flips. (A pattern holding every
 /// vertex pair seen, which would spare re-analyses, was tried: on a 1M-face torus its extra fill
-/// cost more time and memory than the analyses it saved.) A re-analysis keeps the fill-reducing
-/// ordering of the first one, which was most of an analysis's time: flips change the pattern
-/// locally, so the old ordering stays good; should the fill still grow past
-/// [`Hessian::REORDER_FILL`] times the ordering's own, a new ordering is made.
+/// cost more time and memory than the analyses it saved. So was keeping the first analysis's
+/// fill-reducing ordering for the re-analyses: on that torus the flips of the first steps are not
+/// local, and the old ordering's symbolic analysis alone took 12 s and 4 GB more.)
 struct Hessian {
     flips: usize,
     pattern: LaplacianPattern,
     solver: SpdSolver,
-    ordering: Option<Ordering>,
     /// Whether the solver holds a factor (of the last state [`Hessian::step`] was given).
     factorized: bool,
 }
 
 impl Hessian {
-    /// How much more fill than its own analysis had an ordering may give before it is replaced.
-    const REORDER_FILL: f64 = 1.2;
-
-    fn new(tri: &IntrinsicTriangulation, setup: &Setup, ordering: Option<Ordering>) -> Result<Self, MetricError> {
+    fn new(tri: &IntrinsicTriangulation, setup: &Setup) -> Result<Self, MetricError> {
         let edges: Vec<[usize; 2]> = (0..tri.num_edges()).map(|e| tri.edge_vertices(e)).collect();
         let pattern = LaplacianPattern::from_edges(tri.num_vertices(), &edges);
-        let symbolic = pattern.matrix().symbolic();
-        if let Some(ordering) = ordering {
-            let solver = SpdSolver::with_ordering(symbolic, &setup.pinned, &ordering)?;
-            if (solver.factor_len() as f64) <= Self::REORDER_FILL * ordering.factor_len() as f64 {
-                return Ok(Self { flips: tri.flips(), pattern, solver, ordering: Some(ordering), factorized: false });
-            }
-        }
-        let solver = SpdSolver::new(symbolic, &setup.pinned)?;
-        let ordering = solver.ordering();
-        Ok(Self { flips: tri.flips(), pattern, solver, ordering, factorized: false })
+        let solver = SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?;
+        Ok(Self { flips: tri.flips(), pattern, solver, factorized: false })
     }
 
     /// The Newton step `δ` with `H(u) δ = K̂ − K(u)`, `δ = 0` at pinned vertices.
@@ -141,8 +128,8 @@ impl Hessian {
     ) -> Result<Vec<f64>, MetricError> {
         if this.as_ref().is_none_or(|h| h.flips != tri.flips()) {
             // The old factor goes first: two factors of a large mesh need not coexist.
-            let ordering = this.take().and_then(|h| h.ordering);
-            *this = Some(Self::new(tri, setup, ordering)?);
+            *this = None;
+            *this = Some(Self::new(tri, setup)?);
         }
         let h = this.as_mut().expect("just built");
         h.solver.set_parallelism(par);

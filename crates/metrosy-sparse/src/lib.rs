@@ -30,4 +30,4 @@ mod solver;
 
 pub use faer::Par;
 pub use pattern::LaplacianPattern;
-pub use solver::{LaplacianSolver, Ordering, SolverError, SpdSolver};
+pub use solver::{LaplacianSolver, SolverError, SpdSolver};

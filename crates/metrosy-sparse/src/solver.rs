@@ -16,8 +16,7 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
-use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
@@ -35,18 +34,6 @@ pub enum SolverError {
         size: usize,
         /// What is wrong.
         why: &'static str,
-    },
-    /// An ordering given to [`SpdSolver::with_ordering`] was made for other unknowns.
-    #[error("the ordering was made for {ordering_free} free of {ordering_size} unknowns, not {free} free of {size}")]
-    OrderingMismatch {
-        /// The matrix size.
-        size: usize,
-        /// Free unknowns of this analysis.
-        free: usize,
-        /// The matrix size of the ordering's analysis.
-        ordering_size: usize,
-        /// Free unknowns of the ordering's analysis.
-        ordering_free: usize,
     },
     /// The matrix is not square.
     #[error("the matrix is {rows} × {cols}, not square")]
@@ -173,24 +160,6 @@ pub struct SpdSolver {
     parallelism: Par,
 }
 
-/// A fill-reducing ordering of an [`SpdSolver`]'s reduced system ([`SpdSolver::ordering`]), to
-/// analyse a changed pattern on the same unknowns without ordering again.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Ordering {
-    size: usize,
-    free: Vec<usize>,
-    forward: Vec<usize>,
-    inverse: Vec<usize>,
-    factor_len: usize,
-}
-
-impl Ordering {
-    /// The fill ([`SpdSolver::factor_len`]) of the analysis the ordering was made by.
-    pub fn factor_len(&self) -> usize {
-        self.factor_len
-    }
-}
-
 /// The sparse Laplacian-type solver of the metric and holonomy crates; another name for [`SpdSolver`].
 pub type LaplacianSolver = SpdSolver;
 
@@ -229,46 +198,6 @@ impl SpdSolver {
     /// Analyses the pattern of a symmetric matrix (both triangles stored) with the unknowns in
     /// `pinned` eliminated. Duplicates in `pinned` are allowed.
     pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>, pinned: &[usize]) -> Result<Self, SolverError> {
-        Self::analyse(pattern, pinned, None)
-    }
-
-    /// [`SpdSolver::new`] with a fill-reducing ordering taken from an earlier analysis
-    /// ([`SpdSolver::ordering`]) instead of a new one: for a pattern that differs from the earlier
-    /// one only locally (a Newton method's Hessian after edge flips), where computing the ordering
-    /// is most of the analysis and the old ordering is as good. The unknowns left free by
-    /// `pinned` must be those of the earlier analysis.
-    pub fn with_ordering(
-        pattern: SymbolicSparseColMatRef<'_, usize>,
-        pinned: &[usize],
-        ordering: &Ordering,
-    ) -> Result<Self, SolverError> {
-        Self::analyse(pattern, pinned, Some(ordering))
-    }
-
-    /// The fill-reducing ordering of this analysis, for [`SpdSolver::with_ordering`] (`None` when
-    /// faer chose no permutation).
-    pub fn ordering(&self) -> Option<Ordering> {
-        let perm = self.symbolic.perm()?;
-        let (forward, inverse) = perm.arrays();
-        Some(Ordering {
-            size: self.size,
-            free: self.free.clone(),
-            forward: forward.to_vec(),
-            inverse: inverse.to_vec(),
-            factor_len: self.symbolic.len_val(),
-        })
-    }
-
-    /// How many values the Cholesky factor stores (its fill): what an ordering is judged by.
-    pub fn factor_len(&self) -> usize {
-        self.symbolic.len_val()
-    }
-
-    fn analyse(
-        pattern: SymbolicSparseColMatRef<'_, usize>,
-        pinned: &[usize],
-        ordering: Option<&Ordering>,
-    ) -> Result<Self, SolverError> {
         let (rows, cols) = (pattern.nrows(), pattern.ncols());
         if rows != cols {
             return Err(SolverError::NotSquare { rows, cols });
@@ -320,22 +249,9 @@ impl SpdSolver {
         let values = vec![0.0; row_idx.len()];
         let reduced_pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let reduced = SparseColMat::new(reduced_pattern, values);
-        let order = match ordering {
-            None => SymmetricOrdering::Amd,
-            Some(o) => {
-                if o.size != size || o.free != free {
-                    return Err(SolverError::OrderingMismatch {
-                        size,
-                        free: free.len(),
-                        ordering_size: o.size,
-                        ordering_free: o.free.len(),
-                    });
-                }
-                SymmetricOrdering::Custom(PermRef::new_checked(&o.forward, &o.inverse, n))
-            }
-        };
-        let symbolic = factorize_symbolic_cholesky(reduced.symbolic(), Side::Lower, order, Default::default())
-            .map_err(|e| SolverError::Faer(format!("{e:?}")))?;
+        let symbolic =
+            factorize_symbolic_cholesky(reduced.symbolic(), Side::Lower, Default::default(), Default::default())
+                .map_err(|e| SolverError::Faer(format!("{e:?}")))?;
         let symbolic = Arc::new(symbolic);
         Ok(Self {
             size,
@@ -695,33 +611,5 @@ mod tests {
         assert_eq!(solver.solve(&[1.0]).unwrap_err(), SolverError::NotFactorized);
         solver.factorize_values(pattern.values()).unwrap();
         assert_eq!(solver.solve(&[1.0]).unwrap_err(), SolverError::VectorLength { got: 1, expected: n });
-    }
-
-    /// A pattern changed locally (one more edge), analysed with the ordering of the old one,
-    /// solves as a fresh analysis does; an ordering of other free unknowns is refused.
-    #[test]
-    fn an_ordering_carries_over_to_a_changed_pattern() {
-        let (mesh, pattern) = laplacian();
-        let n = mesh.num_vertices();
-        let old = SpdSolver::new(pattern.matrix().symbolic(), &[3]).unwrap();
-        let ordering = old.ordering().expect("AMD permutes");
-        assert_eq!(ordering.factor_len(), old.factor_len());
-        let mut edges: Vec<[usize; 2]> = mesh.edges().map(|e| mesh.edge_vertices(e).map(|v| v.index())).collect();
-        let far = (0..n).find(|&j| j != 0 && edges.iter().all(|e| *e != [0, j] && *e != [j, 0])).unwrap();
-        edges.push([0, far]);
-        let mut changed = LaplacianPattern::from_edges(n, &edges);
-        let weights: Vec<f64> = (0..edges.len()).map(|e| 1.0 + 0.1 * (e as f64).sin()).collect();
-        changed.fill_slice(&weights);
-        let mut reused = SpdSolver::with_ordering(changed.matrix().symbolic(), &[3], &ordering).unwrap();
-        let mut fresh = SpdSolver::new(changed.matrix().symbolic(), &[3]).unwrap();
-        reused.factorize_values(changed.values()).unwrap();
-        fresh.factorize_values(changed.values()).unwrap();
-        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.29).sin()).collect();
-        let (x, y) = (reused.solve(&b).unwrap(), fresh.solve(&b).unwrap());
-        assert!(x.iter().zip(&y).all(|(a, b)| (a - b).abs() < 1e-10 * (1.0 + b.abs())));
-        assert!(matches!(
-            SpdSolver::with_ordering(changed.matrix().symbolic(), &[4], &ordering),
-            Err(SolverError::OrderingMismatch { .. })
-        ));
     }
 }
