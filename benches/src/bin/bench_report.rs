@@ -140,9 +140,10 @@ fn main() {
         let _ = writeln!(md, "| {goal} | {measured} | {} |", if *met { "yes" } else { "**no**" });
     }
     let out = root.join("docs/BENCHMARKS.md");
-    // The sections of other tools (`--bin pictures`, `--bin remesh_100k`) are kept as they were.
+    // The sections of other tools (`--bin pictures`, `--bin remesh_100k`) and the hand-run
+    // million-face and thread measurements are kept as they were.
     let old = std::fs::read_to_string(&out).unwrap_or_default();
-    for name in ["pictures", "remesh"] {
+    for name in ["pictures", "remesh", "million"] {
         let (begin, end) = (format!("<!-- {name}:begin -->"), format!("<!-- {name}:end -->"));
         if let (Some(a), Some(b)) = (old.find(&begin), old.find(&end)) {
             let _ = writeln!(md, "\n{}", &old[a..b + end.len()]);
