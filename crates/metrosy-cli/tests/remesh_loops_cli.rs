@@ -6,7 +6,6 @@
 //! refusal of an unreachable turning number with exit code 2 and the loop named (genus 0 and the
 //! other refusals: the library test).
 
-use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 mod common;
@@ -37,24 +36,8 @@ fn write_spec(path: &Path, cones: &str, loops: &[(Vec<u64>, i64)]) {
 
 /// χ and the number of vertices of valence ≠ 4, from the OBJ's lines.
 fn counts(obj: &str) -> (i64, usize) {
-    let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
-    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
-    let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
-    let mut nf = 0;
-    for l in obj.lines().filter(|l| l.starts_with("f ")) {
-        let f: Vec<usize> = l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect();
-        assert_eq!(f.len(), 4);
-        nf += 1;
-        for i in 0..4 {
-            let (a, b) = (f[i], f[(i + 1) % 4]);
-            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-            nbrs.entry(a).or_default().insert(b);
-            nbrs.entry(b).or_default().insert(a);
-        }
-    }
-    assert!(edges.values().all(|&u| u == 2), "not a closed manifold");
-    assert_eq!(nbrs.len(), nv);
-    (nv as i64 - edges.len() as i64 + nf, nbrs.values().filter(|n| n.len() != 4).count())
+    let (chi, hist) = common::quad_counts(obj);
+    (chi, hist.iter().filter(|(v, _)| **v != 4).map(|(_, n)| n).sum())
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! (the flat cone metric needs flips). Counts are made here from the OBJ's lines; report.json
 //! must name the route and its residuals.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::path::Path;
 
 mod common;
@@ -12,34 +12,6 @@ use common::metrosy;
 
 fn scratch(name: &str) -> common::Scratch {
     common::scratch_dir("remesh-routes", name)
-}
-
-/// χ and the valence histogram of a quad OBJ, from its lines.
-fn counts(obj: &str) -> (i64, HashMap<usize, usize>) {
-    let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
-    let faces: Vec<Vec<usize>> = obj
-        .lines()
-        .filter(|l| l.starts_with("f "))
-        .map(|l| l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect())
-        .collect();
-    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
-    let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
-    for f in &faces {
-        assert_eq!(f.len(), 4);
-        for i in 0..4 {
-            let (a, b) = (f[i], f[(i + 1) % 4]);
-            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-            nbrs.entry(a).or_default().insert(b);
-            nbrs.entry(b).or_default().insert(a);
-        }
-    }
-    assert!(edges.values().all(|&u| u == 2), "not a closed manifold");
-    assert_eq!(nbrs.len(), nv);
-    let mut hist = HashMap::new();
-    for n in nbrs.values() {
-        *hist.entry(n.len()).or_insert(0) += 1;
-    }
-    (nv as i64 - edges.len() as i64 + faces.len() as i64, hist)
 }
 
 /// Remeshes and checks the counts against the spec's cones; returns report.json.
@@ -57,7 +29,7 @@ fn remesh_and_check(mesh: &str, spec: &Path, out: &Path, chi: i64) -> serde_json
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (euler, hist) = counts(&std::fs::read_to_string(out.join("remesh.obj")).unwrap());
+    let (euler, hist) = common::quad_counts(&std::fs::read_to_string(out.join("remesh.obj")).unwrap());
     assert_eq!(euler, chi);
     // Expected valences from the spec file: 4 − k at a cone of index k/4.
     let text = std::fs::read_to_string(spec).unwrap();

@@ -1,6 +1,7 @@
 //! What the binary's test files share: running `metrosy`, and scratch folders that are removed
 //! when dropped (also when the test fails).
 
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -44,4 +45,33 @@ pub(crate) fn scratch_dir(file: &str, name: &str) -> Scratch {
     let d = scratch(file, name);
     std::fs::create_dir_all(&d.0).expect("scratch folder");
     d
+}
+
+/// χ and the valence histogram of a quad OBJ, from its lines.
+#[allow(dead_code)] // for the remesh test files
+pub(crate) fn quad_counts(obj: &str) -> (i64, HashMap<usize, usize>) {
+    let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
+    let faces: Vec<Vec<usize>> = obj
+        .lines()
+        .filter(|l| l.starts_with("f "))
+        .map(|l| l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect())
+        .collect();
+    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
+    let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
+    for f in &faces {
+        assert_eq!(f.len(), 4);
+        for i in 0..4 {
+            let (a, b) = (f[i], f[(i + 1) % 4]);
+            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            nbrs.entry(a).or_default().insert(b);
+            nbrs.entry(b).or_default().insert(a);
+        }
+    }
+    assert!(edges.values().all(|&u| u == 2), "not a closed manifold");
+    assert_eq!(nbrs.len(), nv);
+    let mut hist = HashMap::new();
+    for n in nbrs.values() {
+        *hist.entry(n.len()).or_insert(0) += 1;
+    }
+    (nv as i64 - edges.len() as i64 + faces.len() as i64, hist)
 }
