@@ -391,7 +391,7 @@ pub(crate) fn run_pass(
     };
     if smoothest && bounded.compensation.max_abs >= limit {
         // The least-energy weights could not keep every jump under the margin: the near-source
-        // solve (the source's loop targets, ω closest to its field) takes over where it does.
+        // solve (the source's loop targets, ω closest to its field) takes over if it keeps it.
         let chosen: Vec<i64> = designed.iter().map(|d| d.target).collect();
         for (d, &t) in designed.iter_mut().zip(&source_turning) {
             d.target = t;
@@ -405,8 +405,12 @@ pub(crate) fn run_pass(
         progress(&DesignEvent::NearSourceFallback {
             smoothest_max: bounded.compensation.max_abs,
             near_max: near.compensation.max_abs,
+            margin: limit,
         });
-        if near.compensation.max_abs < bounded.compensation.max_abs {
+        // Only a near-source field within the margin is worth its energy: over the margin both
+        // go through the same exact repair below, and the smoothest field keeps its lower energy
+        // (on venus_100k's forced vertices: E 53 against 112, the same topology).
+        if near.compensation.max_abs < limit {
             bounded = near;
             constraints = near_constraints;
         } else {

@@ -63,12 +63,14 @@ pub enum DesignEvent<'a> {
         n: u32,
     },
     /// The smoothest field could not keep every jump under the margin; the near-source solve was
-    /// tried too and the one with the smaller largest jump kept.
+    /// tried too, and kept if it does (otherwise the smoothest field goes on to the exact repair).
     NearSourceFallback {
         /// The smoothest field's largest |ω|.
         smoothest_max: f64,
         /// The near-source field's.
         near_max: f64,
+        /// The margin (the jump bound aimed at).
+        margin: f64,
     },
     /// What the compensation's sparse solver did: analyses, factorizations, solves.
     SolverWork(CompensatorStats),
@@ -150,10 +152,11 @@ impl fmt::Display for DesignEvent<'_> {
                 "3D re-solve: {rounds} reweighting rounds, max |ω| {max_omega:.4} (limit π/N = {:.4})",
                 PI / f64::from(n)
             ),
-            Self::NearSourceFallback { smoothest_max, near_max } => write!(
+            Self::NearSourceFallback { smoothest_max, near_max, margin } => write!(
                 f,
-                "3D re-solve: the smoothest field needs max |ω| {smoothest_max:.6}, the near-source one {near_max:.6}; \
-                 keeping the smaller"
+                "3D re-solve: the smoothest field needs max |ω| {smoothest_max:.6}, the near-source one {near_max:.6} \
+                 (margin {margin:.6}); keeping the {}",
+                if near_max < margin { "near-source one" } else { "smoothest (to the exact repair)" }
             ),
             Self::SolverWork(w) => write!(
                 f,
