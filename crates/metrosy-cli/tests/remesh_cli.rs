@@ -37,26 +37,10 @@ fn cube_spec_on_the_sphere_gives_eight_valence_three_vertices() {
     }
     let obj = std::fs::read_to_string(out.join("remesh.obj")).unwrap();
     let nv = obj.lines().filter(|l| l.starts_with("v ")).count();
-    let faces: Vec<Vec<usize>> = obj
-        .lines()
-        .filter(|l| l.starts_with("f "))
-        .map(|l| l.split_whitespace().skip(1).map(|t| t.parse().unwrap()).collect())
-        .collect();
-    assert!(faces.iter().all(|f| f.len() == 4));
-    let mut nbrs: HashMap<usize, HashSet<usize>> = HashMap::new();
-    let mut edges = HashSet::new();
-    for f in &faces {
-        for i in 0..4 {
-            let (a, b) = (f[i], f[(i + 1) % 4]);
-            edges.insert((a.min(b), a.max(b)));
-            nbrs.entry(a).or_default().insert(b);
-            nbrs.entry(b).or_default().insert(a);
-        }
-    }
-    assert_eq!(nbrs.len(), nv);
-    assert_eq!(nv as i64 - edges.len() as i64 + faces.len() as i64, 2);
-    let three = nbrs.values().filter(|n| n.len() == 3).count();
-    let four = nbrs.values().filter(|n| n.len() == 4).count();
+    // All quads, every edge in two faces, every vertex used (asserted by the counter).
+    let (chi, valences) = common::quad_counts(&obj);
+    assert_eq!(chi, 2);
+    let (three, four) = (valences.get(&3).copied().unwrap_or(0), valences.get(&4).copied().unwrap_or(0));
     assert_eq!((three, four), (8, nv - 8));
     // param.obj: one vt per cut-mesh vertex, each face with three v/vt corners.
     let param = std::fs::read_to_string(out.join("param.obj")).unwrap();
