@@ -378,5 +378,6 @@ fn connect(nv: usize, tris: &[[u32; 3]], groups: &EdgeGroups) -> HalfedgeMesh {
         boundary_prev,
         edge_halfedge,
         vertex_halfedge,
+        components: Default::default(),
     }
 }

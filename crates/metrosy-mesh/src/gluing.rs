@@ -117,6 +117,7 @@ impl HalfedgeMesh {
             boundary_prev: Vec::new(),
             edge_halfedge,
             vertex_halfedge,
+            components: Default::default(),
         })
     }
 }

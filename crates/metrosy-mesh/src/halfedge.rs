@@ -25,6 +25,9 @@ pub struct HalfedgeMesh {
     /// An outgoing halfedge per vertex: the outgoing boundary halfedge on the boundary,
     /// `INVALID` for unreferenced vertices.
     pub(crate) vertex_halfedge: Vec<u32>,
+    /// The connected components, found on first use: the connectivity never changes, and the
+    /// metric, the homology basis and the field each ask for them.
+    pub(crate) components: std::sync::OnceLock<crate::mesh::Components>,
 }
 
 impl HalfedgeMesh {

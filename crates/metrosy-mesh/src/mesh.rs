@@ -143,7 +143,7 @@ impl HalfedgeMesh {
     }
     /// Every boundary loop, each starting at its lowest boundary halfedge.
     pub fn boundary_loops(&self) -> Vec<BoundaryLoop> {
-        let labels = self.face_components();
+        let labels = &self.cached_components().face_component;
         let mut seen = vec![false; self.num_boundary_halfedges()];
         let base = 3 * self.num_faces();
         let mut loops = Vec::new();
@@ -156,7 +156,7 @@ impl HalfedgeMesh {
                 seen[h.index() - base] = true;
             }
             let f = self.face(self.twin(b)).expect("boundary halfedge's twin has a face");
-            loops.push(BoundaryLoop { halfedges, component: labels.0[f.index()] as usize });
+            loops.push(BoundaryLoop { halfedges, component: labels[f] as usize });
         }
         loops
     }
@@ -187,6 +187,12 @@ impl HalfedgeMesh {
     }
     /// Connected components with their counts, χ and genus.
     pub fn components(&self) -> Components {
+        self.cached_components().clone()
+    }
+    fn cached_components(&self) -> &Components {
+        self.components.get_or_init(|| self.find_components())
+    }
+    fn find_components(&self) -> Components {
         let (label, n) = self.face_components();
         let mut comps =
             vec![
@@ -224,6 +230,6 @@ impl HalfedgeMesh {
     }
     /// Total genus: the sum over components.
     pub fn genus(&self) -> i64 {
-        self.components().components.iter().map(|c| c.genus).sum()
+        self.cached_components().components.iter().map(|c| c.genus).sum()
     }
 }

@@ -40,5 +40,6 @@ pub(crate) fn on_input(mesh: &HalfedgeMesh, setup: &Setup, state: State, method:
         invalid_faces: invalid,
         corner_angles: None,
         folded_faces: Vec::new(),
+        ordering: None,
     }
 }

@@ -3,6 +3,7 @@
 use crate::delaunay::IntrinsicTriangulation;
 use metrosy_mesh::intrinsic::{face_lengths, triangle_angles};
 use metrosy_mesh::{EdgeData, FaceId, HalfedgeData, HalfedgeMesh, VertexData};
+use metrosy_sparse::FillOrdering;
 
 /// Which solver made a metric.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,6 +124,11 @@ pub struct ConeMetric {
     pub corner_angles: Option<HalfedgeData<f64>>,
     /// Input faces that are not positive triangles in the metric (their chords fold).
     pub folded_faces: Vec<FaceId>,
+    /// The fill-reducing ordering of the Newton method's first Hessian analysis (a vertex
+    /// Laplacian on the input connectivity, or on its first Delaunay flips), to seed the analysis
+    /// of another Laplacian of the same vertices ([`metrosy_sparse::SpdSolver::new_seeded`]);
+    /// `None` for a solve that analysed nothing.
+    pub ordering: Option<FillOrdering>,
 }
 
 /// Faces whose lengths break the triangle inequality.

@@ -14,7 +14,7 @@ use crate::scheme::{Model, RoundOff, State, evaluate, evaluate_with};
 use crate::setup::Setup;
 use metrosy_mesh::FaceId;
 use metrosy_sparse::LaplacianPattern;
-use metrosy_sparse::{Par, SpdSolver};
+use metrosy_sparse::{FillOrdering, Par, SpdSolver};
 
 /// A scheme on its triangulation: the model, and whether it flips before each evaluation.
 pub(crate) struct Solve<M> {
@@ -73,13 +73,16 @@ pub(crate) struct Record {
     pub history: Vec<IterationRecord>,
     pub stop: Stop,
     pub round_off: RoundOff,
+    /// The fill-reducing ordering of the first Hessian analysis (see [`ConeMetric::ordering`]).
+    pub ordering: Option<FillOrdering>,
 }
 
 impl Record {
     /// The solver's result from the metric built at the run's last state: the bookkeeping, and
     /// [`MetricError::NotConverged`] unless it converged or stalled at `≤ STALL_ACCEPTANCE`.
     pub(crate) fn conclude(self, mut metric: ConeMetric) -> Result<ConeMetric, MetricError> {
-        let Self { iterations, history, stop, round_off, .. } = self;
+        let Self { iterations, history, stop, round_off, ordering, .. } = self;
+        metric.ordering = ordering;
         let residual = history.last().map_or(f64::INFINITY, |r| r.max_residual);
         metric.iterations = iterations;
         metric.history = history;
@@ -111,10 +114,14 @@ struct Hessian {
 }
 
 impl Hessian {
-    fn new(tri: &IntrinsicTriangulation, setup: &Setup) -> Result<Self, MetricError> {
+    /// The Hessian's analysis on `tri`'s connectivity, seeded by the ordering of the last one.
+    fn new(tri: &IntrinsicTriangulation, setup: &Setup, seed: Option<&FillOrdering>) -> Result<Self, MetricError> {
         let edges: Vec<[usize; 2]> = (0..tri.num_edges()).map(|e| tri.edge_vertices(e)).collect();
         let pattern = LaplacianPattern::from_edges(tri.num_vertices(), &edges);
-        let solver = SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?;
+        let solver = match seed {
+            Some(seed) => SpdSolver::new_seeded(pattern.matrix().symbolic(), &setup.pinned, seed)?,
+            None => SpdSolver::new(pattern.matrix().symbolic(), &setup.pinned)?,
+        };
         Ok(Self { flips: tri.flips(), pattern, solver, factorized: false })
     }
 
@@ -128,8 +135,8 @@ impl Hessian {
     ) -> Result<Vec<f64>, MetricError> {
         if this.as_ref().is_none_or(|h| h.flips != tri.flips()) {
             // The old factor goes first: two factors of a large mesh need not coexist.
-            *this = None;
-            *this = Some(Self::new(tri, setup)?);
+            let seed = this.take().map(|h| h.solver.ordering().clone());
+            *this = Some(Self::new(tri, setup, seed.as_ref())?);
         }
         let h = this.as_mut().expect("just built");
         h.solver.set_parallelism(par);
@@ -231,6 +238,8 @@ pub(crate) fn newton<M: Model>(
     solve.prepare(&u0)?;
     let mut state = solve.evaluate_with(setup, u0, energy_first, par);
     let mut hessian = None;
+    // The first analysis's ordering, on the connectivity closest to the input's.
+    let mut first_ordering = None;
     let mut factorizations = 0;
     let mut residual = state.max_free_residual(setup);
     let mut bound = state.round_off(setup);
@@ -258,7 +267,11 @@ pub(crate) fn newton<M: Model>(
                 None => {
                     chord = false;
                     factorizations += 1;
-                    Hessian::step(&mut hessian, &solve.tri, &state, setup, par)?
+                    let delta = Hessian::step(&mut hessian, &solve.tri, &state, setup, par)?;
+                    if first_ordering.is_none() {
+                        first_ordering = hessian.as_ref().map(|h| h.solver.ordering().clone());
+                    }
+                    delta
                 }
             };
             let found = line_search(&mut solve, setup, &ls, &state, &delta, (on_energy, par), within || chord);
@@ -324,7 +337,18 @@ pub(crate) fn newton<M: Model>(
             break Stop::RoundOff;
         }
     };
-    Ok(Run { solve, state, record: Record { iterations: iteration, history, stop, round_off: bound, factorizations } })
+    Ok(Run {
+        solve,
+        state,
+        record: Record {
+            iterations: iteration,
+            history,
+            stop,
+            round_off: bound,
+            factorizations,
+            ordering: first_ordering,
+        },
+    })
 }
 
 /// What one line search found.

@@ -120,8 +120,10 @@ proptest! {
         prop_assert!(r.max_residual <= 1e-9, "{}", r.max_residual);
         r.check_triangles(&mesh).unwrap();
         assert_gauss_bonnet(&mesh, &r);
+        // The tolerance holds at the free vertices; the gauge vertex carries their sum (as above).
         for (v, &k) in r.curvature.iter().filter(|(v, _)| mesh.is_interior_vertex(*v)) {
-            prop_assert!((k - spec.target()[v]).abs() <= 1e-10);
+            let tolerance = if closed && v == gauge { 1e-9 } else { 1e-10 };
+            prop_assert!((k - spec.target()[v]).abs() <= tolerance, "{v}: {:e}", k - spec.target()[v]);
         }
     }
 

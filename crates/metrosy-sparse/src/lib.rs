@@ -25,9 +25,11 @@
 // Unit-test builds see the dev-dependencies too, which the library does not use: lint the library alone.
 #![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
+mod ordering;
 mod pattern;
 mod solver;
 
 pub use faer::Par;
+pub use ordering::{FillOrdering, SEED_FILL_GROWTH};
 pub use pattern::LaplacianPattern;
 pub use solver::{LaplacianSolver, SolverError, SpdSolver};

@@ -14,9 +14,10 @@
 //! more than one); the default is one thread: on the 2-core machine of `docs/PROFILING.md` two
 //! threads made a 1.3M-face factorization slower, not faster.
 
+use crate::ordering::{self, FillOrdering};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
-use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky, factorize_symbolic_cholesky};
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use std::sync::Arc;
@@ -158,6 +159,10 @@ pub struct SpdSolver {
     factor: Vec<f64>,
     factorized: bool,
     parallelism: Par,
+    /// The elimination order of the analysis, to seed the next one.
+    ordering: FillOrdering,
+    /// Whether the ordering came from a seed.
+    seeded: bool,
 }
 
 /// The sparse Laplacian-type solver of the metric and holonomy crates; another name for [`SpdSolver`].
@@ -198,6 +203,14 @@ impl SpdSolver {
     /// Analyses the pattern of a symmetric matrix (both triangles stored) with the unknowns in
     /// `pinned` eliminated. Duplicates in `pinned` are allowed.
     pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>, pinned: &[usize]) -> Result<Self, SolverError> {
+        Self::analysed(pattern, pinned, None)
+    }
+
+    fn analysed(
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        pinned: &[usize],
+        seed: Option<&FillOrdering>,
+    ) -> Result<Self, SolverError> {
         let (rows, cols) = (pattern.nrows(), pattern.ncols());
         if rows != cols {
             return Err(SolverError::NotSquare { rows, cols });
@@ -249,9 +262,8 @@ impl SpdSolver {
         let values = vec![0.0; row_idx.len()];
         let reduced_pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let reduced = SparseColMat::new(reduced_pattern, values);
-        let symbolic =
-            factorize_symbolic_cholesky(reduced.symbolic(), Side::Lower, Default::default(), Default::default())
-                .map_err(|e| SolverError::Faer(format!("{e:?}")))?;
+        let (symbolic, ordering, seeded) = ordering::analyse(reduced.symbolic(), size, &free, &pinned, seed)
+            .map_err(|e| SolverError::Faer(format!("{e:?}")))?;
         let symbolic = Arc::new(symbolic);
         Ok(Self {
             size,
@@ -268,7 +280,33 @@ impl SpdSolver {
             factor: Vec::new(),
             factorized: false,
             parallelism: Par::Seq,
+            ordering,
+            seeded,
         })
+    }
+
+    /// [`SpdSolver::new`] seeded with the fill-reducing ordering of an earlier analysis of the same
+    /// unknowns ([`SpdSolver::ordering`]): the seed's elimination order is kept when the fill it
+    /// predicts for this pattern stays within [`crate::SEED_FILL_GROWTH`] of the fill of the analysis that
+    /// computed it, and a new ordering is computed otherwise (or when the seed orders another
+    /// number of unknowns). For a sequence of patterns that differ by a few edges, as the Hessians
+    /// of a Newton method with intrinsic flips.
+    pub fn new_seeded(
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        pinned: &[usize],
+        seed: &FillOrdering,
+    ) -> Result<Self, SolverError> {
+        Self::analysed(pattern, pinned, Some(seed))
+    }
+
+    /// The fill-reducing ordering of this analysis, to seed another ([`SpdSolver::new_seeded`]).
+    pub fn ordering(&self) -> &FillOrdering {
+        &self.ordering
+    }
+
+    /// Whether this analysis kept a seed's ordering rather than computing its own.
+    pub fn seeded(&self) -> bool {
+        self.seeded
     }
 
     /// With this parallelism for faer's numeric factorization and solves: `Par::Seq` (the

@@ -94,5 +94,6 @@ pub(crate) fn carry_back(
         invalid_faces: Vec::new(),
         corner_angles: (!folded.is_empty()).then_some(corner_angles),
         folded_faces: folded,
+        ordering: None,
     })
 }

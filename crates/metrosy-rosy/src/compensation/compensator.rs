@@ -6,7 +6,7 @@ use super::{
     BoundOptions, BoundedCompensation, Compensation, CompensationError, LoopConstraint, OpenConstraints, unit_weights,
 };
 use metrosy_mesh::{EdgeData, HalfedgeData, HalfedgeMesh, VertexData};
-use metrosy_sparse::{LaplacianPattern, SpdSolver};
+use metrosy_sparse::{FillOrdering, LaplacianPattern, SpdSolver};
 use nalgebra::DVector;
 use std::f64::consts::PI;
 
@@ -20,6 +20,8 @@ pub struct CompensatorStats {
     pub factorizations: usize,
     /// Right-hand sides solved with a factorization.
     pub solves: usize,
+    /// Analyses (among `analyses`) that kept a seed's ordering ([`Compensator::seed_ordering`]).
+    pub seeded_analyses: usize,
 }
 
 /// One vertex system of a mesh serving many compensations (DESIGN §3.4): the free functions
@@ -67,6 +69,8 @@ pub struct Compensator<'m> {
     /// Per loop incidence, its solve `M⁻¹ d₀ᵀ C ℓ` (per unknown) under the current factorization.
     projections: Vec<(Incidence, Vec<f64>)>,
     stats: CompensatorStats,
+    /// An ordering of the mesh's vertices to seed the system's analyses with.
+    seed: Option<FillOrdering>,
 }
 
 impl std::fmt::Debug for Compensator<'_> {
@@ -98,7 +102,16 @@ impl<'m> Compensator<'m> {
             factored: None,
             projections: Vec::new(),
             stats: CompensatorStats::default(),
+            seed: None,
         }
+    }
+
+    /// Seeds the vertex system's analyses with the fill-reducing ordering of another analysis of
+    /// this mesh's vertices (the flat cone metric's, [`metrosy_metric::ConeMetric::ordering`]):
+    /// kept where the fill it predicts allows ([`SpdSolver::new_seeded`]), which spares an
+    /// ordering of the vertex Laplacian.
+    pub fn seed_ordering(&mut self, ordering: FillOrdering) {
+        self.seed = Some(ordering);
     }
 
     /// Work done so far.
@@ -223,8 +236,12 @@ impl<'m> Compensator<'m> {
                 let pattern = self.pattern.get_or_insert_with(|| LaplacianPattern::new(self.mesh));
                 let fixed: Vec<usize> = (0..self.mesh.num_vertices()).filter(|&v| slot[v].is_none()).collect();
                 self.stats.analyses += 1;
-                let solver = SpdSolver::new(pattern.matrix().symbolic(), &fixed)
-                    .map_err(|_| CompensationError::Factorization)?;
+                let solver = match &self.seed {
+                    Some(seed) => SpdSolver::new_seeded(pattern.matrix().symbolic(), &fixed, seed),
+                    None => SpdSolver::new(pattern.matrix().symbolic(), &fixed),
+                }
+                .map_err(|_| CompensationError::Factorization)?;
+                self.stats.seeded_analyses += usize::from(solver.seeded());
                 // The solver's free unknowns are ours, in the same (vertex) order.
                 debug_assert!(solver.free().iter().eq(unknowns.iter().map(|v| v.index()).collect::<Vec<_>>().iter()));
                 Some(solver)

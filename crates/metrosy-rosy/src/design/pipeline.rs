@@ -345,6 +345,10 @@ pub(crate) fn run_pass(
         a.add_targets(&view_src, &mut targets_src);
     }
     let mut compensator = Compensator::new(mesh);
+    if let Some(ordering) = metric.as_ref().and_then(|m| m.ordering.as_ref()) {
+        // The metric analysed a Laplacian of the same vertices: its ordering seeds the system's.
+        compensator.seed_ordering(ordering.clone());
+    }
     let (mut designed, turning_src) =
         designed_loops(mesh, spec, &view_src, &view3, &mut compensator, &targets_src, align.as_ref())?;
     timings.basis = clock.elapsed().as_secs_f64();

@@ -160,8 +160,8 @@ impl fmt::Display for DesignEvent<'_> {
             ),
             Self::SolverWork(w) => write!(
                 f,
-                "compensation: {} symbolic analyses, {} factorizations, {} solves",
-                w.analyses, w.factorizations, w.solves
+                "compensation: {} symbolic analyses ({} seeded by the metric's ordering), {} factorizations, {} solves",
+                w.analyses, w.seeded_analyses, w.factorizations, w.solves
             ),
             Self::BeyondMargin { max_omega } => {
                 write!(f, "3D re-solve: beyond the jump margin, max |ω| {max_omega:.6} < π/N")
