@@ -100,11 +100,12 @@ impl Record {
     }
 }
 
-/// The Hessian on the current connectivity, re-analysed only after flips. (A pattern holding every
-/// vertex pair seen, which would spare re-analyses, was tried: on a 1M-face torus its extra fill
-/// cost more time and memory than the analyses it saved. So was keeping the first analysis's
-/// fill-reducing ordering for the re-analyses: on that torus the flips of the first steps are not
-/// local, and the old ordering's symbolic analysis alone took 12 s and 4 GB more.)
+/// The Hessian on the current connectivity, re-analysed only after flips, each analysis seeded by
+/// the last one's fill-reducing ordering ([`SpdSolver::new_seeded`]): kept when the fill it
+/// predicts stays within 1.1× (the later steps' few local flips), a new one computed otherwise (the
+/// first step's flips, which on a 1M-face torus are not local: keeping the old ordering there
+/// unconditionally took 12 s and 4 GB more). A pattern holding every vertex pair seen, which would
+/// spare the re-analyses, was tried too: its extra fill cost more than the analyses it saved.
 struct Hessian {
     flips: usize,
     pattern: LaplacianPattern,

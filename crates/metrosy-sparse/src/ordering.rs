@@ -159,3 +159,97 @@ pub(crate) fn analyse(
     let fill = predicted_fill(lower, &perm_fwd);
     Ok((symbolic, FillOrdering::new(size, free, pinned, &perm_fwd, fill), false))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{LaplacianPattern, SpdSolver};
+    use metrosy_mesh::shapes;
+    use std::collections::BTreeSet;
+
+    fn pattern(level: u32) -> LaplacianPattern {
+        let mesh = shapes::icosphere(level);
+        let mut p = LaplacianPattern::new(&mesh);
+        p.fill(&mesh.edge_data(1.0));
+        p
+    }
+
+    /// The nonzeros of L by the elimination game: eliminating a vertex joins its later neighbours.
+    fn eliminated_fill(lower: SymbolicSparseColMatRef<'_, usize>, perm_fwd: &[usize]) -> usize {
+        let n = lower.ncols();
+        let mut pos = vec![0; n];
+        for (k, &r) in perm_fwd.iter().enumerate() {
+            pos[r] = k;
+        }
+        let mut adj: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); n];
+        for j in 0..n {
+            for &i in lower.row_idx_of_col_raw(j) {
+                if i != j {
+                    adj[pos[i]].insert(pos[j]);
+                    adj[pos[j]].insert(pos[i]);
+                }
+            }
+        }
+        let mut fill = 0;
+        for k in 0..n {
+            let later: Vec<usize> = adj[k].iter().copied().filter(|&m| m > k).collect();
+            fill += later.len() + 1;
+            for &a in &later {
+                for &b in &later {
+                    if a != b {
+                        adj[a].insert(b);
+                    }
+                }
+            }
+        }
+        fill
+    }
+
+    #[test]
+    fn predicted_fill_is_the_elimination_games() {
+        let p = pattern(1);
+        let solver = SpdSolver::new(p.matrix().symbolic(), &[0]).unwrap();
+        let lower = solver.reduced.symbolic();
+        let n = lower.ncols();
+        let amd = solver.symbolic.perm().unwrap().arrays().0.to_vec();
+        let reversed: Vec<usize> = (0..n).rev().collect();
+        for perm in [amd, (0..n).collect::<Vec<_>>(), reversed] {
+            assert_eq!(predicted_fill(lower, &perm), eliminated_fill(lower, &perm));
+        }
+    }
+
+    /// A seed of the same pattern is kept and solves as a fresh analysis does; a seed that would
+    /// fill far more (an order by vertex id on a large sphere) or orders another size is not.
+    #[test]
+    fn seeds_are_kept_only_within_their_fill() {
+        let p = pattern(3);
+        let n = p.matrix().nrows();
+        let mut fresh = SpdSolver::new(p.matrix().symbolic(), &[5]).unwrap();
+        assert!(!fresh.seeded());
+        // Another pin: the seed's ranks still order the free unknowns.
+        let mut seeded = SpdSolver::new_seeded(p.matrix().symbolic(), &[7], fresh.ordering()).unwrap();
+        assert!(seeded.seeded());
+        assert_eq!(seeded.ordering().fill(), fresh.ordering().fill());
+        fresh.factorize_values(p.values()).unwrap();
+        seeded.factorize_values(p.values()).unwrap();
+        // A consistent right-hand side (sum 0) of the singular Laplacian: each pin's solution
+        // meets every row, and the two differ by a constant.
+        let mut b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mean = b.iter().sum::<f64>() / n as f64;
+        b.iter_mut().for_each(|x| *x -= mean);
+        let (x, y) = (fresh.solve(&b).unwrap(), seeded.solve(&b).unwrap());
+        // Both solve L x = b up to the gauge: the same up to a constant.
+        let shift = x[0] - y[0];
+        assert!(x.iter().zip(&y).all(|(a, b)| (a - b - shift).abs() < 1e-9));
+
+        let free: Vec<usize> = (0..n).filter(|&i| i != 5).collect();
+        let by_id: Vec<usize> = (0..free.len()).collect();
+        let bad = FillOrdering::new(n, &free, &[5], &by_id, fresh.ordering().fill());
+        let refused = SpdSolver::new_seeded(p.matrix().symbolic(), &[5], &bad).unwrap();
+        assert!(!refused.seeded());
+        assert_eq!(refused.ordering().fill(), fresh.ordering().fill());
+
+        let small = SpdSolver::new(pattern(1).matrix().symbolic(), &[0]).unwrap();
+        assert!(!SpdSolver::new_seeded(p.matrix().symbolic(), &[5], small.ordering()).unwrap().seeded());
+    }
+}

@@ -147,14 +147,14 @@ pub struct SpdSolver {
     free: Vec<usize>,
     pinned: Vec<usize>,
     /// Lower triangle of the free block; its values are refilled by `factorize`.
-    reduced: SparseColMat<usize, f64>,
+    pub(crate) reduced: SparseColMat<usize, f64>,
     /// For every stored entry of `reduced`, its position in the full matrix's values.
     source: Vec<usize>,
     couplings: Vec<Coupling>,
     /// `A[free row, pinned col]` of the last factorized values, one per coupling.
     coupling_values: Vec<f64>,
     /// Shared by clones: the analysis does not change with the values.
-    symbolic: Arc<SymbolicCholesky<usize>>,
+    pub(crate) symbolic: Arc<SymbolicCholesky<usize>>,
     /// Values of the Cholesky factor L, valid when `factorized`.
     factor: Vec<f64>,
     factorized: bool,
