@@ -9,6 +9,9 @@ use metrosy_mesh::SurfaceMesh;
 use metrosy_mesh::nalgebra::{Point3, Vector3};
 use std::collections::{BTreeMap, HashMap, HashSet};
 
+mod nearest;
+use nearest::Nearest;
+
 /// What [`measure`] finds.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Measures {
@@ -113,8 +116,8 @@ pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, sa
     let (lo, hi) = bbox(input_tris.iter().flatten());
     let diagonal = (hi - lo).norm();
     if samples > 0 && diagonal > 0.0 && !output_tris.is_empty() {
-        let to_input = Grid::new(&input_tris);
-        let to_output = Grid::new(&output_tris);
+        let to_input = Nearest::new(&input_tris);
+        let to_output = Nearest::new(&output_tris);
         m.hausdorff_to_input =
             sample(&output_tris, samples).iter().map(|p| to_input.distance(p)).fold(0.0, f64::max) / diagonal;
         m.hausdorff_from_input =
@@ -159,80 +162,8 @@ fn sample(tris: &[[Point3<f64>; 3]], n: usize) -> Vec<Point3<f64>> {
     out
 }
 
-/// A uniform grid of triangles for nearest-point queries.
-struct Grid<'a> {
-    tris: &'a [[Point3<f64>; 3]],
-    lo: Point3<f64>,
-    cell: f64,
-    dims: [usize; 3],
-    cells: HashMap<[usize; 3], Vec<u32>>,
-}
-
-impl<'a> Grid<'a> {
-    fn new(tris: &'a [[Point3<f64>; 3]]) -> Self {
-        let (lo, hi) = bbox(tris.iter().flatten());
-        let ext = hi - lo;
-        // About one triangle per cell on average, by the mean edge length.
-        let mean: f64 =
-            tris.iter().map(|t| (t[1] - t[0]).norm() + (t[2] - t[1]).norm() + (t[0] - t[2]).norm()).sum::<f64>()
-                / (3 * tris.len().max(1)) as f64;
-        let cell = mean.max(ext.max() / 256.0).max(f64::MIN_POSITIVE);
-        let dims = [0, 1, 2].map(|i| ((ext[i] / cell) as usize + 1).min(1 << 12));
-        let mut cells: HashMap<[usize; 3], Vec<u32>> = HashMap::new();
-        let g = Self { tris, lo, cell, dims, cells: HashMap::new() };
-        for (i, t) in tris.iter().enumerate() {
-            let (a, b) = bbox(t.iter());
-            let (ca, cb) = (g.cell_of(&a), g.cell_of(&b));
-            for x in ca[0]..=cb[0] {
-                for y in ca[1]..=cb[1] {
-                    for z in ca[2]..=cb[2] {
-                        cells.entry([x, y, z]).or_default().push(i as u32);
-                    }
-                }
-            }
-        }
-        Self { cells, ..g }
-    }
-
-    fn cell_of(&self, p: &Point3<f64>) -> [usize; 3] {
-        [0, 1, 2].map(|i| (((p[i] - self.lo[i]) / self.cell).max(0.0) as usize).min(self.dims[i] - 1))
-    }
-
-    /// Distance from `p` to the nearest triangle: rings of cells until the best is closer than
-    /// the ring.
-    fn distance(&self, p: &Point3<f64>) -> f64 {
-        let c = self.cell_of(p);
-        let mut best = f64::INFINITY;
-        let max_ring = *self.dims.iter().max().unwrap_or(&1);
-        for r in 0..=max_ring {
-            let lo = c.map(|x| x.saturating_sub(r));
-            let hi = [0, 1, 2].map(|i| (c[i] + r).min(self.dims[i] - 1));
-            for x in lo[0]..=hi[0] {
-                for y in lo[1]..=hi[1] {
-                    for z in lo[2]..=hi[2] {
-                        let on_shell = [x, y, z].iter().zip(&c).any(|(&a, &b)| a.abs_diff(b) == r);
-                        if !on_shell {
-                            continue;
-                        }
-                        if let Some(list) = self.cells.get(&[x, y, z]) {
-                            for &t in list {
-                                best = best.min(point_triangle(p, &self.tris[t as usize]));
-                            }
-                        }
-                    }
-                }
-            }
-            // Every triangle not seen yet is at least r cells away.
-            if best <= r as f64 * self.cell {
-                break;
-            }
-        }
-        best
-    }
-}
-
 /// Distance from `p` to the triangle `t` (closest point by regions, Ericson 2005 §5.1.5).
-fn point_triangle(p: &Point3<f64>, t: &[Point3<f64>; 3]) -> f64 {
+pub(crate) fn point_triangle(p: &Point3<f64>, t: &[Point3<f64>; 3]) -> f64 {
     let (a, b, c) = (t[0], t[1], t[2]);
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(&ap), ac.dot(&ap));
@@ -281,7 +212,7 @@ mod tests {
         assert!((point_triangle(&Point3::new(1.0, 1.0, 0.0), &t) - 0.5f64.sqrt()).abs() < 1e-12);
         assert!((point_triangle(&Point3::new(0.5, -2.0, 0.0), &t) - 2.0).abs() < 1e-12);
         let tris = vec![t];
-        let g = Grid::new(&tris);
+        let g = Nearest::new(&tris);
         // Outside the grid: nearest is the corner (1, 0, 0).
         assert!((g.distance(&Point3::new(5.0, 0.0, 0.0)) - 4.0).abs() < 1e-12);
         assert!((g.distance(&Point3::new(0.25, 0.25, -2.0)) - 2.0).abs() < 1e-12);
