@@ -162,7 +162,8 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     };
     let mut out = Outputs::default();
     out.add("remesh.obj", output::remesh_obj(&r.mesh));
-    out.add("param.obj", output::param_obj_on(&mesh, &r.flat.connectivity, &r.layout, &r.quantized));
+    // On the mesh the remesh ran on: the input, or the input split where the metric folded it.
+    out.add("param.obj", output::param_obj_on(r.surface(&mesh), &r.flat.connectivity, &r.layout, &r.quantized));
     let mut report = report(&mesh, &r, lattice);
     if let Some(tried) = &auto {
         let a = &tried.cones;
@@ -293,6 +294,7 @@ fn automatic_cones(
     let strategy = match cones {
         ConeArg::Smoothest => ConeStrategy::SmoothestField,
         ConeArg::LowDistortion => ConeStrategy::LowDistortion,
+        ConeArg::Minimal => ConeStrategy::Minimal,
     };
     let n = lattice.order();
     // No cone of valence below 2 in the remesh (order − k ≥ 2): venus_100k's rounding once made a
@@ -432,6 +434,15 @@ fn route(r: &metrosy::remesh::Remesh) -> serde_json::Value {
         "flips": t.flips,
         "max_log_change": t.max_log_change,
         "folded_input_faces": t.folded_input_faces,
+        // The input split where its faces folded in the metric (metrosy::remesh::unfold): the
+        // faces of the mesh remeshed, and per round what asked for it and what was split.
+        "unfold": {
+            "faces_remeshed": r.refinement.as_ref().map(|m| m.mesh.num_faces()),
+            "rounds": r.unfold.iter().map(|u| serde_json::json!({
+                "refusal": u.refusal, "folded_faces": u.folded_faces, "split_edges": u.split_edges,
+                "faces_after": u.faces_after,
+            })).collect::<Vec<_>>(),
+        },
         // Per spec loop: the turning number asked for and the start metric's own, in units of
         // 2π/order (the lattice's).
         "loop_turning": t.loop_turning.iter().map(|&(p, n)| serde_json::json!({"prescribed": p, "metric_own": n})).collect::<Vec<_>>(),

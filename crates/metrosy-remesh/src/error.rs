@@ -152,6 +152,15 @@ pub enum RemeshError {
     /// An output vertex could not be placed on the input surface (the intrinsic route).
     #[error("placing a vertex on the input surface: {0}")]
     Locate(#[from] LocateError),
+    /// Splitting the edges of the faces that fold in the metric ([`crate::unfold`]) failed (only
+    /// possible for an invalid mesh).
+    #[error("refining the {faces} faces that fold in the metric: {reason}")]
+    Unfold {
+        /// Folded faces that were to be split.
+        faces: usize,
+        /// The refinement's error.
+        reason: String,
+    },
     /// Metric compensation of the handle loops' rotations failed (genus ≥ 1 with cones).
     #[error("metric compensation of the handle loops: {0}")]
     Compensation(#[from] CompensationError),

@@ -23,6 +23,7 @@
 //! | [`intrinsic`] | the intrinsic route: a flat triangulation from an intrinsic one, its surface map |
 //! | [`loop_turning`] | loop targets of the compensation from a designed field's turning numbers |
 //! | [`route`] | which metric the pipeline lays out: input triangulation, intrinsic, compensated |
+//! | [`unfold`] | the input split where its faces fold in the metric, so that every output vertex is located |
 //! | [`polyhedron`] | mixed triangle–quad remeshing from a user polyhedron (the paper's obelisk, Fig. 1 c–d) |
 //!
 //! ```
@@ -61,6 +62,7 @@ pub mod pipeline;
 pub mod polyhedron;
 pub mod quantize;
 pub mod route;
+pub mod unfold;
 
 pub use error::RemeshError;
 pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};

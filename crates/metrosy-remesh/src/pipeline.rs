@@ -7,10 +7,13 @@ use crate::extract::{ExtractOptions, PolyMesh, extract};
 use crate::flat::{FlatTriangulation, SurfaceMap};
 use crate::lattice::Lattice;
 use crate::layout::{LayoutOptions, SeamlessLayout};
+use crate::locate::LocateError;
 use crate::loop_turning::LoopTurning;
 use crate::quantize::{QuantizeOptions, Quantized, quantize};
-use crate::route::{RouteReport, flat_metric_with_loops};
+use crate::route::{RouteReport, RouteSurface, flat_metric_with_loops};
+use crate::unfold::{self, UnfoldRound};
 use crate::{RemeshError, measure};
+use metrosy_mesh::refine::Refinement;
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic};
 use metrosy_metric::ConeSpec;
 use std::time::Instant;
@@ -142,6 +145,19 @@ pub struct Remesh {
     pub measures: measure::Measures,
     /// Timings.
     pub timings: Timings,
+    /// The input split where its faces folded in the metric ([`crate::unfold`]), if it was: the
+    /// same surface, on whose faces the flat triangulation's vertices and the output lie; `None`
+    /// when the remesh ran on the input itself.
+    pub refinement: Option<Refinement>,
+    /// The rounds of that refinement (empty without one).
+    pub unfold: Vec<UnfoldRound>,
+}
+
+impl Remesh {
+    /// The mesh the remesh ran on: `input`, or its [`Remesh::refinement`].
+    pub fn surface<'a>(&'a self, input: &'a SurfaceMesh) -> &'a SurfaceMesh {
+        self.refinement.as_ref().map_or(input, |r| &r.mesh)
+    }
 }
 
 /// Remeshes `mesh` with the cones of `spec` on `options.lattice`: the flat cone metric on the
@@ -170,12 +186,45 @@ pub fn remesh_with_loops(
         return Err(RemeshError::ConeValence { vertex, k, valence: options.lattice.cone_valence(k) });
     }
     let t0 = Instant::now();
-    let routed = flat_metric_with_loops(mesh, spec, options.lattice, !cones.is_empty(), options.metric_limit, loops)?;
-    let metric = t0.elapsed().as_secs_f64();
-    let mut r = remesh_flat(mesh, routed.flat, &routed.surface, &cones, options)?;
-    r.timings.metric += metric;
-    r.route = Some(routed.report);
-    Ok(r)
+    let mut refinement: Option<Refinement> = None;
+    let mut rounds = Vec::new();
+    loop {
+        let (current, current_spec) = match &refinement {
+            None => (mesh, None),
+            Some(r) => (&r.mesh, Some(unfold::spec_on(spec, &r.mesh)?)),
+        };
+        let spec = current_spec.as_ref().unwrap_or(spec);
+        let routed =
+            flat_metric_with_loops(current, spec, options.lattice, !cones.is_empty(), options.metric_limit, loops)?;
+        let metric = t0.elapsed().as_secs_f64();
+        let folded: Vec<FaceId> = match &routed.surface {
+            RouteSurface::Located(s) => s.locator().folded_faces().to_vec(),
+            RouteSurface::Input(_) => Vec::new(),
+        };
+        match remesh_flat(current, routed.flat, &routed.surface, &cones, options) {
+            Ok(mut r) => {
+                r.timings.metric += metric;
+                r.route = Some(routed.report);
+                r.unfold = rounds;
+                r.refinement = refinement;
+                return Ok(r);
+            }
+            // A vertex behind folded faces: the same surface, finer where it folds (crate::unfold).
+            Err(e @ RemeshError::Locate(LocateError::FoldedInputFace { .. }))
+                if loops.is_empty() && !folded.is_empty() && rounds.len() < unfold::MAX_UNFOLD_ROUNDS =>
+            {
+                let (next, split_edges) = unfold::split_further(mesh, refinement.as_ref(), &folded)?;
+                rounds.push(UnfoldRound {
+                    refusal: e.to_string(),
+                    folded_faces: folded.len(),
+                    split_edges,
+                    faces_after: next.mesh.num_faces(),
+                });
+                refinement = Some(next);
+            }
+            Err(e) => return Err(e),
+        }
+    }
 }
 
 /// Remeshes from a given flat triangulation (the input's, or an intrinsic one with a compensated
@@ -237,7 +286,19 @@ pub fn remesh_flat(
         extract: secs(t3, t4),
         measure: secs(t4, t5),
     };
-    Ok(Remesh { cones, flat, route: None, layout, quantized, mesh: poly, size, measures, timings })
+    Ok(Remesh {
+        cones,
+        flat,
+        route: None,
+        layout,
+        quantized,
+        mesh: poly,
+        size,
+        measures,
+        timings,
+        refinement: None,
+        unfold: Vec::new(),
+    })
 }
 
 /// One closed component: boundaries and several components are refused, not trimmed.

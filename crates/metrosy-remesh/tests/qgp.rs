@@ -178,10 +178,11 @@ fn qgp_refuses_the_triangle_lattice_and_no_cones() {
 }
 
 /// The peers' minimal amphora spec (8 cones of −π/2, genus 2), compensated: greedy rounding folds
-/// parameter triangles at 2000 and 5000 faces (docs/REMESH.md, and `routes.rs`); QGP's lengths are valid and no parameter
-/// triangle folds, at 2000 and 5000 faces. The remesh itself is then refused by the locator (a
-/// lattice point inside an input face that folds in the compensated metric), or, if it is made,
-/// counted from its face list.
+/// parameter triangles at 2000 and 5000 faces (docs/REMESH.md, and `routes.rs`); QGP's lengths are
+/// valid and no parameter triangle folds, at 2000 and 5000 faces. On the input the remesh is
+/// refused by the locator (a lattice point behind input faces that fold in the compensated
+/// metric); the pipeline then splits those faces (`metrosy_remesh::unfold`) and remeshes: counted
+/// from its face list, every output vertex on the input surface.
 #[test]
 fn amphora_peers_spec_quantizes_without_folds() {
     let (Some(path), Some(spec_path)) =
@@ -227,9 +228,45 @@ fn amphora_peers_spec_quantizes_without_folds() {
         .with_size(Size::Faces(5000))
         .with_quantization(Quantization::Qgp)
         .with_hausdorff_samples(0);
-    match metrosy_remesh::remesh_flat(&mesh, routed.flat, &routed.surface, &sings, &options) {
-        Ok(r) => check_remesh(&mesh, &r, "amphora peers spec, QGP remesh"),
-        Err(RemeshError::Locate(e)) => println!("amphora peers spec, QGP remesh refused by the locator: {e}"),
+    // On the input itself a lattice point lies behind faces that fold in the compensated metric.
+    let refused_on_input = match metrosy_remesh::remesh_flat(&mesh, routed.flat, &routed.surface, &sings, &options) {
+        Err(RemeshError::Locate(e)) => {
+            println!("amphora peers spec on the input: refused by the locator: {e}");
+            true
+        }
+        Ok(_) => false,
         Err(e) => panic!("amphora peers spec, QGP remesh: {e}"),
+    };
+    // The whole pipeline splits the folded faces and remeshes the finer mesh of the same surface.
+    let r = metrosy_remesh::remesh(&mesh, &spec, &options).unwrap_or_else(|e| panic!("amphora peers spec: {e}"));
+    for u in &r.unfold {
+        println!("amphora peers spec, unfolded: {u:?}");
     }
+    // The pipeline's first try is the one above: refined exactly when that was refused.
+    assert_eq!(r.unfold.is_empty(), !refused_on_input, "{:?}", r.unfold);
+    assert_eq!(r.refinement.is_some(), refused_on_input);
+    check_remesh(&mesh, &r, "amphora peers spec, QGP remesh");
+    assert_eq!(r.cones.len(), 8);
+    if let Some(refined) = &r.refinement {
+        assert_eq!(refined.input_vertices, mesh.num_vertices());
+        assert!(
+            refined.mesh.vertices().take(mesh.num_vertices()).all(|v| refined.mesh.position(v) == mesh.position(v))
+        );
+    }
+    // Every output vertex on the input surface, by the distance to the nearest input face found
+    // here (not by the remesh's measures, which are taken on the mesh it ran on).
+    let (lo, hi) = mesh.vertices().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        let p = mesh.position(v);
+        (lo.min(p.x.min(p.y).min(p.z)), hi.max(p.x.max(p.y).max(p.z)))
+    });
+    let scale = hi - lo;
+    let tris: Vec<[metrosy_mesh::nalgebra::Point3<f64>; 3]> =
+        mesh.faces().map(|f| mesh.face_vertices(f).map(|v| *mesh.position(v))).collect();
+    let worst = r
+        .mesh
+        .positions
+        .iter()
+        .map(|p| tris.iter().map(|t| common::point_triangle_distance(p, t)).fold(f64::INFINITY, f64::min))
+        .fold(0.0, f64::max);
+    assert!(worst <= 1e-9 * scale, "an output vertex is {worst:e} off the input surface");
 }

@@ -1,7 +1,7 @@
 //! Shapes and specs shared by the remesh tests.
 #![allow(dead_code)]
 
-use metrosy_mesh::nalgebra::Vector3;
+use metrosy_mesh::nalgebra::{Point3, Vector3};
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, intrinsic, shapes};
 use metrosy_remesh::cut::Cut;
 use metrosy_remesh::layout::{LayoutOptions, SeamlessLayout};
@@ -155,4 +155,25 @@ pub(crate) fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) 
         })
         .collect();
     (head[0], sings)
+}
+
+/// Distance from `p` to triangle `t`: to its plane when the projection falls inside (barycentric
+/// coordinates by the normal equations), else to the nearest of its three sides.
+pub(crate) fn point_triangle_distance(p: &Point3<f64>, t: &[Point3<f64>; 3]) -> f64 {
+    let (e1, e2, d) = (t[1] - t[0], t[2] - t[0], p - t[0]);
+    let (a, b, c) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
+    let det = a * c - b * b;
+    if det > 0.0 {
+        let (r, s) = (e1.dot(&d), e2.dot(&d));
+        let (x, y) = ((c * r - b * s) / det, (a * s - b * r) / det);
+        if x >= 0.0 && y >= 0.0 && x + y <= 1.0 {
+            return (d - e1 * x - e2 * y).norm();
+        }
+    }
+    let segment = |u: &Point3<f64>, v: &Point3<f64>| {
+        let e = v - u;
+        let s = if e.norm_squared() > 0.0 { ((p - u).dot(&e) / e.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+        (p - (u + e * s)).norm()
+    };
+    segment(&t[0], &t[1]).min(segment(&t[1], &t[2])).min(segment(&t[2], &t[0]))
 }
