@@ -76,3 +76,29 @@ fn low_distortion_cones_are_few_and_give_exact_fields() {
         }
     }
 }
+
+/// The minimal strategy: exactly N|χ| cones, every one of index sign(χ)/N (none on a torus), so
+/// Poincaré–Hopf by count; no two cones at one vertex; and a strictly exact design from them.
+#[test]
+fn minimal_cones_are_the_fewest_and_give_exact_fields() {
+    for name in CLOSED_MESHES {
+        let Some(mesh) = load_shared_mesh(name) else { return };
+        let chi = mesh.euler_characteristic();
+        let n = 4u32;
+        let options = ConeOptions::for_order(n).with_strategy(ConeStrategy::Minimal);
+        let cones = auto_cones(&mesh, &options).expect("cones");
+        assert_eq!(cones.singularities.len() as i64, i64::from(n) * chi.abs(), "{name}: not N|χ| cones");
+        assert!(
+            cones.singularities.iter().all(|s| i64::from(s.1) == chi.signum()),
+            "{name}: {:?}",
+            cones.singularities
+        );
+        assert!(cones.singularities.windows(2).all(|w| w[0].0 < w[1].0), "{name}: two cones at a vertex");
+        let d = design_with(&mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
+        let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+        let mut got = count::singularities(on, &d.field.vectors(on).unwrap(), n);
+        got.sort();
+        assert_eq!(got, cones.singularities, "{name}: the design is not strictly exact");
+        println!("{name}: {} minimal cones, |log scale| {:.2}", cones.singularities.len(), cones.max_log_scale);
+    }
+}

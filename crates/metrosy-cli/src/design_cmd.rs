@@ -21,6 +21,9 @@ pub(crate) enum ConeArg {
     Smoothest,
     /// Few cones where the flat metric would otherwise distort most.
     LowDistortion,
+    /// The fewest cones Poincaré–Hopf allows (N|χ| of index ±1/N), each where the flat metric
+    /// would otherwise distort most: the fewest irregular vertices of a remesh.
+    Minimal,
 }
 
 /// Arguments of `metrosy design`.
@@ -286,6 +289,7 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
             let strategy = match args.cones {
                 ConeArg::Smoothest => ConeStrategy::SmoothestField,
                 ConeArg::LowDistortion => ConeStrategy::LowDistortion,
+                ConeArg::Minimal => ConeStrategy::Minimal,
             };
             let options = ConeOptions::for_order(args.n).with_strategy(strategy).with_max_log_scale(args.max_log_scale);
             let auto = auto_cones(&mesh, &options).map_err(|e| CliError::input(format!("automatic cones: {e}")))?;

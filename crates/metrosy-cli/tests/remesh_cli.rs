@@ -104,6 +104,15 @@ fn without_a_spec_low_distortion_quad_cones_are_the_only_irregular_vertices() {
     assert_eq!(bound, [0.5, 0.8, 1.0][refused.len()]);
 }
 
+/// `--cones minimal` on spot_low (genus 0): the eight cones of a cube, each of valence 3.
+#[test]
+fn minimal_cones_are_eight_valence_three_vertices() {
+    let Some((_, count)) = automatic_cones_are_the_only_irregular_vertices("quad", 4, &["--cones", "minimal"]) else {
+        return;
+    };
+    assert_eq!(count, 8);
+}
+
 #[test]
 fn without_a_spec_low_distortion_triangle_cones_are_the_only_irregular_vertices() {
     automatic_cones_are_the_only_irregular_vertices("triangle", 6, &[]);
@@ -197,7 +206,8 @@ fn automatic_cones_are_the_only_irregular_vertices(
     }
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
-    assert_eq!(report["auto_cones"]["strategy"], "low_distortion");
+    let strategy = if extra.contains(&"minimal") { "minimal" } else { "low_distortion" };
+    assert_eq!(report["auto_cones"]["strategy"], strategy);
     assert!(report["auto_cones"]["why"].as_str().is_some_and(|w| !w.is_empty()));
     Some((report, cones.len()))
 }

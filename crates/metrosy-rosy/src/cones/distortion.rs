@@ -93,14 +93,6 @@ fn greedy(
     max_cones: usize,
     min_separation: f64,
 ) -> Result<Option<Greedy>, ConeError> {
-    let angles = intrinsic::corner_angles(mesh, view.lengths())?;
-    // Negative cotan weights (non-Delaunay edges) would make L indefinite; for choosing where the
-    // distortion is, a small positive floor is as good and keeps the solve definite.
-    let w = intrinsic::cotan_weights(mesh, &angles);
-    let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
-    let weights: EdgeData<f64> = w.iter().map(|(_, &x)| x.max(1e-3 * mean)).collect();
-    let mut pattern = LaplacianPattern::new(mesh);
-    pattern.fill(&weights);
     let defects = view.defects();
     let interior: Vec<VertexId> = mesh.vertices().filter(|&v| mesh.is_interior_vertex(v)).collect();
     let Some(&first) = interior.iter().max_by(|a, b| defects[**a].abs().total_cmp(&defects[**b].abs())) else {
@@ -115,9 +107,7 @@ fn greedy(
     // λ_c on the right-hand side (u = L₀⁻¹(b + Σ λ_c e_c) with u_c = 0), found from the small
     // dense system of the Green's function's values between the cones: two solves per cone
     // instead of a factorization.
-    let mut solver =
-        SpdSolver::new(pattern.matrix().symbolic(), &[first.index()]).map_err(|_| ConeError::Factorization)?;
-    solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
+    let (solver, weights) = cotan_system(mesh, view, first)?;
     let solve = |b: &[f64]| solver.solve(b).map_err(|_| ConeError::Factorization);
     let u0 = solve(&rhs)?;
     let mut near = mesh.vertex_data(false);
@@ -160,11 +150,37 @@ fn greedy(
     Ok(Some(Greedy { cones, u, weights, worst }))
 }
 
+/// The cotan Laplacian of `view`, pinned at `pin` and factorized, and its weights. Negative cotan
+/// weights (non-Delaunay edges) would make it indefinite; for choosing where the distortion is, a
+/// small positive floor is as good and keeps the solve definite.
+pub(super) fn cotan_system(
+    mesh: &SurfaceMesh,
+    view: &MetricView,
+    pin: VertexId,
+) -> Result<(SpdSolver, EdgeData<f64>), ConeError> {
+    let angles = intrinsic::corner_angles(mesh, view.lengths())?;
+    let w = intrinsic::cotan_weights(mesh, &angles);
+    let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
+    let weights: EdgeData<f64> = w.iter().map(|(_, &x)| x.max(1e-3 * mean)).collect();
+    let mut pattern = LaplacianPattern::new(mesh);
+    pattern.fill(&weights);
+    let mut solver =
+        SpdSolver::new(pattern.matrix().symbolic(), &[pin.index()]).map_err(|_| ConeError::Factorization)?;
+    solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
+    Ok((solver, weights))
+}
+
 /// Marks the vertices within `radius` of `cone` (shortest edge paths) in `near`: no further cone
 /// goes there, so that cones stay apart at the output's scale (two cones closer than about one
 /// output edge are what the rounding of the quantization folds). A bounded Dijkstra: it visits
 /// only the disc it marks.
-fn mark_near(mesh: &SurfaceMesh, view: &MetricView, cone: VertexId, radius: f64, near: &mut VertexData<bool>) {
+pub(super) fn mark_near(
+    mesh: &SurfaceMesh,
+    view: &MetricView,
+    cone: VertexId,
+    radius: f64,
+    near: &mut VertexData<bool>,
+) {
     if radius <= 0.0 {
         return;
     }

@@ -26,6 +26,7 @@
 
 mod distortion;
 mod merge;
+mod minimal;
 mod smoothest;
 
 use crate::design::RosySpec;
@@ -49,6 +50,10 @@ pub enum ConeStrategy {
     /// greedy), until the log scale is at most [`ConeOptions::max_log_scale`]: few cones, small
     /// distortion of the flat cone metric — for remeshing.
     LowDistortion,
+    /// The fewest cones Poincaré–Hopf allows, `N|χ|` of index `sign(χ)/N` (none on a torus),
+    /// each where the linear scaling with the cones before it is most extreme: the fewest
+    /// irregular vertices of a remesh, placed for a small distortion (closed surfaces only).
+    Minimal,
 }
 
 /// Options of [`auto_cones`].
@@ -162,6 +167,12 @@ pub enum ConeError {
     /// The smoothest field's system could not be factored.
     #[error("the connection Laplacian could not be factored")]
     Factorization,
+    /// [`ConeStrategy::Minimal`] on a surface with boundary, whose total curvature χ does not fix.
+    #[error("minimal cones need a closed surface; this one has {loops} boundary loops")]
+    Boundary {
+        /// Boundary loops of the mesh.
+        loops: usize,
+    },
     /// An option of [`ConeStrategy::LowDistortion`] is out of its range.
     #[error("the option {name} = {value} is not {range}")]
     Option {
@@ -212,6 +223,13 @@ impl AutoCones {
                  merged away",
                 self.max_log_scale, self.n, self.merged_pairs
             ),
+            ConeStrategy::Minimal => format!(
+                "the fewest cones Poincaré–Hopf allows ({} of index ±1/{}), each where the linear scaling (Ben-Chen \
+                 et al. 2008) with the cones before it was most extreme; the flat metric's |log scale| is then {:.3}",
+                self.singularities.len(),
+                self.n,
+                self.max_log_scale
+            ),
             ConeStrategy::SmoothestField => format!(
                 "the singularities of the globally smoothest {}-RoSy field (Knöppel et al. 2013), {} opposite pairs \
                  merged away while the least-energy field with the rest stayed under that field's energy {:.4}",
@@ -253,6 +271,22 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         return Err(ConeError::ZeroOrder);
     }
     let view = MetricView::of_embedding(mesh)?;
+    if options.strategy == ConeStrategy::Minimal {
+        let apart = options.min_separation;
+        if !(apart.is_finite() && apart >= 0.0) {
+            return Err(ConeError::Option { name: "min_separation", value: apart, range: "finite and ≥ 0" });
+        }
+        let (singularities, worst) = minimal::minimal(mesh, &view, options.n, apart)?;
+        return Ok(AutoCones {
+            n: options.n,
+            singularities,
+            strategy: options.strategy,
+            merged_pairs: 0,
+            smoothest_energy: f64::NAN,
+            max_log_scale: worst,
+            field: None,
+        });
+    }
     if options.strategy == ConeStrategy::LowDistortion {
         let bound = options.max_log_scale;
         if !(bound.is_finite() && bound > 0.0) {
