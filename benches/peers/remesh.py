@@ -268,7 +268,8 @@ def table(argv):
         label = f"{name} ({len(in_tris)} F)"
         spec = os.path.join(meshes, "..", "peers", name + ".sings")
         runs = [("metrosy, automatic cones (low distortion)", "auto", ["--cones", "low-distortion"]),
-                ("metrosy, automatic cones (smoothest field)", "smoothest", ["--cones", "smoothest"])]
+                ("metrosy, automatic cones (smoothest field)", "smoothest", ["--cones", "smoothest"]),
+                ("metrosy, automatic cones (minimal)", "minimal", ["--cones", "minimal"])]
         if os.path.isfile(spec):
             runs.append(("metrosy, `shared/peers/" + name + ".sings`", "spec", ["--spec", spec]))
         for tool, tag, extra in runs:
@@ -289,6 +290,10 @@ def table(argv):
                 folded = [f"{t['max_log_scale']:g} ({t['cones']} cones)" for t in auto.get("refused_tries", [])]
                 if folded:
                     note += "; folded first: " + ", ".join(folded)
+            rounds = ((rep.get("route") or {}).get("unfold") or {}).get("rounds") or []
+            if rounds:
+                split = sum(r["split_edges"] for r in rounds)
+                note += f"; input split where the metric folded it ({len(rounds)} round, {split} edges)"
             rows.append((label, tool, m, f"{core:.2f} ({wall:.2f})", note))
         for peer, tool in (("instant", "Instant Meshes (pure quad, extrinsic)"), ("quadriflow", "QuadriFlow")):
             if have[peer]:
