@@ -138,7 +138,7 @@ impl<'m> Compensator<'m> {
         options: &BoundOptions,
     ) -> Result<BoundedCompensation, CompensationError> {
         let problem = Problem::new(self.mesh, targets, loops)?;
-        self.reweighted(problem, options)
+        self.reweighted(problem, options, None)
     }
 
     /// [`bounded_compensation_near`](super::bounded_compensation_near) with this compensator's analysis and factorization.
@@ -150,7 +150,7 @@ impl<'m> Compensator<'m> {
         options: &BoundOptions,
     ) -> Result<BoundedCompensation, CompensationError> {
         let problem = Problem::new(self.mesh, targets, loops)?.with_base(base)?;
-        self.reweighted(problem, options)
+        self.reweighted(problem, options, None)
     }
 
     /// [`Compensator::compensation`] with the open constraints of `open` too.
@@ -175,7 +175,7 @@ impl<'m> Compensator<'m> {
         options: &BoundOptions,
     ) -> Result<BoundedCompensation, CompensationError> {
         let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?.with_base(base)?;
-        self.reweighted(problem, options)
+        self.reweighted(problem, options, None)
     }
 
     /// The smoothest ω under the constraints and the bound: [`Compensator::bounded_near_with`]
@@ -192,7 +192,35 @@ impl<'m> Compensator<'m> {
         options: &BoundOptions,
     ) -> Result<BoundedCompensation, CompensationError> {
         let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?.with_weights(weights)?;
-        self.reweighted(problem, options)
+        self.reweighted(problem, options, None)
+    }
+
+    /// [`Compensator::smoothest_with`] whose reweighting starts from `start` (the
+    /// [`BoundedCompensation::weights`] of a problem that differs little, e.g. the same targets
+    /// with the loops free) instead of the objective's weights: the edges that the other
+    /// problem needed lowered are lowered from the first solve, which spares its rounds and
+    /// their factorizations. The energy minimized is still `Σ w_e ω_e²` of `weights`; a `start`
+    /// of another length than the edges is refused.
+    pub fn smoothest_from(
+        &mut self,
+        targets: &VertexData<Option<f64>>,
+        loops: &[LoopConstraint<'_>],
+        open: &OpenConstraints<'_>,
+        weights: &EdgeData<f64>,
+        start: &[f64],
+        options: &BoundOptions,
+    ) -> Result<BoundedCompensation, CompensationError> {
+        if start.len() != self.mesh.num_edges() || start.iter().any(|c| !(c.is_finite() && *c > 0.0)) {
+            let at = start.iter().position(|c| !(c.is_finite() && *c > 0.0));
+            return Err(CompensationError::StartWeights {
+                got: start.len(),
+                expected: self.mesh.num_edges(),
+                edge: at,
+                value: at.map_or(f64::NAN, |e| start[e]),
+            });
+        }
+        let problem = Problem::new(self.mesh, targets, loops)?.with_open(open)?.with_weights(weights)?;
+        self.reweighted(problem, options, Some(start))
     }
 
     /// Whether `loops` can be prescribed together with the vertex constraints of `targets`: the
@@ -351,6 +379,7 @@ impl<'m> Compensator<'m> {
         &mut self,
         problem: Problem<'_>,
         options: &BoundOptions,
+        start: Option<&[f64]>,
     ) -> Result<BoundedCompensation, CompensationError> {
         let (mesh, targets) = (problem.mesh, problem.targets);
         if options.n == 0 {
@@ -374,8 +403,12 @@ impl<'m> Compensator<'m> {
         let excess = |omega: &[f64]| -> f64 {
             omega.iter().zip(&exempt).filter(|(_, x)| !**x).map(|(w, _)| (w.abs() - options.bound).max(0.0)).sum()
         };
-        let mut weights = problem.initial_weights();
-        let mut touched = vec![false; mesh.num_edges()];
+        let initial = problem.initial_weights();
+        let mut touched: Vec<bool> = match start {
+            Some(c) => c.iter().zip(&initial).map(|(a, b)| a != b).collect(),
+            None => vec![false; mesh.num_edges()],
+        };
+        let mut weights = start.map_or(initial, <[f64]>::to_vec);
         let aim = 0.98 * options.bound;
         let mut omega = self.solve(&problem, &weights)?;
         let mut history = vec![excess(&omega)];
@@ -412,6 +445,7 @@ impl<'m> Compensator<'m> {
         }
         let compensation = problem.finish(&omega);
         Ok(BoundedCompensation {
+            weights,
             within_bound: compensation.max_abs < options.bound,
             repaired,
             compensation,
@@ -459,5 +493,46 @@ mod tests {
         let b = bounded_compensation(&mesh, &targets, &[], &tight).unwrap();
         assert_eq!((b.repaired, b.within_bound), (Some(false), false));
         assert!(b.compensation.residual < 1e-9);
+    }
+
+    /// A reweighting started from another one's final weights: from its own, the same ω with no
+    /// round and no new factorization; from a neighbouring problem's, the constraints met, the
+    /// bound reached in fewer rounds; start weights of the wrong length or sign are refused.
+    #[test]
+    fn a_reweighting_started_from_final_weights_needs_fewer_rounds() {
+        use super::{CompensationError, Compensator, OpenConstraints};
+        use crate::energy::dirichlet_weights;
+        let mesh = shapes::icosphere(3);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        // Six +1/4 in one vertex's star (the least-norm ω is too steep there), two more apart.
+        let v0 = VertexId(0);
+        let star: Vec<(VertexId, i32)> = std::iter::once(v0).chain(mesh.vertex_neighbors(v0)).map(|v| (v, 1)).collect();
+        assert_eq!(star.len(), 6);
+        let with = |far: u32| [star.clone(), vec![(VertexId(200), 1), (VertexId(far), 1)]].concat();
+        let bound = BoundOptions::for_order(4).with_bound(0.7).with_max_rounds(40);
+        let w = dirichlet_weights(&mesh, view.lengths()).unwrap();
+        let open = OpenConstraints::default();
+        let mut comp = Compensator::new(&mesh);
+        let t1 = vertex_targets(&mesh, &view, 4, &with(400)).unwrap();
+        let first = comp.smoothest_with(&t1, &[], &open, &w, &bound).unwrap();
+        assert!(first.rounds > 0, "the test needs a reweighting");
+        let before = comp.stats().factorizations;
+        let again = comp.smoothest_from(&t1, &[], &open, &w, &first.weights, &bound).unwrap();
+        assert_eq!(comp.stats().factorizations, before, "the start's factor is the last one made");
+        assert!(again.rounds == 0 && again.within_bound, "{} rounds, {}", again.rounds, again.compensation.max_abs);
+        assert_eq!(again.compensation.omega, first.compensation.omega);
+        // A neighbouring problem: one cone moved by a vertex.
+        let t2 = vertex_targets(&mesh, &view, 4, &with(401)).unwrap();
+        let cold = comp.smoothest_with(&t2, &[], &open, &w, &bound).unwrap();
+        let warm = comp.smoothest_from(&t2, &[], &open, &w, &first.weights, &bound).unwrap();
+        assert!(warm.compensation.residual < 1e-9 && warm.within_bound);
+        assert!(warm.rounds <= cold.rounds, "warm {} rounds, cold {}", warm.rounds, cold.rounds);
+        let short = comp.smoothest_from(&t2, &[], &open, &w, &first.weights[1..], &bound).unwrap_err();
+        assert!(matches!(short, CompensationError::StartWeights { edge: None, .. }), "{short:?}");
+        let mut negative = first.weights.clone();
+        negative[7] = -1.0;
+        let e = comp.smoothest_from(&t2, &[], &open, &w, &negative, &bound).unwrap_err();
+        assert!(matches!(e, CompensationError::StartWeights { edge: Some(7), .. }), "{e:?}");
+        assert!(e.to_string().contains("edge 7 has -1"), "{e}");
     }
 }

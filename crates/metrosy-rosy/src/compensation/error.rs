@@ -115,6 +115,22 @@ pub enum CompensationError {
         /// The bound.
         bound: f64,
     },
+    /// Start weights of [`super::Compensator::smoothest_from`] that are not one positive finite
+    /// number per edge.
+    #[error(
+        "start weights: {got} given for {expected} edges{}",
+        match .edge { Some(e) => format!(", edge {e} has {value}"), None => String::new() }
+    )]
+    StartWeights {
+        /// Weights given.
+        got: usize,
+        /// Edges of the mesh.
+        expected: usize,
+        /// The first edge whose weight is not positive and finite, if any.
+        edge: Option<usize>,
+        /// Its weight (NaN when `edge` is `None`).
+        value: f64,
+    },
     /// The vertex system could not be factored.
     #[error("the vertex Laplacian is not positive definite")]
     Factorization,

@@ -182,6 +182,9 @@ pub struct BoundedCompensation {
     /// Edges at forced vertices (target beyond valence · π/N), left at their least-norm weight:
     /// no ω can keep them all under π/N.
     pub forced_edges: Vec<EdgeId>,
+    /// The weights `c_e` of the last solve, per edge: a start for the reweighting of a problem
+    /// that differs little ([`Compensator::smoothest_from`]), which then needs fewer rounds.
+    pub weights: Vec<f64>,
 }
 
 /// DESIGN §3.4a: ω meeting the same constraints with every `|ω_e| < τ`, where the least-norm

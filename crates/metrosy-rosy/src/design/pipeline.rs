@@ -288,9 +288,9 @@ fn choose_turning(
     targets3: &VertexData<Option<f64>>,
     weights: &EdgeData<f64>,
     bound: &BoundOptions,
-) -> Result<(), DesignError> {
+) -> Result<Option<Vec<f64>>, DesignError> {
     if designed.iter().all(|d| d.kind == LoopKind::User) {
-        return Ok(());
+        return Ok(None);
     }
     let sector = TAU / f64::from(bound.n);
     let mut user = Vec::new();
@@ -304,7 +304,7 @@ fn choose_turning(
         let a3 = loop_turning(mesh, view3, d.dual_loop.halfedges())?;
         d.target = ((sum - a3) / sector).round() as i64;
     }
-    Ok(())
+    Ok(Some(free.weights))
 }
 
 /// Designs on `mesh` in one pass. With `stop_at_infeasible`, a bounded re-solve that cannot
@@ -376,17 +376,24 @@ pub(crate) fn run_pass(
     let open3 = align.as_ref().map(|a| a.open_constraints(mesh, &view3)).unwrap_or_default();
     let weights = if smoothest { Some(dirichlet_weights(mesh, view3.lengths())?) } else { None };
     let source_turning: Vec<i64> = designed.iter().map(|d| d.target).collect();
+    // The free loops' reweighted weights start the final solve's reweighting: the same targets
+    // and energy with the loops rounded, so mostly the same edges need lowering (on the 1M-face
+    // torus 4 factorizations of the final solve became 1).
+    let mut start = None;
     if let Some(w) = &weights
         && align.is_none()
     {
-        choose_turning(mesh, &view3, &mut designed, &mut compensator, &targets3, w, &bound)?;
+        start = choose_turning(mesh, &view3, &mut designed, &mut compensator, &targets3, w, &bound)?;
     }
     let mut constraints = loop_sums(mesh, &view3, &designed, sector)?;
     let mut bounded = {
         let c3: Vec<LoopConstraint<'_>> =
             constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
         match &weights {
-            Some(w) => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
+            Some(w) => match &start {
+                Some(c) => compensator.smoothest_from(&targets3, &c3, &open3, w, c, &bound)?,
+                None => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
+            },
             None => {
                 let clamped = base3.map(|&x| x.clamp(-0.8 * limit, 0.8 * limit));
                 compensator.bounded_near_with(&targets3, &c3, &open3, &clamped, &bound)?
