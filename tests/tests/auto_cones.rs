@@ -2,9 +2,23 @@
 //! satisfy Poincaré–Hopf, the design from them is strictly exact (the tests' own index count),
 //! and its field is as smooth as the smoothest field they came from (the tests' own energy).
 
-use metrosy_rosy::cones::{ConeOptions, ConeStrategy, auto_cones};
-use metrosy_rosy::{DesignOptions, design_with};
+use metrosy_mesh::SurfaceMesh;
+use metrosy_rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
+use metrosy_rosy::{Design, DesignOptions, design_with};
 use metrosy_tests::{CLOSED_MESHES, count, energy, load_shared_mesh};
+
+/// Designs `cones` on `mesh` (refined where a vertex is forced) and asserts the design strictly
+/// exact by the tests' own index count.
+fn exact_design(mesh: &SurfaceMesh, cones: &AutoCones, label: &str) -> Design {
+    let d = design_with(mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
+    let on = d.refinement.as_ref().map_or(mesh, |r| r.mesh());
+    let mut got = count::singularities(on, &d.field.vectors(on).unwrap(), cones.n);
+    let mut want = cones.singularities.clone();
+    got.sort();
+    want.sort();
+    assert_eq!(got, want, "{label}: the design is not strictly exact");
+    d
+}
 
 #[test]
 fn automatic_cones_give_exact_fields_as_smooth_as_the_smoothest() {
@@ -15,15 +29,9 @@ fn automatic_cones_give_exact_fields_as_smooth_as_the_smoothest() {
             let cones = auto_cones(&mesh, &ConeOptions::for_order(n)).expect("cones");
             let sum: i64 = cones.singularities.iter().map(|s| i64::from(s.1)).sum();
             assert_eq!(sum, i64::from(n) * chi, "{name} N = {n}: Poincaré–Hopf");
-            let d =
-                design_with(&mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
+            let d = exact_design(&mesh, &cones, &format!("{name} N = {n}"));
             let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
             let vectors = d.field.vectors(on).unwrap();
-            let mut got = count::singularities(on, &vectors, n);
-            let mut want = cones.singularities.clone();
-            got.sort();
-            want.sort();
-            assert_eq!(got, want, "{name} N = {n}: the design is not strictly exact");
             let smoothest = cones.field.as_ref().expect("the smoothest field").vectors(&mesh).unwrap();
             let e_smooth = energy::dirichlet_energy(&mesh, &smoothest, n);
             let e_design = energy::dirichlet_energy(on, &vectors, n);
@@ -56,14 +64,7 @@ fn low_distortion_cones_are_few_and_give_exact_fields() {
             let cones = auto_cones(&mesh, &options).expect("cones");
             let sum: i64 = cones.singularities.iter().map(|s| i64::from(s.1)).sum();
             assert_eq!(sum, i64::from(n) * chi, "{name} N = {n}: Poincaré–Hopf");
-            let d =
-                design_with(&mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
-            let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
-            let mut got = count::singularities(on, &d.field.vectors(on).unwrap(), n);
-            let mut want = cones.singularities.clone();
-            got.sort();
-            want.sort();
-            assert_eq!(got, want, "{name} N = {n}: the design is not strictly exact");
+            let d = exact_design(&mesh, &cones, &format!("{name} N = {n}"));
             let smoothest = auto_cones(&mesh, &ConeOptions::for_order(n)).expect("cones").singularities.len();
             println!(
                 "{name} N = {n}: low distortion {} cones (|log scale| ≤ {:.2}), smoothest field {smoothest}{}",
@@ -94,11 +95,7 @@ fn minimal_cones_are_the_fewest_and_give_exact_fields() {
             cones.singularities
         );
         assert!(cones.singularities.windows(2).all(|w| w[0].0 < w[1].0), "{name}: two cones at a vertex");
-        let d = design_with(&mesh, &cones.spec(), &DesignOptions::default().with_refine(true), |_| {}).expect("design");
-        let on = d.refinement.as_ref().map_or(&mesh, |r| r.mesh());
-        let mut got = count::singularities(on, &d.field.vectors(on).unwrap(), n);
-        got.sort();
-        assert_eq!(got, cones.singularities, "{name}: the design is not strictly exact");
+        exact_design(&mesh, &cones, name);
         println!("{name}: {} minimal cones, |log scale| {:.2}", cones.singularities.len(), cones.max_log_scale);
     }
 }

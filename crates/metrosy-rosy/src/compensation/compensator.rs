@@ -200,7 +200,7 @@ impl<'m> Compensator<'m> {
     /// with the loops free) instead of the objective's weights: the edges that the other
     /// problem needed lowered are lowered from the first solve, which spares its rounds and
     /// their factorizations. The energy minimized is still `Σ w_e ω_e²` of `weights`; a `start`
-    /// of another length than the edges is refused.
+    /// of another length than the edges, or with a negative or non-finite weight, is refused.
     pub fn smoothest_from(
         &mut self,
         targets: &VertexData<Option<f64>>,
@@ -210,8 +210,10 @@ impl<'m> Compensator<'m> {
         start: &[f64],
         options: &BoundOptions,
     ) -> Result<BoundedCompensation, CompensationError> {
-        if start.len() != self.mesh.num_edges() || start.iter().any(|c| !(c.is_finite() && *c > 0.0)) {
-            let at = start.iter().position(|c| !(c.is_finite() && *c > 0.0));
+        // Zero is a weight the problems have themselves (boundary edges carry no ω).
+        let bad = |c: &f64| !(c.is_finite() && *c >= 0.0);
+        if start.len() != self.mesh.num_edges() || start.iter().any(bad) {
+            let at = start.iter().position(bad);
             return Err(CompensationError::StartWeights {
                 got: start.len(),
                 expected: self.mesh.num_edges(),

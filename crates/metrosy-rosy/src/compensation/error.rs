@@ -115,8 +115,8 @@ pub enum CompensationError {
         /// The bound.
         bound: f64,
     },
-    /// Start weights of [`super::Compensator::smoothest_from`] that are not one positive finite
-    /// number per edge.
+    /// Start weights of [`super::Compensator::smoothest_from`] that are not one finite,
+    /// non-negative number per edge.
     #[error(
         "start weights: {got} given for {expected} edges{}",
         match .edge { Some(e) => format!(", edge {e} has {value}"), None => String::new() }

@@ -378,7 +378,7 @@ pub(crate) fn run_pass(
     let source_turning: Vec<i64> = designed.iter().map(|d| d.target).collect();
     // The free loops' reweighted weights start the final solve's reweighting: the same targets
     // and energy with the loops rounded, so mostly the same edges need lowering (on the 1M-face
-    // torus 4 factorizations of the final solve became 1).
+    // torus the final solve's 4 factorizations became none: the start's factor is the last one).
     let mut start = None;
     if let Some(w) = &weights
         && align.is_none()
@@ -391,7 +391,14 @@ pub(crate) fn run_pass(
             constraints.iter().map(|(h, t)| LoopConstraint { halfedges: h, target: *t }).collect();
         match &weights {
             Some(w) => match &start {
-                Some(c) => compensator.smoothest_from(&targets3, &c3, &open3, w, c, &bound)?,
+                // A warm start that does not reach the bound is no answer: the reweighting from
+                // the objective's own weights then decides (fertility_9k, N = 6, one cone of
+                // index −36/6: from the warm start the design was not exact, from the cold one
+                // it is).
+                Some(c) => match compensator.smoothest_from(&targets3, &c3, &open3, w, c, &bound)? {
+                    warm if warm.within_bound => warm,
+                    _ => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
+                },
                 None => compensator.smoothest_with(&targets3, &c3, &open3, w, &bound)?,
             },
             None => {
