@@ -101,9 +101,9 @@ impl Record {
 }
 
 /// The Hessian on the current connectivity, re-analysed only after flips, each analysis seeded by
-/// the last one's fill-reducing ordering ([`SpdSolver::new_seeded`]): kept when the fill it
-/// predicts stays within 1.1× (the later steps' few local flips), a new one computed otherwise (the
-/// first step's flips, which on a 1M-face torus are not local: keeping the old ordering there
+/// the last one's fill-reducing ordering ([`SpdSolver::new_seeded`]): kept when the fill and work
+/// it predicts stay within 1.05× (the later steps' few local flips), a new one computed otherwise
+/// (the first step's flips, which on a 1M-face torus are not local: keeping the old ordering there
 /// unconditionally took 12 s and 4 GB more). A pattern holding every vertex pair seen, which would
 /// spare the re-analyses, was tried too: its extra fill cost more than the analyses it saved.
 struct Hessian {

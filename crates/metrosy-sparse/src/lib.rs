@@ -30,6 +30,6 @@ mod pattern;
 mod solver;
 
 pub use faer::Par;
-pub use ordering::{FillOrdering, SEED_FILL_GROWTH};
+pub use ordering::{FillOrdering, SEED_WORK_GROWTH};
 pub use pattern::LaplacianPattern;
 pub use solver::{LaplacianSolver, SolverError, SpdSolver};

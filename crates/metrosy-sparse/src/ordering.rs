@@ -7,23 +7,25 @@
 //! 10k vertices: 5 of the 8 ms of an analysis). An ordering computed once stays a good one for a
 //! pattern that differs by a few local flips; it does not for one whose flips run across the mesh
 //! (the first steps on a 1M-face torus), where its fill grew many times over. So a seed is reused
-//! only when the fill it predicts for the new pattern — the column counts of the Cholesky factor,
-//! computed from the elimination tree in time linear in the pattern — stays within
-//! [`SEED_FILL_GROWTH`] of the fill of the analysis that computed it; otherwise a new ordering is
-//! computed and becomes the seed.
+//! only when the fill and the work it predicts for the new pattern — the nonzeros `Σ c_j` and
+//! the multiply–adds `Σ c_j²` over the column counts `c_j` of the Cholesky factor, counted along
+//! the elimination tree's row subtrees — stay within [`SEED_WORK_GROWTH`] of those of the analysis
+//! that computed it; otherwise a new ordering is computed and becomes the seed. The count stops as
+//! soon as the fill passes the bound: it takes time proportional to the fill it counts, and an
+//! uncapped count (faer's) of a bad ordering's 10⁹ nonzeros on the 1M-face torus took seconds —
+//! more than the orderings it saved.
 
 use faer::Side;
-use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
 use faer::sparse::FaerError;
 use faer::sparse::SymbolicSparseColMatRef;
-use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky, simplicial};
+use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky};
 use std::sync::Arc;
 
-/// A seed is reused while the fill it predicts is at most this multiple of the fill of the fresh
-/// ordering it came from. (A factorization's time grows faster than its fill, and an ordering
-/// costs about one factorization: 10% more fill keeps the reuse a gain.)
-pub const SEED_FILL_GROWTH: f64 = 1.1;
+/// A seed is reused while the factorization work it predicts is at most this multiple of the
+/// work of the fresh ordering it came from (an ordering costs about one factorization on a mesh,
+/// and a Newton step factorizes once or twice per analysis: 5 % more work keeps the reuse a gain).
+pub const SEED_WORK_GROWTH: f64 = 1.05;
 
 /// The elimination order of a system's unknowns from an analysis, to seed another analysis of a
 /// pattern on the same unknowns ([`crate::SpdSolver::new_seeded`]).
@@ -34,15 +36,26 @@ pub const SEED_FILL_GROWTH: f64 = 1.1;
 pub struct FillOrdering {
     /// Position of every full unknown in the elimination order (pinned unknowns after the free).
     rank: Arc<[usize]>,
-    /// Nonzeros of the Cholesky factor (diagonal included) of the analysis whose fresh ordering
-    /// this is; kept through reuses, so reuses cannot drift from it.
-    fill: usize,
+    /// The predicted cost of the analysis whose fresh ordering this is; kept through reuses, so
+    /// reuses cannot drift from it.
+    cost: Cost,
 }
+
+/// What an elimination order costs, from its column counts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Cost {
+    /// Nonzeros of the Cholesky factor, diagonal included.
+    pub fill: usize,
+    /// `Σ c_j²`: the multiply–adds of the factorization, up to lower-order terms.
+    pub work: f64,
+}
+
+impl Eq for Cost {}
 
 impl FillOrdering {
     /// The ordering of full unknowns whose reduced (free) unknowns `free` were eliminated in the
     /// order `perm_fwd` (`perm_fwd[k]` = the reduced unknown eliminated k-th).
-    pub(crate) fn new(size: usize, free: &[usize], pinned: &[usize], perm_fwd: &[usize], fill: usize) -> Self {
+    pub(crate) fn new(size: usize, free: &[usize], pinned: &[usize], perm_fwd: &[usize], cost: Cost) -> Self {
         let mut rank = vec![0; size];
         for (k, &r) in perm_fwd.iter().enumerate() {
             rank[free[r]] = k;
@@ -50,7 +63,7 @@ impl FillOrdering {
         for (k, &p) in pinned.iter().enumerate() {
             rank[p] = free.len() + k;
         }
-        Self { rank: rank.into(), fill }
+        Self { rank: rank.into(), cost }
     }
 
     /// Number of unknowns of the full system it orders.
@@ -60,7 +73,12 @@ impl FillOrdering {
 
     /// Nonzeros of the Cholesky factor of the analysis that computed this ordering freshly.
     pub fn fill(&self) -> usize {
-        self.fill
+        self.cost.fill
+    }
+
+    /// `Σ c_j²` over that factor's column counts: the work of its factorization.
+    pub fn work(&self) -> f64 {
+        self.cost.work
     }
 
     /// The elimination order of the reduced unknowns `free` (indices into the full system, sorted)
@@ -75,16 +93,26 @@ impl FillOrdering {
         Some(perm)
     }
 
-    /// This ordering with the fill of the fresh analysis it came from, for a reuse.
+    /// This ordering with the cost of the fresh analysis it came from, for a reuse.
     pub(crate) fn reused(&self, size: usize, free: &[usize], pinned: &[usize], perm_fwd: &[usize]) -> Self {
-        Self::new(size, free, pinned, perm_fwd, self.fill)
+        Self::new(size, free, pinned, perm_fwd, self.cost)
     }
 }
 
-/// The nonzeros of the Cholesky factor (diagonal included) of the symmetric matrix whose lower
-/// triangle has pattern `lower`, eliminated in the order `perm_fwd`: the sum of the column counts
-/// of faer's elimination-tree analysis, in time linear in the pattern.
-pub(crate) fn predicted_fill(lower: SymbolicSparseColMatRef<'_, usize>, perm_fwd: &[usize]) -> usize {
+/// The cost of the Cholesky factor of the symmetric matrix whose lower triangle has pattern
+/// `lower`, eliminated in the order `perm_fwd`, or `None` as soon as its fill passes `max_fill`.
+///
+/// The elimination tree (Liu's algorithm, with path compression), then the row subtrees: row `i`
+/// of L has a nonzero in column `j` for every node `j` on the tree paths from the entries of row
+/// `i` of A up to `i`, so walking them counts every column's nonzeros — in time proportional to
+/// the fill counted, which the cap bounds (a bad ordering of a 1M-face mesh predicts 10⁹ nonzeros:
+/// counting them all took seconds, more than the ordering it would have saved).
+pub(crate) fn predicted_cost(
+    lower: SymbolicSparseColMatRef<'_, usize>,
+    perm_fwd: &[usize],
+    max_fill: usize,
+) -> Option<Cost> {
+    const NONE: usize = usize::MAX;
     let n = lower.ncols();
     let mut perm_inv = vec![0; n];
     for (k, &r) in perm_fwd.iter().enumerate() {
@@ -92,41 +120,70 @@ pub(crate) fn predicted_fill(lower: SymbolicSparseColMatRef<'_, usize>, perm_fwd
     }
     // The permuted matrix's upper triangle by columns: entry (i, j) of the lower triangle becomes
     // (min, max) of the permuted indices, counted then placed (rows within a column unsorted).
-    let mut counts = vec![0usize; n + 1];
-    for j in 0..n {
-        for &i in lower.row_idx_of_col_raw(j) {
-            counts[perm_inv[i].max(perm_inv[j]) + 1] += 1;
-        }
-    }
-    for j in 0..n {
-        counts[j + 1] += counts[j];
-    }
-    let col_ptr = counts.clone();
-    let mut next = counts;
-    let mut row_idx = vec![0usize; col_ptr[n]];
+    let mut col_ptr = vec![0usize; n + 1];
     for j in 0..n {
         for &i in lower.row_idx_of_col_raw(j) {
             let (a, b) = (perm_inv[i], perm_inv[j]);
-            let (row, col) = (a.min(b), a.max(b));
-            row_idx[next[col]] = row;
-            next[col] += 1;
+            if a != b {
+                col_ptr[a.max(b) + 1] += 1;
+            }
         }
     }
-    let upper = SymbolicSparseColMatRef::new_unsorted_checked(n, n, &col_ptr, None, &row_idx);
-    let mut etree = vec![0isize; n];
-    let mut col_counts = vec![0usize; n];
-    let Ok(mut scratch) =
-        MemBuffer::try_new(simplicial::prefactorize_symbolic_cholesky_scratch::<usize>(n, row_idx.len()))
-    else {
-        // Out of memory for n indices: report no prediction, which refuses the seed.
-        return usize::MAX;
-    };
-    simplicial::prefactorize_symbolic_cholesky(&mut etree, &mut col_counts, upper, MemStack::new(&mut scratch));
-    col_counts.iter().sum()
+    for j in 0..n {
+        col_ptr[j + 1] += col_ptr[j];
+    }
+    let mut next = col_ptr.clone();
+    let mut rows = vec![0usize; col_ptr[n]];
+    for j in 0..n {
+        for &i in lower.row_idx_of_col_raw(j) {
+            let (a, b) = (perm_inv[i], perm_inv[j]);
+            if a != b {
+                rows[next[a.max(b)]] = a.min(b);
+                next[a.max(b)] += 1;
+            }
+        }
+    }
+    let above = |j: usize| &rows[col_ptr[j]..col_ptr[j + 1]];
+    let mut parent = vec![NONE; n];
+    let mut ancestor = vec![NONE; n];
+    for j in 0..n {
+        for &k in above(j) {
+            let mut r = k;
+            while ancestor[r] != NONE && ancestor[r] != j {
+                let up = ancestor[r];
+                ancestor[r] = j;
+                r = up;
+            }
+            if ancestor[r] == NONE {
+                ancestor[r] = j;
+                parent[r] = j;
+            }
+        }
+    }
+    let mut counts = vec![1usize; n];
+    let mut fill = n;
+    let mut mark = ancestor;
+    mark.fill(NONE);
+    for i in 0..n {
+        mark[i] = i;
+        for &k in above(i) {
+            let mut j = k;
+            while mark[j] != i {
+                mark[j] = i;
+                counts[j] += 1;
+                fill += 1;
+                if fill > max_fill {
+                    return None;
+                }
+                j = parent[j];
+            }
+        }
+    }
+    Some(Cost { fill, work: counts.iter().map(|&c| (c as f64) * (c as f64)).sum() })
 }
 
 /// The symbolic analysis of the reduced lower-triangle pattern `lower` (the free unknowns `free`
-/// of a `size`-unknown system with `pinned` eliminated), seeded by `seed` when its predicted fill
+/// of a `size`-unknown system with `pinned` eliminated), seeded by `seed` when its predicted work
 /// allows: the analysis, the ordering to seed the next one, and whether the seed was used.
 pub(crate) fn analyse(
     lower: SymbolicSparseColMatRef<'_, usize>,
@@ -140,8 +197,11 @@ pub(crate) fn analyse(
         factorize_symbolic_cholesky(lower, Side::Lower, ordering, Default::default())
     };
     if let Some((seed, perm_fwd)) = seed.and_then(|s| Some((s, s.restricted(size, free)?))) {
-        let fill = predicted_fill(lower, &perm_fwd);
-        if (fill as f64) <= SEED_FILL_GROWTH * seed.fill as f64 {
+        // Kept only when both the fill (the factor's memory) and the work stay within the
+        // growth: the count stops as soon as the fill passes it, which bounds its own time.
+        let cap = (SEED_WORK_GROWTH * seed.cost.fill as f64) as usize;
+        let cost = predicted_cost(lower, &perm_fwd, cap);
+        if cost.is_some_and(|c| c.work <= SEED_WORK_GROWTH * seed.cost.work) {
             let mut perm_inv = vec![0; n];
             for (k, &r) in perm_fwd.iter().enumerate() {
                 perm_inv[r] = k;
@@ -156,8 +216,8 @@ pub(crate) fn analyse(
         Some(p) => p.arrays().0.to_vec(),
         None => (0..n).collect(),
     };
-    let fill = predicted_fill(lower, &perm_fwd);
-    Ok((symbolic, FillOrdering::new(size, free, pinned, &perm_fwd, fill), false))
+    let cost = predicted_cost(lower, &perm_fwd, usize::MAX).expect("an uncapped count ends");
+    Ok((symbolic, FillOrdering::new(size, free, pinned, &perm_fwd, cost), false))
 }
 
 #[cfg(test)]
@@ -174,8 +234,9 @@ mod tests {
         p
     }
 
-    /// The nonzeros of L by the elimination game: eliminating a vertex joins its later neighbours.
-    fn eliminated_fill(lower: SymbolicSparseColMatRef<'_, usize>, perm_fwd: &[usize]) -> usize {
+    /// The nonzeros of L and Σ c² by the elimination game: eliminating a vertex joins its later
+    /// neighbours.
+    fn eliminated_cost(lower: SymbolicSparseColMatRef<'_, usize>, perm_fwd: &[usize]) -> Cost {
         let n = lower.ncols();
         let mut pos = vec![0; n];
         for (k, &r) in perm_fwd.iter().enumerate() {
@@ -190,10 +251,11 @@ mod tests {
                 }
             }
         }
-        let mut fill = 0;
+        let (mut fill, mut work) = (0, 0.0);
         for k in 0..n {
             let later: Vec<usize> = adj[k].iter().copied().filter(|&m| m > k).collect();
             fill += later.len() + 1;
+            work += ((later.len() + 1) as f64).powi(2);
             for &a in &later {
                 for &b in &later {
                     if a != b {
@@ -202,11 +264,11 @@ mod tests {
                 }
             }
         }
-        fill
+        Cost { fill, work }
     }
 
     #[test]
-    fn predicted_fill_is_the_elimination_games() {
+    fn predicted_cost_is_the_elimination_games() {
         let p = pattern(1);
         let solver = SpdSolver::new(p.matrix().symbolic(), &[0]).unwrap();
         let lower = solver.reduced.symbolic();
@@ -214,14 +276,17 @@ mod tests {
         let amd = solver.symbolic.perm().unwrap().arrays().0.to_vec();
         let reversed: Vec<usize> = (0..n).rev().collect();
         for perm in [amd, (0..n).collect::<Vec<_>>(), reversed] {
-            assert_eq!(predicted_fill(lower, &perm), eliminated_fill(lower, &perm));
+            assert_eq!(predicted_cost(lower, &perm, usize::MAX), Some(eliminated_cost(lower, &perm)));
+            let cost = eliminated_cost(lower, &perm);
+            assert_eq!(predicted_cost(lower, &perm, cost.fill - 1), None);
+            assert_eq!(predicted_cost(lower, &perm, cost.fill), Some(cost));
         }
     }
 
     /// A seed of the same pattern is kept and solves as a fresh analysis does; a seed that would
-    /// fill far more (an order by vertex id on a large sphere) or orders another size is not.
+    /// cost far more (an order by vertex id on a large sphere) or orders another size is not.
     #[test]
-    fn seeds_are_kept_only_within_their_fill() {
+    fn seeds_are_kept_only_within_their_work() {
         let p = pattern(3);
         let n = p.matrix().nrows();
         let mut fresh = SpdSolver::new(p.matrix().symbolic(), &[5]).unwrap();
@@ -244,7 +309,7 @@ mod tests {
 
         let free: Vec<usize> = (0..n).filter(|&i| i != 5).collect();
         let by_id: Vec<usize> = (0..free.len()).collect();
-        let bad = FillOrdering::new(n, &free, &[5], &by_id, fresh.ordering().fill());
+        let bad = FillOrdering::new(n, &free, &[5], &by_id, fresh.ordering().cost);
         let refused = SpdSolver::new_seeded(p.matrix().symbolic(), &[5], &bad).unwrap();
         assert!(!refused.seeded());
         assert_eq!(refused.ordering().fill(), fresh.ordering().fill());

@@ -286,10 +286,10 @@ impl SpdSolver {
     }
 
     /// [`SpdSolver::new`] seeded with the fill-reducing ordering of an earlier analysis of the same
-    /// unknowns ([`SpdSolver::ordering`]): the seed's elimination order is kept when the fill it
-    /// predicts for this pattern stays within [`crate::SEED_FILL_GROWTH`] of the fill of the analysis that
-    /// computed it, and a new ordering is computed otherwise (or when the seed orders another
-    /// number of unknowns). For a sequence of patterns that differ by a few edges, as the Hessians
+    /// unknowns ([`SpdSolver::ordering`]): the seed's elimination order is kept when the fill and
+    /// the work it predicts for this pattern stay within [`crate::SEED_WORK_GROWTH`] of those of
+    /// the analysis that computed it, and a new ordering is computed otherwise (or when the seed
+    /// orders another number of unknowns). For a sequence of patterns that differ by a few edges, as the Hessians
     /// of a Newton method with intrinsic flips.
     pub fn new_seeded(
         pattern: SymbolicSparseColMatRef<'_, usize>,

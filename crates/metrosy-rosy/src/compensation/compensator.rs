@@ -108,7 +108,7 @@ impl<'m> Compensator<'m> {
 
     /// Seeds the vertex system's analyses with the fill-reducing ordering of another analysis of
     /// this mesh's vertices (the flat cone metric's, [`metrosy_metric::ConeMetric::ordering`]):
-    /// kept where the fill it predicts allows ([`SpdSolver::new_seeded`]), which spares an
+    /// kept where the fill and work it predicts allow ([`SpdSolver::new_seeded`]), which spares an
     /// ordering of the vertex Laplacian.
     pub fn seed_ordering(&mut self, ordering: FillOrdering) {
         self.seed = Some(ordering);
