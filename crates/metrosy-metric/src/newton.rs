@@ -156,11 +156,21 @@ impl Hessian {
     }
 }
 
-/// Below this residual (`max |K̂ − K|`, radians) the next step first reuses the last factor (a
-/// chord step): Newton has converged quadratically to here, the Hessian has moved by about the
-/// last step, and one chord step then meets the tolerance for the price of a solve. A chord step
-/// the line search rejects is taken again as a Newton step.
-const CHORD_RESIDUAL: f64 = 1e-6;
+/// Whether the next step first reuses the last factor (a chord step) at `residual`, the last
+/// step having taken the residual from `previous` to it. A chord step contracts the residual by
+/// about as much as the Hessian moved over the last step, which near the solution is what that
+/// step's own contraction `residual / previous` measures; the chord is taken when two such
+/// contractions reach the tolerance — one or two solves instead of a factorization (on the 1M
+/// torus 1.8e-6 → 2.9e-9 → 4.6e-12, predicted 1.4e-9 and 1.2e-12) — and never above
+/// [`CHORD_RESIDUAL`]. A chord step the line search rejects is taken again as a Newton step.
+fn chord_pays(residual: f64, previous: f64, tolerance: f64) -> bool {
+    let contraction = residual / previous;
+    residual <= CHORD_RESIDUAL && contraction < 1.0 && residual * contraction * contraction <= tolerance
+}
+
+/// No chord step above this residual (`max |K̂ − K|`, radians): farther from the solution the
+/// last step's contraction says little about the next.
+const CHORD_RESIDUAL: f64 = 1e-4;
 
 /// The Newton step of one state, without a line search (linear scaling).
 pub(crate) fn newton_step<M: Model>(solve: &Solve<M>, state: &State, setup: &Setup) -> Result<Vec<f64>, MetricError> {
@@ -243,6 +253,8 @@ pub(crate) fn newton<M: Model>(
     let mut first_ordering = None;
     let mut factorizations = 0;
     let mut residual = state.max_free_residual(setup);
+    // The residual before the last step (none yet: no chord before a first step).
+    let mut last_residual = f64::INFINITY;
     let mut bound = state.round_off(setup);
     let first =
         IterationRecord { iteration: 0, max_residual: residual, energy: state.energy, step: 0.0, round_off: bound.all };
@@ -261,7 +273,7 @@ pub(crate) fn newton<M: Model>(
             break if within { Stop::RoundOff } else { Stop::IterationLimit };
         }
         let mut on_energy = energy_first;
-        let mut chord = residual <= CHORD_RESIDUAL;
+        let mut chord = chord_pays(residual, last_residual, options.tolerance);
         let search = loop {
             let delta = match chord.then(|| Hessian::chord(&hessian, &solve.tri, &state, setup)).flatten() {
                 Some(delta) => delta,
@@ -322,6 +334,7 @@ pub(crate) fn newton<M: Model>(
             return Err(MetricError::DegenerateTriangles { faces: faces(), residual, iterations: iteration });
         }
         let previous = residual;
+        last_residual = residual;
         state = next;
         if on_energy && !energy_first {
             // Back to the residual from the next iteration on: the energy is not carried.
@@ -494,7 +507,7 @@ pub(crate) mod tests {
         ]
     }
 
-    /// Once Newton is within [`CHORD_RESIDUAL`], the next step reuses the last factor: the hard
+    /// Once Newton's contraction predicts it, the next step reuses the last factor: the hard
     /// case meets the tolerance with one factorization fewer than steps.
     #[test]
     fn the_last_step_reuses_the_factor() {
@@ -511,7 +524,8 @@ pub(crate) mod tests {
         assert_eq!(run.record.stop, Stop::Tolerance);
         assert!(history.last().unwrap().max_residual <= options.tolerance);
         // The step before the last ended within the chord's reach, and the last was a chord step.
-        assert!(history[history.len() - 2].max_residual <= CHORD_RESIDUAL, "{history:?}");
+        let r = |k: usize| history[history.len() - k].max_residual;
+        assert!(chord_pays(r(2), r(3), options.tolerance), "{history:?}");
         assert_eq!(run.record.factorizations + 1, run.record.iterations, "{history:?}");
     }
 
