@@ -282,6 +282,7 @@ def table(argv):
             tm = rep["timings_s"]
             core = sum(tm[k] for k in ("metric", "layout", "quantize", "extract")) + (tm.get("auto_cones") or 0)
             core += tm.get("refused_tries") or 0  # tighter bounds whose quantization folded
+            core += tm.get("unfold") or 0  # rounds refused before the input was split where it folds
             cones = len(rep["cones"])
             note = f"{cones} cones"
             auto = rep.get("auto_cones") or {}
@@ -315,8 +316,9 @@ def table(argv):
         f"{HAUSDORFF_SAMPLES} area-spread samples plus all vertices per side to the exact nearest of "
         f"{CANDIDATES} candidate triangles, as a fraction of the input's bounding-box diagonal; manifold = every "
         "edge in two faces, once each way, one fan of faces around each vertex). Time: metrosy's is the sum of "
-        "its stages from report.json (automatic cones, metric, layout, quantization, extraction, and the tries "
-        "of tighter `--max-log-scale` bounds refused because the quantization folded) and, in "
+        "its stages from report.json (automatic cones, metric, layout, quantization, extraction, the tries "
+        "of tighter `--max-log-scale` bounds refused because the quantization folded, and the rounds refused "
+        "before an unfold) and, in "
         "brackets, the wall time of the whole command (load, its own measures, the picture); the peers' is "
         "their Python call (Instant Meshes reads and writes the files itself; QuadriFlow's includes the ctypes "
         "conversions). One run on a shared 2-core machine.",

@@ -393,7 +393,7 @@ fn report(mesh: &SurfaceMesh, r: &metrosy::remesh::Remesh, lattice: Lattice) -> 
         "quantization": quantization(r),
         "timings_s": {
             "metric": r.timings.metric, "layout": r.timings.layout, "quantize": r.timings.quantize,
-            "extract": r.timings.extract, "measure": r.timings.measure,
+            "extract": r.timings.extract, "measure": r.timings.measure, "unfold": r.timings.unfold,
         },
     })
 }

@@ -122,6 +122,9 @@ pub struct Timings {
     pub extract: f64,
     /// Measures.
     pub measure: f64,
+    /// The rounds refused before an unfold ([`crate::unfold`]): their metric and stages up to the
+    /// refusal (0 without one).
+    pub unfold: f64,
 }
 
 /// A remesh and everything that made it.
@@ -185,10 +188,11 @@ pub fn remesh_with_loops(
     if let Some(&(vertex, k)) = cones.iter().find(|c| options.lattice.cone_valence(c.1) < 2) {
         return Err(RemeshError::ConeValence { vertex, k, valence: options.lattice.cone_valence(k) });
     }
-    let t0 = Instant::now();
     let mut refinement: Option<Refinement> = None;
     let mut rounds = Vec::new();
+    let started = Instant::now();
     loop {
+        let t0 = Instant::now();
         let (current, current_spec) = match &refinement {
             None => (mesh, None),
             Some(r) => (&r.mesh, Some(unfold::spec_on(spec, &r.mesh)?)),
@@ -204,6 +208,7 @@ pub fn remesh_with_loops(
         match remesh_flat(current, routed.flat, &routed.surface, &cones, options) {
             Ok(mut r) => {
                 r.timings.metric += metric;
+                r.timings.unfold = (t0 - started).as_secs_f64();
                 r.route = Some(routed.report);
                 r.unfold = rounds;
                 r.refinement = refinement;
@@ -285,6 +290,7 @@ pub fn remesh_flat(
         quantize: secs(t2, t3),
         extract: secs(t3, t4),
         measure: secs(t4, t5),
+        unfold: 0.0,
     };
     Ok(Remesh {
         cones,

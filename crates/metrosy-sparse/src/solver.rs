@@ -289,8 +289,8 @@ impl SpdSolver {
     /// unknowns ([`SpdSolver::ordering`]): the seed's elimination order is kept when the fill and
     /// the work it predicts for this pattern stay within [`crate::SEED_WORK_GROWTH`] of those of
     /// the analysis that computed it, and a new ordering is computed otherwise (or when the seed
-    /// orders another number of unknowns). For a sequence of patterns that differ by a few edges, as the Hessians
-    /// of a Newton method with intrinsic flips.
+    /// orders another number of unknowns). For a sequence of patterns that differ by a few edges,
+    /// as the Hessians of a Newton method with intrinsic flips.
     pub fn new_seeded(
         pattern: SymbolicSparseColMatRef<'_, usize>,
         pinned: &[usize],
