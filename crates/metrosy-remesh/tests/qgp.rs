@@ -5,7 +5,7 @@
 
 mod common;
 
-use metrosy_mesh::{SurfaceMesh, VertexId, io};
+use metrosy_mesh::{SurfaceMesh, VertexId};
 use metrosy_remesh::cut::Cut;
 use metrosy_remesh::layout::{LayoutOptions, SeamlessLayout};
 use metrosy_remesh::quantize::qgp::QgpReport;
@@ -185,16 +185,7 @@ fn qgp_refuses_the_triangle_lattice_and_no_cones() {
 /// from its face list, every output vertex on the input surface.
 #[test]
 fn amphora_peers_spec_quantizes_without_folds() {
-    let (Some(path), Some(spec_path)) =
-        (metrosy_testkit::mesh_file("amphora.obj"), metrosy_testkit::shared_file("peers/amphora.sings"))
-    else {
-        println!("amphora: mesh or peers spec absent, skipped");
-        return;
-    };
-    let mesh = io::load(path).unwrap();
-    let (_, sings) = common::read_sings(&spec_path);
-    assert_eq!(sings.len(), 8);
-    let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, &sings).unwrap();
+    let Some((mesh, spec, sings)) = common::amphora_peers() else { return };
     let routed = metrosy_remesh::route::flat_metric(&mesh, &spec, Lattice::Square, true, 1e-9).unwrap();
     // The layout as the pipeline makes it: the flat metric scaled to the input's area.
     let mut flat = routed.flat.clone();

@@ -146,15 +146,7 @@ fn torus_with_quarter_cone_pairs_is_compensated() {
 /// faces named, not hidden. (QGP quantizes it without a fold: tests/qgp.rs.)
 #[test]
 fn amphora_peers_spec_is_compensated_then_refused_by_quantization() {
-    let (Some(path), Some(spec_path)) =
-        (metrosy_testkit::mesh_file("amphora.obj"), metrosy_testkit::shared_file("peers/amphora.sings"))
-    else {
-        println!("amphora: mesh or peers spec absent, skipped");
-        return;
-    };
-    let mesh = io::load(path).unwrap();
-    let (n, sings) = common::read_sings(&spec_path);
-    let (spec, _) = Lattice::Square.spec_from_sings(&mesh, n, &sings).unwrap();
+    let Some((mesh, spec, sings)) = common::amphora_peers() else { return };
     let routed = metrosy_remesh::route::flat_metric(&mesh, &spec, Lattice::Square, true, 1e-9).unwrap();
     let report = &routed.report;
     println!("amphora peers spec: {report:?}");

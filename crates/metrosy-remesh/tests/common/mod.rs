@@ -157,6 +157,22 @@ pub(crate) fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) 
     (head[0], sings)
 }
 
+/// amphora with the peers' minimal spec (8 cones of −π/2) as a quad spec, or `None` (saying so)
+/// when the shared files are absent.
+pub(crate) fn amphora_peers() -> Option<(SurfaceMesh, metrosy_metric::ConeSpec, Vec<(VertexId, i32)>)> {
+    let (Some(path), Some(spec_path)) =
+        (metrosy_testkit::mesh_file("amphora.obj"), metrosy_testkit::shared_file("peers/amphora.sings"))
+    else {
+        println!("amphora: mesh or peers spec absent, skipped");
+        return None;
+    };
+    let mesh = metrosy_mesh::io::load(path).unwrap();
+    let (n, sings) = read_sings(&spec_path);
+    assert_eq!((n, sings.len()), (4, 8));
+    let (spec, _) = Lattice::Square.spec_from_sings(&mesh, n, &sings).unwrap();
+    Some((mesh, spec, sings))
+}
+
 /// Distance from `p` to triangle `t`: to its plane when the projection falls inside (barycentric
 /// coordinates by the normal equations), else to the nearest of its three sides.
 pub(crate) fn point_triangle_distance(p: &Point3<f64>, t: &[Point3<f64>; 3]) -> f64 {
