@@ -32,7 +32,7 @@ pub const SEED_WORK_GROWTH: f64 = 1.05;
 ///
 /// It is kept as a rank per unknown of the full system, so a seed from a solver with one set of
 /// pinned unknowns serves another: the free unknowns are eliminated in the order of their ranks.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct FillOrdering {
     /// Position of every full unknown in the elimination order (pinned unknowns after the free).
     rank: Arc<[usize]>,
@@ -49,8 +49,6 @@ pub(crate) struct Cost {
     /// `Σ c_j²`: the multiply–adds of the factorization, up to lower-order terms.
     pub work: f64,
 }
-
-impl Eq for Cost {}
 
 impl FillOrdering {
     /// The ordering of full unknowns whose reduced (free) unknowns `free` were eliminated in the

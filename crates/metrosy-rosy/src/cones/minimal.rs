@@ -19,7 +19,7 @@ use std::f64::consts::TAU;
 
 /// The minimal cones `(v, k)` in vertex order and the largest `|u|` of the linear scaling with
 /// them (the log of the length scaling, after removing its mean); refused on a surface with
-/// boundary (its total curvature is not fixed by χ alone).
+/// boundary (its total curvature is not fixed by χ alone) or of several components.
 pub(crate) fn minimal(
     mesh: &SurfaceMesh,
     view: &MetricView,
@@ -28,6 +28,11 @@ pub(crate) fn minimal(
 ) -> Result<(Vec<(VertexId, i32)>, f64), ConeError> {
     if !mesh.boundary_loops().is_empty() {
         return Err(ConeError::Boundary { loops: mesh.num_boundary_loops() });
+    }
+    // Each closed component has its own χ (and the solve one gauge): one at a time.
+    let components = mesh.components().components.len();
+    if components > 1 {
+        return Err(ConeError::Components { count: components });
     }
     let chi = mesh.euler_characteristic();
     let count = (i64::from(n) * chi).unsigned_abs() as usize;

@@ -173,6 +173,12 @@ pub enum ConeError {
         /// Boundary loops of the mesh.
         loops: usize,
     },
+    /// [`ConeStrategy::Minimal`] on a mesh of several components (each has its own χ).
+    #[error("minimal cones need one connected surface; this mesh has {count} components")]
+    Components {
+        /// Connected components of the mesh.
+        count: usize,
+    },
     /// An option of [`ConeStrategy::LowDistortion`] is out of its range.
     #[error("the option {name} = {value} is not {range}")]
     Option {
@@ -337,6 +343,30 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
 mod tests {
     use super::*;
     use metrosy_mesh::shapes;
+
+    /// Minimal cones are for one closed surface: a boundary or a second component is refused.
+    #[test]
+    fn minimal_cones_refuse_boundaries_and_several_components() {
+        let minimal = ConeOptions::for_order(4).with_strategy(ConeStrategy::Minimal);
+        let sphere = shapes::icosphere(2);
+        assert_eq!(auto_cones(&sphere, &minimal).unwrap().singularities.len(), 8);
+        let grid = shapes::grid(4);
+        assert!(matches!(auto_cones(&grid, &minimal), Err(ConeError::Boundary { loops: 1 })));
+        let nv = sphere.num_vertices() as u32;
+        let shift = metrosy_mesh::nalgebra::Vector3::new(3.0, 0.0, 0.0);
+        let positions: Vec<_> = sphere
+            .positions()
+            .iter()
+            .map(|(_, p)| *p)
+            .chain(sphere.positions().iter().map(|(_, p)| p + shift))
+            .collect();
+        let triangles: Vec<[u32; 3]> =
+            sphere.triangles().iter().copied().chain(sphere.triangles().iter().map(|t| t.map(|v| v + nv))).collect();
+        let two = SurfaceMesh::new(positions, triangles).unwrap();
+        let e = auto_cones(&two, &minimal).unwrap_err();
+        assert_eq!(e, ConeError::Components { count: 2 });
+        assert!(e.to_string().contains("2 components"), "{e}");
+    }
 
     #[test]
     fn a_bound_or_separation_out_of_range_is_a_typed_error_naming_it() {
