@@ -157,9 +157,12 @@ pub(crate) fn read_sings(path: &std::path::Path) -> (u32, Vec<(VertexId, i32)>) 
     (head[0], sings)
 }
 
+/// A mesh, a cone spec on it and the spec's singularities `(vertex, k)`.
+pub(crate) type SpecFixture = (SurfaceMesh, metrosy_metric::ConeSpec, Vec<(VertexId, i32)>);
+
 /// amphora with the peers' minimal spec (8 cones of −π/2) as a quad spec, or `None` (saying so)
 /// when the shared files are absent.
-pub(crate) fn amphora_peers() -> Option<(SurfaceMesh, metrosy_metric::ConeSpec, Vec<(VertexId, i32)>)> {
+pub(crate) fn amphora_peers() -> Option<SpecFixture> {
     let (Some(path), Some(spec_path)) =
         (metrosy_testkit::mesh_file("amphora.obj"), metrosy_testkit::shared_file("peers/amphora.sings"))
     else {
