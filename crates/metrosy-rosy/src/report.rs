@@ -101,7 +101,29 @@ impl Comparison {
 impl TopologyReport {
     /// Measures `field` in `metric`.
     pub fn new(mesh: &HalfedgeMesh, field: &RosyField, metric: &MetricView) -> Result<Self, TopologyError> {
-        let indices = vertex_indices(mesh, field, metric)?;
+        Self::of_indices(mesh, field, metric, &vertex_indices(mesh, field, metric)?)
+    }
+
+    /// [`TopologyReport::new`] with [`TopologyReport::with_comparison`], reading the indices in
+    /// `metric` once for both.
+    pub fn compared(
+        mesh: &HalfedgeMesh,
+        field: &RosyField,
+        metric: &MetricView,
+        other: &MetricView,
+    ) -> Result<Self, TopologyError> {
+        let a = vertex_indices(mesh, field, metric)?;
+        let mut report = Self::of_indices(mesh, field, metric, &a)?;
+        report.differences = Some(differences(&a, &vertex_indices(mesh, field, other)?));
+        Ok(report)
+    }
+
+    fn of_indices(
+        mesh: &HalfedgeMesh,
+        field: &RosyField,
+        metric: &MetricView,
+        indices: &VertexIndices,
+    ) -> Result<Self, TopologyError> {
         let delta = jumps(mesh, field, metric.connection())?;
         let jump_limit = PI / field.n() as f64;
         let (mut max_jump, mut edges_at_jump_limit) = (0.0f64, 0);
@@ -115,7 +137,7 @@ impl TopologyReport {
         Ok(Self {
             n: field.n(),
             singularities: indices.singularities().into_iter().map(|(v, k)| Singularity { vertex: v, k }).collect(),
-            components: balances(mesh, &indices),
+            components: balances(mesh, indices),
             max_rounding_error: indices.max_rounding_error,
             max_jump,
             jump_limit,
@@ -134,15 +156,7 @@ impl TopologyReport {
         other: &MetricView,
     ) -> Result<Self, TopologyError> {
         let a = vertex_indices(mesh, field, metric)?;
-        let b = vertex_indices(mesh, field, other)?;
-        let differences =
-            a.k.iter()
-                .filter_map(|(v, ka)| match (ka, b.k[v]) {
-                    (Some(ka), Some(kb)) if *ka != kb => Some(IndexDifference { vertex: v, k: *ka, k_other: kb }),
-                    _ => None,
-                })
-                .collect();
-        self.differences = Some(differences);
+        self.differences = Some(differences(&a, &vertex_indices(mesh, field, other)?));
         Ok(self)
     }
 
@@ -218,6 +232,16 @@ fn balances(mesh: &HalfedgeMesh, indices: &VertexIndices) -> Vec<ComponentBalanc
                 index_sum_k: sums[i],
                 poincare_hopf: closed.then(|| sums[i] == indices.n as i64 * c.euler_characteristic),
             }
+        })
+        .collect()
+}
+
+/// The vertices whose index differs between two readings of the same field.
+fn differences(a: &VertexIndices, b: &VertexIndices) -> Vec<IndexDifference> {
+    a.k.iter()
+        .filter_map(|(v, ka)| match (ka, b.k[v]) {
+            (Some(ka), Some(kb)) if *ka != kb => Some(IndexDifference { vertex: v, k: *ka, k_other: kb }),
+            _ => None,
         })
         .collect()
 }

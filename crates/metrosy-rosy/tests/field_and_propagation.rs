@@ -166,6 +166,8 @@ fn indices_in_two_metrics() {
     let field = random_field(&mesh, n, &mut Rng::new(12));
     let report = TopologyReport::new(&mesh, &field, &src).unwrap().with_comparison(&mesh, &field, &src, &m3).unwrap();
     let diffs = report.differences.clone().unwrap();
+    // The one-pass constructor reads the same.
+    assert_eq!(TopologyReport::compared(&mesh, &field, &src, &m3).unwrap(), report);
     let delta = jumps(&mesh, &field, src.connection()).unwrap();
     let drho = |h| (src.connection().angle(h) - m3.connection().angle(h)).abs();
     for v in mesh.vertices() {

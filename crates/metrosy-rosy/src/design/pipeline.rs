@@ -537,11 +537,12 @@ pub(crate) fn run_pass(
         prop = prop.with_base(face, BaseDirection::Vector(dir));
     }
     let field = parallel_field(mesh, &rho, n, &prop)?.field;
-    let mut report = TopologyReport::new(mesh, &field, &view3)?;
-    if source != MetricSource::Input {
+    let report = if source != MetricSource::Input {
         // Where the output's indices read in the source metric differ from those in the embedding.
-        report = report.with_comparison(mesh, &field, &view3, &view_src)?;
-    }
+        TopologyReport::compared(mesh, &field, &view3, &view_src)?
+    } else {
+        TopologyReport::new(mesh, &field, &view3)?
+    };
     let comparison = report.compare(&spec.singularities);
     let spread = measure_balls(mesh, spec, balls, &report);
     for d in &mut designed {
