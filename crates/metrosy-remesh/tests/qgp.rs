@@ -233,6 +233,9 @@ fn amphora_peers_spec_quantizes_without_folds() {
     for u in &r.unfold {
         println!("amphora peers spec, unfolded: {u:?}");
     }
+    if !refused_on_input {
+        println!("amphora peers spec: remeshed on the input, the unfold is not exercised here");
+    }
     // The pipeline's first try is the one above: refined exactly when that was refused.
     assert_eq!(r.unfold.is_empty(), !refused_on_input, "{:?}", r.unfold);
     assert_eq!(r.refinement.is_some(), refused_on_input);

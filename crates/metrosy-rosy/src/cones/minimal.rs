@@ -44,17 +44,17 @@ pub(crate) fn minimal(
     };
     let (solver, _) = cotan_system(mesh, view, pin)?;
     let defects = view.defects();
-    let areas = vertex_areas(mesh, view)?;
+    let areas = metrosy_mesh::lumped_mass(mesh, &intrinsic::face_areas(mesh, view.lengths())?);
     let mut is_cone = mesh.vertex_data(false);
     let mut near = mesh.vertex_data(false);
     let mut cones = Vec::with_capacity(count);
     let scaling = |cones: &[VertexId], is_cone: &metrosy_mesh::VertexData<bool>| -> Result<Vec<f64>, ConeError> {
         // The curvature not yet at a cone, spread by area over the other vertices.
         let rest = TAU * chi as f64 - kappa * cones.len() as f64;
-        let free_area: f64 = vertices.iter().filter(|&&v| !is_cone[v]).map(|&v| areas[v.index()]).sum();
+        let free_area: f64 = vertices.iter().filter(|&&v| !is_cone[v]).map(|&v| areas[v]).sum();
         let mut rhs = vec![0.0; mesh.num_vertices()];
         for &v in &vertices {
-            let target = if is_cone[v] { kappa } else { rest * areas[v.index()] / free_area.max(f64::MIN_POSITIVE) };
+            let target = if is_cone[v] { kappa } else { rest * areas[v] / free_area.max(f64::MIN_POSITIVE) };
             rhs[v.index()] = target - defects[v];
         }
         let mut u = solver.solve(&rhs).map_err(|_| ConeError::Factorization)?;
@@ -88,16 +88,4 @@ pub(crate) fn minimal(
     let mut out: Vec<(VertexId, i32)> = cones.into_iter().map(|v| (v, k)).collect();
     out.sort();
     Ok((out, worst))
-}
-
-/// A third of the areas of the faces around each vertex.
-fn vertex_areas(mesh: &SurfaceMesh, view: &MetricView) -> Result<Vec<f64>, ConeError> {
-    let face = intrinsic::face_areas(mesh, view.lengths())?;
-    let mut area = vec![0.0; mesh.num_vertices()];
-    for f in mesh.faces() {
-        for v in mesh.face_vertices(f) {
-            area[v.index()] += face[f] / 3.0;
-        }
-    }
-    Ok(area)
 }
