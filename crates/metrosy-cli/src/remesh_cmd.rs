@@ -9,6 +9,7 @@ use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::Point3;
 use metrosy::remesh::quantize::Quantization;
 use metrosy::remesh::{Lattice, LoopTurning, RemeshError, RemeshOptions, Size, output, remesh, remesh_with_loops};
+use metrosy::remesh::cone_shift::{ConeShift, ShiftOptions, shift_cones};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::io::format_sings;
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
@@ -79,6 +80,12 @@ pub(crate) struct RemeshArgs {
     /// the earlier tries with few stiffening rounds so that a fold is found fast.
     #[arg(long, value_delimiter = ',', default_values_t = DEFAULT_MAX_LOG_SCALES, conflicts_with = "spec")]
     max_log_scale: Vec<f64>,
+    /// Automatic cones on genus ≥ 1 are moved (each within about two output edges) so that the
+    /// handle loops turn by lattice rotations in the flat cone metric, which leaves the metric
+    /// compensation little to change (report.json `auto_cones.shift`); this keeps them where
+    /// the strategy put them.
+    #[arg(long, conflicts_with = "spec")]
+    no_cone_shift: bool,
     /// The lattice.
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
@@ -170,6 +177,17 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         report["auto_cones"] = serde_json::to_value(a.summary())?;
         report["auto_cones"]["max_log_scale_bound"] = serde_json::json!(tried.bound);
         report["auto_cones"]["refused_tries"] = serde_json::to_value(&tried.refused)?;
+        report["auto_cones"]["shift"] = tried.shift.as_ref().map_or(serde_json::Value::Null, |s| {
+            serde_json::json!({
+                "moves": s.moves,
+                "rounds": s.rounds,
+                "max_distance": s.max_distance,
+                "measured": s.measured,
+                "skipped": s.skipped.map(|k| k.to_string()),
+                "loops_off_lattice_before": s.before,
+                "loops_off_lattice_after": s.after,
+            })
+        });
         report["timings_s"]["auto_cones"] = serde_json::json!(tried.cones_time);
         report["timings_s"]["refused_tries"] = serde_json::json!(tried.refused.iter().fold(0.0, |s, t| s + t.seconds));
         out.add("spec.sings", format_sings(a.n, &a.singularities));
@@ -219,6 +237,8 @@ struct AutoTried {
     cones_time: f64,
     /// Tries with tighter bounds whose remesh was refused.
     refused: Vec<RefusedTry>,
+    /// How the cones were moved for the handle loops (genus ≥ 1, unless `--no-cone-shift`).
+    shift: Option<ConeShift>,
 }
 
 /// A try of `--max-log-scale` refused by the remesher.
@@ -252,11 +272,32 @@ fn remesh_auto(
     for (i, &bound) in bounds.iter().enumerate() {
         let last = i + 1 == bounds.len();
         let start = std::time::Instant::now();
-        let auto = automatic_cones(mesh, lattice, args.cones, bound)?;
-        let cones_time = start.elapsed().as_secs_f64();
+        let mut auto = automatic_cones(mesh, lattice, args.cones, bound)?;
         if !quiet {
             outln!("cones: {} by {:?} ({})", auto.singularities.len(), auto.strategy, auto.summary().why);
         }
+        let shift = if mesh.genus() > 0 && !args.no_cone_shift {
+            let s = shift_cones(mesh, &auto.singularities, &ShiftOptions::DEFAULT.with_lattice(lattice))
+                .map_err(|e| CliError::input(format!("remesh: shifting the automatic cones: {e}")))?;
+            if let (Some(skip), false) = (s.skipped, quiet) {
+                outln!("cones not shifted: {skip}");
+            } else if !quiet {
+                outln!(
+                    "cones shifted: {} moves in {} rounds (at most {:.3} from where they were), handle loops off the lattice by at most {:.4} rad (before {:.4}, {})",
+                    s.moves,
+                    s.rounds,
+                    s.max_distance,
+                    s.max_after(),
+                    s.max_before(),
+                    if s.measured { "measured" } else { "predicted" }
+                );
+            }
+            auto.singularities = s.cones.clone();
+            Some(s)
+        } else {
+            None
+        };
+        let cones_time = start.elapsed().as_secs_f64();
         // Index k/N at the lattice's own order is curvature 2πk/N, a multiple of π/2 (π/3): the
         // check cannot refuse automatic cones, and still names the vertex if it ever did.
         let (cone_spec, _) = lattice.spec_from_sings(mesh, auto.n, &auto.singularities).map_err(failure)?;
@@ -268,7 +309,7 @@ fn remesh_auto(
             options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
         }
         match remesh(mesh, &cone_spec, &options) {
-            Ok(r) => return Ok((r, AutoTried { cones: auto, bound: low.then_some(bound), cones_time, refused })),
+            Ok(r) => return Ok((r, AutoTried { cones: auto, bound: low.then_some(bound), cones_time, refused, shift })),
             Err(e @ RemeshError::FlippedTriangles { .. }) if !last => {
                 if !quiet {
                     outln!("remesh: {e}: trying the next --max-log-scale");

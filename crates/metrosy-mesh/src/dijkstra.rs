@@ -45,6 +45,40 @@ impl Ord for HeapEntry {
     }
 }
 
+/// The vertices within `radius` of `source` along edge paths (`lengths`), each with its
+/// distance, in the order reached (nearest first): a Dijkstra bounded by the radius, which
+/// visits only the disc it returns (`O(k log k)` for `k` vertices in it). `lengths` must be
+/// finite and non-negative (checked by the callers).
+///
+/// ```
+/// use metrosy_mesh::{shapes, VertexId};
+/// use metrosy_mesh::dijkstra::within;
+/// // A corner of the unit square in quads of side 1/4, split along a diagonal of length 0.35.
+/// let grid = shapes::grid(4);
+/// let disc = within(&grid, &grid.edge_lengths(), VertexId(0), 0.3);
+/// assert_eq!(disc.len(), 3); // the corner and its two neighbours along the sides
+/// assert_eq!(disc[0], (VertexId(0), 0.0));
+/// ```
+pub fn within(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, source: VertexId, radius: f64) -> Vec<(VertexId, f64)> {
+    let mut dist: std::collections::HashMap<VertexId, f64> = std::collections::HashMap::from([(source, 0.0)]);
+    let mut heap = BinaryHeap::from([HeapEntry { distance: 0.0, vertex: source }]);
+    let mut out = Vec::new();
+    while let Some(HeapEntry { distance: d, vertex: v }) = heap.pop() {
+        if d > dist[&v] {
+            continue;
+        }
+        out.push((v, d));
+        for h in mesh.outgoing(v) {
+            let (w, nd) = (mesh.head(h), d + lengths[mesh.edge(h)]);
+            if nd <= radius && dist.get(&w).is_none_or(|&old| nd < old) {
+                dist.insert(w, nd);
+                heap.push(HeapEntry { distance: nd, vertex: w });
+            }
+        }
+    }
+    out
+}
+
 /// Lowers `dist` (one per vertex) to the edge-path distance from `source` wherever that is
 /// shorter, and sets `dist[source]` to 0: called once per source, it leaves the distance to the
 /// nearest source so far, visiting only the vertices whose distance drops. `lengths` must be

@@ -18,6 +18,7 @@
 //! | [`measure`] | counts, valences, angle and edge-length errors, Hausdorff distance |
 //! | [`output`] | OBJ text of the remesh and of the parametrization |
 //! | [`pipeline`] | [`remesh`]: all of the above on the input triangulation |
+//! | [`cone_shift`] | cones moved so that the handle loops turn by lattice rotations (less left to compensate) |
 //! | [`compensation`] | metric compensation: the handles' rotations into the lattice's group (with or without flips) |
 //! | [`locate`] | where a point of an intrinsic (flipped) triangulation lies on the input surface |
 //! | [`intrinsic`] | the intrinsic route: a flat triangulation from an intrinsic one, its surface map |
@@ -46,6 +47,7 @@
 #![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 pub mod compensation;
+pub mod cone_shift;
 pub mod constraints;
 pub mod cut;
 mod error;

@@ -202,3 +202,49 @@ fn fertility_genus_4_low_distortion_cones_at_two_sizes() {
 fn botijo_genus_5_low_distortion_cones() {
     genus_with_low_distortion_cones("botijo", &[5000]);
 }
+
+/// Shifted cones (`cone_shift`): amphora's low-distortion cones moved so that its four handle
+/// loops turn by lattice rotations in the flat cone metric — measured here, with the metric and
+/// holonomy crates, not read from the shift — leave the compensation less than half the change
+/// of log edge lengths of the cones as placed, and the remesh's only irregular vertices are the
+/// moved cones (the independent checks above).
+#[test]
+fn shifted_cones_leave_the_compensation_less_to_change() {
+    use metrosy_holonomy::{BasisOptions, Connection, HomologyBasis, holonomy};
+    use metrosy_metric::{ConeSpec, Flips, NewtonOptions, vertex_scaling};
+    use metrosy_remesh::cone_shift::{ShiftOptions, shift_cones};
+    let Some(path) = metrosy_testkit::mesh_file("amphora.obj") else {
+        println!("amphora: absent, skipped");
+        return;
+    };
+    let mesh = io::load(path).unwrap();
+    // The CLI's first try: |log scale| ≤ 0.5, no cone above k = 2.
+    let options =
+        ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.5).with_max_k(2);
+    let placed = auto_cones(&mesh, &options).unwrap().singularities;
+    let shift = shift_cones(&mesh, &placed, &ShiftOptions::DEFAULT).unwrap();
+    assert!(shift.skipped.is_none() && shift.moves > 0, "{shift:?}");
+    let basis = HomologyBasis::new(&mesh, &mesh.edge_lengths(), &BasisOptions::default()).unwrap();
+    let off_lattice = |cones: &[(VertexId, i32)]| {
+        let spec = ConeSpec::from_cones(&mesh, cones, 4).unwrap();
+        let options = NewtonOptions::default().with_flips(Flips::None);
+        let metric = vertex_scaling(&mesh, &mesh.edge_lengths(), &spec, &options).unwrap();
+        let rho = Connection::from_lengths(&mesh, &metric.lengths).unwrap();
+        basis.handles().map(|g| common::lattice_distance(holonomy(&rho, &g.dual_loop).unwrap(), 4)).fold(0.0, f64::max)
+    };
+    let (before, after) = (off_lattice(&placed), off_lattice(&shift.cones));
+    println!("amphora: {} cones, {} moves, loops off the lattice {before:.4} → {after:.4}", placed.len(), shift.moves);
+    assert!(before > 0.1 && after < 0.05, "{before} → {after}");
+    let mut changes = Vec::new();
+    for (label, cones) in [("placed", &placed), ("shifted", &shift.cones)] {
+        let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, cones).unwrap();
+        let r = remesh(&mesh, &spec, &RemeshOptions::default().with_size(Size::Faces(5000)))
+            .unwrap_or_else(|e| panic!("amphora {label}: {e}"));
+        let route = r.route.as_ref().unwrap();
+        assert_eq!(route.kind, RouteKind::Compensated);
+        check(&mesh, &r, Lattice::Square, &format!("amphora {label}"));
+        changes.push(route.max_log_change);
+    }
+    println!("amphora: compensation max |Δ log ℓ| {:.3} placed, {:.3} shifted", changes[0], changes[1]);
+    assert!(changes[1] < 0.5 * changes[0], "{changes:?}");
+}
