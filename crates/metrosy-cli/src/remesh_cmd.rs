@@ -7,9 +7,9 @@ use crate::design_cmd::ConeArg;
 use crate::{CliError, input, outputs::Outputs, spec};
 use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::Point3;
+use metrosy::remesh::cone_shift::{ConeShift, ShiftOptions, shift_cones};
 use metrosy::remesh::quantize::Quantization;
 use metrosy::remesh::{Lattice, LoopTurning, RemeshError, RemeshOptions, Size, output, remesh, remesh_with_loops};
-use metrosy::remesh::cone_shift::{ConeShift, ShiftOptions, shift_cones};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::io::format_sings;
 use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
@@ -255,8 +255,9 @@ struct RefusedTry {
 }
 
 /// Remeshes with automatic cones, trying the bounds of `--max-log-scale` in order: a fold of the
-/// quantization (the one refusal that closer cones make more likely) moves on to the next bound;
-/// any other refusal, or one at the last bound, is the command's error.
+/// quantization, or an extracted mesh that is not a valid remesh (the refusals that closer cones
+/// make more likely), moves on to the next bound; any other refusal, or one at the last bound,
+/// is the command's error.
 fn remesh_auto(
     mesh: &SurfaceMesh,
     lattice: Lattice,
@@ -309,8 +310,10 @@ fn remesh_auto(
             options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
         }
         match remesh(mesh, &cone_spec, &options) {
-            Ok(r) => return Ok((r, AutoTried { cones: auto, bound: low.then_some(bound), cones_time, refused, shift })),
-            Err(e @ RemeshError::FlippedTriangles { .. }) if !last => {
+            Ok(r) => {
+                return Ok((r, AutoTried { cones: auto, bound: low.then_some(bound), cones_time, refused, shift }));
+            }
+            Err(e @ (RemeshError::FlippedTriangles { .. } | RemeshError::InvalidOutput(_))) if !last => {
                 if !quiet {
                     outln!("remesh: {e}: trying the next --max-log-scale");
                 }

@@ -155,10 +155,23 @@ fn automatic_cones_are_the_only_irregular_vertices(
     n: usize,
     extra: &[&str],
 ) -> Option<(serde_json::Value, usize)> {
-    let mesh = metrosy_tests::mesh_file("spot_low.obj")?;
-    let dir = scratch(&format!("auto-{lattice}{}", extra.join("")));
+    automatic_cones_on("spot_low", 2, "1500", lattice, n, extra)
+}
+
+/// [`automatic_cones_are_the_only_irregular_vertices`] on the shared mesh `name` of Euler
+/// characteristic `chi`, at `faces` output faces.
+fn automatic_cones_on(
+    name: &str,
+    chi: i64,
+    faces: &str,
+    lattice: &str,
+    n: usize,
+    extra: &[&str],
+) -> Option<(serde_json::Value, usize)> {
+    let mesh = metrosy_tests::mesh_file(&format!("{name}.obj"))?;
+    let dir = scratch(&format!("auto-{name}-{lattice}{}", extra.join("")));
     let out = dir.0.join("out");
-    let mut args = vec!["remesh", mesh.to_str().unwrap(), "--lattice", lattice, "--faces", "1500"];
+    let mut args = vec!["remesh", mesh.to_str().unwrap(), "--lattice", lattice, "--faces", faces];
     args.extend_from_slice(extra);
     args.extend_from_slice(&["--out", out.to_str().unwrap()]);
     let o = metrosy(&args);
@@ -178,8 +191,8 @@ fn automatic_cones_are_the_only_irregular_vertices(
         .collect();
     assert_eq!(cones.len(), head[1]);
     assert!(!cones.is_empty());
-    assert_eq!(cones.iter().map(|c| c.1).sum::<i32>(), 2 * n as i32);
-    // The remesh: χ = 2, irregular vertices exactly as many as the cones, each cone's output
+    assert_eq!(cones.iter().map(|c| c.1).sum::<i32>(), chi as i32 * n as i32);
+    // The remesh: the input's χ, irregular vertices exactly as many as the cones, each cone's output
     // vertex (found by position: input vertex i at its coordinates) of valence regular − k.
     let obj = std::fs::read_to_string(out.join("remesh.obj")).unwrap();
     let (nv, faces, valence) = obj_valences(&obj);
@@ -188,7 +201,7 @@ fn automatic_cones_are_the_only_irregular_vertices(
         .iter()
         .flat_map(|f| (0..f.len()).map(move |i| (f[i].min(f[(i + 1) % f.len()]), f[i].max(f[(i + 1) % f.len()]))))
         .collect();
-    assert_eq!(nv as i64 - edges.len() as i64 + faces.len() as i64, 2);
+    assert_eq!(nv as i64 - edges.len() as i64 + faces.len() as i64, chi);
     let irregular: Vec<usize> = valence.iter().filter(|&(_, &d)| d != regular).map(|(&v, _)| v).collect();
     assert_eq!(irregular.len(), cones.len(), "irregular vertices {irregular:?} vs cones {cones:?}");
     let input = std::fs::read_to_string(&mesh).unwrap();
@@ -210,6 +223,26 @@ fn automatic_cones_are_the_only_irregular_vertices(
     assert_eq!(report["auto_cones"]["strategy"], strategy);
     assert!(report["auto_cones"]["why"].as_str().is_some_and(|w| !w.is_empty()));
     Some((report, cones.len()))
+}
+
+/// amphora (genus 2) without a spec: the automatic cones are shifted so that the handle loops
+/// turn by lattice rotations (report.json `auto_cones.shift`: moves made, every loop closer to
+/// the lattice than before), and the cones written to spec.sings — the shifted ones — are
+/// exactly the irregular vertices of remesh.obj; `--no-cone-shift` keeps them as placed.
+#[test]
+fn automatic_cones_on_genus_two_are_shifted_and_still_the_only_irregular_vertices() {
+    let Some((shifted, count)) = automatic_cones_on("amphora", -2, "2000", "quad", 4, &[]) else { return };
+    let shift = &shifted["auto_cones"]["shift"];
+    assert!(shift["moves"].as_u64().unwrap() > 0, "{shift}");
+    let worst =
+        |key: &str| shift[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap().abs()).fold(0.0, f64::max);
+    assert!(worst("loops_off_lattice_after") < worst("loops_off_lattice_before"), "{shift}");
+    let Some((placed, placed_count)) = automatic_cones_on("amphora", -2, "2000", "quad", 4, &["--no-cone-shift"])
+    else {
+        return;
+    };
+    assert!(placed["auto_cones"]["shift"].is_null());
+    assert_eq!(count, placed_count, "the shift moves cones, it does not add or remove them");
 }
 
 fn parse_v(l: &str) -> [f64; 3] {

@@ -108,6 +108,10 @@ pub enum RemeshError {
         /// The tolerance.
         tolerance: f64,
     },
+    /// The extracted mesh is not the remesh promised (not manifold, a face of other sides, a cone
+    /// of the wrong valence, an irregular vertex that is no cone): refused, naming the element.
+    #[error("the extracted mesh is not a valid remesh: {0}")]
+    InvalidOutput(#[from] crate::validate::OutputProblem),
     /// Faces with non-positive signed area in a layout (the development or the quantized map).
     #[error("{stage}: {} parameter triangles are flipped or degenerate, first {:?}", .faces.len(), .faces.first())]
     FlippedTriangles {

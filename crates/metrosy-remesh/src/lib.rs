@@ -15,6 +15,7 @@
 //! | [`constraints`] | exact elimination of the seamless constraints (integer pivots) |
 //! | [`quantize`] | integer translations and cone positions: from the cones' separatrix T-mesh (QGP) or by greedy rounding |
 //! | [`extract`] | lattice points, traced iso-lines and faces of the quantized map (QEx-like) |
+//! | [`validate`] | the output refused unless it is the promised remesh, counted from its face list |
 //! | [`measure`] | counts, valences, angle and edge-length errors, Hausdorff distance |
 //! | [`output`] | OBJ text of the remesh and of the parametrization |
 //! | [`pipeline`] | [`remesh`]: all of the above on the input triangulation |
@@ -65,6 +66,7 @@ pub mod polyhedron;
 pub mod quantize;
 pub mod route;
 pub mod unfold;
+pub mod validate;
 
 pub use error::RemeshError;
 pub use flat::{FlatTriangulation, InputSurface, SurfaceMap};

@@ -32,14 +32,14 @@
 mod model;
 mod search;
 
+use crate::RemeshError;
 use crate::flat::FlatTriangulation;
 use crate::lattice::Lattice;
-use crate::RemeshError;
 use metrosy_holonomy::{BasisError, BasisOptions, Connection, DualLoop, HomologyBasis, holonomy};
 use metrosy_mesh::{EdgeData, GeometryError, SurfaceMesh, VertexId, dijkstra, intrinsic};
 use metrosy_sparse::SolverError;
 use model::{LoopModel, ModelError};
-use search::{Cone, greedy, off_lattice};
+use search::{Cone, Search, greedy, off_lattice};
 
 /// Options of [`shift_cones`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,13 +170,13 @@ pub struct ConeShift {
     /// triangulation (`false`: where that metric needs flips, they are the linear model's
     /// prediction from the input's own metric).
     pub measured: bool,
-    /// Cone moves made (a cone may move more than once).
+    /// Cone moves made up to the configuration kept (a cone may move more than once).
     pub moves: usize,
     /// Rounds run.
     pub rounds: usize,
     /// The largest distance of a cone from where it was (edge paths, mesh units).
     pub max_distance: f64,
-    /// Why nothing was done, if so (then `before` and `after` are empty or equal).
+    /// Why nothing was done, if so (then `before` and `after` are empty).
     pub skipped: Option<ShiftSkip>,
 }
 
@@ -194,7 +194,11 @@ impl ConeShift {
 /// Moves `cones` (`(vertex, k)`, curvature `2πk/N` at the lattice's order N) so that the handle
 /// loops of `mesh` turn by lattice rotations in the flat cone metric (module docs). Each cone
 /// stays within `max_move · √area` of where it was and never goes onto or next to another; the
-/// cones' curvatures do not change. On genus 0 (no handle loops) the cones come back as given.
+/// cones' curvatures do not change. After each round the flat cone metric is solved again and
+/// the configuration whose largest measured rotation off the lattice is smallest is kept (the
+/// cones as given if no round improves on them). On genus 0 (no handle loops), or on a mesh too
+/// coarse for the moves ([`ShiftOptions::min_disc`]), the cones come back as given, and
+/// [`ConeShift::skipped`] says why.
 pub fn shift_cones(
     mesh: &SurfaceMesh,
     cones: &[(VertexId, i32)],
@@ -231,26 +235,34 @@ pub fn shift_cones(
         .map(|&(v, k)| Cone {
             kappa: q * f64::from(k),
             at: v,
-            disc: dijkstra::within(mesh, &input, v, radius).into_iter().filter(|&(w, _)| mesh.is_interior_vertex(w)).collect(),
+            disc: dijkstra::within(mesh, &input, v, radius)
+                .into_iter()
+                .filter(|&(w, _)| mesh.is_interior_vertex(w))
+                .collect(),
         })
         .collect();
     let mean_disc = state.iter().map(|c| c.disc.len() as f64).sum::<f64>() / state.len() as f64;
+    if mean_disc < options.min_disc {
+        // Not measured either: the flat cone metric is the remesher's to solve.
+        shift.skipped = Some(ShiftSkip::Coarse { mean_disc, min_disc: options.min_disc });
+        return Ok(shift);
+    }
     let (mut residuals, mut lengths) = match measure(mesh, &state, lattice, &loops)? {
-        Some((rotations, lengths)) => (rotations.iter().map(|&r| off_lattice(r, q)).collect::<Vec<_>>(), lengths),
+        Some(m) => (m.rotations.iter().map(|&r| off_lattice(r, q)).collect::<Vec<_>>(), m.lengths),
         None => {
             shift.measured = false;
             (predicted(mesh, &input, &state, &loops, q)?, input.clone())
         }
     };
     shift.before = residuals.clone();
-    if mean_disc < options.min_disc {
-        shift.after = residuals;
-        shift.skipped = Some(ShiftSkip::Coarse { mean_disc, min_disc: options.min_disc });
-        return Ok(shift);
-    }
+    let search = Search { mesh, defects: &defects, q, tolerance: options.tolerance, max_moves: options.max_moves };
+    let worst = |r: &[f64]| r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    // The best measured configuration so far: a round whose moves the nonlinear metric turns
+    // worse than the model said (a coarse region) is undone.
+    let mut best = (worst(&residuals), positions(&state), residuals.clone(), 0);
     while shift.rounds < options.rounds && residuals.iter().any(|r| r.abs() > options.tolerance) {
         let model = LoopModel::new(mesh, &lengths, &loops)?;
-        let moves = greedy(mesh, &model, &defects, &mut state, &residuals, q, options.tolerance, options.max_moves);
+        let moves = greedy(&search, &model, &mut state, &residuals);
         shift.rounds += 1;
         shift.moves += moves.count;
         if moves.count == 0 {
@@ -260,30 +272,37 @@ pub fn shift_cones(
         if !shift.measured {
             // Without the flat cone metric on the input triangulation there is nothing to
             // measure: one round on the input's model, its prediction reported as such.
+            best = (worst(&residuals), positions(&state), residuals.clone(), shift.moves);
             break;
         }
         match measure(mesh, &state, lattice, &loops)? {
-            Some((rotations, l)) => {
-                residuals = rotations.iter().map(|&r| off_lattice(r, q)).collect();
-                lengths = l;
+            Some(m) => {
+                residuals = m.rotations.iter().map(|&r| off_lattice(r, q)).collect();
+                lengths = m.lengths;
+                if worst(&residuals) < best.0 {
+                    best = (worst(&residuals), positions(&state), residuals.clone(), shift.moves);
+                }
             }
-            None => {
-                // The moved cones' metric needs flips: keep the moves, report the prediction.
-                shift.measured = false;
-                break;
-            }
+            // The moved cones' metric needs flips: back to the best measured configuration.
+            None => break,
         }
     }
+    let (_, at, residuals, moves) = best;
+    for (c, v) in state.iter_mut().zip(at) {
+        c.at = v;
+    }
+    shift.moves = moves;
     shift.after = residuals;
-    shift.max_distance = state
-        .iter()
-        .map(|c| c.disc.iter().find(|&&(w, _)| w == c.at).map_or(0.0, |&(_, d)| d))
-        .fold(0.0, f64::max);
-    let mut moved: Vec<(VertexId, i32)> =
-        state.iter().zip(&shift.cones).map(|(c, &(_, k))| (c.at, k)).collect();
+    shift.max_distance =
+        state.iter().map(|c| c.disc.iter().find(|&&(w, _)| w == c.at).map_or(0.0, |&(_, d)| d)).fold(0.0, f64::max);
+    let mut moved: Vec<(VertexId, i32)> = state.iter().zip(&shift.cones).map(|(c, &(_, k))| (c.at, k)).collect();
     moved.sort();
     shift.cones = moved;
     Ok(shift)
+}
+
+fn positions(cones: &[Cone]) -> Vec<VertexId> {
+    cones.iter().map(|c| c.at).collect()
 }
 
 fn check(options: &ShiftOptions) -> Result<(), ShiftError> {
@@ -307,6 +326,12 @@ fn cones_sorted(cones: &[(VertexId, i32)]) -> Vec<(VertexId, i32)> {
     c
 }
 
+/// The loops' rotations in a flat cone metric on the input triangulation, and its lengths.
+struct Measured {
+    rotations: Vec<f64>,
+    lengths: EdgeData<f64>,
+}
+
 /// The loops' rotations in the flat cone metric of `cones` on the input triangulation, and its
 /// lengths; `None` where that metric needs flips.
 fn measure(
@@ -314,7 +339,7 @@ fn measure(
     cones: &[Cone],
     lattice: Lattice,
     loops: &[DualLoop],
-) -> Result<Option<(Vec<f64>, EdgeData<f64>)>, ShiftError> {
+) -> Result<Option<Measured>, ShiftError> {
     let q = lattice.angle();
     let sings: Vec<(VertexId, i32)> = cones.iter().map(|c| (c.at, (c.kappa / q).round() as i32)).collect();
     let (spec, _) = lattice.spec_from_sings(mesh, lattice.order(), &sings).map_err(Box::new)?;
@@ -325,7 +350,7 @@ fn measure(
     };
     let rho = Connection::from_lengths(mesh, &flat.lengths)?;
     let rotations = loops.iter().map(|l| holonomy(&rho, l).unwrap_or(f64::NAN)).collect();
-    Ok(Some((rotations, flat.lengths)))
+    Ok(Some(Measured { rotations, lengths: flat.lengths }))
 }
 
 /// The loops' rotations off the lattice as the input metric's linear model predicts them for
@@ -385,8 +410,9 @@ mod tests {
         let basis = HomologyBasis::new(&mesh, &mesh.edge_lengths(), &BasisOptions::default()).unwrap();
         let loops: Vec<DualLoop> = basis.handles().map(|g| g.dual_loop.clone()).collect();
         let spec = metrosy_metric::ConeSpec::from_cones(&mesh, &cones, 4).unwrap();
-        let metric = vertex_scaling(&mesh, &mesh.edge_lengths(), &spec, &NewtonOptions::default().with_flips(Flips::None))
-            .unwrap();
+        let metric =
+            vertex_scaling(&mesh, &mesh.edge_lengths(), &spec, &NewtonOptions::default().with_flips(Flips::None))
+                .unwrap();
         let model = LoopModel::new(&mesh, &metric.lengths, &loops).unwrap();
         let before = off(&mesh, &cones, &loops);
         let (a, kappa) = (cones[0].0, std::f64::consts::FRAC_PI_2);

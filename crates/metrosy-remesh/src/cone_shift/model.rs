@@ -101,7 +101,8 @@ mod tests {
         let angles = intrinsic::corner_angles(&mesh, &lengths).unwrap();
         let du: Vec<f64> = (0..mesh.num_vertices()).map(|i| ((i * 7919 % 997) as f64 / 997.0 - 0.5) * 1e-4).collect();
         let scaled = intrinsic::scale_conformally(&mesh, &lengths, &du).unwrap();
-        let (before, after) = (Connection::from_lengths(&mesh, &lengths).unwrap(), Connection::from_lengths(&mesh, &scaled).unwrap());
+        let (before, after) =
+            (Connection::from_lengths(&mesh, &lengths).unwrap(), Connection::from_lengths(&mesh, &scaled).unwrap());
         let mut checked = 0;
         for generator in basis.handles() {
             let l = &generator.dual_loop;
@@ -109,7 +110,10 @@ mod tests {
             let predicted: f64 = g.iter().zip(&du).map(|(a, b)| a * b).sum();
             let measured = holonomy(&after, l).unwrap() - holonomy(&before, l).unwrap();
             assert!(measured.abs() > 1e-7, "the test's change must turn the loop: {measured:e}");
-            assert!((predicted - measured).abs() <= 1e-3 * measured.abs(), "predicted {predicted:e}, measured {measured:e}");
+            assert!(
+                (predicted - measured).abs() <= 1e-3 * measured.abs(),
+                "predicted {predicted:e}, measured {measured:e}"
+            );
             checked += 1;
         }
         assert_eq!(checked, 2);

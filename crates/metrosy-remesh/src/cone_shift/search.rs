@@ -12,6 +12,17 @@ pub(super) fn off_lattice(x: f64, q: f64) -> f64 {
     if r <= -0.5 * q { r + q } else { r }
 }
 
+/// What a search runs on: the mesh, its angle defects (one per vertex), the lattice angle
+/// `q`, the tolerance and the largest number of moves.
+#[derive(Clone, Copy)]
+pub(super) struct Search<'a> {
+    pub(super) mesh: &'a HalfedgeMesh,
+    pub(super) defects: &'a [f64],
+    pub(super) q: f64,
+    pub(super) tolerance: f64,
+    pub(super) max_moves: usize,
+}
+
 /// One cone of the search.
 pub(super) struct Cone {
     /// Curvature κ.
@@ -37,16 +48,8 @@ pub(super) struct Moves {
 /// Greedy moves from `residuals` (measured), at most `max_moves`, until the predicted largest
 /// residual is at most `tolerance` or no move lowers `Σ r²`. A cone never goes onto another cone
 /// or next to one (two cones one edge apart are what the quantization folds).
-pub(super) fn greedy(
-    mesh: &HalfedgeMesh,
-    model: &LoopModel,
-    defects: &[f64],
-    cones: &mut [Cone],
-    residuals: &[f64],
-    q: f64,
-    tolerance: f64,
-    max_moves: usize,
-) -> Moves {
+pub(super) fn greedy(search: &Search<'_>, model: &LoopModel, cones: &mut [Cone], residuals: &[f64]) -> Moves {
+    let Search { mesh, defects, q, tolerance, max_moves } = *search;
     let mut r = residuals.to_vec();
     // How many cones' closed 1-rings contain each vertex.
     let mut near = vec![0u32; mesh.num_vertices()];

@@ -9,12 +9,9 @@
 
 use super::{ConeError, ConeOptions};
 use crate::metric_view::MetricView;
-use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, intrinsic};
+use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, dijkstra, intrinsic};
 use metrosy_sparse::{LaplacianPattern, SpdSolver};
 use nalgebra::{DMatrix, DVector};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 /// The cones `(v, k)` (curvature `2πk/N`), in vertex order, and the largest |u| left.
@@ -184,39 +181,11 @@ pub(super) fn mark_near(
     if radius <= 0.0 {
         return;
     }
-    let lengths = view.lengths();
-    let mut dist: HashMap<VertexId, f64> = HashMap::from([(cone, 0.0)]);
-    let mut heap = BinaryHeap::from([Reverse((Ordered(0.0), cone))]);
-    while let Some(Reverse((Ordered(d), v))) = heap.pop() {
-        if d > dist[&v] {
-            continue;
+    // Strictly within: a vertex exactly `radius` away may hold the next cone.
+    for (v, d) in dijkstra::within(mesh, view.lengths(), cone, radius) {
+        if d < radius || v == cone {
+            near[v] = true;
         }
-        near[v] = true;
-        for h in mesh.outgoing(v) {
-            let (w, nd) = (mesh.head(h), d + lengths[mesh.edge(h)]);
-            if nd < radius && dist.get(&w).is_none_or(|&old| nd < old) {
-                dist.insert(w, nd);
-                heap.push(Reverse((Ordered(nd), w)));
-            }
-        }
-    }
-}
-
-/// A distance ordered by `total_cmp`, for the heap.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Ordered(f64);
-
-impl Eq for Ordered {}
-
-impl PartialOrd for Ordered {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Ordered {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
     }
 }
 

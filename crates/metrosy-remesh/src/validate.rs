@@ -1,0 +1,207 @@
+//! What makes an extracted mesh not the remesh Theorem 3.5 promises: [`validate`] counts from the
+//! face list alone (not from the extraction's bookkeeping) and names the first element that
+//! breaks the promise — a closed, consistently oriented manifold of the input's Euler
+//! characteristic, every face with the lattice's number of sides, valence `order − k` at each
+//! cone of curvature `k · 2π/order` and the regular valence everywhere else. The pipeline
+//! refuses such an output rather than return it.
+
+use crate::extract::PolyMesh;
+use crate::lattice::Lattice;
+use metrosy_mesh::VertexId;
+use std::collections::HashMap;
+
+/// The first way an output breaks the promise (module docs).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OutputProblem {
+    /// An edge in another number of faces than two.
+    #[error("output edge {a}–{b} is in {uses} faces, not 2")]
+    EdgeUses {
+        /// One end (output vertex index).
+        a: u32,
+        /// The other end.
+        b: u32,
+        /// Faces it is in.
+        uses: usize,
+    },
+    /// Two faces walk the same edge the same way.
+    #[error("output edge {a}→{b} is walked the same way by two faces")]
+    Misoriented {
+        /// Tail (output vertex index).
+        a: u32,
+        /// Head.
+        b: u32,
+    },
+    /// A face with another number of sides than the lattice's.
+    #[error("output face {face} has {sides} sides, not {expected}")]
+    FaceSides {
+        /// The face's index.
+        face: usize,
+        /// Its sides.
+        sides: usize,
+        /// The lattice's.
+        expected: usize,
+    },
+    /// Another Euler characteristic than the input's.
+    #[error("the output's Euler characteristic is {got}, the input's {expected}")]
+    EulerCharacteristic {
+        /// The output's.
+        got: i64,
+        /// The input's.
+        expected: i64,
+    },
+    /// A cone with no output vertex on it.
+    #[error("no output vertex lies on the cone at {vertex}")]
+    ConeMissing {
+        /// The cone's input vertex.
+        vertex: VertexId,
+    },
+    /// A cone whose output vertex has another valence than `order − k`.
+    #[error("the cone at {vertex} (k = {k}) has valence {valence} in the output, not {expected}")]
+    ConeValence {
+        /// The cone's input vertex.
+        vertex: VertexId,
+        /// Its curvature in lattice steps.
+        k: i32,
+        /// Its output vertex's valence.
+        valence: usize,
+        /// `order − k`.
+        expected: i64,
+    },
+    /// An output vertex that is no cone and has another valence than the regular one.
+    #[error("output vertex {vertex} is not on a cone and has valence {valence}, not {expected}")]
+    Irregular {
+        /// The output vertex's index.
+        vertex: u32,
+        /// Its valence.
+        valence: usize,
+        /// The lattice's regular valence.
+        expected: u32,
+    },
+}
+
+/// Checks `out` against the promise (module docs); `euler_characteristic` is the input's.
+pub fn validate(
+    out: &PolyMesh,
+    cones: &[(VertexId, i32)],
+    lattice: Lattice,
+    euler_characteristic: i64,
+) -> Result<(), OutputProblem> {
+    let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut walked: HashMap<(u32, u32), usize> = HashMap::new();
+    for (face, f) in out.faces.iter().enumerate() {
+        if f.len() != lattice.face_sides() {
+            return Err(OutputProblem::FaceSides { face, sides: f.len(), expected: lattice.face_sides() });
+        }
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            *uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            let w = walked.entry((a, b)).or_insert(0);
+            *w += 1;
+            if *w > 1 {
+                return Err(OutputProblem::Misoriented { a, b });
+            }
+        }
+    }
+    let mut bad: Vec<(&(u32, u32), &usize)> = uses.iter().filter(|e| *e.1 != 2).collect();
+    bad.sort();
+    if let Some(&(&(a, b), &uses)) = bad.first() {
+        return Err(OutputProblem::EdgeUses { a, b, uses });
+    }
+    let mut valence: HashMap<u32, usize> = HashMap::new();
+    for &(a, b) in uses.keys() {
+        *valence.entry(a).or_insert(0) += 1;
+        *valence.entry(b).or_insert(0) += 1;
+    }
+    let got = valence.len() as i64 - uses.len() as i64 + out.faces.len() as i64;
+    if got != euler_characteristic {
+        return Err(OutputProblem::EulerCharacteristic { got, expected: euler_characteristic });
+    }
+    let mut on_cone: HashMap<u32, ()> = HashMap::new();
+    for &(vertex, k) in cones.iter().filter(|c| c.1 != 0) {
+        let Some(o) = out.on_vertex.iter().position(|&w| w == Some(vertex)) else {
+            return Err(OutputProblem::ConeMissing { vertex });
+        };
+        let o = o as u32;
+        on_cone.insert(o, ());
+        let (got, expected) = (valence.get(&o).copied().unwrap_or(0), lattice.cone_valence(k));
+        if got as i64 != expected {
+            return Err(OutputProblem::ConeValence { vertex, k, valence: got, expected });
+        }
+    }
+    let regular = lattice.regular_valence();
+    let mut irregular: Vec<(u32, usize)> = valence
+        .iter()
+        .filter(|e| *e.1 != regular as usize && !on_cone.contains_key(e.0))
+        .map(|(&v, &d)| (v, d))
+        .collect();
+    irregular.sort();
+    if let Some(&(vertex, valence)) = irregular.first() {
+        return Err(OutputProblem::Irregular { vertex, valence, expected: regular });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::FaceId;
+
+    /// A cube's six quads: a valid remesh of a sphere with 8 cones of k = 1.
+    fn cube() -> PolyMesh {
+        let faces = vec![
+            vec![0, 3, 2, 1],
+            vec![4, 5, 6, 7],
+            vec![0, 1, 5, 4],
+            vec![1, 2, 6, 5],
+            vec![2, 3, 7, 6],
+            vec![3, 0, 4, 7],
+        ];
+        PolyMesh {
+            positions: Vec::new(),
+            faces,
+            locations: vec![(FaceId(0), [1.0, 0.0, 0.0]); 8],
+            on_vertex: (0..8).map(|i| Some(VertexId(i))).collect(),
+            valence: vec![3; 8],
+        }
+    }
+
+    #[test]
+    fn each_broken_promise_is_named() {
+        let cones: Vec<(VertexId, i32)> = (0..8).map(|i| (VertexId(i), 1)).collect();
+        let ok = cube();
+        assert_eq!(validate(&ok, &cones, Lattice::Square, 2), Ok(()));
+        assert_eq!(
+            validate(&ok, &cones, Lattice::Square, 0),
+            Err(OutputProblem::EulerCharacteristic { got: 2, expected: 0 })
+        );
+        let mut k2 = cones.clone();
+        k2[3].1 = 2;
+        assert_eq!(
+            validate(&ok, &k2, Lattice::Square, 2),
+            Err(OutputProblem::ConeValence { vertex: VertexId(3), k: 2, valence: 3, expected: 2 })
+        );
+        assert_eq!(
+            validate(&ok, &cones[..7], Lattice::Square, 2),
+            Err(OutputProblem::Irregular { vertex: 7, valence: 3, expected: 4 })
+        );
+        let mut missing = cones.clone();
+        missing.push((VertexId(9), 1));
+        assert_eq!(
+            validate(&ok, &missing, Lattice::Square, 2),
+            Err(OutputProblem::ConeMissing { vertex: VertexId(9) })
+        );
+        let mut flipped = cube();
+        flipped.faces[1].reverse();
+        assert!(matches!(validate(&flipped, &cones, Lattice::Square, 2), Err(OutputProblem::Misoriented { .. })));
+        let mut open = cube();
+        open.faces.pop();
+        assert_eq!(validate(&open, &cones, Lattice::Square, 2), Err(OutputProblem::EdgeUses { a: 0, b: 3, uses: 1 }));
+        let mut octagon = cube();
+        octagon.faces[0].extend([9, 10, 11, 12]);
+        assert_eq!(
+            validate(&octagon, &cones, Lattice::Square, 2),
+            Err(OutputProblem::FaceSides { face: 0, sides: 8, expected: 4 })
+        );
+    }
+}
