@@ -25,6 +25,7 @@ mod depth;
 mod image;
 mod raster;
 mod scene;
+mod simplify;
 mod surface;
 mod svg;
 

@@ -149,8 +149,7 @@ fn srgb_byte(v: f32) -> u8 {
 }
 
 /// For k = 1 … 255 the least linear intensity whose 8-bit encoding ([`srgb_byte`]) is at least
-/// k: the encoding is monotone, so the number of thresholds ≤ v is the byte of v — the same
-/// bytes as `powf` per channel, for a binary search of 8 comparisons.
+/// k: the encoding is monotone, so the number of thresholds ≤ v is the byte of v.
 fn srgb_thresholds() -> &'static [f32; 255] {
     static TABLE: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
@@ -165,6 +164,60 @@ fn srgb_thresholds() -> &'static [f32; 255] {
             f32::from_bits(lo)
         })
     })
+}
+
+/// Cells of [`SrgbEncoder`]'s table over [0, 1].
+const ENCODER_CELLS: usize = 4096;
+
+/// The 8-bit encoding of [`srgb_byte`] by table: the byte of the cell's lower end, then moved up
+/// over the thresholds the value passes within its cell (most cells hold none; near 0, where
+/// the thresholds crowd, a few). The same bytes as `powf` per channel, in about two comparisons
+/// instead of a binary search of eight.
+pub(crate) struct SrgbEncoder {
+    thresholds: &'static [f32; 255],
+    start: Box<[u8; ENCODER_CELLS]>,
+}
+
+impl SrgbEncoder {
+    /// The one encoder of the process (its table is built on first use).
+    pub(crate) fn get() -> &'static Self {
+        static ENCODER: std::sync::OnceLock<SrgbEncoder> = std::sync::OnceLock::new();
+        ENCODER.get_or_init(Self::new)
+    }
+
+    fn new() -> Self {
+        let thresholds = srgb_thresholds();
+        let mut start = Box::new([0u8; ENCODER_CELLS]);
+        for (i, s) in start.iter_mut().enumerate() {
+            let lo = i as f32 / ENCODER_CELLS as f32;
+            *s = thresholds.partition_point(|&t| t <= lo) as u8;
+        }
+        Self { thresholds, start }
+    }
+
+    /// The byte of linear intensity `v` (negative and NaN as 0, above 1 as 255).
+    #[inline]
+    pub(crate) fn encode(&self, v: f32) -> u8 {
+        // Zero, negative and NaN: the byte of 0.
+        if v.is_nan() || v <= 0.0 {
+            return self.thresholds.partition_point(|&t| t <= 0.0) as u8;
+        }
+        if v >= 1.0 {
+            // The last threshold, (254.5/255)^2.2, is below 1 (tested).
+            return 255;
+        }
+        let cell = ((v * ENCODER_CELLS as f32) as usize).min(ENCODER_CELLS - 1);
+        // The cell's lower end is `cell / CELLS` ≤ v up to rounding of the product: step back
+        // over thresholds above v first, then forward over those at or below it.
+        let mut k = self.start[cell] as usize;
+        while k > 0 && self.thresholds[k - 1] > v {
+            k -= 1;
+        }
+        while k < 255 && self.thresholds[k] <= v {
+            k += 1;
+        }
+        k as u8
+    }
 }
 
 /// One band's colour rows over the finished surface, where the overlays are drawn.
@@ -201,6 +254,10 @@ impl Canvas<'_> {
         }
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len2 = dx * dx + dy * dy;
+        // A point segment projects every pixel onto its one point (t = 0).
+        let inv_len2 = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+        let reach = hw + 0.5;
+        let reach2 = reach * reach;
         // A covered pixel centre lies within hw + 0.5 of the segment's line: on row py, within
         // (hw + 0.5)·len/|dy| of where the line crosses it. Scanning only that span (one pixel
         // wider each side) skips the bounding box's empty corners; the coverage below is exact.
@@ -217,9 +274,13 @@ impl Canvas<'_> {
                 continue;
             }
             let row = (y - self.band.y0) * self.band.width;
-            for x in lo as usize..=hi as usize {
+            // Along the row the projection parameter grows by dx / len² per pixel.
+            let start = lo as usize;
+            let t0 = ((start as f64 + 0.5 - a[0]) * dx + (py - a[1]) * dy) * inv_len2;
+            let dt = dx * inv_len2;
+            for (step, x) in (start..=hi as usize).enumerate() {
                 let px = x as f64 + 0.5;
-                let t = if len2 > 0.0 { (((px - a[0]) * dx + (py - a[1]) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                let t = (t0 + step as f64 * dt).clamp(0.0, 1.0);
                 // Hidden first: half the lines of a closed surface lie behind it in each view.
                 let z = a[2] + t * (b[2] - a[2]);
                 let i = row + x;
@@ -229,8 +290,12 @@ impl Canvas<'_> {
                     continue;
                 }
                 let (qx, qy) = (a[0] + t * dx, a[1] + t * dy);
-                let d = ((px - qx).powi(2) + (py - qy).powi(2)).sqrt();
-                let coverage = (hw + 0.5 - d).clamp(0.0, 1.0) as f32;
+                let d2 = (px - qx).powi(2) + (py - qy).powi(2);
+                // Beyond the reach no coverage: no square root.
+                if d2 >= reach2 {
+                    continue;
+                }
+                let coverage = (reach - d2.sqrt()).clamp(0.0, 1.0) as f32;
                 if coverage > 0.0 {
                     self.blend(i, c, coverage * opacity);
                 }
@@ -273,6 +338,7 @@ impl Canvas<'_> {
     pub(crate) fn downsample(&self, factor: usize, out: &mut [u8]) {
         let w = self.band.width / factor;
         let norm = 1.0 / (factor * factor) as f32;
+        let encode = SrgbEncoder::get();
         for y in 0..self.band.rows / factor {
             for x in 0..w {
                 let mut acc = [0.0f32; 3];
@@ -285,10 +351,8 @@ impl Canvas<'_> {
                     }
                 }
                 let o = 4 * (y * w + x);
-                let encode = srgb_thresholds();
                 for k in 0..3 {
-                    let v = (acc[k] * norm).max(0.0);
-                    out[o + k] = encode.partition_point(|&t| t <= v) as u8;
+                    out[o + k] = encode.encode((acc[k] * norm).max(0.0));
                 }
                 out[o + 3] = 255;
             }
@@ -315,4 +379,27 @@ pub(crate) fn front_sides(mesh: &SurfaceMesh) -> Option<Vec<f64>> {
     // `forward` is the viewing direction, into the scene: an outward face is seen when n · forward
     // < 0 (amphora.obj, whose faces turn inwards, is the check the other way round).
     Some(mesh.faces().map(|f| volume[comps.face_component[f] as usize].signum()).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table encoder gives `powf`'s byte for every float of [0, 1] in steps of 2⁻²⁰, for the
+    /// floats on both sides of every threshold, and above 1.
+    #[test]
+    fn the_table_encoder_is_the_powf_encoding() {
+        let e = SrgbEncoder::new();
+        for i in 0..=(1u32 << 20) {
+            let v = i as f32 / (1u32 << 20) as f32;
+            assert_eq!(e.encode(v), srgb_byte(v), "v = {v}");
+        }
+        for &t in srgb_thresholds() {
+            for v in [f32::from_bits(t.to_bits() - 1), t, f32::from_bits(t.to_bits() + 1)] {
+                assert_eq!(e.encode(v), srgb_byte(v), "v = {v}");
+            }
+        }
+        assert!(srgb_thresholds()[254] < 1.0);
+        assert_eq!((e.encode(1.0), e.encode(1.5), e.encode(-0.1), e.encode(f32::NAN)), (255, 255, 0, 0));
+    }
 }

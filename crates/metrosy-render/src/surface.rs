@@ -12,6 +12,7 @@
 
 use crate::raster::{Canvas, Projection, Rows, front_sides, linear, shade, triangle, triangle_bounds};
 use crate::scene::Scene;
+use crate::simplify::simplified;
 use crate::{Image, RenderError, RenderOptions};
 use metrosy_mesh::{FaceId, SurfaceMesh};
 use rayon::prelude::*;
@@ -54,7 +55,15 @@ pub struct SurfaceImage<'a> {
     pub(crate) depth: Vec<f32>,
     /// Per view, per face: whether some sample of the face is in front.
     pub(crate) visible: Vec<Vec<bool>>,
+    /// Per [`TILE`] × [`TILE`] block of working pixels, the farthest surface depth in it
+    /// (infinite where some pixel shows the background): an overlay whose nearest point lies
+    /// behind that in every block it touches is hidden at every pixel, and is not drawn.
+    far: Vec<f32>,
+    tiles_x: usize,
 }
+
+/// Side of the blocks of [`SurfaceImage::far`], working pixels.
+const TILE: usize = 16;
 
 /// Everything one band draws, in drawing order.
 #[derive(Clone, Copy, Debug)]
@@ -138,7 +147,34 @@ impl<'a> SurfaceImage<'a> {
         for (view, f) in seen.into_iter().flatten() {
             visible[view as usize][f as usize] = true;
         }
-        Ok(Self { mesh, options: options.clone(), projections, width, height, shading, depth, visible })
+        let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
+        let far: Vec<f32> = (0..tiles_x * tiles_y)
+            .into_par_iter()
+            .map(|t| {
+                let (tx, ty) = (t % tiles_x, t / tiles_x);
+                let mut m = f32::NEG_INFINITY;
+                for y in ty * TILE..((ty + 1) * TILE).min(height) {
+                    for &d in &depth[y * width + tx * TILE..y * width + ((tx + 1) * TILE).min(width)] {
+                        m = m.max(d);
+                    }
+                }
+                m
+            })
+            .collect();
+        Ok(Self { mesh, options: options.clone(), projections, width, height, shading, depth, visible, far, tiles_x })
+    }
+
+    /// Whether every working pixel of the box `[x0, x1] × [y0, y1]` has the surface in front of
+    /// depth `z` by more than `bias`: what is drawn there at depth ≥ z is hidden everywhere.
+    fn hidden_in_box(&self, x0: f64, y0: f64, x1: f64, y1: f64, z: f64, bias: f64) -> bool {
+        // A NaN or infinite depth is not decided here (the pixel test decides it).
+        if !z.is_finite() || x1 < 0.0 || y1 < 0.0 {
+            return false;
+        }
+        let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n.saturating_sub(1));
+        let (tx0, tx1) = (clamp(x0, self.width) / TILE, clamp(x1, self.width) / TILE);
+        let (ty0, ty1) = (clamp(y0, self.height) / TILE, clamp(y1, self.height) / TILE);
+        (ty0..=ty1).all(|ty| (tx0..=tx1).all(|tx| z > f64::from(self.far[ty * self.tiles_x + tx]) + bias))
     }
 
     /// The mesh this surface shows.
@@ -181,14 +217,28 @@ impl<'a> SurfaceImage<'a> {
         let mut projected: Vec<Vec<Vec<[f64; 3]>>> = Vec::with_capacity(self.projections.len());
         let mut bins: Vec<Vec<Overlay>> = vec![Vec::new(); bands];
         for (view, proj) in self.projections.iter().enumerate() {
-            let lines: Vec<Vec<[f64; 3]>> =
-                scene.polylines.iter().map(|l| l.points.iter().map(|p| proj.project(p)).collect()).collect();
+            // Points within a quarter of an output pixel and a quarter of the depth bias of the
+            // chord over them are not drawn (`simplify`): the same picture, half the segments.
+            let lines: Vec<Vec<[f64; 3]>> = scene
+                .polylines
+                .par_iter()
+                .map(|l| {
+                    let pts: Vec<[f64; 3]> = l.points.iter().map(|p| proj.project(p)).collect();
+                    simplified(&pts, l.closed, 0.25 * px_scale, 0.25 * bias)
+                })
+                .collect();
             for (line, (pts, l)) in lines.iter().zip(&scene.polylines).enumerate() {
                 let n = pts.len();
                 let segments = if l.closed { n } else { n.saturating_sub(1) };
                 let pad = 0.5 * f64::from(l.width) * px_scale + 1.0;
                 for k in 0..segments {
                     let (a, b) = (pts[k], pts[(k + 1) % n]);
+                    // Half the lines of a closed surface lie behind it in each view.
+                    let (x0, x1) = (a[0].min(b[0]) - pad, a[0].max(b[0]) + pad);
+                    let (y0, y1) = (a[1].min(b[1]) - pad, a[1].max(b[1]) + pad);
+                    if self.hidden_in_box(x0, y0, x1, y1, a[2].min(b[2]), bias) {
+                        continue;
+                    }
                     for bin in &mut bins[bin_rows(a[1].min(b[1]) - pad, a[1].max(b[1]) + pad)] {
                         bin.push(Overlay::Segment { view: view as u32, line: line as u32, k: k as u32 });
                     }

@@ -84,3 +84,30 @@ fn a_scene_of_another_mesh_is_refused() {
     let surface = SurfaceImage::new(&a, &RenderOptions::default().with_size(64, 32)).unwrap();
     assert_eq!(surface.render(&Scene::new(&b)), Err(RenderError::OtherMesh));
 }
+
+/// Lines behind a closed surface leave the picture as it is — whether the renderer skips them
+/// whole (every block they touch lies in front) or tests them pixel by pixel — and lines in
+/// front of it change it: one ring on each side of a sphere, seen from one side.
+#[test]
+fn lines_behind_a_closed_surface_draw_nothing() {
+    let mesh = shapes::icosphere(3);
+    let ring = |z: f64| -> Vec<Point3<f64>> {
+        (0..200)
+            .map(|k| {
+                let t = f64::from(k) / 200.0 * std::f64::consts::TAU;
+                let r = (1.0 - z * z).max(0.0).sqrt() * 1.01;
+                Point3::new(r * t.cos(), r * t.sin(), z * 1.01)
+            })
+            .collect()
+    };
+    let line = |z| Polyline { points: ring(z), color: Rgba::rgb(200, 30, 30), width: 2.0, closed: true };
+    let front = View::new(Vector3::new(0.0, 0.0, -1.0), Vector3::y());
+    let options = RenderOptions::default().with_size(200, 200).with_views(Views::Custom(vec![front]));
+    let surface = SurfaceImage::new(&mesh, &options).unwrap();
+    let bare = surface.render(&Scene::new(&mesh)).unwrap();
+    // The view looks along −z: the ring at z = −0.5 is behind the sphere, the one at 0.5 in front.
+    let behind = surface.render(&Scene::new(&mesh).with_polyline(line(-0.5))).unwrap();
+    let in_front = surface.render(&Scene::new(&mesh).with_polyline(line(0.5))).unwrap();
+    assert_eq!(behind, bare);
+    assert_ne!(in_front, bare);
+}

@@ -127,9 +127,11 @@ impl Grid {
     /// Whether a point of another line running roughly parallel to `direction` (lines of the
     /// other families may cross) lies within `r`.
     fn near(&self, p: &Point3<f64>, direction: &Vector3<f64>, r: f64, line: u32) -> bool {
+        let r2 = r * r;
+        // Squared distances: no square root per sample.
         let hit = |cell: &[i64; 3]| {
             self.cells.get(cell).is_some_and(|points| {
-                points.iter().any(|(q, d, l)| *l != line && d.dot(direction).abs() > 0.7 && (q - p).norm() < r)
+                points.iter().any(|(q, d, l)| (q - p).norm_squared() < r2 && *l != line && d.dot(direction).abs() > 0.7)
             })
         };
         // The cell of p first: most seeds near a line are rejected there, before the others.
