@@ -78,3 +78,16 @@ pub fn utc_now() -> String {
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
         .unwrap_or_default()
 }
+
+/// Replaces the section `<!-- NAME:begin -->` … `<!-- NAME:end -->` of the document at `doc` with
+/// `section` (which carries both markers), or appends it when the document has none: how every
+/// generated table gets into docs/.
+pub fn write_section(doc: &std::path::Path, name: &str, section: &str) {
+    let (begin, end) = (format!("<!-- {name}:begin -->"), format!("<!-- {name}:end -->"));
+    let text = std::fs::read_to_string(doc).unwrap_or_default();
+    let updated = match (text.find(&begin), text.find(&end)) {
+        (Some(a), Some(b)) if a < b => format!("{}{section}{}", &text[..a], &text[b + end.len()..]),
+        _ => format!("{}\n\n{section}\n", text.trim_end()),
+    };
+    std::fs::write(doc, updated).unwrap_or_else(|e| panic!("{} is not writable: {e}", doc.display()));
+}

@@ -3,20 +3,15 @@
 //! singularities counted here, from the field's vectors by the tests' own index count, are the
 //! prescribed ones, and the design reports no mismatched corner.
 
-use metrosy_mesh::nalgebra::Point3;
 use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
 use metrosy_rosy::{RosySpec, design};
 use metrosy_testkit::Rng;
 use metrosy_tests::count;
 
-/// The bumpy plate of `crates/metrosy-rosy/tests/alignment.rs`: an 11 × 11 grid lifted by
-/// `h·sin(πx)·sin(πy)`.
+/// The bumpy plate: `shapes::bumpy_square(k, h)`, a disk whose boundary has four right-angle
+/// corners.
 fn square(k: usize, h: f64) -> SurfaceMesh {
-    let flat = shapes::grid(k);
-    let lifted = flat
-        .positions()
-        .map(|p| Point3::new(p.x, p.y, h * (std::f64::consts::PI * p.x).sin() * (std::f64::consts::PI * p.y).sin()));
-    flat.with_positions(lifted).unwrap()
+    shapes::bumpy_square(k, h)
 }
 
 #[test]

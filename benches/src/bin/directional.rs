@@ -219,15 +219,11 @@ fn write_section(rows: &[Row], reps: usize, names: &[String]) {
         ));
     }
     md.push("<!-- directional:end -->".to_string());
-    let section = md.join("\n") + "\n";
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/PEERS.md");
-    let old = std::fs::read_to_string(&path).unwrap_or_default();
-    let new = match (old.find("<!-- directional:begin -->"), old.find("<!-- directional:end -->")) {
-        (Some(a), Some(b)) => {
-            format!("{}{section}{}", &old[..a], old[b + "<!-- directional:end -->\n".len()..].trim_start_matches('\n'))
-        }
-        _ => format!("{}\n{section}", old.trim_end()),
-    };
-    std::fs::write(&path, new).expect("docs/PEERS.md written");
-    print!("{section}");
+    let section = md.join("\n");
+    metrosy_benches::write_section(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/PEERS.md"),
+        "directional",
+        &section,
+    );
+    println!("{section}");
 }

@@ -82,12 +82,6 @@ fn main() {
         "\nGoal (issue 18): whole process ≤ 1.5 × (load + design): {ratio:.2}, **{}**.\n<!-- pictures:end -->",
         if ratio <= 1.5 { "met" } else { "not met" }
     );
-    let doc = root.join("docs/BENCHMARKS.md");
-    let text = std::fs::read_to_string(&doc).unwrap_or_default();
-    let updated = match (text.find("<!-- pictures:begin -->"), text.find("<!-- pictures:end -->")) {
-        (Some(a), Some(b)) => format!("{}{}{}", &text[..a], md, &text[b + "<!-- pictures:end -->".len()..]),
-        _ => format!("{}\n{md}\n", text.trim_end()),
-    };
-    std::fs::write(&doc, updated).expect("docs/BENCHMARKS.md is writable");
+    metrosy_benches::write_section(&root.join("docs/BENCHMARKS.md"), "pictures", &md);
     print!("{md}");
 }

@@ -103,12 +103,6 @@ fn main() {
     }
     let _ = std::fs::remove_dir_all(&out);
     md.push_str("<!-- remesh:end -->");
-    let doc = root.join("docs/BENCHMARKS.md");
-    let text = std::fs::read_to_string(&doc).unwrap_or_default();
-    let updated = match (text.find("<!-- remesh:begin -->"), text.find("<!-- remesh:end -->")) {
-        (Some(a), Some(b)) => format!("{}{}{}", &text[..a], md, &text[b + "<!-- remesh:end -->".len()..]),
-        _ => format!("{}\n\n{md}\n", text.trim_end()),
-    };
-    std::fs::write(&doc, updated).expect("docs/BENCHMARKS.md is writable");
+    metrosy_benches::write_section(&root.join("docs/BENCHMARKS.md"), "remesh", &md);
     println!("{md}");
 }

@@ -115,6 +115,23 @@ pub fn grid(k: usize) -> SurfaceMesh {
     rectangle(k, k)
 }
 
+/// [`grid`]`(k)` lifted by a bump `z = h · sin(πx) · sin(πy)`: a curved disk whose boundary still
+/// has four right-angle corners and lies in the plane (the bump vanishes on it) — for boundary
+/// alignment with curvature inside. Vertex indices as in [`grid`].
+///
+/// ```
+/// let plate = metrosy_mesh::shapes::bumpy_square(4, 0.3);
+/// let centre = plate.position(metrosy_mesh::VertexId(2 * 5 + 2)); // (i, j) = (2, 2)
+/// assert!((centre.z - 0.3).abs() < 1e-12);
+/// assert_eq!(plate.num_boundary_loops(), 1);
+/// ```
+pub fn bumpy_square(k: usize, h: f64) -> SurfaceMesh {
+    let flat = grid(k);
+    let pi = std::f64::consts::PI;
+    let lifted = flat.positions().map(|p| Point3::new(p.x, p.y, h * (pi * p.x).sin() * (pi * p.y).sin()));
+    flat.with_positions(lifted).expect("a finite lift of finite points is finite")
+}
+
 /// The unit square in the xy plane as an `nx × ny` grid of quads (at least 1 × 1) split along
 /// one diagonal, like [`grid`]: vertex `(i, j)` at `(i/nx, j/ny, 0)` has index `i (ny + 1) + j`.
 /// Lifted by [`SurfaceMesh::with_positions`], it gives any height field over the square.

@@ -32,7 +32,7 @@ use crate::lobachevsky::lobachevsky;
 use crate::metric::{ConeMetric, IterationRecord, Method};
 use crate::newton::{Run, Solve, newton};
 use crate::options::{Flips, NewtonOptions};
-use crate::scheme::Model;
+use crate::scheme::{FaceState, Model};
 use crate::setup::Setup;
 use crate::spec::ConeSpec;
 use metrosy_mesh::intrinsic::check_triangles;
@@ -60,17 +60,8 @@ impl Model for VertexScaling {
         ((0.5 * log_l).exp(), log_l)
     }
 
-    fn face(
-        &self,
-        _: [usize; 3],
-        _: [f64; 3],
-        _: [f64; 3],
-        log_l: [f64; 3],
-        opposite: [f64; 3],
-        cot: [f64; 3],
-        with_energy: bool,
-    ) -> ([f64; 3], f64) {
-        face_terms(log_l, opposite, cot, with_energy)
+    fn face(&self, face: &FaceState, with_energy: bool) -> ([f64; 3], f64) {
+        face_terms(face.log_l, face.opposite, face.cot, with_energy)
     }
 
     fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64> {

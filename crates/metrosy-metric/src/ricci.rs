@@ -40,7 +40,7 @@ use crate::inversive::{flipped_inversive_distance, inversive_distance, length, p
 use crate::metric::{ConeMetric, IterationRecord, Method};
 use crate::newton::{Run, Solve, newton};
 use crate::options::{Flips, NewtonOptions};
-use crate::scheme::Model;
+use crate::scheme::{FaceState, Model};
 use crate::setup::Setup;
 use crate::spec::ConeSpec;
 use metrosy_mesh::intrinsic::{check_triangles, triangle_angles};
@@ -132,16 +132,8 @@ impl Model for InversiveDistance {
         (l, 2.0 * l.ln())
     }
 
-    fn face(
-        &self,
-        v: [usize; 3],
-        u: [f64; 3],
-        l: [f64; 3],
-        _: [f64; 3],
-        _: [f64; 3],
-        _: [f64; 3],
-        _: bool,
-    ) -> ([f64; 3], f64) {
+    fn face(&self, face: &FaceState, _: bool) -> ([f64; 3], f64) {
+        let FaceState { v, u, l, .. } = *face;
         let r = [0, 1, 2].map(|k| u[k].exp() * self.gamma[v[k]]);
         let d = power_distances(r, l).unwrap_or([f64::NAN; 3]);
         ([d[0] / l[0], d[1] / l[1], d[2] / l[2]], f64::NAN)

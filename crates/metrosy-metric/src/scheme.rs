@@ -12,6 +12,22 @@ use metrosy_mesh::intrinsic::{triangle_angles, triangle_area};
 use metrosy_sparse::Par;
 use rayon::prelude::*;
 
+/// One valid face at the current factors, by halfedge of the face: what a [`Model`] reads.
+pub(crate) struct FaceState {
+    /// The corners' vertices.
+    pub(crate) v: [usize; 3],
+    /// The corners' factors.
+    pub(crate) u: [f64; 3],
+    /// The lengths.
+    pub(crate) l: [f64; 3],
+    /// The log-lengths `2 log ℓ`.
+    pub(crate) log_l: [f64; 3],
+    /// The angles opposite each halfedge.
+    pub(crate) opposite: [f64; 3],
+    /// Their cotangents.
+    pub(crate) cot: [f64; 3],
+}
+
 /// How a scheme's factors act on an intrinsic triangulation's edges.
 pub(crate) trait Model: Sync {
     /// Whether [`Model::face`] returns the terms of a convex energy (then the line search tests
@@ -19,21 +35,9 @@ pub(crate) trait Model: Sync {
     fn has_energy(&self) -> bool;
     /// Length `ℓ_e` and log-length `2 log ℓ_e` of edge `e` at `u` (`NaN` when there is none).
     fn edge(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> (f64, f64);
-    /// For a valid face with corners `v`, factors `u`, lengths `l` and log-lengths `log_l` (by
-    /// halfedge), angles `opposite` (opposite each halfedge) and their cotangents `cot`: the
-    /// Hessian weight contributed to the edge of each halfedge, and the face's energy term if
-    /// `with_energy` (`NaN` otherwise).
-    #[allow(clippy::too_many_arguments)]
-    fn face(
-        &self,
-        v: [usize; 3],
-        u: [f64; 3],
-        l: [f64; 3],
-        log_l: [f64; 3],
-        opposite: [f64; 3],
-        cot: [f64; 3],
-        with_energy: bool,
-    ) -> ([f64; 3], f64);
+    /// For a valid face (its state, [`FaceState`]): the Hessian weight contributed to the edge of
+    /// each halfedge, and the face's energy term if `with_energy` (`NaN` otherwise).
+    fn face(&self, face: &FaceState, with_energy: bool) -> ([f64; 3], f64);
     /// When interior edge `e` is not Delaunay for the scheme at `u`: the coordinate its flip
     /// gives the new diagonal.
     fn flip(&self, tri: &IntrinsicTriangulation, e: usize, u: &[f64]) -> Option<f64>;
@@ -143,8 +147,8 @@ pub(crate) fn evaluate_with<M: Model>(
             let (m, k) = ((i + 1) % 3, (i + 2) % 3);
             (cot[i] + cot[k]).abs() * delta[e[m]] + cot[k].abs() * delta[e[i]] + cot[i].abs() * delta[e[k]]
         });
-        let (weights, energy) =
-            model.face(v, v.map(|i| u[i]), l, e.map(|e| log_lengths[e]), opposite, cot, with_energy);
+        let state = FaceState { v, u: v.map(|i| u[i]), l, log_l: e.map(|e| log_lengths[e]), opposite, cot };
+        let (weights, energy) = model.face(&state, with_energy);
         Some(FaceTerms { opposite, sensitivity, weights, energy })
     };
     let mut angle_sum = vec![0.0; nv];

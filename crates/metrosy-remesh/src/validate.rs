@@ -1,17 +1,17 @@
 //! What makes an extracted mesh not the remesh Theorem 3.5 promises: [`validate`] counts from the
 //! face list alone (not from the extraction's bookkeeping) and names the first element that
 //! breaks the promise — a closed, consistently oriented manifold of the input's Euler
-//! characteristic, every face with the lattice's number of sides, valence `order − k` at each
-//! cone of curvature `k · 2π/order` and the regular valence everywhere else. The pipeline
-//! refuses such an output rather than return it.
+//! characteristic, every face with the lattice's number of sides, each cone's output vertex at
+//! its input vertex's position with valence `order − k` (curvature `k · 2π/order`), and the
+//! regular valence everywhere else. The pipeline refuses such an output rather than return it.
 
 use crate::extract::PolyMesh;
 use crate::lattice::Lattice;
-use metrosy_mesh::VertexId;
+use metrosy_mesh::{SurfaceMesh, VertexId};
 use std::collections::HashMap;
 
 /// The first way an output breaks the promise (module docs).
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OutputProblem {
     /// An edge in another number of faces than two.
@@ -56,6 +56,15 @@ pub enum OutputProblem {
         /// The cone's input vertex.
         vertex: VertexId,
     },
+    /// A cone whose output vertex is not where its input vertex is (more than 1e-9 of the input's
+    /// bounding-box diagonal away).
+    #[error("the output vertex on the cone at {vertex} lies {distance:e} from it")]
+    ConeOffVertex {
+        /// The cone's input vertex.
+        vertex: VertexId,
+        /// The distance, in the mesh's units.
+        distance: f64,
+    },
     /// A cone whose output vertex has another valence than `order − k`.
     #[error("the cone at {vertex} (k = {k}) has valence {valence} in the output, not {expected}")]
     ConeValence {
@@ -80,13 +89,15 @@ pub enum OutputProblem {
     },
 }
 
-/// Checks `out` against the promise (module docs); `euler_characteristic` is the input's.
+/// Checks `out`, a remesh of `input` with `cones`, against the promise (module docs).
 pub fn validate(
     out: &PolyMesh,
+    input: &SurfaceMesh,
     cones: &[(VertexId, i32)],
     lattice: Lattice,
-    euler_characteristic: i64,
 ) -> Result<(), OutputProblem> {
+    let euler_characteristic = input.euler_characteristic();
+    let tolerance = 1e-9 * input.bounding_diagonal();
     let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
     let mut walked: HashMap<(u32, u32), usize> = HashMap::new();
     for (face, f) in out.faces.iter().enumerate() {
@@ -122,6 +133,12 @@ pub fn validate(
         let Some(o) = out.on_vertex.iter().position(|&w| w == Some(vertex)) else {
             return Err(OutputProblem::ConeMissing { vertex });
         };
+        if vertex.index() < input.num_vertices() && o < out.positions.len() {
+            let distance = (out.positions[o] - input.position(vertex)).norm();
+            if distance.is_nan() || distance > tolerance {
+                return Err(OutputProblem::ConeOffVertex { vertex, distance });
+            }
+        }
         let o = o as u32;
         on_cone.insert(o, ());
         let (got, expected) = (valence.get(&o).copied().unwrap_or(0), lattice.cone_valence(k));
@@ -146,6 +163,23 @@ pub fn validate(
 mod tests {
     use super::*;
     use metrosy_mesh::FaceId;
+    use nalgebra::Point3;
+
+    /// The unit cube's corners, vertex i at the bits of i (x = bit 0, y = bit 1, z = bit 2)
+    /// reordered as the quads below number them.
+    fn corners() -> Vec<Point3<f64>> {
+        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+            .iter()
+            .map(|c| Point3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2])))
+            .collect()
+    }
+
+    /// The cube as a triangle mesh: the input the quads remesh.
+    fn input() -> SurfaceMesh {
+        let quads = cube().faces;
+        let tris = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        SurfaceMesh::new(corners(), tris).unwrap()
+    }
 
     /// A cube's six quads: a valid remesh of a sphere with 8 cones of k = 1.
     fn cube() -> PolyMesh {
@@ -158,7 +192,7 @@ mod tests {
             vec![3, 0, 4, 7],
         ];
         PolyMesh {
-            positions: Vec::new(),
+            positions: corners(),
             faces,
             locations: vec![(FaceId(0), [1.0, 0.0, 0.0]); 8],
             on_vertex: (0..8).map(|i| Some(VertexId(i))).collect(),
@@ -169,38 +203,44 @@ mod tests {
     #[test]
     fn each_broken_promise_is_named() {
         let cones: Vec<(VertexId, i32)> = (0..8).map(|i| (VertexId(i), 1)).collect();
-        let ok = cube();
-        assert_eq!(validate(&ok, &cones, Lattice::Square, 2), Ok(()));
+        let (ok, mesh) = (cube(), input());
+        assert_eq!(mesh.euler_characteristic(), 2);
+        assert_eq!(validate(&ok, &mesh, &cones, Lattice::Square), Ok(()));
+        let mut moved = cube();
+        moved.positions[5].x += 0.25;
         assert_eq!(
-            validate(&ok, &cones, Lattice::Square, 0),
-            Err(OutputProblem::EulerCharacteristic { got: 2, expected: 0 })
+            validate(&moved, &mesh, &cones, Lattice::Square),
+            Err(OutputProblem::ConeOffVertex { vertex: VertexId(5), distance: 0.25 })
         );
         let mut k2 = cones.clone();
         k2[3].1 = 2;
         assert_eq!(
-            validate(&ok, &k2, Lattice::Square, 2),
+            validate(&ok, &mesh, &k2, Lattice::Square),
             Err(OutputProblem::ConeValence { vertex: VertexId(3), k: 2, valence: 3, expected: 2 })
         );
         assert_eq!(
-            validate(&ok, &cones[..7], Lattice::Square, 2),
+            validate(&ok, &mesh, &cones[..7], Lattice::Square),
             Err(OutputProblem::Irregular { vertex: 7, valence: 3, expected: 4 })
         );
         let mut missing = cones.clone();
         missing.push((VertexId(9), 1));
         assert_eq!(
-            validate(&ok, &missing, Lattice::Square, 2),
+            validate(&ok, &mesh, &missing, Lattice::Square),
             Err(OutputProblem::ConeMissing { vertex: VertexId(9) })
         );
         let mut flipped = cube();
         flipped.faces[1].reverse();
-        assert!(matches!(validate(&flipped, &cones, Lattice::Square, 2), Err(OutputProblem::Misoriented { .. })));
+        assert!(matches!(validate(&flipped, &mesh, &cones, Lattice::Square), Err(OutputProblem::Misoriented { .. })));
         let mut open = cube();
         open.faces.pop();
-        assert_eq!(validate(&open, &cones, Lattice::Square, 2), Err(OutputProblem::EdgeUses { a: 0, b: 3, uses: 1 }));
+        assert_eq!(
+            validate(&open, &mesh, &cones, Lattice::Square),
+            Err(OutputProblem::EdgeUses { a: 0, b: 3, uses: 1 })
+        );
         let mut octagon = cube();
         octagon.faces[0].extend([9, 10, 11, 12]);
         assert_eq!(
-            validate(&octagon, &cones, Lattice::Square, 2),
+            validate(&octagon, &mesh, &cones, Lattice::Square),
             Err(OutputProblem::FaceSides { face: 0, sides: 8, expected: 4 })
         );
     }

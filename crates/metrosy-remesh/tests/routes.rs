@@ -43,8 +43,19 @@ fn check(mesh: &SurfaceMesh, r: &metrosy_remesh::Remesh, lattice: Lattice, label
     let irregular = nbrs.values().filter(|n| n.len() != regular).count();
     let real_cones = r.cones.iter().filter(|c| lattice.cone_valence(c.1) != regular as i64).count();
     assert_eq!(irregular, real_cones, "{label}: irregular vertices are exactly the cones");
+    // Each cone's output vertex: the one nearest the cone's input position (found here by
+    // position, not by the extraction's labels), on it, of valence order − k.
+    let diagonal = mesh.bounding_diagonal();
     for &(v, k) in &r.cones {
-        let o = r.mesh.on_vertex.iter().position(|&w| w == Some(v)).expect("a cone is an output vertex") as u32;
+        let p = mesh.position(v);
+        let (o, d) = r
+            .mesh
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (i as u32, (q - p).norm()))
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        assert!(d <= 1e-9 * diagonal, "{label}: the output vertex nearest cone {v} is {d:e} from it");
         assert_eq!(nbrs[&o].len() as i64, lattice.cone_valence(k), "{label}: valence at cone {v}");
     }
     // Parameter triangles, exact orientation; seam transitions from the corners alone.
@@ -247,4 +258,26 @@ fn shifted_cones_leave_the_compensation_less_to_change() {
     }
     println!("amphora: compensation max |Δ log ℓ| {:.3} placed, {:.3} shifted", changes[0], changes[1]);
     assert!(changes[1] < 0.5 * changes[0], "{changes:?}");
+}
+
+/// A cone next to an input face that folds in the compensated metric is located at its own
+/// vertex: fertility_9k with the CLI's first cones (|log scale| ≤ 0.5, k ≤ 2) at 2000 quads,
+/// where 4 input faces fold; three cones' output vertices were once traced from another corner
+/// around the fold and landed up to 3.2 (an input edge) away (the checks above find each cone
+/// by position).
+#[test]
+fn cones_next_to_folded_faces_sit_on_their_vertices() {
+    let Some(path) = metrosy_testkit::mesh_file("fertility_9k.obj") else {
+        println!("fertility_9k: absent, skipped");
+        return;
+    };
+    let mesh = io::load(path).unwrap();
+    let options =
+        ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.5).with_max_k(2);
+    let sings = auto_cones(&mesh, &options).unwrap().singularities;
+    let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, &sings).unwrap();
+    let r = remesh(&mesh, &spec, &RemeshOptions::default().with_size(Size::Faces(2000))).unwrap();
+    let route = r.route.as_ref().unwrap();
+    assert!(route.folded_input_faces > 0, "the case needs folded input faces");
+    check(&mesh, &r, Lattice::Square, "fertility_9k next to folds");
 }

@@ -5,20 +5,16 @@
 mod common;
 
 use common::Rng;
-use metrosy_mesh::nalgebra::{Point3, Vector3};
+use metrosy_mesh::nalgebra::Vector3;
 use metrosy_mesh::{FaceId, SurfaceMesh, VertexId, shapes};
 use metrosy_rosy::align::AlignmentError;
 use metrosy_rosy::{DesignError, RosySpec, design};
 use proptest::prelude::*;
 
-/// `shapes::grid(k)` lifted by a bump of height `h`: a disk whose boundary has four right-angle
+/// The bumpy plate: `shapes::bumpy_square(k, h)`, a disk whose boundary has four right-angle
 /// corners.
 fn square(k: usize, h: f64) -> SurfaceMesh {
-    let flat = shapes::grid(k);
-    let lifted = flat
-        .positions()
-        .map(|p| Point3::new(p.x, p.y, h * (std::f64::consts::PI * p.x).sin() * (std::f64::consts::PI * p.y).sin()));
-    flat.with_positions(lifted).unwrap()
+    shapes::bumpy_square(k, h)
 }
 
 /// A flat ring (two boundary circles), `nu` segments around and `nv` across.

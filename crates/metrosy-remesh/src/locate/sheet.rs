@@ -224,6 +224,17 @@ impl Sheet {
     /// The point at distance `r` from vertex `v` in direction `theta`: its face and barycentric
     /// coordinates, by tracing the segment across faces.
     pub(super) fn trace(&self, v: usize, theta: f64, r: f64) -> Result<(usize, [f64; 3]), SheetError> {
+        if r == 0.0 {
+            // The vertex itself: the same point in every face around it, whatever the direction
+            // and whether or not the face folds (a cone next to a folded face was otherwise
+            // traced from another corner, around the fold, and could land an edge away).
+            let &h = self.outgoing[v].first().ok_or(SheetError::Trace(usize::MAX))?;
+            let f = self.face[h as usize] as usize;
+            let k = self.halfedges(f).iter().position(|&g| g == h).unwrap_or(0);
+            let mut bary = [0.0; 3];
+            bary[k] = 1.0;
+            return Ok((f, bary));
+        }
         // The face whose corner at v holds the direction (the least excess, for round-off).
         let offset = |h: u32| {
             let d = theta - self.theta[h as usize];

@@ -48,52 +48,41 @@ pub(crate) fn funnel(start: Point, portals: &[Portal], end: Point) -> Vec<Bend> 
     all.extend_from_slice(portals);
     all.push(Portal { left: end, right: end });
     let mut bends = Vec::new();
-    let (mut apex, mut left, mut right) = (start, start, start);
-    let (mut apex_i, mut left_i, mut right_i) = (0usize, 0usize, 0usize);
+    let mut apex = (start, 0usize);
+    // The funnel's two ends and the portals they came from: [right, left]. The sides mirror
+    // each other: `sign` turns the right side's tests (a new end narrows the funnel when it is
+    // left of the apex → end ray, and crosses over when it is right of the other side's) into
+    // the left side's.
+    let mut sides = [apex; 2];
     let mut i = 0;
     // Every restart begins after a new bend's portal, which is later than the previous
     // bend's, so the loop ends (O(portals²) in the worst case; strips are short).
     let mut guard = 0usize;
     let limit = (all.len() + 1).saturating_mul(all.len() + 1);
-    while i < all.len() && guard <= limit {
+    'portals: while i < all.len() && guard <= limit {
         guard += 1;
         let Portal { left: l, right: r } = all[i];
-        // The right side: does the new right end narrow the funnel?
-        if cross(apex.p, right.p, r.p) >= 0.0 {
-            if same(apex, right) || cross(apex.p, left.p, r.p) < 0.0 {
-                right = r;
-                right_i = i;
-            } else if left_i == all.len() - 1 {
-                break;
-            } else {
-                // It crosses the left side: the left end is a bend.
-                bends.push(Bend { at: left, portal: left_i });
-                apex = left;
-                apex_i = left_i;
-                (left, right, right_i) = (apex, apex, apex_i);
-                i = apex_i + 1;
+        for (side, new, sign) in [(0, r, 1.0), (1, l, -1.0)] {
+            let (end, other) = (sides[side], sides[1 - side]);
+            if sign * cross(apex.0.p, end.0.p, new.p) < 0.0 {
                 continue;
             }
-        }
-        if cross(apex.p, left.p, l.p) <= 0.0 {
-            if same(apex, left) || cross(apex.p, right.p, l.p) > 0.0 {
-                left = l;
-                left_i = i;
-            } else if right_i == all.len() - 1 {
-                // The right end is the end point: done.
-                break;
+            if same(apex.0, end.0) || sign * cross(apex.0.p, other.0.p, new.p) < 0.0 {
+                sides[side] = (new, i);
+            } else if other.1 == all.len() - 1 {
+                // The other end is the end point: done.
+                break 'portals;
             } else {
-                bends.push(Bend { at: right, portal: right_i });
-                apex = right;
-                apex_i = right_i;
-                (left, right, left_i) = (apex, apex, apex_i);
-                i = apex_i + 1;
-                continue;
+                // It crosses the other side: that side's end is a bend, the new apex.
+                bends.push(Bend { at: other.0, portal: other.1 });
+                apex = other;
+                sides = [apex; 2];
+                i = apex.1 + 1;
+                continue 'portals;
             }
         }
         i += 1;
     }
-    let _ = (apex_i, left_i, right_i);
     bends
 }
 
