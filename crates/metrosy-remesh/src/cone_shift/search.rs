@@ -1,7 +1,8 @@
 //! The greedy search over cone moves: each move takes one cone to a vertex of its disc (within
-//! the allowed distance of where it started) and is the one that most lowers `Σ r_γ²`, the
-//! loops' rotations off the lattice (each reduced into `(−q/2, q/2]`, `q = 2π/N`), as the linear
-//! model predicts them.
+//! the allowed distance of where it started) and is the one that most lowers the cost
+//! `Σ r_γ² + DEFECT_WEIGHT · Σ_v (K_v − K̂_v)²` — the loops' rotations off the lattice (each
+//! reduced into `(−q/2, q/2]`, `q = 2π/N`) as the linear model predicts them, and the curvature
+//! the cones leave without a cone.
 
 use super::model::LoopModel;
 use metrosy_mesh::{HalfedgeMesh, VertexId};
@@ -46,7 +47,7 @@ pub(super) struct Moves {
 }
 
 /// Greedy moves from `residuals` (measured), at most `max_moves`, until the predicted largest
-/// residual is at most `tolerance` or no move lowers `Σ r²`. A cone never goes onto another cone
+/// residual is at most `tolerance` or no move lowers the cost. A cone never goes onto another cone
 /// or next to one (two cones one edge apart are what the quantization folds).
 pub(super) fn greedy(search: &Search<'_>, model: &LoopModel, cones: &mut [Cone], residuals: &[f64]) -> Moves {
     let Search { mesh, defects, q, tolerance, max_moves } = *search;
