@@ -136,7 +136,8 @@ fn draw(
     let (scene, streamlines) = picture::scene(mesh, Some(layer), args)?;
     // The SVG and the streamlines' text on another thread while the PNG is drawn and encoded.
     let (png, text) = std::thread::scope(|s| {
-        let text = s.spawn(|| surfaces.svg(&scene).map(|svg| (svg, picture::streamlines_obj(&streamlines))));
+        let text = s
+            .spawn(|| surfaces.svg(&scene).map(|svg| (svg, metrosy::rosy::streamlines::streamlines_obj(&streamlines))));
         let png = surfaces.png(&scene);
         (png, text.join().unwrap_or_else(|_| Err(CliError::input("the SVG writer thread failed"))))
     });

@@ -51,7 +51,15 @@ const LISTED_PROBLEMS: usize = 8;
 /// is repaired.
 pub(crate) fn load_mesh(spec: &str) -> Result<(String, SurfaceMesh), CliError> {
     let soup = read(spec)?;
-    let report = validate(&soup.positions, &soup.triangles);
+    // The detailed check and the halfedge build are independent reads of the soup: on two
+    // threads (each about 9 ms of amphora's 22 ms load in a fresh process). The build's own
+    // error is used only if the check finds nothing fatal.
+    let (report, built) = std::thread::scope(|s| {
+        let check = s.spawn(|| validate(&soup.positions, &soup.triangles));
+        let built = SurfaceMesh::new(soup.positions.clone(), soup.triangles.clone());
+        (check.join(), built)
+    });
+    let report = report.map_err(|_| CliError::input(format!("{spec}: the mesh check's thread failed")))?;
     if report.has_fatal() {
         let fatal: Vec<String> = report.fatal().map(|p| p.to_string()).collect();
         let mut message = format!(
@@ -73,7 +81,6 @@ pub(crate) fn load_mesh(spec: &str) -> Result<(String, SurfaceMesh), CliError> {
     for warning in report.warnings() {
         eprintln!("warning: {spec}: {warning}");
     }
-    let mesh = SurfaceMesh::new(soup.positions, soup.triangles)
-        .map_err(|e| CliError::input(format!("{spec} is not a valid mesh: {e}")))?;
+    let mesh = built.map_err(|e| CliError::input(format!("{spec} is not a valid mesh: {e}")))?;
     Ok((soup.name, mesh))
 }

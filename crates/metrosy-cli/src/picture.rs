@@ -271,27 +271,6 @@ pub(crate) fn stack(images: &[Image]) -> Image {
     Image { width, height, rgba }
 }
 
-/// Streamlines as OBJ polylines (`v` and `l` records).
-pub(crate) fn streamlines_obj(lines: &[Streamline]) -> String {
-    use std::fmt::Write;
-    let mut s = String::from("# metrosy streamlines: one `l` polyline per line\n");
-    let mut next = 1usize;
-    for line in lines {
-        for p in &line.points {
-            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
-        }
-        if line.points.len() >= 2 {
-            s.push('l');
-            for i in 0..line.points.len() {
-                let _ = write!(s, " {}", next + i);
-            }
-            s.push('\n');
-        }
-        next += line.points.len();
-    }
-    s
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -320,16 +299,6 @@ mod tests {
         assert_eq!(parse_size(&format!("{MIN_SIDE}x{MAX_SIDE}")), Ok((MIN_SIDE, MAX_SIDE)));
         let e = parse_size(&format!("{}x100", MIN_SIDE - 1)).unwrap_err();
         assert!(e.contains(&format!("{MIN_SIDE} to {MAX_SIDE}")), "{e}");
-    }
-
-    #[test]
-    fn obj_polylines_index_their_own_points() {
-        let line =
-            |n: usize| Streamline { points: (0..n).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect(), family: 0 };
-        let obj = streamlines_obj(&[line(3), line(2)]);
-        let ls: Vec<&str> = obj.lines().filter(|l| l.starts_with("l ")).collect();
-        assert_eq!(ls, vec!["l 1 2 3", "l 4 5"]);
-        assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), 5);
     }
 
     #[test]

@@ -2,6 +2,7 @@
 
 use crate::raster::shade;
 use crate::scene::Scene;
+use crate::simplify::simplified;
 use crate::surface::SurfaceImage;
 use crate::{RenderError, RenderOptions};
 use metrosy_mesh::{FaceId, SurfaceMesh};
@@ -82,7 +83,10 @@ impl<'a> SvgSurface<'a> {
         for (proj, faces) in self.surface.projections.iter().zip(&self.faces) {
             svg.push_str(faces);
             for line in &scene.polylines {
+                // As in the PNG: points within a quarter pixel and a quarter of the depth bias of
+                // the chord over them are not written (`simplify`).
                 let pts: Vec<[f64; 3]> = line.points.iter().map(|p| proj.project(p)).collect();
+                let pts = simplified(&pts, line.closed, 0.25, 0.25 * bias);
                 let n = pts.len();
                 let segments = if line.closed { n } else { n.saturating_sub(1) };
                 let mut path = String::new();
@@ -92,10 +96,10 @@ impl<'a> SvgSurface<'a> {
                     let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
                     if self.surface.is_visible(mid[0], mid[1], mid[2], bias) {
                         if !pen_down {
-                            let _ = write!(path, "M{:.1},{:.1}", a[0], a[1]);
+                            push_point(&mut path, 'M', a);
                             pen_down = true;
                         }
-                        let _ = write!(path, "L{:.1},{:.1}", b[0], b[1]);
+                        push_point(&mut path, 'L', b);
                     } else {
                         pen_down = false;
                     }
@@ -125,5 +129,48 @@ impl<'a> SvgSurface<'a> {
         }
         svg.push_str("</svg>\n");
         Ok(svg)
+    }
+}
+
+/// Appends `{cmd}{x:.1},{y:.1}` of a screen point: one decimal, as `{:.1}` writes it but without
+/// the float formatter (a streamline picture writes tens of thousands; ties of the last digit
+/// round away from zero here, half to even there — a twentieth of a pixel).
+fn push_point(path: &mut String, cmd: char, p: [f64; 3]) {
+    path.push(cmd);
+    push_tenths(path, p[0]);
+    path.push(',');
+    push_tenths(path, p[1]);
+}
+
+/// Appends `x` with one decimal.
+fn push_tenths(out: &mut String, x: f64) {
+    let t = (x * 10.0).round();
+    if t.is_nan() || t.abs() >= 1e15 {
+        let _ = write!(out, "{x:.1}");
+        return;
+    }
+    let t = t as i64;
+    if t < 0 {
+        out.push('-');
+    }
+    let _ = write!(out, "{}.{}", t.unsigned_abs() / 10, t.unsigned_abs() % 10);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tenths_are_written_as_the_formatter_writes_them_off_ties() {
+        for &x in &[0.0, 1.0, -1.0, 12.34, -12.36, 0.04, 799.96, 1e6 + 0.3, -0.97] {
+            let mut s = String::new();
+            push_tenths(&mut s, x);
+            let want = format!("{x:.1}");
+            // `{:.1}` writes -0.0 for small negatives; the path's "0.0" is the same point.
+            assert_eq!(s, if want == "-0.0" { "0.0".to_string() } else { want }, "x = {x}");
+        }
+        let mut s = String::new();
+        push_tenths(&mut s, f64::INFINITY);
+        assert_eq!(s, "inf");
     }
 }

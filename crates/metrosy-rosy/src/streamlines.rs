@@ -296,6 +296,45 @@ pub fn trace_streamlines(
     Ok(lines)
 }
 
+/// Streamlines as OBJ text: per line its points as `v x y z` records, then one `l` record
+/// through them (1-based, counted over all lines), for any OBJ viewer. Shortest round-trip
+/// digits (a 20k-face field's streamlines are about 70k numbers).
+///
+/// ```
+/// use metrosy_rosy::streamlines::{Streamline, streamlines_obj};
+/// use nalgebra::Point3;
+/// let line = |n: usize| Streamline { points: (0..n).map(|i| Point3::new(i as f64, 0.5, 0.0)).collect(), family: 0 };
+/// let obj = streamlines_obj(&[line(3), line(2)]);
+/// let ls: Vec<&str> = obj.lines().filter(|l| l.starts_with("l ")).collect();
+/// assert_eq!(ls, ["l 1 2 3", "l 4 5"]);
+/// assert_eq!(obj.lines().nth(2), Some("v 1.0 0.5 0.0"));
+/// ```
+pub fn streamlines_obj(lines: &[Streamline]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from("# metrosy streamlines: one `l` polyline per line\n");
+    let mut digits = zmij::Buffer::new();
+    let mut next = 1usize;
+    for line in lines {
+        for p in &line.points {
+            s.push('v');
+            for x in [p.x, p.y, p.z] {
+                s.push(' ');
+                s.push_str(digits.format(x));
+            }
+            s.push('\n');
+        }
+        if line.points.len() >= 2 {
+            s.push('l');
+            for i in 0..line.points.len() {
+                let _ = write!(s, " {}", next + i);
+            }
+            s.push('\n');
+        }
+        next += line.points.len();
+    }
+    s
+}
+
 fn gcd(a: usize, b: usize) -> usize {
     if b == 0 { a } else { gcd(b, a % b) }
 }
