@@ -11,7 +11,7 @@
 use crate::RemeshError;
 use metrosy_mesh::intrinsic::{face_lengths, triangle_angles};
 use metrosy_mesh::nalgebra::Point3;
-use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, SurfaceMesh};
+use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, SurfaceMesh, VertexId};
 use metrosy_metric::{ConeSpec, Flips, MetricError, NewtonOptions, vertex_scaling};
 
 /// A triangulation with flat cone edge lengths (its vertices are the input's).
@@ -31,6 +31,14 @@ pub trait SurfaceMap {
     /// of the flat triangulation; an error names why the point has no place (e.g. it lies only
     /// behind input faces that fold in the metric).
     fn position(&self, face: FaceId, bary: [f64; 3]) -> Result<Point3<f64>, RemeshError>;
+    /// Where vertex `v` of the flat triangulation lies, when the map knows it apart from
+    /// [`SurfaceMap::position`] — the input's own vertex positions, for the maps onto the input
+    /// surface — so that [`crate::validate`] can check each cone's output vertex against it;
+    /// `None` (the default) for a map that does not say.
+    fn vertex(&self, v: VertexId) -> Option<Point3<f64>> {
+        let _ = v;
+        None
+    }
 }
 
 /// The identity correspondence: the flat triangulation is the input's, its points are
@@ -54,6 +62,9 @@ impl SurfaceMap for InputSurface<'_> {
         }
         let [a, b, c] = self.mesh.face_vertices(face).map(|v| self.mesh.position(v).coords);
         Ok(Point3::from(a * bary[0] + b * bary[1] + c * bary[2]))
+    }
+    fn vertex(&self, v: VertexId) -> Option<Point3<f64>> {
+        (v.index() < self.mesh.num_vertices()).then(|| *self.mesh.position(v))
     }
 }
 

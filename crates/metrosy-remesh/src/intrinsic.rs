@@ -84,4 +84,7 @@ impl SurfaceMap for LocatedSurface {
         let p = self.locator.locate_around_folds(IntrinsicPoint { face: face.index(), bary })?;
         Ok(self.locator.position(&p)?)
     }
+    fn vertex(&self, v: metrosy_mesh::VertexId) -> Option<Point3<f64>> {
+        self.locator.vertex_position(v)
+    }
 }

@@ -281,7 +281,7 @@ pub fn remesh_flat(
     let t3 = Instant::now();
     let poly = extract(&flat.connectivity, &layout, &quantized, &vs, surface, &options.extract)?;
     let t4 = Instant::now();
-    crate::validate::validate(&poly, mesh, &cones, lattice)?;
+    crate::validate::validate(&poly, mesh, &cones, lattice, surface)?;
     let measures = measure::measure(mesh, &poly, lattice, size, options.hausdorff_samples);
     let t5 = Instant::now();
     let secs = |a: Instant, b: Instant| (b - a).as_secs_f64();

@@ -102,6 +102,12 @@ impl SurfaceMap for RouteSurface<'_> {
             Self::Located(s) => s.position(face, bary),
         }
     }
+    fn vertex(&self, v: metrosy_mesh::VertexId) -> Option<Point3<f64>> {
+        match self {
+            Self::Input(s) => s.vertex(v),
+            Self::Located(s) => s.vertex(v),
+        }
+    }
 }
 
 /// The flat metric of a route, its surface map and its report.

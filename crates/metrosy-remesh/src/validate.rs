@@ -6,6 +6,7 @@
 //! regular valence everywhere else. The pipeline refuses such an output rather than return it.
 
 use crate::extract::PolyMesh;
+use crate::flat::SurfaceMap;
 use crate::lattice::Lattice;
 use metrosy_mesh::{SurfaceMesh, VertexId};
 use std::collections::HashMap;
@@ -89,12 +90,15 @@ pub enum OutputProblem {
     },
 }
 
-/// Checks `out`, a remesh of `input` with `cones`, against the promise (module docs).
+/// Checks `out`, a remesh of `input` with `cones` whose points `surface` placed, against the
+/// promise (module docs); a cone's position is checked where the map says where the cone's vertex
+/// lies ([`SurfaceMap::vertex`]: the maps onto the input surface do).
 pub fn validate(
     out: &PolyMesh,
     input: &SurfaceMesh,
     cones: &[(VertexId, i32)],
     lattice: Lattice,
+    surface: &dyn SurfaceMap,
 ) -> Result<(), OutputProblem> {
     let euler_characteristic = input.euler_characteristic();
     let tolerance = 1e-9 * input.bounding_diagonal();
@@ -133,8 +137,8 @@ pub fn validate(
         let Some(o) = out.on_vertex.iter().position(|&w| w == Some(vertex)) else {
             return Err(OutputProblem::ConeMissing { vertex });
         };
-        if vertex.index() < input.num_vertices() && o < out.positions.len() {
-            let distance = (out.positions[o] - input.position(vertex)).norm();
+        if let (Some(at), Some(p)) = (surface.vertex(vertex), out.positions.get(o)) {
+            let distance = (p - at).norm();
             if distance.is_nan() || distance > tolerance {
                 return Err(OutputProblem::ConeOffVertex { vertex, distance });
             }
@@ -181,6 +185,27 @@ mod tests {
         SurfaceMesh::new(corners(), tris).unwrap()
     }
 
+    /// A map that knows where the cube's corners are (and places nothing else).
+    struct Corners;
+
+    impl SurfaceMap for Corners {
+        fn position(&self, face: FaceId, _: [f64; 3]) -> Result<Point3<f64>, crate::RemeshError> {
+            Err(crate::RemeshError::Extraction { face, reason: "not used" })
+        }
+        fn vertex(&self, v: VertexId) -> Option<Point3<f64>> {
+            corners().get(v.index()).copied()
+        }
+    }
+
+    /// A map that does not say where vertices are.
+    struct Silent;
+
+    impl SurfaceMap for Silent {
+        fn position(&self, face: FaceId, _: [f64; 3]) -> Result<Point3<f64>, crate::RemeshError> {
+            Err(crate::RemeshError::Extraction { face, reason: "not used" })
+        }
+    }
+
     /// A cube's six quads: a valid remesh of a sphere with 8 cones of k = 1.
     fn cube() -> PolyMesh {
         let faces = vec![
@@ -205,42 +230,47 @@ mod tests {
         let cones: Vec<(VertexId, i32)> = (0..8).map(|i| (VertexId(i), 1)).collect();
         let (ok, mesh) = (cube(), input());
         assert_eq!(mesh.euler_characteristic(), 2);
-        assert_eq!(validate(&ok, &mesh, &cones, Lattice::Square), Ok(()));
+        assert_eq!(validate(&ok, &mesh, &cones, Lattice::Square, &Corners), Ok(()));
         let mut moved = cube();
         moved.positions[5].x += 0.25;
         assert_eq!(
-            validate(&moved, &mesh, &cones, Lattice::Square),
+            validate(&moved, &mesh, &cones, Lattice::Square, &Corners),
             Err(OutputProblem::ConeOffVertex { vertex: VertexId(5), distance: 0.25 })
         );
+        // A map that does not say where its vertices are is not held to the input's positions.
+        assert_eq!(validate(&moved, &mesh, &cones, Lattice::Square, &Silent), Ok(()));
         let mut k2 = cones.clone();
         k2[3].1 = 2;
         assert_eq!(
-            validate(&ok, &mesh, &k2, Lattice::Square),
+            validate(&ok, &mesh, &k2, Lattice::Square, &Corners),
             Err(OutputProblem::ConeValence { vertex: VertexId(3), k: 2, valence: 3, expected: 2 })
         );
         assert_eq!(
-            validate(&ok, &mesh, &cones[..7], Lattice::Square),
+            validate(&ok, &mesh, &cones[..7], Lattice::Square, &Corners),
             Err(OutputProblem::Irregular { vertex: 7, valence: 3, expected: 4 })
         );
         let mut missing = cones.clone();
         missing.push((VertexId(9), 1));
         assert_eq!(
-            validate(&ok, &mesh, &missing, Lattice::Square),
+            validate(&ok, &mesh, &missing, Lattice::Square, &Corners),
             Err(OutputProblem::ConeMissing { vertex: VertexId(9) })
         );
         let mut flipped = cube();
         flipped.faces[1].reverse();
-        assert!(matches!(validate(&flipped, &mesh, &cones, Lattice::Square), Err(OutputProblem::Misoriented { .. })));
+        assert!(matches!(
+            validate(&flipped, &mesh, &cones, Lattice::Square, &Corners),
+            Err(OutputProblem::Misoriented { .. })
+        ));
         let mut open = cube();
         open.faces.pop();
         assert_eq!(
-            validate(&open, &mesh, &cones, Lattice::Square),
+            validate(&open, &mesh, &cones, Lattice::Square, &Corners),
             Err(OutputProblem::EdgeUses { a: 0, b: 3, uses: 1 })
         );
         let mut octagon = cube();
         octagon.faces[0].extend([9, 10, 11, 12]);
         assert_eq!(
-            validate(&octagon, &mesh, &cones, Lattice::Square),
+            validate(&octagon, &mesh, &cones, Lattice::Square, &Corners),
             Err(OutputProblem::FaceSides { face: 0, sides: 8, expected: 4 })
         );
     }

@@ -198,6 +198,12 @@ impl IntrinsicLocator {
         Ok(IntrinsicPoint { face: f, bary: b })
     }
 
+    /// The input vertex `v`'s position (`None` beyond the mesh): where every intrinsic point at
+    /// vertex `v` lies.
+    pub fn vertex_position(&self, v: metrosy_mesh::VertexId) -> Option<Point3<f64>> {
+        self.positions.get(v.index()).copied()
+    }
+
     /// The 3D position of a point of the input surface.
     pub fn position(&self, point: &SurfacePoint) -> Result<Point3<f64>, LocateError> {
         check_face(point.face.index(), self.triangles.len())?;
