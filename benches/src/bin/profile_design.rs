@@ -1,7 +1,7 @@
 //! One large design, timed stage by stage, for profiling (`perf record -g`) and for the
 //! before/after tables of `docs/PROFILING.md`. A report tool, not a test.
 //!
-//! `cargo run --release -p metrosy-benches --bin profile_design -- [torus|amphora] [design|cholesky] [REPS] [THREADS]`
+//! `cargo run --release -p metrosy-benches --bin profile_design -- [torus|amphora|peers:NAME|big:NAME:LEVELS] [design|cholesky] [REPS] [THREADS]`
 //! or `… -- [torus|amphora] export DIR` (the mesh as `DIR/NAME.obj` and its spec as `DIR/NAME.sings`,
 //! for timing `metrosy design` on them).
 //!
@@ -10,7 +10,9 @@
 //! - `peers:NAME`: the shared mesh `NAME.obj` with its peers spec `peers/NAME.sings` (the meshes of
 //!   `--bin directional`), as they are;
 //! - `amphora`: amphora.obj subdivided three times (1.3M faces, as the last level of
-//!   `scaling`), with the minimal spec of `scaling` (4|χ| singularities spread out).
+//!   `scaling`), with the minimal spec of `scaling` (4|χ| singularities spread out);
+//! - `big:NAME:LEVELS`: the shared mesh `NAME.obj` subdivided `LEVELS` times, with the same kind
+//!   of spec (`big:botijo:2`: 1.3M faces; `big:venus_100k:2`: 1.6M).
 //!
 //! `design` runs with `THREADS` threads (a rayon pool of that size; the metric's passes over
 //! the faces and its factorizations on it) and prints the design's own stage timings, every progress message with the seconds since
@@ -33,9 +35,11 @@ fn torus() -> (SurfaceMesh, RosySpec) {
     (mesh, RosySpec::new(4, sings))
 }
 
-fn amphora() -> Option<(SurfaceMesh, RosySpec)> {
-    let mut mesh = load_shared_mesh("amphora.obj")?;
-    for _ in 0..3 {
+/// The shared mesh `name` subdivided `levels` times (4^levels × its faces), with 4|χ| cones of
+/// index sign(χ)/4 spread out (`spread_out`; 8 on genus 0 and on genus 2, none on a torus).
+fn subdivided(name: &str, levels: usize) -> Option<(SurfaceMesh, RosySpec)> {
+    let mut mesh = load_shared_mesh(&format!("{name}.obj"))?;
+    for _ in 0..levels {
         mesh = shapes::subdivide(&mesh);
     }
     let chi = mesh.euler_characteristic();
@@ -60,16 +64,24 @@ fn main() {
     let par = if threads == 1 { faer::Par::Seq } else { faer::Par::rayon(threads) };
     let (mesh, spec) = match which {
         "torus" => torus(),
-        "amphora" => match amphora() {
+        "amphora" => match subdivided("amphora", 3) {
             Some(x) => x,
             None => std::process::exit(2),
         },
+        other if other.starts_with("big:") => {
+            let mut parts = other["big:".len()..].split(':');
+            let (name, levels) = (parts.next().unwrap_or(""), parts.next().and_then(|l| l.parse().ok()).unwrap_or(2));
+            match subdivided(name, levels) {
+                Some(x) => x,
+                None => std::process::exit(2),
+            }
+        }
         other if other.starts_with("peers:") => match peers(&other["peers:".len()..]) {
             Some(x) => x,
             None => std::process::exit(2),
         },
         other => {
-            eprintln!("unknown mesh {other:?}: torus, amphora or peers:NAME");
+            eprintln!("unknown mesh {other:?}: torus, amphora, peers:NAME or big:NAME:LEVELS");
             std::process::exit(2);
         }
     };
@@ -77,13 +89,15 @@ fn main() {
     if mode == "export" {
         let dir = std::path::PathBuf::from(args.get(2).map_or(".", String::as_str));
         std::fs::create_dir_all(&dir).expect("export folder");
-        io::save(dir.join(format!("{which}.obj")), mesh.positions().as_slice(), &mesh.triangles())
+        // `big:botijo:2` is written as `big_botijo_2.obj`.
+        let file = which.replace(':', "_");
+        io::save(dir.join(format!("{file}.obj")), mesh.positions().as_slice(), &mesh.triangles())
             .expect("OBJ written");
         let mut sings = format!("{} {}\n", spec.n, spec.singularities.len());
         for (v, k) in &spec.singularities {
             sings.push_str(&format!("{} {k}\n", v.0));
         }
-        std::fs::write(dir.join(format!("{which}.sings")), sings).expect("spec written");
+        std::fs::write(dir.join(format!("{file}.sings")), sings).expect("spec written");
         return;
     }
     if mode == "cholesky" {
