@@ -110,12 +110,25 @@ fn main() {
     pool.install(|| designs(&mesh, &spec, &options, reps));
 }
 
+/// The process's resident and peak resident memory now (`/proc/self/status`; empty where there is
+/// none), for the progress lines: where the peak of a large design is.
+fn resident() -> String {
+    let Ok(status) = std::fs::read_to_string("/proc/self/status") else { return String::new() };
+    let field = |name: &str| {
+        status.lines().find_map(|l| l.strip_prefix(name)).and_then(|v| v.split_whitespace().next()?.parse::<u64>().ok())
+    };
+    match (field("VmRSS:"), field("VmHWM:")) {
+        (Some(now), Some(peak)) => format!("{}/{} MiB", now / 1024, peak / 1024),
+        _ => String::new(),
+    }
+}
+
 /// `reps` designs, each timed stage by stage.
 fn designs(mesh: &SurfaceMesh, spec: &RosySpec, options: &DesignOptions, reps: usize) {
     for rep in 0..reps.max(1) {
         let start = Instant::now();
         let d = design_with(mesh, spec, options, |m| {
-            println!("  {:7.2} s  {m}", start.elapsed().as_secs_f64());
+            println!("  {:7.2} s  {:>9}  {m}", start.elapsed().as_secs_f64(), resident());
         })
         .expect("design");
         let wall = start.elapsed().as_secs_f64();
