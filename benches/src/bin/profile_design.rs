@@ -91,8 +91,7 @@ fn main() {
         std::fs::create_dir_all(&dir).expect("export folder");
         // `big:botijo:2` is written as `big_botijo_2.obj`.
         let file = which.replace(':', "_");
-        io::save(dir.join(format!("{file}.obj")), mesh.positions().as_slice(), &mesh.triangles())
-            .expect("OBJ written");
+        io::save(dir.join(format!("{file}.obj")), mesh.positions().as_slice(), &mesh.triangles()).expect("OBJ written");
         let mut sings = format!("{} {}\n", spec.n, spec.singularities.len());
         for (v, k) in &spec.singularities {
             sings.push_str(&format!("{} {k}\n", v.0));
