@@ -9,7 +9,7 @@ use crate::extract::PolyMesh;
 use crate::flat::SurfaceMap;
 use crate::lattice::Lattice;
 use metrosy_mesh::{SurfaceMesh, VertexId};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// The first way an output breaks the promise (module docs).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -132,7 +132,7 @@ pub fn validate(
     if got != euler_characteristic {
         return Err(OutputProblem::EulerCharacteristic { got, expected: euler_characteristic });
     }
-    let mut on_cone: HashMap<u32, ()> = HashMap::new();
+    let mut on_cone: HashSet<u32> = HashSet::new();
     for &(vertex, k) in cones.iter().filter(|c| c.1 != 0) {
         let Some(o) = out.on_vertex.iter().position(|&w| w == Some(vertex)) else {
             return Err(OutputProblem::ConeMissing { vertex });
@@ -144,18 +144,15 @@ pub fn validate(
             }
         }
         let o = o as u32;
-        on_cone.insert(o, ());
+        on_cone.insert(o);
         let (got, expected) = (valence.get(&o).copied().unwrap_or(0), lattice.cone_valence(k));
         if got as i64 != expected {
             return Err(OutputProblem::ConeValence { vertex, k, valence: got, expected });
         }
     }
     let regular = lattice.regular_valence();
-    let mut irregular: Vec<(u32, usize)> = valence
-        .iter()
-        .filter(|e| *e.1 != regular as usize && !on_cone.contains_key(e.0))
-        .map(|(&v, &d)| (v, d))
-        .collect();
+    let mut irregular: Vec<(u32, usize)> =
+        valence.iter().filter(|e| *e.1 != regular as usize && !on_cone.contains(e.0)).map(|(&v, &d)| (v, d)).collect();
     irregular.sort();
     if let Some(&(vertex, valence)) = irregular.first() {
         return Err(OutputProblem::Irregular { vertex, valence, expected: regular });
