@@ -4,8 +4,10 @@
 //! picture size its segments are a few working pixels long, and every segment is drawn with
 //! anti-aliasing margins that overlap its neighbours'. A point that lies within a fraction of
 //! a pixel of the chord through its neighbours, and within a fraction of the depth bias of the
-//! chord's depth, changes neither where the line is drawn nor where it is hidden; dropping it
-//! halves the drawing.
+//! chord's depth, changes neither where the line is drawn nor where it is hidden (only the
+//! anti-aliased joints between segments, where two segments' coverage overlapped), and dropping
+//! it leaves fewer segments to draw (amphora's field picture, with the culling of hidden
+//! segments: 61756 → 16893).
 
 /// The points of `points` (screen `x`, `y` in working pixels, depth `z`) that keep every dropped
 /// point within `tol_xy` pixels of the kept chord over it and within `tol_z` of the chord's depth

@@ -218,7 +218,8 @@ impl<'a> SurfaceImage<'a> {
         let mut bins: Vec<Vec<Overlay>> = vec![Vec::new(); bands];
         for (view, proj) in self.projections.iter().enumerate() {
             // Points within a quarter of an output pixel and a quarter of the depth bias of the
-            // chord over them are not drawn (`simplify`): the same picture, half the segments.
+            // chord over them are not drawn (`simplify`): the same lines to a quarter pixel (only the
+            // anti-aliased joints differ), fewer segments.
             let lines: Vec<Vec<[f64; 3]>> = scene
                 .polylines
                 .par_iter()
