@@ -181,6 +181,14 @@ fn low_distortion(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
     auto_cones(mesh, &options).unwrap().singularities
 }
 
+/// The low-distortion cones of `metrosy remesh`'s first try: |log scale| ≤ 0.5, no cone above
+/// k = 2, N = 4.
+fn first_cli_cones(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
+    let options =
+        ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.5).with_max_k(2);
+    auto_cones(mesh, &options).unwrap().singularities
+}
+
 /// A shared mesh of genus ≥ 1 with low-distortion cones, compensated, at the given sizes.
 fn genus_with_low_distortion_cones(name: &str, sizes: &[usize]) {
     let Some(path) = metrosy_testkit::mesh_file(&format!("{name}.obj")) else {
@@ -229,10 +237,7 @@ fn shifted_cones_leave_the_compensation_less_to_change() {
         return;
     };
     let mesh = io::load(path).unwrap();
-    // The CLI's first try: |log scale| ≤ 0.5, no cone above k = 2.
-    let options =
-        ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.5).with_max_k(2);
-    let placed = auto_cones(&mesh, &options).unwrap().singularities;
+    let placed = first_cli_cones(&mesh);
     let shift = shift_cones(&mesh, &placed, &ShiftOptions::DEFAULT).unwrap();
     assert!(shift.skipped.is_none() && shift.moves > 0, "{shift:?}");
     let basis = HomologyBasis::new(&mesh, &mesh.edge_lengths(), &BasisOptions::default()).unwrap();
@@ -272,9 +277,7 @@ fn cones_next_to_folded_faces_sit_on_their_vertices() {
         return;
     };
     let mesh = io::load(path).unwrap();
-    let options =
-        ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.5).with_max_k(2);
-    let sings = auto_cones(&mesh, &options).unwrap().singularities;
+    let sings = first_cli_cones(&mesh);
     let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, &sings).unwrap();
     let r = remesh(&mesh, &spec, &RemeshOptions::default().with_size(Size::Faces(2000))).unwrap();
     let route = r.route.as_ref().unwrap();

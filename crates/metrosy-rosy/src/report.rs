@@ -113,9 +113,7 @@ impl TopologyReport {
         other: &MetricView,
     ) -> Result<Self, TopologyError> {
         let a = vertex_indices(mesh, field, metric)?;
-        let mut report = Self::of_indices(mesh, field, metric, &a)?;
-        report.differences = Some(differences(&a, &vertex_indices(mesh, field, other)?));
-        Ok(report)
+        Self::of_indices(mesh, field, metric, &a)?.compared_with(mesh, field, &a, other)
     }
 
     fn of_indices(
@@ -149,14 +147,25 @@ impl TopologyReport {
 
     /// Also measures `field` in `other` and lists the vertices where the indices differ.
     pub fn with_comparison(
-        mut self,
+        self,
         mesh: &HalfedgeMesh,
         field: &RosyField,
         metric: &MetricView,
         other: &MetricView,
     ) -> Result<Self, TopologyError> {
         let a = vertex_indices(mesh, field, metric)?;
-        self.differences = Some(differences(&a, &vertex_indices(mesh, field, other)?));
+        self.compared_with(mesh, field, &a, other)
+    }
+
+    /// The differences between `indices` (of this report's metric) and those in `other`.
+    fn compared_with(
+        mut self,
+        mesh: &HalfedgeMesh,
+        field: &RosyField,
+        indices: &VertexIndices,
+        other: &MetricView,
+    ) -> Result<Self, TopologyError> {
+        self.differences = Some(differences(indices, &vertex_indices(mesh, field, other)?));
         Ok(self)
     }
 

@@ -268,11 +268,6 @@ impl Sheet {
         };
         let mut pos = local.map(to_frame);
         let target = [r * phi.cos(), r * phi.sin()];
-        if r == 0.0 {
-            let mut bary = [0.0; 3];
-            bary[k] = 1.0;
-            return Ok((f, bary));
-        }
         let mut entry = NONE;
         let scale = self.length[h as usize].max(r);
         for _ in 0..=self.face_halfedge.len() {
