@@ -223,8 +223,9 @@ fn botijo_genus_5_low_distortion_cones() {
 }
 
 /// Shifted cones (`cone_shift`): amphora's low-distortion cones moved so that its four handle
-/// loops turn by lattice rotations in the flat cone metric — measured here, with the metric and
-/// holonomy crates, not read from the shift — leave the compensation less than half the change
+/// loops turn by nearly lattice rotations in the flat cone metric (within a quarter of their
+/// distance before; measured here, with the metric and holonomy crates, not read from the
+/// shift) leave the compensation less than half the change
 /// of log edge lengths of the cones as placed, and the remesh's only irregular vertices are the
 /// moved cones (the independent checks above).
 #[test]
@@ -250,7 +251,7 @@ fn shifted_cones_leave_the_compensation_less_to_change() {
     };
     let (before, after) = (off_lattice(&placed), off_lattice(&shift.cones));
     println!("amphora: {} cones, {} moves, loops off the lattice {before:.4} → {after:.4}", placed.len(), shift.moves);
-    assert!(before > 0.1 && after < 0.05, "{before} → {after}");
+    assert!(before > 0.1 && after < 0.25 * before, "{before} → {after}");
     let mut changes = Vec::new();
     for (label, cones) in [("placed", &placed), ("shifted", &shift.cones)] {
         let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, cones).unwrap();

@@ -7,6 +7,7 @@
 //! curvatures `K̂_c = K_c + (L u)_c` (they sum to 2πχ) are then rounded to multiples of 2π/N with
 //! Gauss–Bonnet kept exactly.
 
+use super::rounding::{self, Greens, RoundedScale};
 use super::{ConeError, ConeOptions};
 use crate::metric_view::MetricView;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, dijkstra, intrinsic};
@@ -14,19 +15,20 @@ use metrosy_sparse::{LaplacianPattern, SpdSolver};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
 
-/// The cones `(v, k)` (curvature `2πk/N`), in vertex order, and the largest |u| left.
+/// The cones `(v, k)` (curvature `2πk/N`), in vertex order, the largest |u| left before
+/// rounding, and (on one closed component) the log scale of the rounded cones' metric.
 pub(crate) fn low_distortion(
     mesh: &SurfaceMesh,
     view: &MetricView,
     options: &ConeOptions,
     max_log_scale: f64,
     min_separation: f64,
-) -> Result<(Vec<(VertexId, i32)>, f64), ConeError> {
+) -> Result<(Vec<(VertexId, i32)>, f64, Option<RoundedScale>), ConeError> {
     let (n, max_k) = (options.n, options.max_k);
-    let Some(Greedy { cones, u, weights, worst }) =
+    let Some(Greedy { cones, u, weights, worst, u0, greens }) =
         greedy(mesh, view, max_log_scale, options.max_cones, min_separation)?
     else {
-        return Ok((Vec::new(), 0.0));
+        return Ok((Vec::new(), 0.0, None));
     };
     let defects = view.defects();
     // K̂_c = K_c + (L u)_c at the cones.
@@ -49,7 +51,8 @@ pub(crate) fn low_distortion(
         .collect();
     // Gauss–Bonnet exactly on a closed surface: Σ k = N χ, moving the cones whose rounding left
     // the most behind.
-    if mesh.boundary_loops().is_empty() {
+    let closed = mesh.boundary_loops().is_empty();
+    if closed {
         let want = i64::from(n) * mesh.euler_characteristic();
         let mut have: i64 = rounded.iter().map(|r| i64::from(r.1)).sum();
         while have != want {
@@ -68,18 +71,35 @@ pub(crate) fn low_distortion(
             have += if up { 1 } else { -1 };
         }
     }
+    // Then, on one closed component (where the pinned first cone takes what Gauss–Bonnet leaves),
+    // the integers that keep the rounded metric smallest ([`rounding`]).
+    let mut rounded_scale = None;
+    if closed && mesh.components().components.len() == 1 {
+        let areas = metrosy_mesh::lumped_mass(mesh, &intrinsic::face_areas(mesh, view.lengths())?);
+        let greens = Greens { u0: &u0, g: &greens, areas: areas.as_slice() };
+        let start: Vec<i32> = rounded.iter().map(|r| r.1).collect();
+        let r = rounding::round(&greens, &start, i64::from(n) * mesh.euler_characteristic(), unit, max_k);
+        for (c, k) in rounded.iter_mut().zip(r.k) {
+            c.1 = k;
+        }
+        rounded_scale = Some(r.scale);
+    }
     let mut out: Vec<(VertexId, i32)> = rounded.into_iter().filter(|r| r.1 != 0).map(|r| (r.0, r.1)).collect();
     out.sort();
-    Ok((out, worst))
+    Ok((out, worst, rounded_scale))
 }
 
 /// The greedy's result: the cones in the order chosen, the log scale `u` of the linear scaling
-/// with them (0 at the cones), the Laplacian's (floored) weights, and the largest `|u|`.
+/// with them (0 at the cones), the Laplacian's (floored) weights, the largest `|u|`, and for the
+/// rounding the scaling pinned at the first cone alone and the Green's function `L₀⁻¹ e_c` of
+/// every later cone.
 struct Greedy {
     cones: Vec<VertexId>,
     u: Vec<f64>,
     weights: EdgeData<f64>,
     worst: f64,
+    u0: Vec<f64>,
+    greens: Vec<Vec<f64>>,
 }
 
 /// The greedy placement (module docs); `None` without interior vertices.
@@ -111,6 +131,7 @@ fn greedy(
     mark_near(mesh, view, first, min_separation, &mut near);
     // Green's function values G[i][j] = g_j(c_i) between the cones after the first.
     let mut green: Vec<Vec<f64>> = Vec::new();
+    let mut greens: Vec<Vec<f64>> = Vec::new();
     let mut u = u0.clone();
     let worst = loop {
         let next = interior
@@ -140,11 +161,12 @@ fn greedy(
             b[c.index()] += l;
         }
         u = solve(&b)?;
+        greens.push(g);
     };
     // The bound is met outside the separation discs; what the report says is the largest |u|
     // anywhere.
     let worst = interior.iter().map(|v| u[v.index()].abs()).fold(worst, f64::max);
-    Ok(Some(Greedy { cones, u, weights, worst }))
+    Ok(Some(Greedy { cones, u, weights, worst, u0, greens }))
 }
 
 /// The cotan Laplacian of `view`, pinned at `pin` and factorized, and its weights. Negative cotan
@@ -229,6 +251,108 @@ mod tests {
             }
         }
         assert!(g.worst <= 0.05);
+    }
+
+    /// The area-weighted RMS of `u − ū` of the linear scaling `L u = K̂ − K` with the cones
+    /// `(v, k)` of curvature `2πk/N`, by the test's own dense solve: cotan weights from the 3D
+    /// corner angles (floored at 1e-3 of their mean magnitude, as the placement's are), angle
+    /// defects from the positions, lumped areas.
+    fn dense_rms(mesh: &SurfaceMesh, cones: &[(VertexId, i32)], n: u32) -> f64 {
+        let nv = mesh.num_vertices();
+        let mut w = vec![0.0; mesh.num_edges()];
+        let mut defect = vec![TAU; nv];
+        let mut area = vec![0.0; nv];
+        for f in mesh.faces() {
+            let vs = mesh.face_vertices(f);
+            let p = vs.map(|v| mesh.position(v).coords);
+            let a = 0.5 * (p[1] - p[0]).cross(&(p[2] - p[0])).norm();
+            for i in 0..3 {
+                let (o, x, y) = (p[i], p[(i + 1) % 3], p[(i + 2) % 3]);
+                let (ex, ey) = (x - o, y - o);
+                defect[vs[i].index()] -= ex.angle(&ey);
+                area[vs[i].index()] += a / 3.0;
+                // The corner at o faces the edge x–y.
+                let h = mesh.face_halfedges(f).into_iter().find(|&h| {
+                    let (t, hd) = (mesh.tail(h), mesh.head(h));
+                    (t, hd) == (vs[(i + 1) % 3], vs[(i + 2) % 3])
+                });
+                w[mesh.edge(h.unwrap()).index()] += 0.5 * ex.dot(&ey) / ex.cross(&ey).norm();
+            }
+        }
+        let mean = w.iter().map(|x: &f64| x.abs()).sum::<f64>() / w.len() as f64;
+        let mut l = DMatrix::<f64>::zeros(nv, nv);
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let (i, j) = (mesh.tail(h).index(), mesh.head(h).index());
+            let x = w[e.index()].max(1e-3 * mean);
+            l[(i, i)] += x;
+            l[(j, j)] += x;
+            l[(i, j)] -= x;
+            l[(j, i)] -= x;
+        }
+        let mut b: Vec<f64> = defect.iter().map(|d| -d).collect();
+        for &(v, k) in cones {
+            b[v.index()] += TAU * f64::from(k) / f64::from(n);
+        }
+        // Pinned at vertex 0 (the right-hand side sums to zero by Gauss–Bonnet).
+        for j in 0..nv {
+            l[(0, j)] = 0.0;
+        }
+        l[(0, 0)] = 1.0;
+        b[0] = 0.0;
+        let u = l.lu().solve(&DVector::from_vec(b)).unwrap();
+        let total: f64 = area.iter().sum();
+        let mean_u = u.iter().zip(&area).map(|(x, a)| x * a).sum::<f64>() / total;
+        (u.iter().zip(&area).map(|(x, a)| a * (x - mean_u).powi(2)).sum::<f64>() / total).sqrt()
+    }
+
+    /// The least-squares rounding keeps Gauss–Bonnet and the cap, and its metric's log scale is
+    /// no larger in RMS than that of each cone's nearest multiple — measured by the test's own
+    /// dense solve, which also agrees with the RMS reported.
+    #[test]
+    fn rounding_in_least_squares_keeps_the_metric_smaller_than_the_nearest_multiples() {
+        let mesh = shapes::genus_surface(2, 4);
+        let view = MetricView::of_embedding(&mesh).unwrap();
+        let n = 4;
+        let options = ConeOptions::for_order(n).with_max_k(2);
+        let (cones, _, scale) = low_distortion(&mesh, &view, &options, 0.1, 0.0).unwrap();
+        let scale = scale.expect("one closed component");
+        assert_eq!(cones.iter().map(|c| i64::from(c.1)).sum::<i64>(), i64::from(n) * mesh.euler_characteristic());
+        assert!(cones.iter().all(|c| c.1 <= 2), "{cones:?}");
+        // The nearest multiples, Gauss–Bonnet kept, from the greedy's curvatures K_c + (L u)_c.
+        let g = greedy(&mesh, &view, 0.1, options.max_cones, 0.0).unwrap().unwrap();
+        let mut lu = vec![0.0; mesh.num_vertices()];
+        for e in mesh.edges() {
+            let h = mesh.edge_halfedge(e);
+            let (i, j) = (mesh.tail(h).index(), mesh.head(h).index());
+            let d = g.weights[e] * (g.u[i] - g.u[j]);
+            lu[i] += d;
+            lu[j] -= d;
+        }
+        let unit = TAU / f64::from(n);
+        let x: Vec<f64> = g.cones.iter().map(|&c| (view.defects()[c] + lu[c.index()]) / unit).collect();
+        let mut nearest: Vec<(VertexId, i32)> = g.cones.iter().zip(&x).map(|(&c, x)| (c, x.round() as i32)).collect();
+        let want = i64::from(n) * mesh.euler_characteristic();
+        while nearest.iter().map(|c| i64::from(c.1)).sum::<i64>() != want {
+            let up = nearest.iter().map(|c| i64::from(c.1)).sum::<i64>() < want;
+            let i = (0..x.len())
+                .max_by(|&a, &b| {
+                    let (ra, rb) = (x[a] - f64::from(nearest[a].1), x[b] - f64::from(nearest[b].1));
+                    if up { ra.total_cmp(&rb) } else { rb.total_cmp(&ra) }
+                })
+                .unwrap();
+            nearest[i].1 += if up { 1 } else { -1 };
+        }
+        // No cone moves beyond ±1 or its nearest multiple.
+        for &(v, k) in &cones {
+            let s = nearest.iter().find(|c| c.0 == v).map(|c| c.1).unwrap();
+            assert!(s.min(-1) <= k && k <= s.max(1), "{v}: {k} from {s}");
+        }
+        let (ls, near) = (dense_rms(&mesh, &cones, n), dense_rms(&mesh, &nearest, n));
+        assert!(ls <= near + 1e-9, "least squares {ls} vs nearest {near}");
+        assert!((ls - scale.rms).abs() <= 1e-6 * ls.max(1e-3), "dense {ls} vs reported {}", scale.rms);
+        assert!(scale.rms <= scale.rms_nearest + 1e-12 && scale.max >= scale.rms);
+        eprintln!("rms {ls} (nearest {near}), {} cones", cones.len());
     }
 
     /// With a separation, no two cones are closer than it along edge paths (measured here by a

@@ -27,6 +27,7 @@
 mod distortion;
 mod merge;
 mod minimal;
+mod rounding;
 mod smoothest;
 
 use crate::design::RosySpec;
@@ -36,6 +37,7 @@ use crate::index::TopologyError;
 use crate::metric_view::MetricView;
 use crate::report::TopologyReport;
 use metrosy_mesh::{GeometryError, SurfaceMesh, VertexId};
+pub use rounding::RoundedScale;
 use serde::Serialize;
 
 /// How [`auto_cones`] chooses the cones.
@@ -48,7 +50,9 @@ pub enum ConeStrategy {
     SmoothestField,
     /// Cones where the flat metric's scaling would otherwise be largest (Ben-Chen et al. 2008,
     /// greedy), until the log scale is at most [`ConeOptions::max_log_scale`]: few cones, small
-    /// distortion of the flat cone metric — for remeshing.
+    /// distortion of the flat cone metric — for remeshing. Their curvatures are then rounded to
+    /// multiples of 2π/N in least squares of the rounded metric's log scale
+    /// ([`AutoCones::rounding`]).
     LowDistortion,
     /// The fewest cones Poincaré–Hopf allows, `N|χ|` of index `sign(χ)/N` (none on a torus),
     /// each where the linear scaling with the cones before it is most extreme: the fewest
@@ -212,6 +216,10 @@ pub struct AutoCones {
     /// chosen cones before rounding, anywhere (above the bound only inside the separation discs
     /// or when `max_cones` stopped the greedy; NaN for the other strategy).
     pub max_log_scale: f64,
+    /// [`ConeStrategy::LowDistortion`] on one closed component: the log scale of the linear
+    /// scaling with the rounded cones, whose integers were chosen to keep it small in least
+    /// squares; `None` otherwise.
+    pub rounding: Option<RoundedScale>,
 }
 
 impl AutoCones {
@@ -225,9 +233,16 @@ impl AutoCones {
         let why = match self.strategy {
             ConeStrategy::LowDistortion => format!(
                 "cones where the flat metric's scaling was largest (Ben-Chen et al. 2008, greedy) until its |log \
-                 scale| was {:.3}, curvatures rounded to multiples of 2π/{} with Gauss–Bonnet kept, {} opposite pairs \
-                 merged away",
-                self.max_log_scale, self.n, self.merged_pairs
+                 scale| was {:.3}, curvatures rounded to multiples of 2π/{} with Gauss–Bonnet kept{}, {} opposite \
+                 pairs merged away",
+                self.max_log_scale,
+                self.n,
+                self.rounding.map_or(String::new(), |r| format!(
+                    " and chosen in least squares of the rounded metric's log scale (its RMS {:.3}, {:.3} with the \
+                     nearest multiples)",
+                    r.rms, r.rms_nearest
+                )),
+                self.merged_pairs
             ),
             ConeStrategy::Minimal => format!(
                 "the fewest cones Poincaré–Hopf allows ({} of index ±1/{}), each where the linear scaling (Ben-Chen \
@@ -247,6 +262,7 @@ impl AutoCones {
             cones: self.singularities.len(),
             merged_pairs: self.merged_pairs,
             smoothest_energy: self.smoothest_energy,
+            rounding: self.rounding,
             why,
         }
     }
@@ -263,6 +279,8 @@ pub struct ConeSummary {
     pub merged_pairs: usize,
     /// The smoothest field's Dirichlet energy.
     pub smoothest_energy: f64,
+    /// The log scale of the low-distortion cones' rounded metric (see [`AutoCones::rounding`]).
+    pub rounding: Option<RoundedScale>,
     /// Why these cones, in a sentence.
     pub why: String,
 }
@@ -290,6 +308,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
             merged_pairs: 0,
             smoothest_energy: f64::NAN,
             max_log_scale: worst,
+            rounding: None,
             field: None,
         });
     }
@@ -302,7 +321,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         if !(apart.is_finite() && apart >= 0.0) {
             return Err(ConeError::Option { name: "min_separation", value: apart, range: "finite and ≥ 0" });
         }
-        let (found, worst) = distortion::low_distortion(mesh, &view, options, bound, apart)?;
+        let (found, worst, rounded) = distortion::low_distortion(mesh, &view, options, bound, apart)?;
         let pairs = merge::opposite_pairs(mesh, &found, options.merge_rings);
         let (singularities, merged_pairs) = merge::without_all(mesh, &found, &pairs);
         return Ok(AutoCones {
@@ -312,6 +331,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
             merged_pairs,
             smoothest_energy: f64::NAN,
             max_log_scale: worst,
+            rounding: rounded,
             field: None,
         });
     }
@@ -335,6 +355,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         merged_pairs,
         smoothest_energy: budget,
         max_log_scale: f64::NAN,
+        rounding: None,
         field: Some(field),
     })
 }
