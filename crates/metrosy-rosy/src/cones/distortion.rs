@@ -72,13 +72,15 @@ pub(crate) fn low_distortion(
         }
     }
     // Then, on one closed component (where the pinned first cone takes what Gauss–Bonnet leaves),
-    // the integers that keep the rounded metric smallest ([`rounding`]).
+    // the integers that keep the rounded metric smallest ([`rounding`]) if the nearest multiples
+    // leave it beyond the bound.
     let mut rounded_scale = None;
     if closed && mesh.components().components.len() == 1 {
         let areas = metrosy_mesh::lumped_mass(mesh, &intrinsic::face_areas(mesh, view.lengths())?);
         let greens = Greens { u0: &u0, g: &greens, areas: areas.as_slice() };
         let start: Vec<i32> = rounded.iter().map(|r| r.1).collect();
-        let r = rounding::round(&greens, &start, i64::from(n) * mesh.euler_characteristic(), unit, max_k);
+        let sum = i64::from(n) * mesh.euler_characteristic();
+        let r = rounding::round(&greens, &start, sum, unit, max_k, max_log_scale);
         for (c, k) in rounded.iter_mut().zip(r.k) {
             c.1 = k;
         }
@@ -350,9 +352,18 @@ mod tests {
         }
         let (ls, near) = (dense_rms(&mesh, &cones, n), dense_rms(&mesh, &nearest, n));
         assert!(ls <= near + 1e-9, "least squares {ls} vs nearest {near}");
-        assert!((ls - scale.rms).abs() <= 1e-6 * ls.max(1e-3), "dense {ls} vs reported {}", scale.rms);
-        assert!(scale.rms <= scale.rms_nearest + 1e-12 && scale.max >= scale.rms);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.max(1e-3);
+        assert!(close(ls, scale.least_squares_rms), "dense {ls} vs reported {}", scale.least_squares_rms);
+        assert!(close(near, scale.nearest_rms), "dense {near} vs reported {}", scale.nearest_rms);
+        // Kept because the nearest multiples leave the metric beyond the bound 0.1.
+        assert!(scale.least_squares && near > 0.1 && scale.max >= scale.least_squares_rms);
         eprintln!("rms {ls} (nearest {near}), {} cones", cones.len());
+        // Within the bound the nearest multiples stay.
+        let areas = metrosy_mesh::lumped_mass(&mesh, &intrinsic::face_areas(&mesh, view.lengths()).unwrap());
+        let greens = Greens { u0: &g.u0, g: &g.greens, areas: areas.as_slice() };
+        let start: Vec<i32> = nearest.iter().map(|c| c.1).collect();
+        let kept = rounding::round(&greens, &start, want, unit, 2, f64::INFINITY);
+        assert!(!kept.scale.least_squares && kept.k == start);
     }
 
     /// With a separation, no two cones are closer than it along edge paths (measured here by a

@@ -217,8 +217,8 @@ pub struct AutoCones {
     /// or when `max_cones` stopped the greedy; NaN for the other strategy).
     pub max_log_scale: f64,
     /// [`ConeStrategy::LowDistortion`] on one closed component: the log scale of the linear
-    /// scaling with the rounded cones, whose integers were chosen to keep it small in least
-    /// squares; `None` otherwise.
+    /// scaling with the rounded cones, by the nearest multiples and by least squares, and which
+    /// was kept; `None` otherwise.
     pub rounding: Option<RoundedScale>,
 }
 
@@ -237,11 +237,15 @@ impl AutoCones {
                  pairs merged away",
                 self.max_log_scale,
                 self.n,
-                self.rounding.map_or(String::new(), |r| format!(
-                    " and chosen in least squares of the rounded metric's log scale (its RMS {:.3}, {:.3} with the \
-                     nearest multiples)",
-                    r.rms, r.rms_nearest
-                )),
+                self.rounding.map_or(String::new(), |r| if r.least_squares {
+                    format!(
+                        " and chosen in least squares of the rounded metric's log scale (its RMS {:.3}; {:.3} with \
+                         the nearest multiples, above the bound)",
+                        r.least_squares_rms, r.nearest_rms
+                    )
+                } else {
+                    format!(" (the rounded metric's RMS log scale {:.3}, within the bound)", r.nearest_rms)
+                }),
                 self.merged_pairs
             ),
             ConeStrategy::Minimal => format!(

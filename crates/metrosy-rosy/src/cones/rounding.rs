@@ -35,16 +35,21 @@ pub(super) struct Rounded {
 }
 
 /// The log scale `u − ū` (ū its area-weighted mean) of the linear scaling with the rounded cones
-/// of [`super::ConeStrategy::LowDistortion`].
+/// of [`super::ConeStrategy::LowDistortion`], with both roundings, and which was kept.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 #[non_exhaustive]
 pub struct RoundedScale {
     /// Area-weighted RMS with each cone's curvature rounded to the nearest multiple (Gauss–Bonnet
     /// kept).
-    pub rms_nearest: f64,
+    pub nearest_rms: f64,
     /// Area-weighted RMS with the integers of the least squares.
-    pub rms: f64,
-    /// Largest `|u − ū|` with those: at a cone, where `u` has its logarithmic spike.
+    pub least_squares_rms: f64,
+    /// Whether the least squares' integers were kept: only when the nearest multiples' RMS is
+    /// above the bound ([`super::ConeOptions::max_log_scale`]). Below it, measured on the shared
+    /// meshes, the nearest multiples remesh as well or better (fertility_9k: Hausdorff distance
+    /// 0.0070 against 0.0088, corner error 6.9° against 8.7°), though their RMS is larger.
+    pub least_squares: bool,
+    /// Largest `|u − ū|` with the integers kept: at a cone, where `u` has its logarithmic spike.
     pub max: f64,
 }
 
@@ -55,11 +60,13 @@ fn centred(x: &[f64], areas: &[f64], total: f64) -> Vec<f64> {
 }
 
 /// Rounds the cones' integers from `start` (the first cone's included, `start` summing to
-/// `sum`) by least squares of the metric's log scale (module docs). Each integer stays within
+/// `sum`) by least squares of the metric's log scale (module docs), and keeps them if the
+/// nearest multiples `start` give a metric whose RMS log scale is above `bound` (else `start`).
+/// Each integer stays within
 /// `[min(start, −1), max(start, 1)]` and at most `max_k`: the descent may drop a cone or turn
 /// its sign, but not pile curvature onto one (a cone of index −3/4 is a valence-7 vertex of a
 /// remesh, and more than a valence-4 vertex of a field can carry).
-pub(super) fn round(greens: &Greens<'_>, start: &[i32], sum: i64, unit: f64, max_k: i32) -> Rounded {
+pub(super) fn round(greens: &Greens<'_>, start: &[i32], sum: i64, unit: f64, max_k: i32, bound: f64) -> Rounded {
     let m = greens.g.len();
     let nv = greens.u0.len();
     let total: f64 = greens.areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
@@ -125,9 +132,7 @@ pub(super) fn round(greens: &Greens<'_>, start: &[i32], sum: i64, unit: f64, max
         }
     }
     debug_assert_eq!(i64::from(first) + k.iter().map(|&x| i64::from(x)).sum::<i64>(), sum);
-    // The metric's log scale with these integers, centred.
-    // The metric's log scale with these integers, centred: its RMS (from the nearest rounding
-    // and from the descent) and its largest deviation.
+    // The metric's log scale with given integers of the later cones, centred: RMS and largest.
     let scale_of = |k: &[i32]| {
         let mut u = greens.u0.to_vec();
         for (g, &kc) in greens.g.iter().zip(k) {
@@ -141,10 +146,17 @@ pub(super) fn round(greens: &Greens<'_>, start: &[i32], sum: i64, unit: f64, max
         let max = u.iter().zip(greens.areas).filter(|(_, a)| **a > 0.0).map(|(x, _)| x.abs()).fold(0.0, f64::max);
         (rms, max)
     };
-    let (rms_nearest, _) = scale_of(&start[1..]);
-    let (rms, max_log_scale) = scale_of(&k);
+    let (nearest_rms, nearest_max) = scale_of(&start[1..]);
+    let (least_squares_rms, least_squares_max) = scale_of(&k);
+    let least_squares = nearest_rms > bound;
+    if !least_squares {
+        return Rounded {
+            k: start.to_vec(),
+            scale: RoundedScale { nearest_rms, least_squares_rms, least_squares, max: nearest_max },
+        };
+    }
     let mut out = Vec::with_capacity(m + 1);
     out.push(first);
     out.extend(k);
-    Rounded { k: out, scale: RoundedScale { rms_nearest, rms, max: max_log_scale } }
+    Rounded { k: out, scale: RoundedScale { nearest_rms, least_squares_rms, least_squares, max: least_squares_max } }
 }
