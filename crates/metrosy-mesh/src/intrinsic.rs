@@ -165,6 +165,23 @@ pub fn cotan_weights(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>) -> EdgeDat
     w
 }
 
+/// [`cotan_weights`] with every weight below `floor` times their mean magnitude raised to it:
+/// a Laplacian that stays positive definite (pinned) on non-Delaunay edges, for where a solve
+/// only has to choose (where cones go, how loops turn with them), not to be exact.
+///
+/// ```
+/// use metrosy_mesh::{intrinsic, shapes};
+/// let mesh = shapes::torus(2.0, 1.0, 12, 6);
+/// let angles = intrinsic::corner_angles(&mesh, &mesh.edge_lengths()).unwrap();
+/// let w = intrinsic::floored_cotan_weights(&mesh, &angles, 1e-3);
+/// assert!(w.as_slice().iter().all(|&x| x > 0.0));
+/// ```
+pub fn floored_cotan_weights(mesh: &HalfedgeMesh, angles: &HalfedgeData<f64>, floor: f64) -> EdgeData<f64> {
+    let w = cotan_weights(mesh, angles);
+    let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
+    w.iter().map(|(_, &x)| x.max(floor * mean)).collect()
+}
+
 /// Cotangent weights per edge straight from the lengths, without trigonometry:
 /// `½ cot α_k = (ℓ_i² + ℓ_j² − ℓ_k²) / (8A)` per face (A by Kahan's Heron). Same values as
 /// [`cotan_weights`] of [`corner_angles`]; fails on a face that breaks the triangle inequality.

@@ -200,6 +200,32 @@ impl SpdSolver {
         Self::new(symbolic.as_ref(), pinned)
     }
 
+    /// The vertex Laplacian of `weights` on `mesh` (`L_ii = Σ_j w_ij`, `L_ij = −w_ij`) with
+    /// `pinned` eliminated, analysed and factorized: for one-off solves (each new pattern is a
+    /// fresh analysis; reuse a [`LaplacianPattern`](crate::LaplacianPattern) and
+    /// [`factorize_values`](Self::factorize_values) for many sets of weights).
+    ///
+    /// ```
+    /// use metrosy_mesh::shapes;
+    /// use metrosy_sparse::SpdSolver;
+    /// let sphere = shapes::icosphere(2);
+    /// let solver = SpdSolver::laplacian(&sphere, &sphere.edge_data(1.0), &[0]).unwrap();
+    /// let mut rhs = vec![1.0; sphere.num_vertices()];
+    /// rhs[0] = 0.0;
+    /// assert_eq!(solver.solve(&rhs).unwrap()[0], 0.0);
+    /// ```
+    pub fn laplacian(
+        mesh: &metrosy_mesh::HalfedgeMesh,
+        weights: &metrosy_mesh::EdgeData<f64>,
+        pinned: &[usize],
+    ) -> Result<Self, SolverError> {
+        let mut pattern = crate::LaplacianPattern::new(mesh);
+        pattern.fill(weights);
+        let mut solver = Self::new(pattern.matrix().symbolic(), pinned)?;
+        solver.factorize_values(pattern.values())?;
+        Ok(solver)
+    }
+
     /// Analyses the pattern of a symmetric matrix (both triangles stored) with the unknowns in
     /// `pinned` eliminated. Duplicates in `pinned` are allowed.
     pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>, pinned: &[usize]) -> Result<Self, SolverError> {

@@ -14,7 +14,7 @@
 
 use metrosy_holonomy::DualLoop;
 use metrosy_mesh::{EdgeData, GeometryError, HalfedgeData, HalfedgeId, HalfedgeMesh, VertexId, intrinsic};
-use metrosy_sparse::{LaplacianPattern, SolverError, SpdSolver};
+use metrosy_sparse::{SolverError, SpdSolver};
 
 /// Per loop, `s_γ` at every vertex (module docs).
 #[derive(Clone, Debug)]
@@ -35,13 +35,8 @@ impl LoopModel {
     /// value as for the low-distortion cones (the measured rotations correct the model).
     pub(super) fn new(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>, loops: &[DualLoop]) -> Result<Self, ModelError> {
         let angles = intrinsic::corner_angles(mesh, lengths).map_err(ModelError::Geometry)?;
-        let w = intrinsic::cotan_weights(mesh, &angles);
-        let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
-        let weights: EdgeData<f64> = w.iter().map(|(_, &x)| x.max(1e-3 * mean)).collect();
-        let mut pattern = LaplacianPattern::new(mesh);
-        pattern.fill(&weights);
-        let mut solver = SpdSolver::new(pattern.matrix().symbolic(), &[0]).map_err(ModelError::Solver)?;
-        solver.factorize_values(pattern.values()).map_err(ModelError::Solver)?;
+        let weights = intrinsic::floored_cotan_weights(mesh, &angles, 1e-3);
+        let solver = SpdSolver::laplacian(mesh, &weights, &[0]).map_err(ModelError::Solver)?;
         let gradients: Vec<Vec<f64>> = loops.iter().map(|l| rotation_gradient(mesh, &angles, l)).collect();
         let rhs: Vec<&[f64]> = gradients.iter().map(Vec::as_slice).collect();
         let sensitivity = solver.solve_many(&rhs).map_err(ModelError::Solver)?;

@@ -11,24 +11,33 @@ use super::rounding::{self, Greens, RoundedScale};
 use super::{ConeError, ConeOptions};
 use crate::metric_view::MetricView;
 use metrosy_mesh::{EdgeData, SurfaceMesh, VertexData, VertexId, dijkstra, intrinsic};
-use metrosy_sparse::{LaplacianPattern, SpdSolver};
+use metrosy_sparse::SpdSolver;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
 
-/// The cones `(v, k)` (curvature `2πk/N`), in vertex order, the largest |u| left before
-/// rounding, and (on one closed component) the log scale of the rounded cones' metric.
+/// The low-distortion cones and what their placement measured.
+pub(crate) struct Placed {
+    /// `(v, k)` (curvature `2πk/N`), in vertex order.
+    pub cones: Vec<(VertexId, i32)>,
+    /// The largest |u| left before rounding.
+    pub worst: f64,
+    /// On one closed component: the log scale of the rounded cones' metric.
+    pub rounding: Option<RoundedScale>,
+}
+
+/// The low-distortion cones (module docs).
 pub(crate) fn low_distortion(
     mesh: &SurfaceMesh,
     view: &MetricView,
     options: &ConeOptions,
     max_log_scale: f64,
     min_separation: f64,
-) -> Result<(Vec<(VertexId, i32)>, f64, Option<RoundedScale>), ConeError> {
+) -> Result<Placed, ConeError> {
     let (n, max_k) = (options.n, options.max_k);
     let Some(Greedy { cones, u, weights, worst, u0, greens }) =
         greedy(mesh, view, max_log_scale, options.max_cones, min_separation)?
     else {
-        return Ok((Vec::new(), 0.0, None));
+        return Ok(Placed { cones: Vec::new(), worst: 0.0, rounding: None });
     };
     let defects = view.defects();
     // K̂_c = K_c + (L u)_c at the cones.
@@ -88,7 +97,7 @@ pub(crate) fn low_distortion(
     }
     let mut out: Vec<(VertexId, i32)> = rounded.into_iter().filter(|r| r.1 != 0).map(|r| (r.0, r.1)).collect();
     out.sort();
-    Ok((out, worst, rounded_scale))
+    Ok(Placed { cones: out, worst, rounding: rounded_scale })
 }
 
 /// The greedy's result: the cones in the order chosen, the log scale `u` of the linear scaling
@@ -180,14 +189,8 @@ pub(super) fn cotan_system(
     pin: VertexId,
 ) -> Result<(SpdSolver, EdgeData<f64>), ConeError> {
     let angles = intrinsic::corner_angles(mesh, view.lengths())?;
-    let w = intrinsic::cotan_weights(mesh, &angles);
-    let mean = w.iter().map(|(_, x)| x.abs()).sum::<f64>() / w.len().max(1) as f64;
-    let weights: EdgeData<f64> = w.iter().map(|(_, &x)| x.max(1e-3 * mean)).collect();
-    let mut pattern = LaplacianPattern::new(mesh);
-    pattern.fill(&weights);
-    let mut solver =
-        SpdSolver::new(pattern.matrix().symbolic(), &[pin.index()]).map_err(|_| ConeError::Factorization)?;
-    solver.factorize_values(pattern.values()).map_err(|_| ConeError::Factorization)?;
+    let weights = intrinsic::floored_cotan_weights(mesh, &angles, 1e-3);
+    let solver = SpdSolver::laplacian(mesh, &weights, &[pin.index()]).map_err(|_| ConeError::Factorization)?;
     Ok((solver, weights))
 }
 
@@ -317,8 +320,8 @@ mod tests {
         let view = MetricView::of_embedding(&mesh).unwrap();
         let n = 4;
         let options = ConeOptions::for_order(n).with_max_k(2);
-        let (cones, _, scale) = low_distortion(&mesh, &view, &options, 0.1, 0.0).unwrap();
-        let scale = scale.expect("one closed component");
+        let placed = low_distortion(&mesh, &view, &options, 0.1, 0.0).unwrap();
+        let (cones, scale) = (placed.cones, placed.rounding.expect("one closed component"));
         assert_eq!(cones.iter().map(|c| i64::from(c.1)).sum::<i64>(), i64::from(n) * mesh.euler_characteristic());
         assert!(cones.iter().all(|c| c.1 <= 2), "{cones:?}");
         // The nearest multiples, Gauss–Bonnet kept, from the greedy's curvatures K_c + (L u)_c.

@@ -325,7 +325,8 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         if !(apart.is_finite() && apart >= 0.0) {
             return Err(ConeError::Option { name: "min_separation", value: apart, range: "finite and ≥ 0" });
         }
-        let (found, worst, rounded) = distortion::low_distortion(mesh, &view, options, bound, apart)?;
+        let distortion::Placed { cones: found, worst, rounding } =
+            distortion::low_distortion(mesh, &view, options, bound, apart)?;
         let pairs = merge::opposite_pairs(mesh, &found, options.merge_rings);
         let (singularities, merged_pairs) = merge::without_all(mesh, &found, &pairs);
         return Ok(AutoCones {
@@ -335,7 +336,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
             merged_pairs,
             smoothest_energy: f64::NAN,
             max_log_scale: worst,
-            rounding: rounded,
+            rounding,
             field: None,
         });
     }
