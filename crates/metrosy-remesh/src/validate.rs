@@ -5,11 +5,11 @@
 //! its input vertex's position with valence `order − k` (curvature `k · 2π/order`), and the
 //! regular valence everywhere else. The pipeline refuses such an output rather than return it.
 
-use crate::extract::PolyMesh;
+use crate::extract::{EdgeCounts, PolyMesh};
 use crate::flat::SurfaceMap;
 use crate::lattice::Lattice;
 use metrosy_mesh::{SurfaceMesh, VertexId};
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 /// The first way an output breaks the promise (module docs).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -102,31 +102,17 @@ pub fn validate(
 ) -> Result<(), OutputProblem> {
     let euler_characteristic = input.euler_characteristic();
     let tolerance = 1e-9 * input.bounding_diagonal();
-    let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
-    let mut walked: HashMap<(u32, u32), usize> = HashMap::new();
-    for (face, f) in out.faces.iter().enumerate() {
-        if f.len() != lattice.face_sides() {
-            return Err(OutputProblem::FaceSides { face, sides: f.len(), expected: lattice.face_sides() });
-        }
-        for i in 0..f.len() {
-            let (a, b) = (f[i], f[(i + 1) % f.len()]);
-            *uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-            let w = walked.entry((a, b)).or_insert(0);
-            *w += 1;
-            if *w > 1 {
-                return Err(OutputProblem::Misoriented { a, b });
-            }
-        }
+    if let Some((face, f)) = out.faces.iter().enumerate().find(|(_, f)| f.len() != lattice.face_sides()) {
+        return Err(OutputProblem::FaceSides { face, sides: f.len(), expected: lattice.face_sides() });
+    }
+    let EdgeCounts { uses, walked_twice, valence } = out.edge_counts();
+    if let Some(&(a, b)) = walked_twice.first() {
+        return Err(OutputProblem::Misoriented { a, b });
     }
     let mut bad: Vec<(&(u32, u32), &usize)> = uses.iter().filter(|e| *e.1 != 2).collect();
     bad.sort();
     if let Some(&(&(a, b), &uses)) = bad.first() {
         return Err(OutputProblem::EdgeUses { a, b, uses });
-    }
-    let mut valence: HashMap<u32, usize> = HashMap::new();
-    for &(a, b) in uses.keys() {
-        *valence.entry(a).or_insert(0) += 1;
-        *valence.entry(b).or_insert(0) += 1;
     }
     let got = valence.len() as i64 - uses.len() as i64 + out.faces.len() as i64;
     if got != euler_characteristic {

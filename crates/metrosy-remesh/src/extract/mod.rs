@@ -60,6 +60,42 @@ pub struct PolyMesh {
     pub valence: Vec<u32>,
 }
 
+/// The edges of a polygon mesh counted from its face list alone, for the checks of
+/// [`crate::validate`] and the numbers of [`crate::measure`].
+#[derive(Clone, Debug, Default)]
+pub struct EdgeCounts {
+    /// Faces using each undirected edge `(min, max)`.
+    pub uses: HashMap<(u32, u32), usize>,
+    /// Directed edges walked by more than one face, in the order found (each once).
+    pub walked_twice: Vec<(u32, u32)>,
+    /// Edges at each vertex that some edge reaches: its valence.
+    pub valence: HashMap<u32, usize>,
+}
+
+impl PolyMesh {
+    /// Its [`EdgeCounts`].
+    pub fn edge_counts(&self) -> EdgeCounts {
+        let mut counts = EdgeCounts::default();
+        let mut walked: HashMap<(u32, u32), usize> = HashMap::new();
+        for f in &self.faces {
+            for i in 0..f.len() {
+                let (a, b) = (f[i], f[(i + 1) % f.len()]);
+                *counts.uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+                let w = walked.entry((a, b)).or_insert(0);
+                *w += 1;
+                if *w == 2 {
+                    counts.walked_twice.push((a, b));
+                }
+            }
+        }
+        for &(a, b) in counts.uses.keys() {
+            *counts.valence.entry(a).or_insert(0) += 1;
+            *counts.valence.entry(b).or_insert(0) += 1;
+        }
+        counts
+    }
+}
+
 /// Extracts the lattice's mesh from the quantized `q` of `layout`; `surface` places the points.
 pub fn extract(
     mesh: &HalfedgeMesh,

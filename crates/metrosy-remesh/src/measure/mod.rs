@@ -3,11 +3,11 @@
 //! edge-length spread and the two-sided Hausdorff distance to the input (sampled; nearest points
 //! through a uniform grid of triangles).
 
-use crate::extract::PolyMesh;
+use crate::extract::{EdgeCounts, PolyMesh};
 use crate::lattice::Lattice;
 use metrosy_mesh::SurfaceMesh;
 use metrosy_mesh::nalgebra::{Point3, Vector3};
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::BTreeMap;
 
 mod nearest;
 use nearest::Nearest;
@@ -57,8 +57,8 @@ impl Measures {
 /// the Hausdorff distance (0: not measured, left at 0).
 pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, samples: usize) -> Measures {
     let mut m = Measures { faces: out.faces.len(), ..Measures::default() };
-    let mut uses: HashMap<(u32, u32), usize> = HashMap::new();
-    let mut directed: HashSet<(u32, u32)> = HashSet::new();
+    let EdgeCounts { uses, walked_twice, valence: neighbours } = out.edge_counts();
+    m.misoriented_edges = walked_twice.len();
     let target = match lattice {
         Lattice::Square => 90.0,
         Lattice::Triangular => 60.0,
@@ -68,11 +68,6 @@ pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, sa
         *m.face_sides.entry(f.len()).or_insert(0) += 1;
         let n = f.len();
         for i in 0..n {
-            let (a, b) = (f[i], f[(i + 1) % n]);
-            *uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-            if !directed.insert((a, b)) {
-                m.misoriented_edges += 1;
-            }
             let p = out.positions[f[i] as usize];
             let u = out.positions[f[(i + n - 1) % n] as usize] - p;
             let v = out.positions[f[(i + 1) % n] as usize] - p;
@@ -84,11 +79,8 @@ pub fn measure(input: &SurfaceMesh, out: &PolyMesh, lattice: Lattice, h: f64, sa
     }
     m.edges = uses.len();
     m.non_manifold_edges = uses.values().filter(|&&u| u != 2).count();
-    let mut neighbours: HashMap<u32, usize> = HashMap::new();
     let mut spread = 0.0;
     for &(a, b) in uses.keys() {
-        *neighbours.entry(a).or_insert(0) += 1;
-        *neighbours.entry(b).or_insert(0) += 1;
         let l = (out.positions[a as usize] - out.positions[b as usize]).norm();
         spread += (l / h - 1.0).powi(2);
     }
