@@ -17,11 +17,13 @@ use std::collections::HashSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// `--max-log-scale` when not given: chosen by measurement at 5000 quads (docs/REMESH.md,
-/// automatic cones): 0.5 brings fertility_9k's Hausdorff distance from 0.0229 (at 1) to 0.0078 and
-/// leaves amphora's within QuadriFlow's (0.0118; 0.0089 at 1), but folds in the quantization on
-/// botijo, which then takes 0.8 (0.0144; 0.0203 at 1).
-const DEFAULT_MAX_LOG_SCALES: [f64; 3] = [0.5, 0.8, 1.0];
+/// `--max-log-scale` when not given, tried in turn while the quantization folds: chosen by
+/// measurement at 5000 quads (docs/REMESH.md, automatic cones). With the cones' least-squares
+/// rounding, 0.4 gives the smallest Hausdorff distance of 0.3–0.5 on amphora, fertility_9k and
+/// botijo together (0.0090 / 0.0058 / 0.0103 against 0.0110 / 0.0070 / 0.0120 at 0.5; at 0.3
+/// 0.0130 / 0.0059 / 0.0082, one run each; bimba_1k is worse at 0.4, 0.0248 against 0.0121);
+/// before it, 0.5 brought fertility_9k from 0.0229 (at 1) to 0.0078, and botijo folded there.
+const DEFAULT_MAX_LOG_SCALES: [f64; 4] = [0.4, 0.5, 0.8, 1.0];
 /// Stiffening rounds of a try that is not the last (the successes measured needed at most 5).
 const EARLY_STIFFENING: usize = 5;
 

@@ -101,7 +101,7 @@ fn without_a_spec_low_distortion_quad_cones_are_the_only_irregular_vertices() {
     // The default bounds are tried in order; the one used is one of them, after the refused ones.
     let bound = report["auto_cones"]["max_log_scale_bound"].as_f64().unwrap();
     let refused = report["auto_cones"]["refused_tries"].as_array().unwrap();
-    assert_eq!(bound, [0.5, 0.8, 1.0][refused.len()]);
+    assert_eq!(bound, [0.4, 0.5, 0.8, 1.0][refused.len()]);
 }
 
 /// `--cones minimal` on spot_low (genus 0): the eight cones of a cube, each of valence 3.

@@ -181,9 +181,9 @@ fn low_distortion(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
     auto_cones(mesh, &options).unwrap().singularities
 }
 
-/// The low-distortion cones of `metrosy remesh`'s first try: |log scale| ≤ 0.5, no cone above
-/// k = 2, N = 4.
-fn first_cli_cones(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
+/// The low-distortion cones of `metrosy remesh`'s try at the bound 0.5 (its first until the
+/// list began at 0.4): no cone above k = 2, N = 4.
+fn cli_cones_at_half(mesh: &SurfaceMesh) -> Vec<(VertexId, i32)> {
     let options =
         ConeOptions::for_order(4).with_strategy(ConeStrategy::LowDistortion).with_max_log_scale(0.5).with_max_k(2);
     auto_cones(mesh, &options).unwrap().singularities
@@ -238,7 +238,7 @@ fn shifted_cones_leave_the_compensation_less_to_change() {
         return;
     };
     let mesh = io::load(path).unwrap();
-    let placed = first_cli_cones(&mesh);
+    let placed = cli_cones_at_half(&mesh);
     let shift = shift_cones(&mesh, &placed, &ShiftOptions::DEFAULT).unwrap();
     assert!(shift.skipped.is_none() && shift.moves > 0, "{shift:?}");
     let basis = HomologyBasis::new(&mesh, &mesh.edge_lengths(), &BasisOptions::default()).unwrap();
@@ -267,7 +267,7 @@ fn shifted_cones_leave_the_compensation_less_to_change() {
 }
 
 /// A cone next to an input face that folds in the compensated metric is located at its own
-/// vertex: fertility_9k with the CLI's first cones (|log scale| ≤ 0.5, k ≤ 2) at 2000 quads,
+/// vertex: fertility_9k with the CLI's cones at the bound 0.5 (k ≤ 2) at 2000 quads,
 /// where 4 input faces fold; three cones' output vertices were once traced from another corner
 /// around the fold and landed up to 3.2 (an input edge) away (the checks above find each cone
 /// by position).
@@ -278,7 +278,7 @@ fn cones_next_to_folded_faces_sit_on_their_vertices() {
         return;
     };
     let mesh = io::load(path).unwrap();
-    let sings = first_cli_cones(&mesh);
+    let sings = cli_cones_at_half(&mesh);
     let (spec, _) = Lattice::Square.spec_from_sings(&mesh, 4, &sings).unwrap();
     let r = remesh(&mesh, &spec, &RemeshOptions::default().with_size(Size::Faces(2000))).unwrap();
     let route = r.route.as_ref().unwrap();
