@@ -1,18 +1,20 @@
 //! The cones' curvatures rounded to multiples of `2π/N` so that the flat metric they make stays
 //! small: integer least squares on the log scale of the linear scaling (Ben-Chen et al. 2008)
-//! with the rounded curvatures.
+//! with the rounded curvatures, kept where the nearest multiples leave that scale beyond the
+//! placement's bound.
 //!
-//! Why not the nearest multiples: the greedy places each cone with whatever curvature keeps `u`
-//! at 0 there, often a fraction of `2π/N`; rounding each to the nearest multiple leaves every
-//! cone's rest as a point source of the metric's log scale, and many cones of a region rounded
-//! the same way add up — on botijo with 62 cones placed for `|u| ≤ 0.7` the flat metric of the
-//! nearest rounding spans `u ∈ [−1.8, 1.1]`, its quads up to e^1.8 ≈ 6 times the body's. Here
-//! the integers minimize `E(k) = Σ_v A_v (u_v − ū)²` of the rounded metric `L u = K̂(k) − K`
-//! (A_v the lumped areas, ū their mean of `u`): with the greedy's Green's functions
-//! `g_c = L₀⁻¹ e_c` already solved, `u(k) = u₀ + (2π/N) Σ_c k_c g_c` is affine in `k`, and `E`
-//! is a small dense quadratic in the cones' integers, minimized by integer coordinate descent
-//! (single steps of ±1 and pair steps +1/−1) from the nearest rounding. Gauss–Bonnet holds
-//! exactly: the first cone, where the solve is pinned, takes `Nχ − Σ k` of the others.
+//! Why: the greedy places each cone with whatever curvature keeps `u` at 0 there, often a
+//! fraction of `2π/N`; rounding each to the nearest multiple leaves every cone's rest as a point
+//! source of the metric's log scale, and many cones of a region rounded the same way add up — on
+//! botijo with 62 cones placed for `|u| ≤ 0.7` the flat metric of the nearest rounding spans
+//! `u ∈ [−1.8, 1.1]`, its quads up to e^1.8 ≈ 6 times the body's. The integers minimize
+//! `E(k) = Σ_v A_v (u_v − ū)²` of the rounded metric `L u = K̂(k) − K` (A_v the lumped areas, ū the
+//! area-weighted mean of `u`): with the greedy's Green's functions `g_c = L₀⁻¹ e_c` already
+//! solved, `u(k) = u₀ + (2π/N) Σ_c k_c g_c` is affine in `k`, and `E` is a small dense quadratic
+//! in the cones' integers (its Gram matrix accumulated over blocks of vertices, so no copy of the
+//! `V × cones` Green's functions is made), minimized by integer coordinate descent (single steps
+//! of ±1 and pair steps +1/−1) from the nearest rounding. Gauss–Bonnet holds exactly: the first
+//! cone, where the solve is pinned, takes `Nχ − Σ k` of the others.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -53,6 +55,49 @@ pub struct RoundedScale {
     pub max: f64,
 }
 
+/// Vertices per block of the Gram matrix's accumulation.
+const BLOCK: usize = 2048;
+
+/// `M = Ĝᵀ A Ĝ` and `r = Ĝᵀ A û₀` of the centred Green's functions `ĝ_c = g_c − mean_A(g_c)` and
+/// `û₀`: `E(k) = ‖√A (û₀ + unit Ĝ k)‖²`. By blocks of [`BLOCK`] vertices (a `BLOCK × cones` dense
+/// block at a time), with the means taken out afterwards: `Σ A (g_i − ḡ_i)(g_j − ḡ_j) =
+/// Σ A g_i g_j − total · ḡ_i ḡ_j`.
+fn normal_equations(greens: &Greens<'_>, total: f64) -> (DMatrix<f64>, DVector<f64>) {
+    let m = greens.g.len();
+    let nv = greens.u0.len();
+    let mut gram = DMatrix::<f64>::zeros(m, m);
+    let mut r = DVector::<f64>::zeros(m);
+    let mut block = DMatrix::<f64>::zeros(BLOCK.min(nv), m);
+    let mut start = 0;
+    while start < nv {
+        let rows = BLOCK.min(nv - start);
+        let mut b = block.rows_mut(0, rows);
+        for (c, g) in greens.g.iter().enumerate() {
+            for i in 0..rows {
+                b[(i, c)] = greens.areas[start + i].max(0.0).sqrt() * g[start + i];
+            }
+        }
+        let b = block.rows(0, rows);
+        gram += b.tr_mul(&b);
+        let u0 = DVector::from_iterator(
+            rows,
+            (0..rows).map(|i| greens.areas[start + i].max(0.0).sqrt() * greens.u0[start + i]),
+        );
+        r += b.tr_mul(&u0);
+        start += rows;
+    }
+    let mean = |x: &[f64]| x.iter().zip(greens.areas).map(|(a, w)| a * w).sum::<f64>() / total;
+    let means: Vec<f64> = greens.g.iter().map(|g| mean(g)).collect();
+    let u0_mean = mean(greens.u0);
+    for i in 0..m {
+        r[i] -= total * means[i] * u0_mean;
+        for j in 0..m {
+            gram[(i, j)] -= total * means[i] * means[j];
+        }
+    }
+    (gram, r)
+}
+
 /// Centred (area-weighted mean removed) copy of `x`.
 fn centred(x: &[f64], areas: &[f64], total: f64) -> Vec<f64> {
     let mean = x.iter().zip(areas).map(|(a, w)| a * w).sum::<f64>() / total;
@@ -68,20 +113,8 @@ fn centred(x: &[f64], areas: &[f64], total: f64) -> Vec<f64> {
 /// remesh, and more than a valence-4 vertex of a field can carry).
 pub(super) fn round(greens: &Greens<'_>, start: &[i32], sum: i64, unit: f64, max_k: i32, bound: f64) -> Rounded {
     let m = greens.g.len();
-    let nv = greens.u0.len();
     let total: f64 = greens.areas.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    let sqrt_a: Vec<f64> = greens.areas.iter().map(|a| a.max(0.0).sqrt()).collect();
-    // Columns √A ĝ_c and the vector √A û₀: E = ‖√A (û₀ + unit Ĝ k)‖².
-    let mut columns = DMatrix::<f64>::zeros(nv, m);
-    for (c, g) in greens.g.iter().enumerate() {
-        for (v, x) in centred(g, greens.areas, total).into_iter().enumerate() {
-            columns[(v, c)] = sqrt_a[v] * x;
-        }
-    }
-    let u0 = centred(greens.u0, greens.areas, total);
-    let b = DVector::from_iterator(nv, u0.iter().zip(&sqrt_a).map(|(x, s)| x * s));
-    let gram = columns.tr_mul(&columns);
-    let r = columns.tr_mul(&b);
+    let (gram, r) = normal_equations(greens, total);
     let mut k: Vec<i32> = start[1..].to_vec();
     let mut first = start[0];
     let range = |s: i32| (s.min(-1), s.max(1).min(max_k));
