@@ -3,22 +3,16 @@
 //! singularities counted here, from the field's vectors by the tests' own index count, are the
 //! prescribed ones, and the design reports no mismatched corner.
 
-use metrosy_mesh::{SurfaceMesh, VertexId, shapes};
+use metrosy_mesh::{VertexId, shapes};
 use metrosy_rosy::{RosySpec, design};
 use metrosy_testkit::Rng;
 use metrosy_tests::count;
-
-/// The bumpy plate: `shapes::bumpy_square(k, h)`, a disk whose boundary has four right-angle
-/// corners.
-fn square(k: usize, h: f64) -> SurfaceMesh {
-    shapes::bumpy_square(k, h)
-}
 
 #[test]
 fn tight_plate_corners_keep_the_prescribed_singularities() {
     for seed in [15045529945581288370, 7736962809548151109] {
         let mut rng = Rng::new(seed);
-        let mesh = square(10, rng.uniform(-0.4, 0.4));
+        let mesh = shapes::bumpy_square(10, rng.uniform(-0.4, 0.4));
         let interior: Vec<VertexId> = mesh
             .vertices()
             .filter(|&v| {

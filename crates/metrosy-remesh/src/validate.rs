@@ -9,7 +9,7 @@ use crate::extract::{EdgeCounts, PolyMesh};
 use crate::flat::SurfaceMap;
 use crate::lattice::Lattice;
 use metrosy_mesh::{SurfaceMesh, VertexId};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 /// The first way an output breaks the promise (module docs).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -118,9 +118,17 @@ pub fn validate(
     if got != euler_characteristic {
         return Err(OutputProblem::EulerCharacteristic { got, expected: euler_characteristic });
     }
+    // The output vertex on each input vertex (the first, as the output lists them), once for all
+    // cones rather than a search of the output per cone.
+    let mut output_of: HashMap<VertexId, usize> = HashMap::new();
+    for (o, w) in out.on_vertex.iter().enumerate() {
+        if let Some(w) = *w {
+            output_of.entry(w).or_insert(o);
+        }
+    }
     let mut on_cone: HashSet<u32> = HashSet::new();
     for &(vertex, k) in cones.iter().filter(|c| c.1 != 0) {
-        let Some(o) = out.on_vertex.iter().position(|&w| w == Some(vertex)) else {
+        let Some(&o) = output_of.get(&vertex) else {
             return Err(OutputProblem::ConeMissing { vertex });
         };
         if let (Some(at), Some(p)) = (surface.vertex(vertex), out.positions.get(o)) {

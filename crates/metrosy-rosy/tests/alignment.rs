@@ -11,12 +11,6 @@ use metrosy_rosy::align::AlignmentError;
 use metrosy_rosy::{DesignError, RosySpec, design};
 use proptest::prelude::*;
 
-/// The bumpy plate: `shapes::bumpy_square(k, h)`, a disk whose boundary has four right-angle
-/// corners.
-fn square(k: usize, h: f64) -> SurfaceMesh {
-    shapes::bumpy_square(k, h)
-}
-
 /// A flat ring (two boundary circles), `nu` segments around and `nv` across.
 fn ring(nu: usize, nv: usize) -> SurfaceMesh {
     shapes::annulus(1.0, 2.0, nu, nv)
@@ -45,7 +39,7 @@ fn misalignment(mesh: &SurfaceMesh, field: &metrosy_rosy::RosyField) -> f64 {
 
 #[test]
 fn a_square_gets_the_grid_field_with_four_corners() {
-    let mesh = square(8, 0.0);
+    let mesh = shapes::bumpy_square(8, 0.0);
     let d = design(&mesh, &RosySpec::new(4, vec![]).with_boundary_alignment()).unwrap();
     assert!(d.is_exact(), "{:?}", d.comparison);
     let a = d.alignment.as_ref().unwrap();
@@ -80,7 +74,7 @@ fn two_boundary_loops_are_aligned_together() {
 
 #[test]
 fn without_alignment_the_boundary_is_free() {
-    let mesh = square(8, 0.3);
+    let mesh = shapes::bumpy_square(8, 0.3);
     let d = design(&mesh, &RosySpec::new(4, vec![])).unwrap();
     assert!(d.alignment.is_none());
     assert!(misalignment(&mesh, &d.field) > 1e-3, "a free field happens to be aligned");
@@ -88,7 +82,7 @@ fn without_alignment_the_boundary_is_free() {
 
 #[test]
 fn a_base_direction_and_alignment_exclude_each_other() {
-    let mesh = square(4, 0.0);
+    let mesh = shapes::bumpy_square(4, 0.0);
     let spec = RosySpec::new(4, vec![]).with_boundary_alignment().with_base(FaceId(0), Vector3::x());
     assert!(matches!(design(&mesh, &spec), Err(DesignError::Alignment(AlignmentError::BaseGiven))));
 }
@@ -114,7 +108,7 @@ proptest! {
     #[test]
     fn aligned_designs_are_exact(seed in any::<u64>(), n in prop::sample::select(vec![1u32, 2, 4, 6]), pairs in 0usize..3) {
         let mut rng = Rng::new(seed);
-        let mesh = square(10, rng.uniform(-0.4, 0.4));
+        let mesh = shapes::bumpy_square(10, rng.uniform(-0.4, 0.4));
         let interior: Vec<VertexId> = mesh.vertices().filter(|&v| {
             // Two rings away from the boundary, so that singularities are not crowded there.
             let (i, j) = (v.index() / 11, v.index() % 11);
@@ -147,7 +141,7 @@ proptest! {
 fn aligned_designs_with_tight_corners() {
     for seed in [15045529945581288370, 7736962809548151109] {
         let mut rng = Rng::new(seed);
-        let mesh = square(10, rng.uniform(-0.4, 0.4));
+        let mesh = shapes::bumpy_square(10, rng.uniform(-0.4, 0.4));
         let interior: Vec<VertexId> = mesh
             .vertices()
             .filter(|&v| {

@@ -51,7 +51,8 @@ pub struct RoundedScale {
     /// meshes, the nearest multiples remesh as well or better (fertility_9k: Hausdorff distance
     /// 0.0070 against 0.0088, corner error 6.9° against 8.7°), though their RMS is larger.
     pub least_squares: bool,
-    /// Largest `|u − ū|` with the integers kept: at a cone, where `u` has its logarithmic spike.
+    /// Largest `|u − ū|` with the integers kept (near a cone `u` has a logarithmic spike, so this
+    /// is far above the RMS).
     pub max: f64,
 }
 
