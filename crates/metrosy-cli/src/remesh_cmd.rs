@@ -7,6 +7,7 @@ use crate::design_cmd::ConeArg;
 use crate::{CliError, input, outputs::Outputs, spec};
 use metrosy::mesh::SurfaceMesh;
 use metrosy::mesh::nalgebra::Point3;
+use metrosy::remesh::compensation::Pull;
 use metrosy::remesh::cone_shift::{ConeShift, ShiftOptions, shift_cones};
 use metrosy::remesh::quantize::Quantization;
 use metrosy::remesh::{Lattice, LoopTurning, RemeshError, RemeshOptions, Size, output, remesh, remesh_with_loops};
@@ -24,6 +25,8 @@ use std::process::ExitCode;
 /// 0.0130 / 0.0059 / 0.0082, one run each; bimba_1k is worse at 0.4, 0.0248 against 0.0121);
 /// before it, 0.5 brought fertility_9k from 0.0229 (at 1) to 0.0078, and botijo folded there.
 const DEFAULT_MAX_LOG_SCALES: [f64; 4] = [0.4, 0.5, 0.8, 1.0];
+/// `--isometric` when not given.
+const DEFAULT_ISOMETRIC: f64 = 1.0;
 /// Stiffening rounds of a try that is not the last (the successes measured needed at most 5).
 const EARLY_STIFFENING: usize = 5;
 
@@ -88,6 +91,18 @@ pub(crate) struct RemeshArgs {
     /// the strategy put them.
     #[arg(long, conflicts_with = "spec")]
     no_cone_shift: bool,
+    /// How far the flat metric may be pulled from conformal (square quads, whose size varies
+    /// with the cone metric's scale) toward the input's own edge lengths (quads of uniform
+    /// size, less square): the largest weight w of the aim (1 − w)·conformal + w·input, 0 to 1,
+    /// reached in levels while --max-corner-distortion holds; 0 keeps the conformal cone metric
+    /// (report.json `route.pull`).
+    #[arg(long, default_value_t = DEFAULT_ISOMETRIC)]
+    isometric: f64,
+    /// The pull toward the input's lengths stops before the metric's mean corner distortion (a
+    /// right angle on the input, in the metric, averaged over orientations and area) exceeds
+    /// this many degrees.
+    #[arg(long, default_value_t = Pull::DEFAULT.max_corner_distortion)]
+    max_corner_distortion: f64,
     /// The lattice.
     #[arg(long, value_enum, default_value = "quad")]
     lattice: LatticeArg,
@@ -113,6 +128,20 @@ pub(crate) struct RemeshArgs {
     /// Output folder: remesh.obj, param.obj, report.json, remesh.png (and spec.sings without --spec).
     #[arg(long)]
     out: PathBuf,
+}
+
+/// The pull of `--isometric` (`None` at 0), or a usage error for a weight outside [0, 1].
+fn pull(args: &RemeshArgs) -> Result<Option<Pull>, CliError> {
+    let w = args.isometric;
+    if !(0.0..=1.0).contains(&w) {
+        return Err(CliError { message: format!("remesh: --isometric {w} is not within [0, 1]"), code: 2 });
+    }
+    let budget = args.max_corner_distortion;
+    if !(budget.is_finite() && budget >= 0.0) {
+        let message = format!("remesh: --max-corner-distortion {budget} is not a non-negative number of degrees");
+        return Err(CliError { message, code: 2 });
+    }
+    Ok((w > 0.0).then(|| Pull::DEFAULT.with_max_weight(w).with_max_corner_distortion(budget)))
 }
 
 fn failure(e: RemeshError) -> CliError {
@@ -161,7 +190,8 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
             let options = RemeshOptions::default()
                 .with_lattice(lattice)
                 .with_size(size)
-                .with_quantization(args.quantization.strategy());
+                .with_quantization(args.quantization.strategy())
+                .with_pull(pull(args)?);
             (remesh_with_loops(&mesh, &cone_spec, &loops, &options).map_err(failure)?, None)
         }
         None => {
@@ -307,7 +337,8 @@ fn remesh_auto(
         let mut options = RemeshOptions::default()
             .with_lattice(lattice)
             .with_size(size)
-            .with_quantization(args.quantization.strategy());
+            .with_quantization(args.quantization.strategy())
+            .with_pull(pull(args)?);
         if !last {
             options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
         }
@@ -480,6 +511,20 @@ fn route(r: &metrosy::remesh::Remesh) -> serde_json::Value {
         "flips": t.flips,
         "max_log_change": t.max_log_change,
         "folded_input_faces": t.folded_input_faces,
+        // The pull toward the input's lengths (--isometric): the weight kept, the corner
+        // distortion before and after, and per level its weight, the RMS log-length distance to
+        // its aim after each round, its corner distortion and whether it was kept.
+        "pull": t.pull.as_ref().map(|(p, r)| serde_json::json!({
+            "max_weight": p.max_weight,
+            "max_corner_distortion_deg": p.max_corner_distortion,
+            "weight": r.weight(),
+            "start_corner_distortion_deg": r.start_distortion,
+            "corner_distortion_deg": r.corner_distortion(),
+            "levels": r.levels.iter().map(|l| serde_json::json!({
+                "weight": l.weight, "rms_to_aim": l.rms_to_aim, "iterations": l.iterations,
+                "corner_distortion_deg": l.corner_distortion, "kept": l.kept,
+            })).collect::<Vec<_>>(),
+        })),
         // The input split where its faces folded in the metric (metrosy::remesh::unfold): the
         // faces of the mesh remeshed, and per round what asked for it and what was split.
         "unfold": {

@@ -14,20 +14,14 @@ fn scratch(name: &str) -> common::Scratch {
     common::scratch_dir("remesh-routes", name)
 }
 
-/// Remeshes and checks the counts against the spec's cones; returns report.json.
-fn remesh_and_check(mesh: &str, spec: &Path, out: &Path, chi: i64) -> serde_json::Value {
-    let o = metrosy(&[
-        "remesh",
-        mesh,
-        "--spec",
-        spec.to_str().unwrap(),
-        "--lattice",
-        "quad",
-        "--faces",
-        "1500",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+/// Remeshes (with `extra` arguments) and checks the counts against the spec's cones; returns
+/// report.json.
+fn remesh_and_check(mesh: &str, spec: &Path, out: &Path, chi: i64, extra: &[&str]) -> serde_json::Value {
+    let mut args =
+        vec!["remesh", mesh, "--spec", spec.to_str().unwrap(), "--lattice", "quad", "--faces", "1500", "--out"];
+    args.push(out.to_str().unwrap());
+    args.extend_from_slice(extra);
+    let o = metrosy(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (euler, hist) = common::quad_counts(&std::fs::read_to_string(out.join("remesh.obj")).unwrap());
     assert_eq!(euler, chi);
@@ -65,7 +59,7 @@ fn genus_two_with_cones_is_compensated() {
         design.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let report = remesh_and_check("builtin:genus2", &design.join("spec.sings"), &dir.0.join("out"), -2);
+    let report = remesh_and_check("builtin:genus2", &design.join("spec.sings"), &dir.0.join("out"), -2, &[]);
     let route = &report["route"];
     assert_eq!(route["kind"], "Compensated");
     assert_eq!(route["loops"], 4);
@@ -82,10 +76,24 @@ fn bimba_takes_the_intrinsic_route() {
     assert!(sings.status.success());
     let spec = dir.0.join("bimba.sings");
     std::fs::write(&spec, &sings.stdout).unwrap();
-    let report = remesh_and_check(mesh.to_str().unwrap(), &spec, &dir.0.join("out"), 2);
+    // The conformal cone metric (no pull): vertex scaling needs flips here.
+    let report = remesh_and_check(mesh.to_str().unwrap(), &spec, &dir.0.join("out"), 2, &["--isometric", "0"]);
     let route = &report["route"];
     assert_eq!(route["kind"], "Intrinsic");
     assert!(route["input_triangulation_refused"].is_string());
     assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
     assert!(route["flips"].as_u64().unwrap() > 0);
+    assert!(route["pull"].is_null());
+    // The default pulls the metric toward the input's lengths: the compensated route (no loops on
+    // genus 0), the same counts, a weight kept within the corner budget.
+    let report = remesh_and_check(mesh.to_str().unwrap(), &spec, &dir.0.join("pulled"), 2, &[]);
+    let route = &report["route"];
+    assert_eq!(route["kind"], "Compensated");
+    assert_eq!(route["loops"], 0);
+    assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
+    let pull = &route["pull"];
+    let budget = pull["max_corner_distortion_deg"].as_f64().unwrap();
+    assert!(pull["corner_distortion_deg"].as_f64().unwrap() <= budget, "{pull}");
+    let kept = pull["levels"].as_array().unwrap().iter().filter(|l| l["kept"] == true).count();
+    assert_eq!(kept > 0, pull["weight"].as_f64().unwrap() > 0.0, "{pull}");
 }

@@ -2,6 +2,7 @@
 //! triangulation, intrinsic, or compensated: [`crate::route`]), cut, seamless layout,
 //! quantization, extraction, measures.
 
+use crate::compensation::Pull;
 use crate::cut::Cut;
 use crate::extract::{ExtractOptions, PolyMesh, extract};
 use crate::flat::{FlatTriangulation, SurfaceMap};
@@ -10,7 +11,7 @@ use crate::layout::{LayoutOptions, SeamlessLayout};
 use crate::locate::LocateError;
 use crate::loop_turning::LoopTurning;
 use crate::quantize::{QuantizeOptions, Quantized, quantize};
-use crate::route::{RouteReport, RouteSurface, flat_metric_with_loops};
+use crate::route::{RouteReport, RouteSurface, flat_metric_toward};
 use crate::unfold::{self, UnfoldRound};
 use crate::{RemeshError, measure};
 use metrosy_mesh::refine::Refinement;
@@ -48,6 +49,9 @@ pub struct RemeshOptions {
     pub extract: ExtractOptions,
     /// Samples per side of the Hausdorff distance (0: not measured).
     pub hausdorff_samples: usize,
+    /// The flat metric pulled from conformal toward the input's lengths
+    /// ([`crate::compensation::pull`]); `None` keeps the conformal cone metric.
+    pub pull: Option<Pull>,
 }
 
 impl RemeshOptions {
@@ -60,6 +64,7 @@ impl RemeshOptions {
         quantize: QuantizeOptions::DEFAULT,
         extract: ExtractOptions::DEFAULT,
         hausdorff_samples: 20000,
+        pull: None,
     };
     /// Sets [`RemeshOptions::lattice`].
     pub fn with_lattice(mut self, lattice: Lattice) -> Self {
@@ -94,6 +99,11 @@ impl RemeshOptions {
     /// Sets [`RemeshOptions::extract`].
     pub fn with_extract(mut self, extract: ExtractOptions) -> Self {
         self.extract = extract;
+        self
+    }
+    /// Sets [`RemeshOptions::pull`].
+    pub fn with_pull(mut self, pull: Option<Pull>) -> Self {
+        self.pull = pull;
         self
     }
     /// Sets [`RemeshOptions::hausdorff_samples`].
@@ -198,8 +208,15 @@ pub fn remesh_with_loops(
             Some(r) => (&r.mesh, Some(unfold::spec_on(spec, &r.mesh)?)),
         };
         let spec = current_spec.as_ref().unwrap_or(spec);
-        let routed =
-            flat_metric_with_loops(current, spec, options.lattice, !cones.is_empty(), options.metric_limit, loops)?;
+        let routed = flat_metric_toward(
+            current,
+            spec,
+            options.lattice,
+            !cones.is_empty(),
+            options.metric_limit,
+            loops,
+            options.pull.as_ref(),
+        )?;
         let metric = t0.elapsed().as_secs_f64();
         let folded: Vec<FaceId> = match &routed.surface {
             RouteSurface::Located(s) => s.locator().folded_faces().to_vec(),

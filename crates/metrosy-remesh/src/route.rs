@@ -18,7 +18,9 @@
 //! same, so that they are checked and reported).
 
 use crate::RemeshError;
-use crate::compensation::{CompensationError, CompensationOptions, compensate_with_flips};
+use crate::compensation::{
+    CompensationError, CompensationOptions, Pull, PullReport, compensate_with_flips, compensate_with_flips_toward,
+};
 use crate::flat::{FlatTriangulation, InputSurface, SurfaceMap};
 use crate::intrinsic::LocatedSurface;
 use crate::lattice::Lattice;
@@ -84,6 +86,9 @@ pub struct RouteReport {
     /// The compensation's loops carried onto the laid-out triangulation: halfedges of
     /// [`Routed::flat`]'s connectivity crossed (the given loops first); empty on the other routes.
     pub layout_loops: Vec<Vec<HalfedgeId>>,
+    /// The pull toward the input's lengths ([`flat_metric_toward`]) and what it did; `None`
+    /// without one.
+    pub pull: Option<(Pull, PullReport)>,
 }
 
 /// The surface map of a route.
@@ -143,12 +148,28 @@ pub fn flat_metric_with_loops<'a>(
     limit: f64,
     loops: &[LoopTurning],
 ) -> Result<Routed<'a>, RemeshError> {
+    flat_metric_toward(mesh, spec, lattice, has_cones, limit, loops, None)
+}
+
+/// [`flat_metric_with_loops`], with cones pulled toward the input's lengths by `pull` (the
+/// compensated route on every genus, then [`crate::compensation::pull`]); `None` or a weight of
+/// 0 is [`flat_metric_with_loops`].
+pub fn flat_metric_toward<'a>(
+    mesh: &'a SurfaceMesh,
+    spec: &ConeSpec,
+    lattice: Lattice,
+    has_cones: bool,
+    limit: f64,
+    loops: &[LoopTurning],
+    pull: Option<&Pull>,
+) -> Result<Routed<'a>, RemeshError> {
     if !loops.is_empty() && mesh.genus() == 0 {
         return Err(crate::loop_turning::LoopTurningError::GenusZero { count: loops.len() }.into());
     }
+    let pull = pull.filter(|p| p.max_weight > 0.0 && has_cones);
     let on_input = FlatTriangulation::on_input(mesh, spec, limit);
-    if mesh.genus() > 0 && (has_cones || !loops.is_empty()) {
-        return compensated(mesh, spec, lattice, on_input, limit, loops, has_cones);
+    if (mesh.genus() > 0 && (has_cones || !loops.is_empty())) || pull.is_some() {
+        return compensated(mesh, spec, lattice, on_input, limit, loops, has_cones, pull);
     }
     let refusal = match on_input {
         Ok(flat) => {
@@ -166,6 +187,7 @@ pub fn flat_metric_with_loops<'a>(
                 folded_input_faces: 0,
                 loop_turning: Vec::new(),
                 layout_loops: Vec::new(),
+                pull: None,
             };
             return Ok(Routed { flat, surface: RouteSurface::Input(InputSurface::new(mesh)), report });
         }
@@ -203,12 +225,14 @@ pub fn flat_metric_with_loops<'a>(
         folded_input_faces: locator.folded_faces().len(),
         loop_turning: Vec::new(),
         layout_loops: Vec::new(),
+        pull: None,
     };
     Ok(Routed { flat, surface: RouteSurface::Located(Box::new(LocatedSurface::new(locator))), report })
 }
 
 /// The compensated route: from the cone metric on the input if there is one, else (or if that
-/// does not converge) from the input's lengths.
+/// does not converge) from the input's lengths; pulled toward the input's lengths by `pull`.
+#[allow(clippy::too_many_arguments)]
 fn compensated<'a>(
     mesh: &'a SurfaceMesh,
     spec: &ConeSpec,
@@ -217,26 +241,78 @@ fn compensated<'a>(
     limit: f64,
     given: &[LoopTurning],
     has_cones: bool,
+    pull: Option<&Pull>,
 ) -> Result<Routed<'a>, RemeshError> {
+    let input = mesh.edge_lengths();
     let options = CompensationOptions::default().with_order(lattice.order());
     let input_refusal = on_input.as_ref().err().map(ToString::to_string);
     let mut starts = Vec::new();
     if let Ok(flat) = on_input {
         starts.push((CompensationStart::ConeMetric, flat.lengths));
     }
-    starts.push((CompensationStart::InputLengths, mesh.edge_lengths()));
+    starts.push((CompensationStart::InputLengths, input.clone()));
     let mut last: Option<CompensationError> = None;
     for (start, lengths) in starts {
         let basis = HomologyBasis::new(mesh, &lengths, &BasisOptions::default())?;
         let planned = plan(mesh, &lengths, &basis, given, lattice.order(), has_cones)?;
         let loops: Vec<DualLoop> = planned.loops;
-        let c = match compensate_with_flips(mesh, &lengths, spec.target(), &loops, &planned.targets, &options) {
+        let (target, targets) = (spec.target(), &planned.targets);
+        let c = match pull {
+            Some(p) => compensate_with_flips_toward(mesh, &lengths, &input, target, &loops, targets, &options, p),
+            None => compensate_with_flips(mesh, &lengths, target, &loops, targets, &options),
+        };
+        let c = match c {
             Ok(c) => c,
             Err(e) => {
                 last = Some(e);
                 continue;
             }
         };
+        let mut c = c;
+        if let Some(t) = std::env::var("PROBE_BLEND").ok().and_then(|s| s.parse::<f64>().ok()) {
+            let rounds: usize = std::env::var("PROBE_ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+            let inp = mesh.edge_lengths();
+            let dev = |l: &metrosy_mesh::EdgeData<f64>| {
+                let d: Vec<f64> = mesh.edges().map(|e| (l[e] / inp[e]).ln()).collect();
+                let m = d.iter().sum::<f64>() / d.len() as f64;
+                (d.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / d.len() as f64).sqrt()
+            };
+            eprintln!("probe round 0: rms dev {:.4} folded {} ", dev(&c.lengths), c.folded_faces.len());
+            for r in 0..rounds {
+                if !c.folded_faces.is_empty() {
+                    eprintln!("probe: folded, stop");
+                    break;
+                }
+                let mut l = c.lengths.clone();
+                for e in mesh.edges() {
+                    l[e] = l[e].powf(1.0 - t) * inp[e].powf(t);
+                }
+                match compensate_with_flips(
+                    mesh,
+                    &l,
+                    spec.target(),
+                    &loops,
+                    &crate::compensation::LoopTargets::Given(c.loop_rotations.clone()),
+                    &options,
+                ) {
+                    Ok(n) => {
+                        c = n;
+                        eprintln!(
+                            "probe round {}: rms dev {:.4} folded {} iters {} flips {}",
+                            r + 1,
+                            dev(&c.lengths),
+                            c.folded_faces.len(),
+                            c.iterations,
+                            c.flips
+                        );
+                    }
+                    Err(e) => {
+                        eprintln!("probe round {}: {e}", r + 1);
+                        break;
+                    }
+                }
+            }
+        }
         if c.max_angle_residual > limit {
             return Err(RemeshError::MetricResidual { residual: c.max_angle_residual, limit });
         }
@@ -258,6 +334,7 @@ fn compensated<'a>(
             folded_input_faces: locator.folded_faces().len(),
             loop_turning: planned.turning,
             layout_loops: on_glued(&c.triangulation, &c.loops),
+            pull: pull.zip(c.pull.clone()).map(|(p, r)| (*p, r)),
         };
         return Ok(Routed { flat, surface: RouteSurface::Located(Box::new(LocatedSurface::new(locator))), report });
     }

@@ -13,7 +13,8 @@ use metrosy_mesh::intrinsic::{edge_angles, triangle_angles};
 use metrosy_mesh::{HalfedgeData, HalfedgeMesh, SurfaceMesh, VertexId, shapes};
 use metrosy_metric::{ConeSpec, Flips, IntrinsicTriangulation, NewtonOptions, vertex_scaling};
 use metrosy_remesh::compensation::{
-    CompensationError, CompensationOptions, LoopTargets, compensate, compensate_with_flips,
+    CompensationError, CompensationOptions, IntrinsicCompensation, LoopTargets, Pull, compensate,
+    compensate_with_flips, compensate_with_flips_toward,
 };
 use metrosy_testkit::Rng;
 use nalgebra::Vector2;
@@ -75,10 +76,15 @@ fn input_corners(mesh: &HalfedgeMesh, tri: &IntrinsicTriangulation) -> (Halfedge
     (out, total)
 }
 
-/// Compensates with flips and checks on the input mesh; returns max |Δλ| over the input edges,
-/// or `None` when the compensation stopped above its tolerance (a typed refusal, with its
-/// residual).
-fn check_spec(mesh: &SurfaceMesh, cones: &[(VertexId, i32)], label: &str) -> Option<f64> {
+/// Compensates with flips (pulled toward the input's lengths by `pull`, if given) and checks on
+/// the input mesh; returns the compensation, or `None` when it stopped above its tolerance (a
+/// typed refusal, with its residual).
+fn check_spec(
+    mesh: &SurfaceMesh,
+    cones: &[(VertexId, i32)],
+    label: &str,
+    pull: Option<&Pull>,
+) -> Option<IntrinsicCompensation> {
     let spec = ConeSpec::from_cones(mesh, cones, 4).unwrap();
     // Start from the cone metric on the input triangulation when there is one, else from the
     // input's own lengths (the cone constraints are solved together with the loops').
@@ -92,7 +98,21 @@ fn check_spec(mesh: &SurfaceMesh, cones: &[(VertexId, i32)], label: &str) -> Opt
     let before = loops.iter().map(|l| lattice_distance(holonomy(&rho0, l).unwrap(), 4)).fold(0.0, f64::max);
     let options = CompensationOptions::default();
     let without = compensate(mesh, &start, spec.target(), &loops, &LoopTargets::Nearest, &options);
-    let c = match compensate_with_flips(mesh, &start, spec.target(), &loops, &LoopTargets::Nearest, &options) {
+    let input = mesh.edge_lengths();
+    let c = match pull {
+        Some(p) => compensate_with_flips_toward(
+            mesh,
+            &start,
+            &input,
+            spec.target(),
+            &loops,
+            &LoopTargets::Nearest,
+            &options,
+            p,
+        ),
+        None => compensate_with_flips(mesh, &start, spec.target(), &loops, &LoopTargets::Nearest, &options),
+    };
+    let c = match c {
         Ok(c) => c,
         Err(CompensationError::NotConverged { residual, .. }) => {
             assert!(residual > options.tolerance);
@@ -145,7 +165,7 @@ fn check_spec(mesh: &SurfaceMesh, cones: &[(VertexId, i32)], label: &str) -> Opt
         c.max_log_change,
         c.folded_faces.len()
     );
-    Some(c.max_log_change)
+    Some(c)
 }
 
 #[test]
@@ -157,7 +177,9 @@ fn flips_compensate_random_specs() {
             for seed in 0..3 {
                 let cones = random_cones(mesh, &mut Rng::new(seed * 31 + count as u64), count);
                 tried += 1;
-                ok += usize::from(check_spec(mesh, &cones, &format!("{name}, {count} draws, seed {seed}")).is_some());
+                ok += usize::from(
+                    check_spec(mesh, &cones, &format!("{name}, {count} draws, seed {seed}"), None).is_some(),
+                );
             }
         }
     }
@@ -175,6 +197,79 @@ fn flips_compensate_shared_meshes() {
         let mesh = metrosy_mesh::io::load(path).unwrap();
         let count = (-2 * mesh.euler_characteristic()).max(8) as usize;
         let cones = random_cones(&mesh, &mut Rng::new(7), count);
-        assert!(check_spec(&mesh, &cones, name).is_some(), "{name}: not compensated");
+        assert!(check_spec(&mesh, &cones, name, None).is_some(), "{name}: not compensated");
     }
+}
+
+/// Centered RMS of `log(ℓ / ℓ_input)` over the input edges: how far a metric's sizes vary
+/// against the input's.
+fn size_spread(mesh: &SurfaceMesh, lengths: &metrosy_mesh::EdgeData<f64>) -> f64 {
+    let input = mesh.edge_lengths();
+    let d: Vec<f64> = mesh.edges().map(|e| (lengths[e] / input[e]).ln()).collect();
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / d.len() as f64).sqrt()
+}
+
+/// The test's own mean corner distortion of `new` against the input: per face, both triangles
+/// laid out by their lengths, the linear map between them applied to the two sides of a right
+/// angle at 1024 orientations in the input's frame (the library integrates in the map's principal
+/// frame, by a closed form of the angle), the image angle read by `atan2`, area-weighted over the faces.
+fn corner_distortion(mesh: &SurfaceMesh, new: &metrosy_mesh::EdgeData<f64>) -> f64 {
+    let input = mesh.edge_lengths();
+    let lay = |l: [f64; 3]| -> Option<nalgebra::Matrix2<f64>> {
+        // Vertex 0 at the origin, vertex 1 on the x axis; columns: vertices 1 and 2.
+        let x = (l[0] * l[0] + l[2] * l[2] - l[1] * l[1]) / (2.0 * l[0]);
+        let y = (l[2] * l[2] - x * x).sqrt();
+        (y > 0.0).then(|| nalgebra::Matrix2::new(l[0], x, 0.0, y))
+    };
+    let (mut sum, mut area) = (0.0, 0.0);
+    for f in mesh.faces() {
+        let a = mesh.face_edges(f).map(|e| input[e]);
+        let b = mesh.face_edges(f).map(|e| new[e]);
+        let (Some(p), Some(q)) = (lay(a), lay(b)) else { continue };
+        let m = q * p.try_inverse().unwrap();
+        let mut err = 0.0;
+        for i in 0..1024 {
+            let t = std::f64::consts::PI * (i as f64 + 0.5) / 1024.0;
+            let u = m * Vector2::new(t.cos(), t.sin());
+            let v = m * Vector2::new(-t.sin(), t.cos());
+            let angle = (u.x * v.y - u.y * v.x).atan2(u.dot(&v));
+            err += (angle.to_degrees().abs() - 90.0).abs() / 1024.0;
+        }
+        let w = 0.5 * p.determinant();
+        sum += w * err;
+        area += w;
+    }
+    sum / area
+}
+
+#[test]
+fn the_pull_keeps_the_constraints_and_evens_the_sizes_within_its_corner_budget() {
+    // A torus and 8 + 8 cones: the constraints (every angle sum, the loops in (π/2)Z) are checked
+    // by check_spec from the test's own layout, with the pull as without it.
+    let mesh = shapes::torus(3.0, 1.0, 72, 32);
+    let cones = random_cones(&mesh, &mut Rng::new(7 * 31 + 16), 16);
+    let plain = check_spec(&mesh, &cones, "torus, no pull", None).expect("compensated");
+    // The budget: 2° more than what the compensation itself costs the corners.
+    let start = corner_distortion(&mesh, &plain.lengths);
+    let budget = start + 2.0;
+    let pull = Pull::DEFAULT.with_max_corner_distortion(budget);
+    let pulled = check_spec(&mesh, &cones, "torus, pulled", Some(&pull)).expect("compensated");
+    let report = pulled.pull.as_ref().expect("a pull report");
+    assert!(report.weight() > 0.0, "no level kept: {report:?}");
+    // Sizes: closer to the input's than without the pull.
+    let (before, after) = (size_spread(&mesh, &plain.lengths), size_spread(&mesh, &pulled.lengths));
+    eprintln!("size spread {before:.4} -> {after:.4}, weight {}, {report:?}", report.weight());
+    assert!(after < 0.8 * before, "size spread {before:.4} -> {after:.4}");
+    // The budget, by the test's own measure, and the report agrees with it.
+    let measured = corner_distortion(&mesh, &pulled.lengths);
+    assert!(measured <= budget + 1e-3, "corner distortion {measured:.3}° above the budget {budget}°");
+    assert!((measured - report.corner_distortion()).abs() < 1e-3, "{measured} vs {}", report.corner_distortion());
+    assert!((start - report.start_distortion).abs() < 1e-3, "{start} vs {}", report.start_distortion);
+    // A level beyond the budget is undone: budget 0 keeps the compensated metric itself.
+    let none = Pull::DEFAULT.with_max_corner_distortion(0.0);
+    let kept = check_spec(&mesh, &cones, "torus, budget 0", Some(&none)).expect("compensated");
+    assert_eq!(kept.pull.as_ref().map(|r| r.weight()), Some(0.0));
+    let max_diff = mesh.edges().map(|e| (kept.lengths[e] - plain.lengths[e]).abs()).fold(0.0, f64::max);
+    assert!(max_diff < 1e-12, "budget 0 changed the metric by {max_diff:e}");
 }

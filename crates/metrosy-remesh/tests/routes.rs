@@ -285,3 +285,64 @@ fn cones_next_to_folded_faces_sit_on_their_vertices() {
     assert!(route.folded_input_faces > 0, "the case needs folded input faces");
     check(&mesh, &r, Lattice::Square, "fertility_9k next to folds");
 }
+
+/// RMS of `ℓ / mean − 1` over the output's edges, from its face list.
+fn edge_spread(r: &metrosy_remesh::Remesh) -> f64 {
+    let mut edges = HashSet::new();
+    for f in &r.mesh.faces {
+        for i in 0..f.len() {
+            let (a, b) = (f[i], f[(i + 1) % f.len()]);
+            edges.insert((a.min(b), a.max(b)));
+        }
+    }
+    let p = &r.mesh.positions;
+    let l: Vec<f64> = edges.iter().map(|&(a, b)| (p[a as usize] - p[b as usize]).norm()).collect();
+    let mean = l.iter().sum::<f64>() / l.len() as f64;
+    (l.iter().map(|x| (x / mean - 1.0).powi(2)).sum::<f64>() / l.len() as f64).sqrt()
+}
+
+#[test]
+fn a_pulled_metric_remeshes_with_more_even_edges_on_genus_0_and_1() {
+    // An ellipsoid (a sphere stretched 2 : 1 : 1) with the 8 cones of a cube, and the torus with
+    // ±1/4 pairs: with the pull, the compensated route on both, every check of `check` holds,
+    // and the output's edges vary less in length than the conformal metric's.
+    let sphere = shapes::icosphere(4);
+    let stretched = sphere.positions().iter().map(|(_, p)| nalgebra::Point3::new(2.0 * p.x, p.y, p.z)).collect();
+    let ellipsoid = sphere.with_positions(metrosy_mesh::VertexData::from_vec(stretched)).unwrap();
+    let corners: Vec<(VertexId, i32)> = [[1.0, 1.0, 1.0f64]; 8]
+        .iter()
+        .enumerate()
+        .map(|(i, _)| {
+            let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+            let target = nalgebra::Point3::new(2.0 * s(0), s(1), s(2)) / 3f64.sqrt();
+            let v = ellipsoid
+                .vertices()
+                .min_by(|a, b| {
+                    let d = |v: VertexId| (ellipsoid.position(v) - target).norm();
+                    d(*a).total_cmp(&d(*b))
+                })
+                .unwrap();
+            (v, 1)
+        })
+        .collect();
+    let torus = shapes::torus(3.0, 1.0, 48, 16);
+    // Two +1/4 on the outer equator, two −1/4 on the inner one.
+    let v = |i: u32, j: u32| VertexId(i * 16 + j);
+    let pairs = vec![(v(0, 0), 1), (v(24, 0), 1), (v(12, 8), -1), (v(36, 8), -1)];
+    for (label, mesh, cones) in [("ellipsoid", &ellipsoid, corners), ("torus", &torus, pairs)] {
+        let (spec, _) = Lattice::Square.spec_from_sings(mesh, 4, &cones).unwrap();
+        let plain = RemeshOptions::default().with_size(Size::Faces(800));
+        let pulled = plain.with_pull(Some(metrosy_remesh::compensation::Pull::DEFAULT));
+        let a = remesh(mesh, &spec, &plain).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let b = remesh(mesh, &spec, &pulled).unwrap_or_else(|e| panic!("{label} pulled: {e}"));
+        check(mesh, &a, Lattice::Square, label);
+        check(mesh, &b, Lattice::Square, &format!("{label} pulled"));
+        let route = b.route.as_ref().unwrap();
+        assert_eq!(route.kind, RouteKind::Compensated, "{label}: route");
+        let (_, report) = route.pull.as_ref().expect("a pull report");
+        let (sa, sb) = (edge_spread(&a), edge_spread(&b));
+        println!("{label}: edge spread {sa:.4} -> {sb:.4} (weight {}, {report:?})", report.weight());
+        assert!(report.weight() > 0.0, "{label}: no level kept");
+        assert!(sb < sa, "{label}: edge spread {sa:.4} -> {sb:.4}");
+    }
+}

@@ -9,6 +9,7 @@
 use super::angles::{LoopForm, corner_angles};
 use super::carry::through_flip;
 use super::error::CompensationError;
+use super::pull::{Carried, Pull, PullLevel};
 use super::system::System;
 use super::tri::Tri;
 use super::{CompensationOptions, LoopTargets, loop_targets, validate};
@@ -43,6 +44,29 @@ pub struct IntrinsicCompensation {
     pub iterations: usize,
     /// Ptolemy flips made.
     pub flips: usize,
+    /// What the pull toward the input's lengths did ([`compensate_with_flips_toward`]); `None`
+    /// without one.
+    pub pull: Option<PullReport>,
+}
+
+/// What a pull toward the input's lengths did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PullReport {
+    /// The compensated start's mean corner distortion, degrees ([`super::pull::corner_distortion`]).
+    pub start_distortion: f64,
+    /// Its levels, the last one undone if it broke the budget.
+    pub levels: Vec<PullLevel>,
+}
+
+impl PullReport {
+    /// The weight kept (0 when no level was).
+    pub fn weight(&self) -> f64 {
+        self.levels.iter().filter(|l| l.kept).map(|l| l.weight).fold(0.0, f64::max)
+    }
+    /// The kept metric's corner distortion, degrees.
+    pub fn corner_distortion(&self) -> f64 {
+        self.levels.iter().rev().find(|l| l.kept).map_or(self.start_distortion, |l| l.corner_distortion)
+    }
 }
 
 /// The representative of `x` modulo 2π in (−π, π].
@@ -60,6 +84,35 @@ pub fn compensate_with_flips(
     loops: &[DualLoop],
     targets: &LoopTargets,
     options: &CompensationOptions,
+) -> Result<IntrinsicCompensation, CompensationError> {
+    compensate_inner(mesh, lengths, curvature, loops, targets, options, None)
+}
+
+/// [`compensate_with_flips`] from `lengths` (e.g. the flat cone metric), then pulled toward
+/// `input` (the input's own lengths) by [`Pull`]'s rounds ([`super::pull`]): the same
+/// constraints, sizes more uniform on the surface, angles less conformal.
+#[allow(clippy::too_many_arguments)]
+pub fn compensate_with_flips_toward(
+    mesh: &HalfedgeMesh,
+    lengths: &EdgeData<f64>,
+    input: &EdgeData<f64>,
+    curvature: &VertexData<f64>,
+    loops: &[DualLoop],
+    targets: &LoopTargets,
+    options: &CompensationOptions,
+    pull: &Pull,
+) -> Result<IntrinsicCompensation, CompensationError> {
+    compensate_inner(mesh, lengths, curvature, loops, targets, options, Some((input, pull)))
+}
+
+fn compensate_inner(
+    mesh: &HalfedgeMesh,
+    lengths: &EdgeData<f64>,
+    curvature: &VertexData<f64>,
+    loops: &[DualLoop],
+    targets: &LoopTargets,
+    options: &CompensationOptions,
+    toward: Option<(&EdgeData<f64>, &Pull)>,
 ) -> Result<IntrinsicCompensation, CompensationError> {
     let gauge = validate(mesh, lengths, curvature, options)?;
     let step = TAU / f64::from(options.order);
@@ -97,68 +150,154 @@ pub fn compensate_with_flips(
     let angle_target: Vec<f64> = mesh.vertices().map(|v| TAU - curvature[v]).collect();
     let free: Vec<usize> = mesh.vertices().filter(|&v| mesh.is_referenced(v) && !gauge[v]).map(|v| v.index()).collect();
 
-    let zeros = vec![0.0; mesh.num_vertices()];
-    let mut flips = make_delaunay(&mut tri, &mut cycles, &zeros)?;
-    let mut state = State::of(&tri, &cycles, &free, &angle_target, &targets).map_err(|f| {
-        CompensationError::DegenerateTriangle { face: FaceId::new(f), residual: f64::INFINITY, iterations: 0 }
-    })?;
-    let mut iterations = 0;
-    let max_abs = |r: &[f64]| r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let norm = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>().sqrt();
-    while max_abs(&state.residual) > options.tolerance {
-        if iterations == options.max_iterations {
-            return Err(CompensationError::NotConverged {
-                iterations,
-                residual: max_abs(&state.residual),
-                tolerance: options.tolerance,
-            });
-        }
-        let solver_error = |source| CompensationError::Solver { iteration: iterations, source };
-        let mut system = System::new(&state.tri, state.rows.clone()).map_err(solver_error)?;
-        system.factorize(&state.tri, &state.angles).map_err(solver_error)?;
-        let delta = system.step(&state.residual).map_err(solver_error)?;
-        let current = norm(&state.residual);
-        let mut t = 1.0;
-        let mut accepted = None;
-        for _ in 0..=options.max_backtracks {
-            let mut trial = tri.clone();
-            let mut trial_cycles = cycles.clone();
-            for (e, d) in delta.iter().enumerate() {
-                trial.set_log_length(e, tri.log_length(e) + t * d);
+    // A pull's input metric lives on the same triangulation from the first flip on.
+    let mut shadow = match toward {
+        Some((input, _)) => {
+            if input.len() != mesh.num_edges() {
+                return Err(CompensationError::LengthCount { got: input.len(), expected: mesh.num_edges() });
             }
-            let n = make_delaunay(&mut trial, &mut trial_cycles, &zeros)?;
-            if let Ok(s) = State::of(&trial, &trial_cycles, &free, &angle_target, &targets) {
-                let r = norm(&s.residual);
-                if r <= (1.0 - 1e-4 * t) * current || max_abs(&s.residual) <= options.tolerance {
-                    accepted = Some((trial, trial_cycles, s, n));
-                    break;
+            let mut a = tri.clone();
+            for e in mesh.edges() {
+                let l = input[e];
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(CompensationError::InvalidLength { edge: e, value: l });
                 }
+                a.set_log_length(e.index(), l.ln());
             }
-            t *= 0.5;
+            vec![a]
         }
-        let Some((trial, trial_cycles, s, n)) = accepted else {
-            return Err(CompensationError::NotConverged {
-                iterations,
-                residual: max_abs(&state.residual),
-                tolerance: options.tolerance,
-            });
-        };
-        tri = trial;
-        cycles = trial_cycles;
-        state = s;
-        flips += n;
-        iterations += 1;
+        None => Vec::new(),
+    };
+    let zeros = vec![0.0; mesh.num_vertices()];
+    let mut refs: Vec<&mut IntrinsicTriangulation> = shadow.iter_mut().collect();
+    let mut flips = make_delaunay(&mut tri, &mut cycles, &mut refs, &zeros)?;
+    let problem = Problem { free: &free, angle_target: &angle_target, targets: &targets, options };
+    let solved = problem.solve(&mut tri, &mut cycles, &mut refs)?;
+    flips += solved.flips;
+    let mut iterations = solved.iterations;
+    let mut state = solved.state;
+    let mut pulled = None;
+    if let (Some((input, pull)), Some(input_shadow)) = (toward, shadow.pop()) {
+        let mut carried = Carried { start: tri.clone(), tri, cycles, input: input_shadow };
+        let p = super::pull::levels(mesh, input, &problem, &mut carried, state, pull)?;
+        (tri, cycles, state) = (carried.tri, carried.cycles, p.state);
+        iterations += p.iterations;
+        flips += p.flips;
+        pulled = Some(PullReport { start_distortion: p.start_distortion, levels: p.levels });
     }
-    finish(mesh, lengths, tri, cycles, state, &angle_target, &targets, iterations, flips)
+    let mut c = finish(mesh, lengths, tri, cycles, state, &angle_target, &targets, iterations, flips)?;
+    c.pull = pulled;
+    Ok(c)
+}
+
+/// The constraints of one compensation: the free vertices' angle sums and the loops' targets.
+pub(super) struct Problem<'a> {
+    pub(super) free: &'a [usize],
+    pub(super) angle_target: &'a [f64],
+    pub(super) targets: &'a [f64],
+    pub(super) options: &'a CompensationOptions,
+}
+
+/// What [`Problem::solve`] reached.
+pub(super) struct Solved {
+    pub(super) state: State,
+    pub(super) iterations: usize,
+    pub(super) flips: usize,
+}
+
+impl Problem<'_> {
+    /// The constraints' state on `tri`.
+    pub(super) fn state(&self, tri: &IntrinsicTriangulation, cycles: &[Vec<u32>]) -> Result<State, usize> {
+        State::of(tri, cycles, self.free, self.angle_target, self.targets)
+    }
+
+    /// Least-norm Newton steps with Delaunay flips from `tri` until every residual is within
+    /// the tolerance; `shadows` (other metrics on the same triangulation) are flipped along.
+    pub(super) fn solve(
+        &self,
+        tri: &mut IntrinsicTriangulation,
+        cycles: &mut Vec<Vec<u32>>,
+        shadows: &mut [&mut IntrinsicTriangulation],
+    ) -> Result<Solved, CompensationError> {
+        let options = self.options;
+        let zeros = vec![0.0; tri.num_vertices()];
+        let mut state = self.state(tri, cycles).map_err(|f| CompensationError::DegenerateTriangle {
+            face: FaceId::new(f),
+            residual: f64::INFINITY,
+            iterations: 0,
+        })?;
+        let mut iterations = 0;
+        let mut flips = 0;
+        while max_abs(&state.residual) > options.tolerance {
+            if iterations == options.max_iterations {
+                return Err(CompensationError::NotConverged {
+                    iterations,
+                    residual: max_abs(&state.residual),
+                    tolerance: options.tolerance,
+                });
+            }
+            let solver_error = |source| CompensationError::Solver { iteration: iterations, source };
+            let mut system = System::new(&state.tri, state.rows.clone()).map_err(solver_error)?;
+            system.factorize(&state.tri, &state.angles).map_err(solver_error)?;
+            let delta = system.step(&state.residual).map_err(solver_error)?;
+            let current = norm(&state.residual);
+            let mut t = 1.0;
+            let mut accepted = None;
+            for _ in 0..=options.max_backtracks {
+                let mut trial = tri.clone();
+                let mut trial_cycles = cycles.clone();
+                let mut trial_shadows: Vec<IntrinsicTriangulation> = shadows.iter().map(|s| (**s).clone()).collect();
+                for (e, d) in delta.iter().enumerate() {
+                    trial.set_log_length(e, tri.log_length(e) + t * d);
+                }
+                let mut refs: Vec<&mut IntrinsicTriangulation> = trial_shadows.iter_mut().collect();
+                let n = make_delaunay(&mut trial, &mut trial_cycles, &mut refs, &zeros)?;
+                if let Ok(s) = self.state(&trial, &trial_cycles) {
+                    let r = norm(&s.residual);
+                    if r <= (1.0 - 1e-4 * t) * current || max_abs(&s.residual) <= options.tolerance {
+                        accepted = Some((trial, trial_cycles, trial_shadows, s, n));
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            let Some((trial, trial_cycles, trial_shadows, s, n)) = accepted else {
+                return Err(CompensationError::NotConverged {
+                    iterations,
+                    residual: max_abs(&state.residual),
+                    tolerance: options.tolerance,
+                });
+            };
+            *tri = trial;
+            *cycles = trial_cycles;
+            for (a, t) in shadows.iter_mut().zip(trial_shadows) {
+                **a = t;
+            }
+            state = s;
+            flips += n;
+            iterations += 1;
+        }
+        Ok(Solved { state, iterations, flips })
+    }
+}
+
+/// `max |r_i|`.
+pub(super) fn max_abs(r: &[f64]) -> f64 {
+    r.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// `‖r‖₂`.
+fn norm(r: &[f64]) -> f64 {
+    r.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// The constraints and their residuals on one triangulation.
-struct State {
-    tri: Tri,
-    angles: Vec<f64>,
-    rows: Vec<Vec<(u32, f64)>>,
-    residual: Vec<f64>,
-    rotations: Vec<f64>,
+pub(super) struct State {
+    pub(super) tri: Tri,
+    pub(super) angles: Vec<f64>,
+    pub(super) rows: Vec<Vec<(u32, f64)>>,
+    pub(super) residual: Vec<f64>,
+    pub(super) rotations: Vec<f64>,
 }
 
 impl State {
@@ -192,9 +331,10 @@ impl State {
 }
 
 /// Ptolemy flips until every edge is Delaunay, carrying the loops; returns the flips made.
-fn make_delaunay(
+pub(super) fn make_delaunay(
     tri: &mut IntrinsicTriangulation,
     cycles: &mut [Vec<u32>],
+    shadows: &mut [&mut IntrinsicTriangulation],
     u: &[f64],
 ) -> Result<usize, CompensationError> {
     let cap = 100 * tri.num_edges() + 1000;
@@ -213,6 +353,11 @@ fn make_delaunay(
             *c = through_flip(tri, e, c).ok_or(CompensationError::LoopVanished { edge: e })?;
         }
         tri.flip_ptolemy(e);
+        for a in shadows.iter_mut() {
+            // The same combinatorics, so the same edge is flippable; its Ptolemy length is the
+            // shadow metric's coordinate of the new diagonal.
+            a.flip_ptolemy(e);
+        }
         done += 1;
         let a = 2 * e as u32;
         let b = a ^ 1;
@@ -267,5 +412,6 @@ fn finish(
         max_log_change,
         iterations,
         flips,
+        pull: None,
     })
 }

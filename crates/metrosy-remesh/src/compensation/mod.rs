@@ -47,11 +47,13 @@ mod angles;
 mod carry;
 mod error;
 mod flips;
+pub mod pull;
 mod system;
 mod tri;
 
 pub use error::CompensationError;
-pub use flips::{IntrinsicCompensation, compensate_with_flips};
+pub use flips::{IntrinsicCompensation, PullReport, compensate_with_flips, compensate_with_flips_toward};
+pub use pull::{Pull, PullLevel, corner_distortion};
 
 use angles::{LoopForm, corner_angles};
 use metrosy_holonomy::DualLoop;

@@ -146,6 +146,17 @@ impl System {
         self.solver.factorize_values(&self.normal)
     }
 
+    /// `J d` for a change `d` of the log lengths (one per edge).
+    pub(super) fn apply(&self, d: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.rows.len()];
+        for (e, de) in d.iter().enumerate().take(self.column_ptr.len() - 1) {
+            for &(r, p) in &self.column[self.column_ptr[e]..self.column_ptr[e + 1]] {
+                out[r] += self.values[p] * de;
+            }
+        }
+        out
+    }
+
     /// The least-norm step `δ = −Jᵀ (J Jᵀ)⁻¹ F` for the residuals `F` (one per row), on the
     /// last factorization.
     pub(super) fn step(&self, residual: &[f64]) -> Result<Vec<f64>, SolverError> {
@@ -191,12 +202,7 @@ mod tests {
         system.factorize(&tri, &a).unwrap();
         // J d against central differences, for a pseudo-random direction d.
         let d: Vec<f64> = (0..lam.len()).map(|i| ((i * 7919) % 13) as f64 / 13.0 - 0.5).collect();
-        let mut jd = vec![0.0; system.rows.len()];
-        for (e, de) in d.iter().enumerate() {
-            for &(r, p) in &system.column[system.column_ptr[e]..system.column_ptr[e + 1]] {
-                jd[r] += system.values[p] * de;
-            }
-        }
+        let jd = system.apply(&d);
         let eps = 1e-6;
         let at = |s: f64| {
             let l: Vec<f64> = lam.iter().zip(&d).map(|(x, y)| x + s * y).collect();
