@@ -10,10 +10,10 @@ use metrosy::mesh::nalgebra::Point3;
 use metrosy::remesh::compensation::Pull;
 use metrosy::remesh::cone_shift::{ConeShift, ShiftOptions, shift_cones};
 use metrosy::remesh::quantize::Quantization;
-use metrosy::remesh::{Lattice, LoopTurning, RemeshError, RemeshOptions, Size, output, remesh, remesh_with_loops};
+use metrosy::remesh::{Lattice, LoopTurning, RemeshError, RemeshOptions, Size, output, remesh_with_loops};
 use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
 use metrosy::rosy::io::format_sings;
-use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, render};
+use metrosy_render::{Marker, Polyline, RenderOptions, Rgba, Scene, Views, render};
 use std::collections::HashSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -95,7 +95,8 @@ pub(crate) struct RemeshArgs {
     /// with the cone metric's scale) toward the input's own edge lengths (quads of uniform
     /// size, less square): the largest weight w of the aim (1 − w)·conformal + w·input, 0 to 1,
     /// reached in levels while --max-corner-distortion holds; 0 keeps the conformal cone metric
-    /// (report.json `route.pull`).
+    /// (report.json `route.pull`). When the pulled metric's remesh is refused, it is remeshed
+    /// once more without the pull (`route.pull_refused`).
     #[arg(long, default_value_t = DEFAULT_ISOMETRIC)]
     isometric: f64,
     /// The pull toward the input's lengths stops before the metric's mean corner distortion (a
@@ -144,16 +145,22 @@ fn pull(args: &RemeshArgs) -> Result<Option<Pull>, CliError> {
     Ok((w > 0.0).then(|| Pull::DEFAULT.with_max_weight(w).with_max_corner_distortion(budget)))
 }
 
-fn failure(e: RemeshError) -> CliError {
-    let code = match e {
+/// Whether the remesher refused the user's input itself (spec, cones, boundary, components, an
+/// option, loops) rather than failing on the way.
+fn input_error(e: &RemeshError) -> bool {
+    matches!(
+        e,
         RemeshError::Spec(_)
-        | RemeshError::Cone(_)
-        | RemeshError::Boundary { .. }
-        | RemeshError::Components { .. }
-        | RemeshError::Option { .. }
-        | RemeshError::LoopTurning(_) => 2,
-        _ => 1,
-    };
+            | RemeshError::Cone(_)
+            | RemeshError::Boundary { .. }
+            | RemeshError::Components { .. }
+            | RemeshError::Option { .. }
+            | RemeshError::LoopTurning(_)
+    )
+}
+
+fn failure(e: RemeshError) -> CliError {
+    let code = if input_error(&e) { 2 } else { 1 };
     CliError { message: format!("remesh: {e}"), code }
 }
 
@@ -176,7 +183,7 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
         (None, Some(n)) => Size::Faces(n),
         (None, None) => Size::Faces(2000),
     };
-    let (r, auto) = match &args.spec {
+    let (r, auto, pull_refused) = match &args.spec {
         Some(path) => {
             // A .sings or a JSON spec; the JSON spec's loops (turning numbers in units of 2π/N)
             // become the compensation's loop targets (metrosy::remesh::loop_turning).
@@ -192,11 +199,13 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
                 .with_size(size)
                 .with_quantization(args.quantization.strategy())
                 .with_pull(pull(args)?);
-            (remesh_with_loops(&mesh, &cone_spec, &loops, &options).map_err(failure)?, None)
+            let (r, refusal) = remesh_pulled(&mesh, &cone_spec, &loops, &options, quiet).map_err(failure)?;
+            (r, None, refusal)
         }
         None => {
-            let (r, auto) = remesh_auto(&mesh, lattice, size, args, quiet)?;
-            (r, Some(auto))
+            let (r, mut auto) = remesh_auto(&mesh, lattice, size, args, quiet)?;
+            let refusal = auto.pull_refused.take();
+            (r, Some(auto), refusal)
         }
     };
     let mut out = Outputs::default();
@@ -204,6 +213,9 @@ pub(crate) fn run(args: &RemeshArgs, quiet: bool) -> Result<ExitCode, CliError> 
     // On the mesh the remesh ran on: the input, or the input split where the metric folded it.
     out.add("param.obj", output::param_obj_on(r.surface(&mesh), &r.flat.connectivity, &r.layout, &r.quantized));
     let mut report = report(&mesh, &r, lattice);
+    if let Some(refusal) = &pull_refused {
+        report["route"]["pull_refused"] = serde_json::to_value(refusal)?;
+    }
     if let Some(tried) = &auto {
         let a = &tried.cones;
         report["auto_cones"] = serde_json::to_value(a.summary())?;
@@ -271,6 +283,42 @@ struct AutoTried {
     refused: Vec<RefusedTry>,
     /// How the cones were moved for the handle loops (genus ≥ 1, unless `--no-cone-shift`).
     shift: Option<ConeShift>,
+    /// The pulled metric's remesh refused, remeshed without the pull ([`remesh_pulled`]).
+    pull_refused: Option<PullRefused>,
+}
+
+/// A remesh of the pulled metric that was refused; the command remeshed without the pull.
+#[derive(serde::Serialize)]
+struct PullRefused {
+    /// Why.
+    error: String,
+    /// Seconds it took.
+    seconds: f64,
+}
+
+/// Remeshes with `options` (their pull toward the input's lengths, if any); when a pulled
+/// metric's remesh is refused for anything but the input itself (a fold, a point that cannot be
+/// located, an invalid output: the pull makes the metric less conformal and can fold input
+/// faces), once more without the pull — the paper's conformal metric — and the refusal beside.
+fn remesh_pulled(
+    mesh: &SurfaceMesh,
+    spec: &metrosy::metric::ConeSpec,
+    loops: &[LoopTurning],
+    options: &RemeshOptions,
+    quiet: bool,
+) -> Result<(metrosy::remesh::Remesh, Option<PullRefused>), RemeshError> {
+    let start = std::time::Instant::now();
+    match remesh_with_loops(mesh, spec, loops, options) {
+        Err(e) if options.pull.is_some() && !input_error(&e) => {
+            if !quiet {
+                outln!("remesh: with the metric pulled toward the input's lengths: {e}: remeshing without the pull");
+            }
+            let refused = PullRefused { error: e.to_string(), seconds: start.elapsed().as_secs_f64() };
+            let r = remesh_with_loops(mesh, spec, loops, &options.with_pull(None))?;
+            Ok((r, Some(refused)))
+        }
+        other => other.map(|r| (r, None)),
+    }
 }
 
 /// A try of `--max-log-scale` refused by the remesher.
@@ -342,9 +390,10 @@ fn remesh_auto(
         if !last {
             options = options.with_quantize(options.quantize.with_stiffening(EARLY_STIFFENING));
         }
-        match remesh(mesh, &cone_spec, &options) {
-            Ok(r) => {
-                return Ok((r, AutoTried { cones: auto, bound: low.then_some(bound), cones_time, refused, shift }));
+        match remesh_pulled(mesh, &cone_spec, &[], &options, quiet) {
+            Ok((r, pull_refused)) => {
+                let bound = low.then_some(bound);
+                return Ok((r, AutoTried { cones: auto, bound, cones_time, refused, shift, pull_refused }));
             }
             Err(e @ (RemeshError::FlippedTriangles { .. } | RemeshError::InvalidOutput(_))) if !last => {
                 if !quiet {
@@ -525,6 +574,9 @@ fn route(r: &metrosy::remesh::Remesh) -> serde_json::Value {
                 "corner_distortion_deg": l.corner_distortion, "kept": l.kept,
             })).collect::<Vec<_>>(),
         })),
+        // Why a pull asked for was not made (it starts from the flat cone metric on the input
+        // triangulation), if it was not.
+        "pull_skipped": t.pull_skipped,
         // The input split where its faces folded in the metric (metrosy::remesh::unfold): the
         // faces of the mesh remeshed, and per round what asked for it and what was split.
         "unfold": {
@@ -564,7 +616,9 @@ fn picture(input: &SurfaceMesh, r: &metrosy::remesh::Remesh) -> Result<Vec<u8>, 
             scene = scene.with_marker(Marker { position: r.mesh.positions[i], color, radius: 6.0 });
         }
     }
-    let image = render(&scene, &RenderOptions::default().with_size(1600, 800))
+    // The input's views, so that remeshes of one mesh are drawn from the same sides.
+    let views = Views::auto_for(input);
+    let image = render(&scene, &RenderOptions::default().with_size(1600, 800).with_views(views))
         .map_err(|e| CliError::input(format!("cannot render: {e}")))?;
     image.to_png().map_err(|e| CliError::input(format!("cannot encode the picture: {e}")))
 }

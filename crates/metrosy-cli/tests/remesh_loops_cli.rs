@@ -70,6 +70,10 @@ fn torus_spec_loops_give_the_turning_numbers() {
             route["loop_turning"].as_array().unwrap().iter().map(|l| l["prescribed"].as_i64().unwrap()).collect();
         assert_eq!(given, choice.to_vec(), "{name}");
         assert!(route["max_loop_residual"].as_f64().unwrap() <= 1e-10);
+        // The default's pull toward the input's lengths: made, or its remesh refused and the
+        // conformal metric remeshed instead, said in the report.
+        let refused = route["pull_refused"]["error"].is_string();
+        assert!(route["pull"].is_object() != refused, "{name}: {route}");
     }
 }
 

@@ -66,6 +66,14 @@ fn genus_two_with_cones_is_compensated() {
     assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
     assert!(route["max_loop_residual"].as_f64().unwrap() <= 1e-10);
     assert!(route["flips"].as_u64().unwrap() > 0);
+    // The default's pull toward the input's lengths: from the cone metric, never leaving the
+    // corners worse than the budget or than the compensation left them.
+    let pull = &route["pull"];
+    let f = |k: &str| pull[k].as_f64().unwrap_or_else(|| panic!("{k} in {pull}"));
+    let bound = f("max_corner_distortion_deg").max(f("start_corner_distortion_deg"));
+    assert!(f("corner_distortion_deg") <= bound, "{pull}");
+    let kept = pull["levels"].as_array().unwrap().iter().filter(|l| l["kept"] == true).count();
+    assert_eq!(kept > 0, f("weight") > 0.0, "{pull}");
 }
 
 #[test]
@@ -84,16 +92,12 @@ fn bimba_takes_the_intrinsic_route() {
     assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
     assert!(route["flips"].as_u64().unwrap() > 0);
     assert!(route["pull"].is_null());
-    // The default pulls the metric toward the input's lengths: the compensated route (no loops on
-    // genus 0), the same counts, a weight kept within the corner budget.
-    let report = remesh_and_check(mesh.to_str().unwrap(), &spec, &dir.0.join("pulled"), 2, &[]);
+    // The default asks for a pull toward the input's lengths, which starts from the flat cone
+    // metric on the input triangulation: there is none here, so the route is the same, and the
+    // report says why it was not pulled.
+    let report = remesh_and_check(mesh.to_str().unwrap(), &spec, &dir.0.join("default"), 2, &[]);
     let route = &report["route"];
-    assert_eq!(route["kind"], "Compensated");
-    assert_eq!(route["loops"], 0);
-    assert!(route["max_angle_residual"].as_f64().unwrap() <= 1e-10);
-    let pull = &route["pull"];
-    let budget = pull["max_corner_distortion_deg"].as_f64().unwrap();
-    assert!(pull["corner_distortion_deg"].as_f64().unwrap() <= budget, "{pull}");
-    let kept = pull["levels"].as_array().unwrap().iter().filter(|l| l["kept"] == true).count();
-    assert_eq!(kept > 0, pull["weight"].as_f64().unwrap() > 0.0, "{pull}");
+    assert_eq!(route["kind"], "Intrinsic");
+    assert!(route["pull"].is_null());
+    assert!(route["pull_skipped"].as_str().unwrap().contains("no flat cone metric on the input triangulation"));
 }

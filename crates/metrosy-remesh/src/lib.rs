@@ -20,7 +20,7 @@
 //! | [`output`] | OBJ text of the remesh and of the parametrization |
 //! | [`pipeline`] | [`remesh`]: all of the above on the input triangulation |
 //! | [`cone_shift`] | cones moved so that the handle loops turn by lattice rotations (less left to compensate) |
-//! | [`compensation`] | metric compensation: the handles' rotations into the lattice's group (with or without flips) |
+//! | [`compensation`] | metric compensation: the handles' rotations into the lattice's group (with or without flips); the metric pulled toward the input's lengths within a corner budget ([`compensation::pull`]) |
 //! | [`locate`] | where a point of an intrinsic (flipped) triangulation lies on the input surface |
 //! | [`intrinsic`] | the intrinsic route: a flat triangulation from an intrinsic one, its surface map |
 //! | [`loop_turning`] | loop targets of the compensation from a designed field's turning numbers |

@@ -89,6 +89,9 @@ pub struct RouteReport {
     /// The pull toward the input's lengths ([`flat_metric_toward`]) and what it did; `None`
     /// without one.
     pub pull: Option<(Pull, PullReport)>,
+    /// Why a pull that was asked for was not made: it starts from the flat cone metric on the
+    /// input triangulation (the conformal end of its aim), and there was none.
+    pub pull_skipped: Option<String>,
 }
 
 /// The surface map of a route.
@@ -153,7 +156,9 @@ pub fn flat_metric_with_loops<'a>(
 
 /// [`flat_metric_with_loops`], with cones pulled toward the input's lengths by `pull` (the
 /// compensated route on every genus, then [`crate::compensation::pull`]); `None` or a weight of
-/// 0 is [`flat_metric_with_loops`].
+/// 0 is [`flat_metric_with_loops`]. The pull starts from the flat cone metric on the input
+/// triangulation: where that needs flips (or its compensation does not converge), the metric
+/// is the unpulled route's and [`RouteReport::pull_skipped`] says why.
 pub fn flat_metric_toward<'a>(
     mesh: &'a SurfaceMesh,
     spec: &ConeSpec,
@@ -166,10 +171,21 @@ pub fn flat_metric_toward<'a>(
     if !loops.is_empty() && mesh.genus() == 0 {
         return Err(crate::loop_turning::LoopTurningError::GenusZero { count: loops.len() }.into());
     }
+    if let Some(p) = pull {
+        p.check().map_err(RemeshError::Compensation)?;
+    }
     let pull = pull.filter(|p| p.max_weight > 0.0 && has_cones);
     let on_input = FlatTriangulation::on_input(mesh, spec, limit);
-    if (mesh.genus() > 0 && (has_cones || !loops.is_empty())) || pull.is_some() {
-        return compensated(mesh, spec, lattice, on_input, limit, loops, has_cones, pull);
+    let skipped = match (&on_input, pull) {
+        (Err(e), Some(_)) => Some(format!("no flat cone metric on the input triangulation to pull from ({e})")),
+        _ => None,
+    };
+    if (mesh.genus() > 0 && (has_cones || !loops.is_empty())) || (pull.is_some() && on_input.is_ok()) {
+        let mut routed = compensated(mesh, spec, lattice, on_input, limit, loops, has_cones, pull)?;
+        if routed.report.pull_skipped.is_none() {
+            routed.report.pull_skipped = skipped;
+        }
+        return Ok(routed);
     }
     let refusal = match on_input {
         Ok(flat) => {
@@ -188,6 +204,7 @@ pub fn flat_metric_toward<'a>(
                 loop_turning: Vec::new(),
                 layout_loops: Vec::new(),
                 pull: None,
+                pull_skipped: None,
             };
             return Ok(Routed { flat, surface: RouteSurface::Input(InputSurface::new(mesh)), report });
         }
@@ -226,6 +243,7 @@ pub fn flat_metric_toward<'a>(
         loop_turning: Vec::new(),
         layout_loops: Vec::new(),
         pull: None,
+        pull_skipped: skipped,
     };
     Ok(Routed { flat, surface: RouteSurface::Located(Box::new(LocatedSurface::new(locator))), report })
 }
@@ -244,6 +262,7 @@ fn compensated<'a>(
     pull: Option<&Pull>,
 ) -> Result<Routed<'a>, RemeshError> {
     let input = mesh.edge_lengths();
+    let asked = pull.is_some();
     let options = CompensationOptions::default().with_order(lattice.order());
     let input_refusal = on_input.as_ref().err().map(ToString::to_string);
     let mut starts = Vec::new();
@@ -257,6 +276,8 @@ fn compensated<'a>(
         let planned = plan(mesh, &lengths, &basis, given, lattice.order(), has_cones)?;
         let loops: Vec<DualLoop> = planned.loops;
         let (target, targets) = (spec.target(), &planned.targets);
+        // Only the cone metric is a conformal end for the pull's aim.
+        let pull = pull.filter(|_| start == CompensationStart::ConeMetric);
         let c = match pull {
             Some(p) => compensate_with_flips_toward(mesh, &lengths, &input, target, &loops, targets, &options, p),
             None => compensate_with_flips(mesh, &lengths, target, &loops, targets, &options),
@@ -335,6 +356,8 @@ fn compensated<'a>(
             loop_turning: planned.turning,
             layout_loops: on_glued(&c.triangulation, &c.loops),
             pull: pull.zip(c.pull.clone()).map(|(p, r)| (*p, r)),
+            pull_skipped: (asked && pull.is_none())
+                .then(|| "the compensation did not converge from the flat cone metric: started from the input's lengths, not pulled".to_string()),
         };
         return Ok(Routed { flat, surface: RouteSurface::Located(Box::new(LocatedSurface::new(locator))), report });
     }

@@ -40,6 +40,14 @@ pub enum Views {
     Custom(Vec<View>),
 }
 
+impl Views {
+    /// The views [`Views::Auto`] chooses for `mesh`, fixed: to draw another mesh of the same
+    /// shape (a remesh of it) from the same sides.
+    pub fn auto_for(mesh: &SurfaceMesh) -> Self {
+        Views::Custom(auto_views(mesh))
+    }
+}
+
 /// Principal axes of the referenced vertices, largest spread first.
 pub(crate) fn principal_axes(mesh: &SurfaceMesh) -> (Point3<f64>, [Vector3<f64>; 3]) {
     let pts: Vec<Vector3<f64>> =

@@ -139,6 +139,15 @@ pub enum CompensationError {
         /// The intrinsic edge.
         edge: usize,
     },
+    /// A [`super::Pull`] option out of its range (`max_weight` in [0, 1], `levels` ≥ 1,
+    /// `max_corner_distortion` ≥ 0, `tolerance` ≥ 0).
+    #[error("pull option {name} = {value} is out of its range")]
+    PullOption {
+        /// The option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The normal equations `J Jᵀ y = F` could not be solved (the constraints are dependent:
     /// e.g. two loops of the same homology class).
     #[error("the normal equations failed at iteration {iteration}: {source}")]

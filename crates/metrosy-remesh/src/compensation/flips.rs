@@ -152,7 +152,8 @@ fn compensate_inner(
 
     // A pull's input metric lives on the same triangulation from the first flip on.
     let mut shadow = match toward {
-        Some((input, _)) => {
+        Some((input, pull)) => {
+            pull.check()?;
             if input.len() != mesh.num_edges() {
                 return Err(CompensationError::LengthCount { got: input.len(), expected: mesh.num_edges() });
             }

@@ -79,6 +79,26 @@ impl Pull {
     }
 }
 
+impl Pull {
+    /// Each option within its range, or [`CompensationError::PullOption`] naming it.
+    pub fn check(&self) -> Result<(), CompensationError> {
+        let bad = |name, value| Err(CompensationError::PullOption { name, value });
+        if !(0.0..=1.0).contains(&self.max_weight) {
+            return bad("max_weight", self.max_weight);
+        }
+        if self.levels == 0 {
+            return bad("levels", 0.0);
+        }
+        if self.max_corner_distortion.is_nan() || self.max_corner_distortion < 0.0 {
+            return bad("max_corner_distortion", self.max_corner_distortion);
+        }
+        if self.tolerance.is_nan() || self.tolerance < 0.0 {
+            return bad("tolerance", self.tolerance);
+        }
+        Ok(())
+    }
+}
+
 impl Default for Pull {
     fn default() -> Self {
         Self::DEFAULT
@@ -151,11 +171,11 @@ pub(super) fn levels(
     pull: &Pull,
 ) -> Result<Pulled, CompensationError> {
     let (mut iterations, mut flips, mut done) = (0, 0, Vec::new());
-    let start_distortion = corner_distortion(mesh, input, &carried.chords());
+    let start_distortion = distortion_of(mesh, input, &carried.chords());
     let mut distortion = start_distortion;
-    let n = pull.levels.max(1);
+    let n = pull.levels;
     for i in 1..=n {
-        let w = pull.max_weight.clamp(0.0, 1.0) * i as f64 / n as f64;
+        let w = pull.max_weight * i as f64 / n as f64;
         let before = (carried.clone(), iterations, flips);
         let mut level =
             PullLevel { weight: w, rms_to_aim: Vec::new(), iterations: 0, corner_distortion: 0.0, kept: true };
@@ -201,7 +221,7 @@ pub(super) fn levels(
         if !moved {
             break;
         }
-        level.corner_distortion = corner_distortion(mesh, input, &carried.chords());
+        level.corner_distortion = distortion_of(mesh, input, &carried.chords());
         // Beyond the budget only counts when the level made the corners worse: a compensation
         // that already distorts more than the budget may still be pulled toward less.
         if level.corner_distortion > pull.max_corner_distortion.max(distortion) {
@@ -223,14 +243,40 @@ pub(super) fn levels(
     Ok(Pulled { state, iterations, flips, levels: done, start_distortion })
 }
 
-/// The mean corner error, degrees, that the metric `new` (lengths of the input's edges: their
-/// chords) gives a right angle drawn on the input surface: per input face the linear map from
-/// its input triangle to its triangle in `new`, with singular values `σ₁ ≥ σ₂`, turns a right
-/// angle whose first side makes the angle θ with the major axis into
-/// `acos((1 − K²) sin θ cos θ / (|(K cos θ, sin θ)| |(−K sin θ, cos θ)|))`, `K = σ₁/σ₂`; its
-/// deviation from 90° is averaged over θ (16 points) and over the faces by input area. Faces
-/// whose chords make no triangle are left out.
-pub fn corner_distortion(mesh: &metrosy_mesh::HalfedgeMesh, input: &EdgeData<f64>, new: &EdgeData<f64>) -> f64 {
+/// The mean corner error, degrees, that the metric `new` (lengths of the input's edges, e.g.
+/// [`super::IntrinsicCompensation::lengths`], their chords) gives a right angle drawn on the
+/// input surface: per input face the linear map from its `input` triangle to its triangle in
+/// `new`, with singular values `σ₁ ≥ σ₂`, turns a right angle at the angle θ to its major axis by
+/// `atan(β |sin 2θ|)`, `β = (K² − 1)/(2K)`, `K = σ₁/σ₂`; that is averaged over θ and over the
+/// faces by input area. Faces whose lengths make no triangle in `new` are left out (where the
+/// metric folds an input face — [`super::IntrinsicCompensation::folded_faces`] — its chords
+/// may make none: the measure then says nothing about that face).
+///
+/// ```
+/// use metrosy_mesh::shapes;
+/// use metrosy_remesh::compensation::corner_distortion;
+///
+/// let mesh = shapes::icosphere(2);
+/// let input = mesh.edge_lengths();
+/// // A uniform scaling keeps every angle.
+/// let scaled = metrosy_mesh::EdgeData::from_vec(input.iter().map(|(_, l)| 3.0 * l).collect());
+/// assert!(corner_distortion(&mesh, &input, &scaled).unwrap() < 1e-9);
+/// ```
+pub fn corner_distortion(
+    mesh: &HalfedgeMesh,
+    input: &EdgeData<f64>,
+    new: &EdgeData<f64>,
+) -> Result<f64, CompensationError> {
+    for l in [input, new] {
+        if l.len() != mesh.num_edges() {
+            return Err(CompensationError::LengthCount { got: l.len(), expected: mesh.num_edges() });
+        }
+    }
+    Ok(distortion_of(mesh, input, new))
+}
+
+/// [`corner_distortion`] for lengths known to fit the mesh.
+fn distortion_of(mesh: &HalfedgeMesh, input: &EdgeData<f64>, new: &EdgeData<f64>) -> f64 {
     let (mut sum, mut area) = (0.0, 0.0);
     for f in mesh.faces() {
         let a = metrosy_mesh::intrinsic::face_lengths(mesh, input, f);
@@ -298,4 +344,63 @@ fn right_angle_error(k: f64) -> f64 {
         .map(|&(x, w)| w * ((beta * (quarter * (1.0 + x)).sin()).atan() + (beta * (quarter * (1.0 - x)).sin()).atan()))
         .sum();
     (0.5 * sum).to_degrees()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use metrosy_mesh::shapes;
+    use nalgebra::Point3;
+
+    /// The mean |angle − 90°| of right angles under diag(k, 1), by 100000 orientations and atan2.
+    fn brute(k: f64) -> f64 {
+        let n = 100_000;
+        (0..n)
+            .map(|i| {
+                let t = std::f64::consts::PI * (i as f64 + 0.5) / n as f64;
+                let (s, c) = t.sin_cos();
+                let (u, v) = ((k * c, s), (-k * s, c));
+                let a = (u.0 * v.1 - u.1 * v.0).atan2(u.0 * v.0 + u.1 * v.1);
+                (a.to_degrees().abs() - 90.0).abs()
+            })
+            .sum::<f64>()
+            / n as f64
+    }
+
+    #[test]
+    fn a_stretch_distorts_corners_as_the_brute_force_mean_says() {
+        let sphere = shapes::icosphere(2);
+        let input = sphere.edge_lengths();
+        // A flat grid under the linear map diag(5k, 5): every face's map is diag(k, 1) up to scale.
+        let grid = shapes::grid(6);
+        for k in [1.0, 1.3, 2.0] {
+            let stretched = grid.positions().iter().map(|(_, p)| Point3::new(5.0 * k * p.x, 5.0 * p.y, p.z)).collect();
+            let mapped = grid.with_positions(metrosy_mesh::VertexData::from_vec(stretched)).unwrap();
+            let d = corner_distortion(&grid, &grid.edge_lengths(), &mapped.edge_lengths()).unwrap();
+            let expected = brute(k);
+            assert!((d - expected).abs() < 1e-4, "k = {k}: {d} vs {expected}");
+        }
+        // Sizes alone change no angle; the wrong number of lengths is an error naming both.
+        let doubled = EdgeData::from_vec(input.iter().map(|(_, l)| 2.0 * l).collect());
+        assert!(corner_distortion(&sphere, &input, &doubled).unwrap() < 1e-9);
+        let short = EdgeData::from_vec(vec![1.0; 3]);
+        let e = corner_distortion(&sphere, &input, &short).unwrap_err();
+        assert_eq!(e, CompensationError::LengthCount { got: 3, expected: sphere.num_edges() });
+    }
+
+    #[test]
+    fn pull_options_out_of_range_are_named() {
+        assert!(Pull::DEFAULT.check().is_ok());
+        for (p, name) in [
+            (Pull::DEFAULT.with_max_weight(1.5), "max_weight"),
+            (Pull::DEFAULT.with_max_weight(f64::NAN), "max_weight"),
+            (Pull::DEFAULT.with_levels(0, 1), "levels"),
+            (Pull::DEFAULT.with_max_corner_distortion(-1.0), "max_corner_distortion"),
+        ] {
+            match p.check() {
+                Err(CompensationError::PullOption { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+    }
 }
