@@ -89,8 +89,9 @@ pub fn compensate_with_flips(
 }
 
 /// [`compensate_with_flips`] from `lengths` (e.g. the flat cone metric), then pulled toward
-/// `input` (the input's own lengths) by [`Pull`]'s rounds ([`super::pull`]): the same
-/// constraints, sizes more uniform on the surface, angles less conformal.
+/// `input` (the input's own lengths) by [`Pull`]'s levels ([`super::pull`]; what they did in
+/// [`IntrinsicCompensation::pull`]): the same constraints, sizes more uniform on the surface,
+/// angles less conformal.
 #[allow(clippy::too_many_arguments)]
 pub fn compensate_with_flips_toward(
     mesh: &HalfedgeMesh,
