@@ -179,6 +179,18 @@ impl SpdSolver {
         row_idx: Vec<usize>,
         pinned: &[usize],
     ) -> Result<Self, SolverError> {
+        Self::from_columns_seeded(n, col_ptr, row_idx, pinned, None)
+    }
+
+    /// [`SpdSolver::from_columns`] seeded as [`SpdSolver::new_seeded`] by an earlier analysis's
+    /// ordering, if given.
+    pub fn from_columns_seeded(
+        n: usize,
+        col_ptr: Vec<usize>,
+        row_idx: Vec<usize>,
+        pinned: &[usize],
+        seed: Option<&FillOrdering>,
+    ) -> Result<Self, SolverError> {
         let bad = |column: usize, why: &'static str| SolverError::BadPattern { column, size: n, why };
         if col_ptr.len() != n + 1 || col_ptr.first() != Some(&0) || col_ptr.last() != Some(&row_idx.len()) {
             return Err(bad(0, "col_ptr must have n + 1 entries from 0 to the number of rows stored"));
@@ -197,7 +209,7 @@ impl SpdSolver {
             }
         }
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        Self::new(symbolic.as_ref(), pinned)
+        Self::analysed(symbolic.as_ref(), pinned, seed)
     }
 
     /// The vertex Laplacian of `weights` on `mesh` (`L_ii = Σ_j w_ij`, `L_ij = −w_ij`) with

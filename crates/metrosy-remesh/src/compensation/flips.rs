@@ -230,6 +230,10 @@ impl Problem<'_> {
         })?;
         let mut iterations = 0;
         let mut flips = 0;
+        // The system of the last step, kept while no flip changes the pattern (its rows and the
+        // normal matrix's analysis depend on the triangulation only).
+        let mut kept: Option<System> = None;
+        let mut seed: Option<metrosy_sparse::FillOrdering> = None;
         while max_abs(&state.residual) > options.tolerance {
             if iterations == options.max_iterations {
                 return Err(CompensationError::NotConverged {
@@ -239,7 +243,10 @@ impl Problem<'_> {
                 });
             }
             let solver_error = |source| CompensationError::Solver { iteration: iterations, source };
-            let mut system = System::new(&state.tri, state.rows.clone()).map_err(solver_error)?;
+            let mut system = match kept.take() {
+                Some(s) => s,
+                None => System::seeded(&state.tri, state.rows.clone(), seed.as_ref()).map_err(solver_error)?,
+            };
             system.factorize(&state.tri, &state.angles).map_err(solver_error)?;
             let delta = system.step(&state.residual).map_err(solver_error)?;
             let current = norm(&state.residual);
@@ -278,6 +285,11 @@ impl Problem<'_> {
             state = s;
             flips += n;
             iterations += 1;
+            if n == 0 {
+                kept = Some(system);
+            } else {
+                seed = Some(system.ordering().clone());
+            }
         }
         Ok(Solved { state, iterations, flips })
     }

@@ -10,7 +10,7 @@
 
 use super::angles::corner_gradient;
 use super::tri::Tri;
-use metrosy_sparse::{SolverError, SpdSolver};
+use metrosy_sparse::{FillOrdering, SolverError, SpdSolver};
 
 /// `J`, `J Jᵀ` and the solver of the normal equations, on one triangulation.
 #[derive(Debug)]
@@ -35,6 +35,18 @@ pub(crate) struct System {
 impl System {
     /// Builds the patterns and analyses the normal matrix.
     pub(super) fn new(tri: &Tri, rows: Vec<Vec<(u32, f64)>>) -> Result<Self, SolverError> {
+        Self::seeded(tri, rows, None)
+    }
+
+    /// [`System::new`], the normal matrix's analysis seeded by an earlier system's ordering
+    /// ([`System::ordering`]) of the same constraints: after a few flips the pattern differs by
+    /// a few entries and the seed's elimination order usually stays good
+    /// ([`SpdSolver::new_seeded`]).
+    pub(super) fn seeded(
+        tri: &Tri,
+        rows: Vec<Vec<(u32, f64)>>,
+        seed: Option<&FillOrdering>,
+    ) -> Result<Self, SolverError> {
         let ne = tri.num_edges;
         // J's pattern, row by row.
         let mut values_len = 0;
@@ -101,7 +113,7 @@ impl System {
             }
         }
         let nnz = row_idx.len();
-        let solver = SpdSolver::from_columns(n, col_ptr, row_idx, &[])?;
+        let solver = SpdSolver::from_columns_seeded(n, col_ptr, row_idx, &[], seed)?;
         Ok(Self {
             rows,
             term_positions,
@@ -112,6 +124,11 @@ impl System {
             normal: vec![0.0; nnz],
             solver,
         })
+    }
+
+    /// The normal matrix's fill-reducing ordering, to seed the next analysis.
+    pub(super) fn ordering(&self) -> &FillOrdering {
+        self.solver.ordering()
     }
 
     /// Each constraint's value `Σ coefficient · α(corner)` (without constants).
