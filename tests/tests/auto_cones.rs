@@ -99,3 +99,52 @@ fn minimal_cones_are_the_fewest_and_give_exact_fields() {
         println!("{name}: {} minimal cones, |log scale| {:.2}", cones.singularities.len(), cones.max_log_scale);
     }
 }
+
+/// Mean over `faces` of the angle between an N-RoSy field (N even) and the principal directions,
+/// degrees in [0, 90/N·2]: the test's own reduction modulo 2π/N.
+fn angle_to_curvature(mesh: &SurfaceMesh, field: &metrosy_rosy::RosyField, faces: &[metrosy_mesh::FaceId]) -> f64 {
+    let d = metrosy_mesh::curvature::principal_directions(mesh);
+    let period = std::f64::consts::TAU / f64::from(field.n());
+    let sum: f64 = faces
+        .iter()
+        .map(|&f| {
+            let x = (field.angle(f) - d.angle[f]).rem_euclid(period);
+            x.min(period - x)
+        })
+        .sum();
+    (sum / faces.len() as f64).to_degrees()
+}
+
+/// The smoothest field aligned to curvature: on the 10 % most anisotropic faces it follows the
+/// principal directions more closely than the unaligned smoothest field; its cones satisfy
+/// Poincaré–Hopf and give a strictly exact design no rougher than the aligned field.
+#[test]
+fn curvature_aligned_cones_follow_curvature_and_give_exact_fields() {
+    use metrosy_rosy::cones::CurvatureAlignment;
+    for name in ["spot_low.obj", "fertility_9k.obj", "amphora.obj"] {
+        let Some(mesh) = load_shared_mesh(name) else { return };
+        let d = metrosy_mesh::curvature::principal_directions(&mesh);
+        let mut faces: Vec<_> = mesh.faces().collect();
+        faces.sort_by(|a, b| d.anisotropy[*b].total_cmp(&d.anisotropy[*a]));
+        faces.truncate(mesh.num_faces() / 10);
+        let plain = auto_cones(&mesh, &ConeOptions::for_order(4)).expect("cones");
+        let aligned =
+            auto_cones(&mesh, &ConeOptions::for_order(4).with_alignment(Some(CurvatureAlignment::DEFAULT))).unwrap();
+        let (fa, fb) = (plain.field.as_ref().unwrap(), aligned.field.as_ref().unwrap());
+        let (before, after) = (angle_to_curvature(&mesh, fa, &faces), angle_to_curvature(&mesh, fb, &faces));
+        let sum: i64 = aligned.singularities.iter().map(|s| i64::from(s.1)).sum();
+        assert_eq!(sum, 4 * mesh.euler_characteristic(), "{name}: Poincaré–Hopf");
+        let design = exact_design(&mesh, &aligned, &format!("{name} aligned"));
+        let on = design.refinement.as_ref().map_or(&mesh, |r| r.mesh());
+        let e_field = energy::dirichlet_energy(&mesh, &fb.vectors(&mesh).unwrap(), 4);
+        let e_design = energy::dirichlet_energy(on, &design.field.vectors(on).unwrap(), 4);
+        println!(
+            "{name}: angle to curvature on the 10 % most anisotropic faces {before:.2}° -> {after:.2}°; cones {} -> {}; \
+             E aligned field {e_field:.2}, design {e_design:.2}",
+            plain.singularities.len(),
+            aligned.singularities.len()
+        );
+        assert!(after < before, "{name}: aligned {after:.2}° not closer than {before:.2}°");
+        assert!(e_design <= 1.01 * e_field, "{name}: design {e_design} > 1.01 × aligned field {e_field}");
+    }
+}

@@ -6,7 +6,7 @@ use crate::progress::Progress;
 use crate::{CliError, demo, input, spec};
 use metrosy::mesh::{SurfaceMesh, VertexId};
 use metrosy::metric::Par;
-use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, auto_cones};
+use metrosy::rosy::cones::{AutoCones, ConeOptions, ConeStrategy, CurvatureAlignment, auto_cones};
 use metrosy::rosy::design::{DesignReport, FieldObjective};
 use metrosy::rosy::{Design, DesignOptions, DesignStatus, RosySpec, design_with, io};
 use metrosy_render::Image;
@@ -66,6 +66,11 @@ pub(crate) struct DesignArgs {
     /// `--cones low-distortion`: add cones until the flat metric's |log scale| is at most this.
     #[arg(long, default_value_t = ConeOptions::DEFAULT.max_log_scale, requires = "auto_cones")]
     max_log_scale: f64,
+    /// `--cones smoothest`: align the smoothest field to the principal curvature directions on
+    /// the 10 % most anisotropic faces before reading its singularities (even N; report.json
+    /// `auto_cones.alignment`).
+    #[arg(long, requires = "auto_cones")]
+    align_curvature: bool,
     /// Output folder (created): field.rawfield, singularities.sings, report.json, field.png,
     /// field.svg, streamlines.obj. A folder of an earlier design is replaced whole (its
     /// `edited/` too), once the new design has succeeded; a folder holding anything else is
@@ -292,7 +297,15 @@ pub(crate) fn run(args: &DesignArgs, quiet: bool) -> Result<ExitCode, CliError> 
                 ConeArg::LowDistortion => ConeStrategy::LowDistortion,
                 ConeArg::Minimal => ConeStrategy::Minimal,
             };
-            let options = ConeOptions::for_order(args.n).with_strategy(strategy).with_max_log_scale(args.max_log_scale);
+            if args.align_curvature && strategy != ConeStrategy::SmoothestField {
+                let message = "design: --align-curvature aligns the smoothest field: it needs --cones smoothest".into();
+                return Err(CliError { message, code: 2 });
+            }
+            let alignment = args.align_curvature.then_some(CurvatureAlignment::DEFAULT);
+            let options = ConeOptions::for_order(args.n)
+                .with_strategy(strategy)
+                .with_max_log_scale(args.max_log_scale)
+                .with_alignment(alignment);
             let auto = auto_cones(&mesh, &options).map_err(|e| CliError::input(format!("automatic cones: {e}")))?;
             let spec = auto.spec();
             cones = Some(auto);

@@ -557,6 +557,30 @@ fn auto_cones_write_their_spec_and_the_design_has_exactly_those() {
     let o = metrosy(&["design", s(&mesh), "--auto-cones", "--spec", s(&mesh), "--out", s(&both)]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(!both.exists());
+    // Aligned to curvature: the design has exactly the aligned field's cones, the report says so;
+    // alignment asked of another strategy is refused.
+    let aligned = scratch("auto-cones-aligned");
+    let o = metrosy(&[
+        "--quiet",
+        "design",
+        s(&mesh),
+        "--auto-cones",
+        "--align-curvature",
+        "--no-pictures",
+        "--out",
+        s(&aligned),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let chosen = sings_set(&std::fs::read_to_string(aligned.join("spec.sings")).unwrap());
+    let measured = sings_set(&std::fs::read_to_string(aligned.join("singularities.sings")).unwrap());
+    assert_eq!(measured, chosen);
+    let report: Value = serde_json::from_str(&std::fs::read_to_string(aligned.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["auto_cones"]["alignment"]["fraction"].as_f64(), Some(0.1));
+    let refused = scratch("auto-cones-aligned-minimal");
+    let o =
+        metrosy(&["design", s(&mesh), "--auto-cones", "--align-curvature", "--cones", "minimal", "--out", s(&refused)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--align-curvature"), "{}", stderr(&o));
 }
 
 #[test]

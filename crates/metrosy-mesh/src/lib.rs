@@ -23,6 +23,7 @@
 #![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 mod build;
+pub mod curvature;
 pub mod dijkstra;
 mod embedding;
 mod gluing;

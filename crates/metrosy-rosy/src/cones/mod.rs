@@ -83,6 +83,41 @@ pub struct ConeOptions {
     /// `2π·max_k/N`); the rounding puts the rest on other cones. For a quad remesh 2 (a cone of
     /// curvature 3π/2 would be a vertex of valence 1, which no manifold quad mesh has).
     pub max_k: i32,
+    /// [`ConeStrategy::SmoothestField`]: the smoothest field aligned to the principal curvature
+    /// directions on the most anisotropic faces (even N only); `None`: not aligned.
+    pub alignment: Option<CurvatureAlignment>,
+}
+
+/// How [`ConeStrategy::SmoothestField`] aligns the smoothest field to curvature (Knöppel et al.
+/// 2013's aligned fields: `(A − t λ₀ M) z = M q`, `q` the principal directions' N-th power).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct CurvatureAlignment {
+    /// The share of the faces, most anisotropic first, whose principal directions pull: (0, 1].
+    pub fraction: f64,
+    /// `t` in [0, 1): near 1 the smoothest field, smaller follows the curvature more.
+    pub smoothness: f64,
+}
+
+impl CurvatureAlignment {
+    /// The 10 % most anisotropic faces, smoothness 0.5.
+    pub const DEFAULT: Self = Self { fraction: 0.1, smoothness: 0.5 };
+    /// With this share of the faces.
+    pub fn with_fraction(mut self, fraction: f64) -> Self {
+        self.fraction = fraction;
+        self
+    }
+    /// With this smoothness `t`.
+    pub fn with_smoothness(mut self, t: f64) -> Self {
+        self.smoothness = t;
+        self
+    }
+}
+
+impl Default for CurvatureAlignment {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 impl ConeOptions {
@@ -95,6 +130,7 @@ impl ConeOptions {
         max_cones: 400,
         min_separation: 0.0,
         max_k: i32::MAX,
+        alignment: None,
     };
 
     /// The default options for order `n`.
@@ -129,6 +165,11 @@ impl ConeOptions {
     /// With no cone of index above `max_k / N` for [`ConeStrategy::LowDistortion`].
     pub fn with_max_k(mut self, max_k: i32) -> Self {
         self.max_k = max_k;
+        self
+    }
+    /// With the smoothest field aligned to curvature ([`ConeStrategy::SmoothestField`]).
+    pub fn with_alignment(mut self, alignment: Option<CurvatureAlignment>) -> Self {
+        self.alignment = alignment;
         self
     }
     /// With at most this many cones for [`ConeStrategy::LowDistortion`].
@@ -220,6 +261,8 @@ pub struct AutoCones {
     /// scaling with the rounded cones, by the nearest multiples and by least squares, and which
     /// was kept; `None` otherwise.
     pub rounding: Option<RoundedScale>,
+    /// The curvature alignment of the smoothest field, if it was aligned.
+    pub alignment: Option<CurvatureAlignment>,
 }
 
 impl AutoCones {
@@ -256,13 +299,22 @@ impl AutoCones {
                 self.max_log_scale
             ),
             ConeStrategy::SmoothestField => format!(
-                "the singularities of the globally smoothest {}-RoSy field (Knöppel et al. 2013), {} opposite pairs \
-                 merged away while the least-energy field with the rest stayed under that field's energy {:.4}",
-                self.n, self.merged_pairs, self.smoothest_energy
+                "the singularities of the globally smoothest {}-RoSy field (Knöppel et al. 2013){}, {} opposite \
+                 pairs merged away while the least-energy field with the rest stayed under that field's energy {:.4}",
+                self.n,
+                self.alignment.map_or(String::new(), |a| format!(
+                    " aligned to the principal curvature directions on the {:.0} % most anisotropic faces \
+                     (smoothness {})",
+                    100.0 * a.fraction,
+                    a.smoothness
+                )),
+                self.merged_pairs,
+                self.smoothest_energy
             ),
         };
         ConeSummary {
             strategy: self.strategy,
+            alignment: self.alignment,
             cones: self.singularities.len(),
             merged_pairs: self.merged_pairs,
             smoothest_energy: self.smoothest_energy,
@@ -277,6 +329,8 @@ impl AutoCones {
 pub struct ConeSummary {
     /// The strategy that chose the cones.
     pub strategy: ConeStrategy,
+    /// The smoothest field's curvature alignment, if any.
+    pub alignment: Option<CurvatureAlignment>,
     /// How many cones.
     pub cones: usize,
     /// Opposite pairs merged away.
@@ -314,6 +368,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
             max_log_scale: worst,
             rounding: None,
             field: None,
+            alignment: None,
         });
     }
     if options.strategy == ConeStrategy::LowDistortion {
@@ -338,9 +393,22 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
             max_log_scale: worst,
             rounding,
             field: None,
+            alignment: None,
         });
     }
-    let (field, _) = smoothest::smoothest_field(mesh, &view, options.n)?;
+    if let Some(a) = &options.alignment {
+        if options.n % 2 != 0 {
+            let value = f64::from(options.n);
+            return Err(ConeError::Option { name: "n (curvature alignment)", value, range: "even" });
+        }
+        if !(a.fraction > 0.0 && a.fraction <= 1.0) {
+            return Err(ConeError::Option { name: "alignment.fraction", value: a.fraction, range: "in (0, 1]" });
+        }
+        if !(0.0..1.0).contains(&a.smoothness) {
+            return Err(ConeError::Option { name: "alignment.smoothness", value: a.smoothness, range: "in [0, 1)" });
+        }
+    }
+    let (field, _) = smoothest::smoothest_field(mesh, &view, options.n, options.alignment.as_ref())?;
     let report = TopologyReport::new(mesh, &field, &view)?;
     let read: Vec<(VertexId, i32)> = report.singularities.iter().map(|s| (s.vertex, s.k)).collect();
     let budget =
@@ -362,6 +430,7 @@ pub fn auto_cones(mesh: &SurfaceMesh, options: &ConeOptions) -> Result<AutoCones
         max_log_scale: f64::NAN,
         rounding: None,
         field: Some(field),
+        alignment: options.alignment,
     })
 }
 
@@ -392,6 +461,27 @@ mod tests {
         let e = auto_cones(&two, &minimal).unwrap_err();
         assert_eq!(e, ConeError::Components { count: 2 });
         assert!(e.to_string().contains("2 components"), "{e}");
+    }
+
+    #[test]
+    fn a_curvature_alignment_needs_an_even_order_and_options_in_range() {
+        let mesh = shapes::torus(3.0, 1.0, 24, 8);
+        let aligned =
+            |n: u32, a: CurvatureAlignment| auto_cones(&mesh, &ConeOptions::for_order(n).with_alignment(Some(a)));
+        let e = aligned(3, CurvatureAlignment::DEFAULT).unwrap_err();
+        assert_eq!(e, ConeError::Option { name: "n (curvature alignment)", value: 3.0, range: "even" });
+        for (a, name) in [
+            (CurvatureAlignment::DEFAULT.with_fraction(0.0), "alignment.fraction"),
+            (CurvatureAlignment::DEFAULT.with_fraction(f64::NAN), "alignment.fraction"),
+            (CurvatureAlignment::DEFAULT.with_smoothness(1.0), "alignment.smoothness"),
+        ] {
+            assert!(matches!(aligned(4, a), Err(ConeError::Option { name: got, .. }) if got == name), "{name}");
+        }
+        // On a torus the aligned field keeps Poincaré–Hopf (Σ k = 0) and reports its alignment.
+        let ok = aligned(4, CurvatureAlignment::DEFAULT).unwrap();
+        assert_eq!(ok.singularities.iter().map(|s| s.1).sum::<i32>(), 0);
+        assert_eq!(ok.summary().alignment, Some(CurvatureAlignment::DEFAULT));
+        assert!(ok.summary().why.contains("aligned to the principal curvature directions"));
     }
 
     #[test]

@@ -3,8 +3,14 @@
 //! field as one complex number per face, the least eigenvector of the connection Laplacian
 //! `E(z) = Σ_e w_e |z_g − e^{iNρ_e} z_f|²` against the face areas, found by inverse iteration on
 //! one sparse factorization (the 2F × 2F real form of the Hermitian matrix).
+//!
+//! Aligned to curvature ([`CurvatureAlignment`], the paper's §6 "with curvature alignment"): the
+//! power field `q_f = a_f e^{iNφ_f}` of the principal directions `φ_f` on the most anisotropic
+//! faces (`a_f` the anisotropy `|κ₁ − κ₂|` over the largest, 0 elsewhere) pulls the field by
+//! solving `(A − t λ₀ M) z = M q` on the same pattern (λ₀ the smoothest field's eigenvalue,
+//! `t` the smoothness): t → 1 is the smoothest field, smaller t follows the curvature more.
 
-use super::ConeError;
+use super::{ConeError, CurvatureAlignment};
 use crate::energy::dirichlet_weights;
 use crate::field::RosyField;
 use crate::metric_view::MetricView;
@@ -15,9 +21,15 @@ use metrosy_sparse::SpdSolver;
 const MAX_ITERATIONS: usize = 60;
 const CONVERGED: f64 = 1e-10;
 
-/// The smoothest N-RoSy field of `mesh` in its embedding, with its Rayleigh quotient (the
-/// energy `E(z)/|z|²_M` of the power field, 0 only where a parallel field exists).
-pub(crate) fn smoothest_field(mesh: &SurfaceMesh, view: &MetricView, n: u32) -> Result<(RosyField, f64), ConeError> {
+/// The smoothest N-RoSy field of `mesh` in its embedding (aligned to curvature by `alignment`),
+/// with its Rayleigh quotient (the energy `E(z)/|z|²_M` of the power field, 0 only where a
+/// parallel field exists).
+pub(crate) fn smoothest_field(
+    mesh: &SurfaceMesh,
+    view: &MetricView,
+    n: u32,
+    alignment: Option<&CurvatureAlignment>,
+) -> Result<(RosyField, f64), ConeError> {
     let faces = mesh.num_faces();
     let weights = dirichlet_weights(mesh, view.lengths())?;
     let areas = intrinsic::face_areas(mesh, view.lengths())?;
@@ -40,6 +52,8 @@ pub(crate) fn smoothest_field(mesh: &SurfaceMesh, view: &MetricView, n: u32) -> 
     // A shift far below the smallest positive eigenvalue keeps the matrix definite where a
     // parallel field exists (the flat torus), and changes nothing else measurably.
     let shift = 1e-9 * trace / total_area.max(f64::MIN_POSITIVE);
+    // Where each column's diagonal entry sits in `values` (for the aligned solve's shift).
+    let mut diagonal = Vec::with_capacity(2 * faces);
     for f in 0..faces {
         let mut block: Vec<(usize, f64, f64)> = nbrs[f].clone();
         block.sort_by_key(|b| b.0);
@@ -59,6 +73,9 @@ pub(crate) fn smoothest_field(mesh: &SurfaceMesh, view: &MetricView, n: u32) -> 
             }
             entries.sort_by_key(|e| e.0);
             for (r, v) in entries {
+                if r == 2 * f + comp {
+                    diagonal.push(values.len());
+                }
                 row_idx.push(r);
                 values.push(v);
             }
@@ -91,7 +108,32 @@ pub(crate) fn smoothest_field(mesh: &SurfaceMesh, view: &MetricView, n: u32) -> 
             break;
         }
     }
-    // Rayleigh quotient: E(z) / |z|²_M with |z|_M = 1.
+    if let Some(a) = alignment {
+        let lambda = rayleigh(&nbrs, &x);
+        if let Some(q) = curvature_power(mesh, n, a.fraction) {
+            // A − t λ₀ M stays definite for t < 1 (λ₀ is the least eigenvalue).
+            let mut shifted = values.clone();
+            for (i, &p) in diagonal.iter().enumerate() {
+                shifted[p] -= a.smoothness * lambda * areas[FaceId::new(i / 2)];
+            }
+            solver.factorize_values(&shifted).map_err(|_| ConeError::Factorization)?;
+            let rhs: Vec<f64> = (0..2 * faces).map(|i| areas[FaceId::new(i / 2)] * q[i]).collect();
+            let mut y = solver.solve(&rhs).map_err(|_| ConeError::Factorization)?;
+            let norm = mass(&y).sqrt();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(ConeError::Factorization);
+            }
+            y.iter_mut().for_each(|v| *v /= norm);
+            x = y;
+        }
+    }
+    let energy = rayleigh(&nbrs, &x);
+    let angles: FaceData<f64> = (0..faces).map(|f| x[2 * f + 1].atan2(x[2 * f]) / f64::from(n)).collect();
+    Ok((RosyField::new(n, angles)?, energy))
+}
+
+/// `E(z)` of the power field `x` (two reals per face), its Rayleigh quotient when `|x|_M = 1`.
+fn rayleigh(nbrs: &[Vec<(usize, f64, f64)>], x: &[f64]) -> f64 {
     let mut energy = 0.0;
     for (f, list) in nbrs.iter().enumerate() {
         for &(g, w, rho) in list {
@@ -101,6 +143,24 @@ pub(crate) fn smoothest_field(mesh: &SurfaceMesh, view: &MetricView, n: u32) -> 
             energy += 0.5 * w * ((ag - (c * af - s * bf)).powi(2) + (bg - (s * af + c * bf)).powi(2));
         }
     }
-    let angles: FaceData<f64> = (0..faces).map(|f| x[2 * f + 1].atan2(x[2 * f]) / f64::from(n)).collect();
-    Ok((RosyField::new(n, angles)?, energy))
+    energy
+}
+
+/// The principal directions' N-th power `a_f e^{iNφ_f}` on the `fraction` most anisotropic
+/// faces (two reals per face, `a_f` over the largest anisotropy), or `None` where no face has
+/// any. N is even (a principal direction is a line: φ and φ + π give the same power).
+fn curvature_power(mesh: &SurfaceMesh, n: u32, fraction: f64) -> Option<Vec<f64>> {
+    let d = metrosy_mesh::curvature::principal_directions(mesh);
+    let mut order: Vec<FaceId> = mesh.faces().filter(|&f| d.anisotropy[f] > 0.0).collect();
+    order.sort_by(|a, b| d.anisotropy[*b].total_cmp(&d.anisotropy[*a]));
+    let keep = ((fraction * mesh.num_faces() as f64).ceil() as usize).min(order.len());
+    let largest = order.first().map(|&f| d.anisotropy[f])?;
+    let mut q = vec![0.0; 2 * mesh.num_faces()];
+    for &f in &order[..keep] {
+        let (s, c) = (f64::from(n) * d.angle[f]).sin_cos();
+        let a = d.anisotropy[f] / largest;
+        q[2 * f.index()] = a * c;
+        q[2 * f.index() + 1] = a * s;
+    }
+    Some(q)
 }
