@@ -289,51 +289,6 @@ fn compensated<'a>(
                 continue;
             }
         };
-        let mut c = c;
-        if let Some(t) = std::env::var("PROBE_BLEND").ok().and_then(|s| s.parse::<f64>().ok()) {
-            let rounds: usize = std::env::var("PROBE_ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
-            let inp = mesh.edge_lengths();
-            let dev = |l: &metrosy_mesh::EdgeData<f64>| {
-                let d: Vec<f64> = mesh.edges().map(|e| (l[e] / inp[e]).ln()).collect();
-                let m = d.iter().sum::<f64>() / d.len() as f64;
-                (d.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / d.len() as f64).sqrt()
-            };
-            eprintln!("probe round 0: rms dev {:.4} folded {} ", dev(&c.lengths), c.folded_faces.len());
-            for r in 0..rounds {
-                if !c.folded_faces.is_empty() {
-                    eprintln!("probe: folded, stop");
-                    break;
-                }
-                let mut l = c.lengths.clone();
-                for e in mesh.edges() {
-                    l[e] = l[e].powf(1.0 - t) * inp[e].powf(t);
-                }
-                match compensate_with_flips(
-                    mesh,
-                    &l,
-                    spec.target(),
-                    &loops,
-                    &crate::compensation::LoopTargets::Given(c.loop_rotations.clone()),
-                    &options,
-                ) {
-                    Ok(n) => {
-                        c = n;
-                        eprintln!(
-                            "probe round {}: rms dev {:.4} folded {} iters {} flips {}",
-                            r + 1,
-                            dev(&c.lengths),
-                            c.folded_faces.len(),
-                            c.iterations,
-                            c.flips
-                        );
-                    }
-                    Err(e) => {
-                        eprintln!("probe round {}: {e}", r + 1);
-                        break;
-                    }
-                }
-            }
-        }
         if c.max_angle_residual > limit {
             return Err(RemeshError::MetricResidual { residual: c.max_angle_residual, limit });
         }
