@@ -52,7 +52,9 @@ pub struct Pull {
 
 impl Pull {
     /// Up to weight 1 in 4 levels of one round, corner distortion at most 7°, tolerance
-    /// 1e-3, 3 halvings.
+    /// 1e-3, 3 halvings. The budget was chosen by measurement on amphora, fertility_9k and
+    /// botijo at 5000 quads (their corners then stay below QuadriFlow's; docs/REMESH.md), one
+    /// round per level because a second moved the distance to the aim by under 3 %.
     pub const DEFAULT: Self = Self {
         max_weight: 1.0,
         levels: 4,
