@@ -12,7 +12,7 @@ use super::error::CompensationError;
 use super::pull::{Carried, Pull, PullLevel};
 use super::system::System;
 use super::tri::Tri;
-use super::{CompensationOptions, LoopTargets, loop_targets, validate};
+use super::{CompensationOptions, LoopTargets, check_lengths, loop_targets, validate};
 use metrosy_holonomy::DualLoop;
 use metrosy_mesh::{EdgeData, FaceId, HalfedgeMesh, VertexData};
 use metrosy_metric::IntrinsicTriangulation;
@@ -155,20 +155,14 @@ fn compensate_inner(
     let mut shadow = match toward {
         Some((input, pull)) => {
             pull.check()?;
-            if input.len() != mesh.num_edges() {
-                return Err(CompensationError::LengthCount { got: input.len(), expected: mesh.num_edges() });
-            }
+            check_lengths(mesh, input)?;
             let mut a = tri.clone();
             for e in mesh.edges() {
-                let l = input[e];
-                if !(l.is_finite() && l > 0.0) {
-                    return Err(CompensationError::InvalidLength { edge: e, value: l });
-                }
-                a.set_log_length(e.index(), l.ln());
+                a.set_log_length(e.index(), input[e].ln());
             }
-            vec![a]
+            Some(a)
         }
-        None => Vec::new(),
+        None => None,
     };
     let zeros = vec![0.0; mesh.num_vertices()];
     let mut refs: Vec<&mut IntrinsicTriangulation> = shadow.iter_mut().collect();
@@ -179,7 +173,7 @@ fn compensate_inner(
     let mut iterations = solved.iterations;
     let mut state = solved.state;
     let mut pulled = None;
-    if let (Some((input, pull)), Some(input_shadow)) = (toward, shadow.pop()) {
+    if let (Some((input, pull)), Some(input_shadow)) = (toward, shadow) {
         let mut carried = Carried { start: tri.clone(), tri, cycles, input: input_shadow };
         let p = super::pull::levels(mesh, input, &problem, &mut carried, state, pull)?;
         (tri, cycles, state) = (carried.tri, carried.cycles, p.state);
@@ -208,9 +202,17 @@ pub(super) struct Solved {
 }
 
 impl Problem<'_> {
-    /// The constraints' state on `tri`.
-    pub(super) fn state(&self, tri: &IntrinsicTriangulation, cycles: &[Vec<u32>]) -> Result<State, usize> {
-        State::of(tri, cycles, self.free, self.angle_target, self.targets)
+    /// The constraints' state on `tri`, or the first face that is no triangle, as the error
+    /// after `iterations` accepted steps.
+    pub(super) fn state(
+        &self,
+        tri: &IntrinsicTriangulation,
+        cycles: &[Vec<u32>],
+        iterations: usize,
+    ) -> Result<State, CompensationError> {
+        State::of(tri, cycles, self.free, self.angle_target, self.targets).map_err(|f| {
+            CompensationError::DegenerateTriangle { face: FaceId::new(f), residual: f64::INFINITY, iterations }
+        })
     }
 
     /// Least-norm Newton steps with Delaunay flips from `tri` until every residual is within
@@ -223,11 +225,7 @@ impl Problem<'_> {
     ) -> Result<Solved, CompensationError> {
         let options = self.options;
         let zeros = vec![0.0; tri.num_vertices()];
-        let mut state = self.state(tri, cycles).map_err(|f| CompensationError::DegenerateTriangle {
-            face: FaceId::new(f),
-            residual: f64::INFINITY,
-            iterations: 0,
-        })?;
+        let mut state = self.state(tri, cycles, 0)?;
         let mut iterations = 0;
         let mut flips = 0;
         // The system of the last step, kept while no flip changes the pattern (its rows and the
@@ -261,7 +259,7 @@ impl Problem<'_> {
                 }
                 let mut refs: Vec<&mut IntrinsicTriangulation> = trial_shadows.iter_mut().collect();
                 let n = make_delaunay(&mut trial, &mut trial_cycles, &mut refs, &zeros)?;
-                if let Ok(s) = self.state(&trial, &trial_cycles) {
+                if let Ok(s) = self.state(&trial, &trial_cycles, iterations) {
                     let r = norm(&s.residual);
                     if r <= (1.0 - 1e-4 * t) * current || max_abs(&s.residual) <= options.tolerance {
                         accepted = Some((trial, trial_cycles, trial_shadows, s, n));

@@ -306,6 +306,17 @@ pub fn compensate(
     })
 }
 
+/// One length per edge of `mesh`, each positive and finite, or the error naming the edge.
+fn check_lengths(mesh: &HalfedgeMesh, lengths: &EdgeData<f64>) -> Result<(), CompensationError> {
+    if lengths.len() != mesh.num_edges() {
+        return Err(CompensationError::LengthCount { got: lengths.len(), expected: mesh.num_edges() });
+    }
+    if let Some((edge, &value)) = lengths.iter().find(|(_, l)| !(l.is_finite() && **l > 0.0)) {
+        return Err(CompensationError::InvalidLength { edge, value });
+    }
+    Ok(())
+}
+
 /// Checks the input; returns the left-out (gauge) vertex of every component, flagged.
 fn validate(
     mesh: &HalfedgeMesh,
@@ -313,17 +324,12 @@ fn validate(
     curvature: &VertexData<f64>,
     options: &CompensationOptions,
 ) -> Result<VertexData<bool>, CompensationError> {
-    if lengths.len() != mesh.num_edges() {
-        return Err(CompensationError::LengthCount { got: lengths.len(), expected: mesh.num_edges() });
-    }
+    check_lengths(mesh, lengths)?;
     if curvature.len() != mesh.num_vertices() {
         return Err(CompensationError::TargetCount { got: curvature.len(), expected: mesh.num_vertices() });
     }
     if options.order == 0 {
         return Err(CompensationError::Order { order: 0 });
-    }
-    if let Some((edge, &value)) = lengths.iter().find(|(_, l)| !(l.is_finite() && **l > 0.0)) {
-        return Err(CompensationError::InvalidLength { edge, value });
     }
     if let Some(edge) = mesh.edges().find(|&e| mesh.is_boundary_edge(e)) {
         return Err(CompensationError::Boundary { edge });

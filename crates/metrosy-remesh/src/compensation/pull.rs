@@ -230,12 +230,7 @@ pub(super) fn levels(
             level.kept = false;
             (*carried, iterations, flips) = before;
             // The state of the kept metric again (the constraints hold there).
-            state =
-                problem.state(&carried.tri, &carried.cycles).map_err(|f| CompensationError::DegenerateTriangle {
-                    face: metrosy_mesh::FaceId::new(f),
-                    residual: f64::INFINITY,
-                    iterations,
-                })?;
+            state = problem.state(&carried.tri, &carried.cycles, iterations)?;
             done.push(level);
             break;
         }
